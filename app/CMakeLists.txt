@@ -1,0 +1,3 @@
+add_executable(fragaria main.cpp)
+target_include_directories(fragaria PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(fragaria PRIVATE CLI11::CLI11 fragaria_options)

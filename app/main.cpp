@@ -1,0 +1,34 @@
+// fragaria: the one executable. Parses the command line, runs the chosen
+// subcommand, and maps failures to exit codes (0 ok, 2 bad input, 1 other).
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+
+#include "app/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App cli{"fragaria: a workbench for robotic strawberry picking with reinforcement learning"};
+  cli.require_subcommand(1);
+  cli.set_version_flag("--version", "fragaria 0.1.0");
+
+  fragaria::app::Runner run;
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = cli.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (!run) return 0;
+  try {
+    return run();
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "fragaria: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fragaria: error: %s\n", e.what());
+    return 1;
+  }
+}
