@@ -1,0 +1,1 @@
+target_sources(fragaria_rl PRIVATE csv_table.cpp)
