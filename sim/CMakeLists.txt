@@ -1,6 +1,11 @@
 # fragaria_sim: the picking world (scene spec and files, meshes, robot, Bullet
 # world, contacts, reward, the environment). Bullet, urdfdom, assimp and
 # tomlplusplus are included only in this folder's .cpp files.
+if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scene_sources.cmake AND
+   NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/world_sources.cmake)
+  return()  # nothing to build yet
+endif()
+
 find_package(Bullet REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
