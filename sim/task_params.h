@@ -1,0 +1,145 @@
+// The task's tunable constants: the reward terms ([reward]) and the grasp judgment
+// ([grasp]). Defaults are the paper's formulation with the constants the authors ran
+// (shared/facts/paper-setup.md); the authors' code variants are options, and
+// RewardParams::authors_code() switches them all on.
+#pragma once
+
+#include <cmath>
+
+namespace fragaria::sim {
+
+// Paper Section 2.2: r_t = r_suc + r_col + r_tru + r_dis.
+struct RewardParams {
+  // r_dis = -delta1 (d_t + d_phi)^2 - delta2 max(z_T - z_P, 0) - delta3 theta_error^2  (Eq. 2)
+  double delta1 = 100.0;
+  double delta2 = 150.0;
+  double delta3 = 20.0;
+  double d_phi_m = 0.3;
+  // Authors' code: delta3 weighs the squared height difference of the two fingers (a
+  // level-gripper term) and theta_error^2 gets only theta_error_weight.
+  bool delta3_on_finger_level = false;
+  double theta_error_weight = 0.01;  // used only when delta3_on_finger_level
+
+  // r_tru = -truncation_penalty every step before the episode ends (Eq. 3).
+  double truncation_penalty = 2.0;
+
+  // r_col (Eq. 4): -25 for a non-target ripe fruit, -risk for obstacles.
+  double penalty_other_ripe = 25.0;
+  double risk_unripe = 100.0;
+  double risk_floor = 100.0;
+  double risk_ridge = 100.0;
+  double risk_leaf = 5.0;
+  double risk_self_collision = 5.0;
+  double risk_stalk = 5.0;  // another fruit's stalk (the target's own stalk costs nothing);
+                            // not in the paper (no stalks there), priced like a leaf
+  // Paper: one value per step, the most severe touched. true: the sum over touched objects.
+  bool collision_sum_over_objects = false;
+
+  // r_suc: the pick with 0-based index i adds R_i = success_reward * (grows ? i + 1 : 1).
+  // The paper leaves R_i open; the authors' code added 500 x (number picked so far).
+  double success_reward = 500.0;
+  bool success_reward_grows = true;
+  // Authors' code: once after a pick, -(home_distance_weight * |home end-effector - next target|)^2.
+  bool home_distance_penalty = false;
+  double home_distance_weight = 10.0;
+  // Authors' code: touching another ripe fruit takes it away as picked, adding
+  // touch_pick_bonus / (i + 1) (i = fruit picked before it) to the -penalty_other_ripe.
+  bool touch_picks_ripe = false;
+  double touch_pick_bonus = 100.0;
+  // A closing of the jaws that holds nothing ends the episode with this penalty
+  // (the facts say only "small"; the size of the per-step truncation penalty).
+  double failed_grasp_penalty = 2.0;
+
+  // Everything the authors' code did differently from the paper's text.
+  static RewardParams authors_code() {
+    RewardParams p;
+    p.delta3_on_finger_level = true;
+    p.home_distance_penalty = true;
+    p.touch_picks_ripe = true;
+    return p;
+  }
+
+  template <class Visitor>
+  void for_each_field(Visitor&& v) {
+    fields(*this, v);
+  }
+  template <class Visitor>
+  void for_each_field(Visitor&& v) const {
+    fields(*this, v);
+  }
+
+ private:
+  template <class Self, class Visitor>
+  static void fields(Self& s, Visitor& v) {
+    v("delta1", s.delta1);
+    v("delta2", s.delta2);
+    v("delta3", s.delta3);
+    v("d_phi_m", s.d_phi_m);
+    v("delta3_on_finger_level", s.delta3_on_finger_level);
+    v("theta_error_weight", s.theta_error_weight);
+    v("truncation_penalty", s.truncation_penalty);
+    v("penalty_other_ripe", s.penalty_other_ripe);
+    v("risk_unripe", s.risk_unripe);
+    v("risk_floor", s.risk_floor);
+    v("risk_ridge", s.risk_ridge);
+    v("risk_leaf", s.risk_leaf);
+    v("risk_self_collision", s.risk_self_collision);
+    v("risk_stalk", s.risk_stalk);
+    v("collision_sum_over_objects", s.collision_sum_over_objects);
+    v("success_reward", s.success_reward);
+    v("success_reward_grows", s.success_reward_grows);
+    v("home_distance_penalty", s.home_distance_penalty);
+    v("home_distance_weight", s.home_distance_weight);
+    v("touch_picks_ripe", s.touch_picks_ripe);
+    v("touch_pick_bonus", s.touch_pick_bonus);
+    v("failed_grasp_penalty", s.failed_grasp_penalty);
+  }
+};
+
+// When the jaws close and when a pick holds.
+struct GraspParams {
+  // The grasp judgment area: d_t below this radius (paper-setup.md: 0.08 m) ...
+  double grasp_radius_m = 0.08;
+  // ... and the angle error of Eq. 1 below this limit. The authors' code checked only the
+  // distance; the paper gates on the angle too. 0.5 rad (29 deg) rejects clearly tilted
+  // grasps while staying well above the errors trained policies reach (paper: mean AE about
+  // 0.1 rad, 76% of picks below 0.05 rad), so it does not change the task they learned.
+  // Set to pi (3.1416) to check distance only, as the authors' code did.
+  double angle_error_limit_rad = 0.5;
+  // The closing: each finger driven towards 0 at this speed with at most this force
+  // (Franka Hand: 70 N continuous; 20 N is gentle for fruit).
+  double finger_close_speed_mps = 0.1;
+  double finger_force_n = 20.0;
+  // Physics time allowed for the closing before the hold is judged.
+  double close_duration_s = 0.5;
+  // The hold: both finger pads touch the target fruit or its stalk (if required) and the
+  // fruit is still within hold_radius_m of the end-effector with the jaws closed.
+  bool hold_requires_both_pads = true;
+  double hold_radius_m = 0.08;
+
+  template <class Visitor>
+  void for_each_field(Visitor&& v) {
+    fields(*this, v);
+  }
+  template <class Visitor>
+  void for_each_field(Visitor&& v) const {
+    fields(*this, v);
+  }
+
+ private:
+  template <class Self, class Visitor>
+  static void fields(Self& s, Visitor& v) {
+    v("grasp_radius_m", s.grasp_radius_m);
+    v("angle_error_limit_rad", s.angle_error_limit_rad);
+    v("finger_close_speed_mps", s.finger_close_speed_mps);
+    v("finger_force_n", s.finger_force_n);
+    v("close_duration_s", s.close_duration_s);
+    v("hold_requires_both_pads", s.hold_requires_both_pads);
+    v("hold_radius_m", s.hold_radius_m);
+  }
+};
+
+inline constexpr const char* kRewardSection = "reward";
+inline constexpr const char* kGraspSection = "grasp";
+
+}  // namespace fragaria::sim
