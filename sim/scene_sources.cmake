@@ -1,0 +1,5 @@
+# The scene stage of fragaria_sim: scene files, randomisation, geometry, mesh files, reward.
+target_sources(fragaria_sim PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/geometry.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/reward.cpp
+)

@@ -1,0 +1,181 @@
+// Reward terms (paper Section 2.2) and the angle error (Eq. 1) on hand-computed cases.
+#include "sim/reward.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace fragaria::sim {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Eigen::Quaterniond about(const Eigen::Vector3d& axis, double angle_rad) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle_rad, axis.normalized()));
+}
+
+TEST(AngleError, KnownRotationsAgainstIdentityTarget) {
+  // theta_error = pi - 2 arccos|q_P . q_T| with q_T = identity.
+  EXPECT_NEAR(angle_error_rad(Eigen::Quaterniond::Identity()), kPi, 1e-12);
+  EXPECT_NEAR(angle_error_rad(about({1, 0, 0}, kPi / 2)), kPi / 2, 1e-12);
+  EXPECT_NEAR(angle_error_rad(about({1, 0, 0}, kPi)), 0.0, 1e-7);
+  EXPECT_NEAR(angle_error_rad(about({0, 0, 1}, kPi)), 0.0, 1e-7);
+  // 150 deg about y: |q . 1| = cos 75 deg, theta_P = 150 deg, error 30 deg.
+  EXPECT_NEAR(angle_error_rad(about({0, 1, 0}, 5 * kPi / 6)), kPi / 6, 1e-12);
+  // Past a half turn the angle comes back: 200 deg is 160 deg the other way, error 20 deg.
+  EXPECT_NEAR(angle_error_rad(about({1, 1, 0}, 200 * kPi / 180)), 20 * kPi / 180, 1e-12);
+}
+
+TEST(AngleError, SignOfTheQuaternionDoesNotMatter) {
+  const Eigen::Quaterniond q = about({0.3, -0.2, 0.9}, 2.2);
+  const Eigen::Quaterniond minus_q(-q.w(), -q.x(), -q.y(), -q.z());
+  EXPECT_DOUBLE_EQ(angle_error_rad(q), angle_error_rad(minus_q));
+  // |q . 1| = |cos(1.1)|: pi - 2.2
+  EXPECT_NEAR(angle_error_rad(q), kPi - 2.2, 1e-12);
+}
+
+TEST(AngleError, AgainstAGeneralTarget) {
+  // q_P = q_T * half turn about x: theta_P = pi, error 0; q_P = q_T: error pi.
+  const Eigen::Quaterniond q_t = about({0, 0, 1}, 0.7);
+  EXPECT_NEAR(angle_error_rad(q_t * about({1, 0, 0}, kPi), q_t), 0.0, 1e-7);
+  EXPECT_NEAR(angle_error_rad(q_t, q_t), kPi, 1e-7);
+  EXPECT_NEAR(quaternion_angle_rad(about({0, 1, 0}, 0.4), about({0, 1, 0}, -0.3)), 0.7, 1e-12);
+  // Unnormalised inputs are normalised first.
+  const Eigen::Quaterniond scaled(2.0 * about({1, 0, 0}, kPi / 2).coeffs());
+  EXPECT_NEAR(angle_error_rad(scaled), kPi / 2, 1e-12);
+}
+
+TEST(RewardDistance, PaperTermsByHand) {
+  const RewardParams p;  // delta1 100, delta2 150, delta3 20, d_phi 0.3
+  DistanceInputs in;
+  in.distance_m = 0.1;
+  in.target_z_m = 0.30;
+  in.end_effector_z_m = 0.25;  // 5 cm below the target
+  in.angle_error_rad = 0.2;
+  in.finger_height_difference_m = 0.01;  // ignored by the paper's form
+  // -100 (0.4)^2 - 150 (0.05) - 20 (0.04) = -16 - 7.5 - 0.8
+  EXPECT_NEAR(reward_distance(in, p), -24.3, 1e-9);
+  in.end_effector_z_m = 0.4;  // above the target: no height penalty
+  EXPECT_NEAR(reward_distance(in, p), -16.8, 1e-9);
+}
+
+TEST(RewardDistance, AuthorsLevelGripperVariant) {
+  RewardParams p = RewardParams::authors_code();
+  DistanceInputs in;
+  in.distance_m = 0.0;
+  in.target_z_m = 0.3;
+  in.end_effector_z_m = 0.3;
+  in.angle_error_rad = 1.0;
+  in.finger_height_difference_m = 0.05;
+  // -100 (0.3)^2 - 0 - 20 (0.05)^2 - 0.01 (1.0)^2 = -9 - 0.05 - 0.01
+  EXPECT_NEAR(reward_distance(in, p), -9.06, 1e-9);
+}
+
+TEST(RewardTruncation, MinusTwoUntilTheEpisodeEnds) {
+  const RewardParams p;
+  EXPECT_EQ(reward_truncation(false, p), -2.0);
+  EXPECT_EQ(reward_truncation(true, p), 0.0);
+}
+
+Contact touch(ContactKind kind, int object, int link = 7) {
+  Contact c;
+  c.kind = kind;
+  c.object_index = object;
+  c.arm_link = link;
+  return c;
+}
+
+TEST(RewardCollision, OneValuePerStepTheMostSevere) {
+  const RewardParams p;
+  EXPECT_EQ(reward_collision({}, 0, p), 0.0);
+  const std::vector<Contact> target_only{touch(ContactKind::TargetFruit, 0),
+                                         touch(ContactKind::Stalk, 0)};
+  EXPECT_EQ(reward_collision(target_only, 0, p), 0.0);  // the target and its own stalk are free
+  const std::vector<Contact> other_stalk{touch(ContactKind::Stalk, 3)};
+  EXPECT_EQ(reward_collision(other_stalk, 0, p), -5.0);
+  const std::vector<Contact> ripe_and_leaf{touch(ContactKind::OtherRipeFruit, 2),
+                                           touch(ContactKind::Leaf, 1)};
+  EXPECT_EQ(reward_collision(ripe_and_leaf, 0, p), -25.0);
+  const std::vector<Contact> many{touch(ContactKind::Leaf, 1), touch(ContactKind::Ridge, -1),
+                                  touch(ContactKind::OtherRipeFruit, 2)};
+  EXPECT_EQ(reward_collision(many, 0, p), -100.0);
+  EXPECT_EQ(reward_collision(std::vector<Contact>{touch(ContactKind::SelfCollision, 3, 6)}, 0, p),
+            -5.0);
+  EXPECT_EQ(reward_collision(std::vector<Contact>{touch(ContactKind::Floor, -1)}, 0, p), -100.0);
+  EXPECT_EQ(reward_collision(std::vector<Contact>{touch(ContactKind::UnripeFruit, 4)}, 0, p),
+            -100.0);
+}
+
+TEST(RewardCollision, SumOverDistinctObjects) {
+  RewardParams p;
+  p.collision_sum_over_objects = true;
+  // Two leaves (5 + 5), the same ripe fruit by two links (25 once), the ridge (100),
+  // self-collision 3-6 reported from both sides (5 once).
+  const std::vector<Contact> contacts{
+      touch(ContactKind::Leaf, 0),           touch(ContactKind::Leaf, 1),
+      touch(ContactKind::OtherRipeFruit, 2, 7), touch(ContactKind::OtherRipeFruit, 2, 8),
+      touch(ContactKind::Ridge, -1),         touch(ContactKind::SelfCollision, 6, 3),
+      touch(ContactKind::SelfCollision, 3, 6), touch(ContactKind::TargetFruit, 0)};
+  EXPECT_EQ(reward_collision(contacts, 0, p), -140.0);
+}
+
+TEST(RewardSuccess, GrowingAndConstantSchemes) {
+  RewardParams p;
+  EXPECT_EQ(success_reward(0, p), 500.0);
+  EXPECT_EQ(success_reward(3, p), 2000.0);  // the fourth pick: 500 x 4
+  p.success_reward_grows = false;
+  p.success_reward = 300.0;
+  EXPECT_EQ(success_reward(3, p), 300.0);
+}
+
+TEST(RewardSuccess, AuthorsHomeDistanceAndTouchBonus) {
+  RewardParams p;
+  EXPECT_EQ(home_distance_reward(0.2, p), 0.0);
+  EXPECT_EQ(touch_pick_reward(1, p), 0.0);
+  p = RewardParams::authors_code();
+  EXPECT_NEAR(home_distance_reward(0.2, p), -4.0, 1e-12);  // -(10 x 0.2)^2
+  EXPECT_NEAR(touch_pick_reward(0, p), 100.0, 1e-12);
+  EXPECT_NEAR(touch_pick_reward(3, p), 25.0, 1e-12);
+}
+
+TEST(RewardTerms, TotalIsTheSum) {
+  RewardTerms t{-1.5, -2.0, -25.0, 500.0};
+  EXPECT_DOUBLE_EQ(t.total(), 471.5);
+}
+
+// A visitor that counts fields and checks the keys are unique snake_case.
+TEST(TaskParams, ForEachFieldVisitsEveryKey) {
+  RewardParams r;
+  std::vector<std::string> keys;
+  r.for_each_field([&](const char* key, auto&) { keys.emplace_back(key); });
+  EXPECT_EQ(keys.size(), 22u);
+  const RewardParams& cr = r;
+  int n = 0;
+  cr.for_each_field([&](const char*, const auto&) { ++n; });
+  EXPECT_EQ(n, 22);
+  // Writing through the visitor changes the struct.
+  r.for_each_field([](const char* key, auto& value) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(value)>, double>) {
+      if (std::string(key) == "delta1") value = 42.0;
+    }
+  });
+  EXPECT_EQ(r.delta1, 42.0);
+  GraspParams g;
+  n = 0;
+  g.for_each_field([&](const char* key, auto& value) {
+    ++n;
+    if constexpr (std::is_same_v<std::decay_t<decltype(value)>, double>) {
+      if (std::string(key) == "grasp_radius_m") {
+        EXPECT_EQ(value, 0.08);
+      }
+    }
+  });
+  EXPECT_EQ(n, 7);
+}
+
+}  // namespace
+}  // namespace fragaria::sim
