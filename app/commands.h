@@ -14,4 +14,7 @@ namespace fragaria::app {
 
 using Runner = std::function<int()>;
 
+// fragaria scene check FILE (app/cmd_scene.cpp)
+void add_scene_command(CLI::App& cli, Runner& run);
+
 }  // namespace fragaria::app

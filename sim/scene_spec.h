@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/task_params.h"
+
 namespace fragaria::sim {
 
 // A mesh file (STL, OBJ, FBX, glTF...) used instead of procedural geometry.
@@ -114,6 +116,8 @@ struct SceneSpec {
   std::vector<FruitSpec> fruits;
   std::vector<LeafSpec> leaves;
   RandomisationSpec randomisation;
+  RewardParams reward;                                // [reward]: the task's constants for this scene
+  GraspParams grasp;                                  // [grasp]
 
   int ripe_count() const {
     int n = 0;

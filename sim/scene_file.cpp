@@ -1,0 +1,933 @@
+// Scene files: TOML <-> SceneSpec, and the semantic check. The parser reads every key it
+// knows with its expected type, collects a problem for each one that is wrong (and for every
+// key it does not know) instead of stopping at the first, and throws them all at the end.
+#include "sim/scene_file.h"
+
+#include <toml++/toml.h>
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <system_error>
+#include <unistd.h>
+#include <variant>
+
+namespace fragaria::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------------
+// Formatting of values, for messages and for writing scene files.
+
+// Shortest text that reads back to the same double, always with a '.' or an exponent so
+// that TOML reads it as a float.
+std::string format_double(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::array<char, 64> buf{};
+  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  std::string s(buf.data(), res.ptr);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string format_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char esc[8];
+          std::snprintf(esc, sizeof esc, "\\u%04x", static_cast<unsigned>(c));
+          out += esc;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string format_node(const toml::node& node) {
+  std::ostringstream os;
+  node.visit([&](const auto& n) { os << n; });
+  std::string s = os.str();
+  if (s.size() > 120) s = s.substr(0, 117) + "...";
+  return s;
+}
+
+const char* type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    default: return "nothing";
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Reading.
+
+class Parser;
+
+// Reads the keys of one table; every key read is known, the rest are reported by finish().
+class TableReader {
+ public:
+  TableReader(Parser& parser, const toml::table& table, std::string path)
+      : parser_(parser), table_(table), path_(std::move(path)) {}
+
+  void number(const char* key, double& out);
+  void integer(const char* key, int& out);
+  void boolean(const char* key, bool& out);
+  void string(const char* key, std::string& out);
+  void vec3(const char* key, Eigen::Vector3d& out);
+  void quaternion(const char* key, Eigen::Quaterniond& out);
+  void number_list(const char* key, std::vector<double>& out);
+  // A sub-table (or inline table); nullptr if absent or (reported) not a table.
+  const toml::table* table(const char* key);
+  const toml::array* array_of_tables(const char* key);
+  // A key whose value the caller checks itself.
+  const toml::node* raw(const char* key) {
+    known_.insert(key);
+    return table_.get(key);
+  }
+  std::string key_path(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
+  void finish();
+
+ private:
+  const toml::node* get(const char* key) {
+    known_.insert(key);
+    return table_.get(key);
+  }
+  void wrong_type(const char* key, const toml::node& node, const char* expected);
+
+  Parser& parser_;
+  const toml::table& table_;
+  std::string path_;
+  std::set<std::string> known_;
+};
+
+class Parser {
+ public:
+  Parser(std::string file_label, fs::path base_dir)
+      : file_(std::move(file_label)), base_dir_(std::move(base_dir)) {}
+
+  void problem(std::string key_path, std::string value, std::string message) {
+    problems_.push_back({file_, std::move(key_path), std::move(value), std::move(message)});
+  }
+  const std::string& file() const { return file_; }
+  std::vector<SceneProblem>& problems() { return problems_; }
+
+  // A file named by the scene must exist (relative paths from the scene's directory).
+  void require_file(const std::string& key_path, const std::string& path) {
+    if (path.empty()) {
+      problem(key_path, "\"\"", "expected the path of a file");
+      return;
+    }
+    const fs::path resolved = fs::path(path).is_absolute() ? fs::path(path) : base_dir_ / path;
+    std::error_code ec;
+    if (!fs::is_regular_file(resolved, ec)) {
+      problem(key_path, format_string(path), "file not found: " + resolved.string());
+    }
+  }
+
+  SceneSpec parse(const toml::table& root);
+
+ private:
+  void read_mesh(TableReader& parent, const char* key, std::optional<MeshRef>& out);
+  template <class Params>
+  void read_params(TableReader& root, const char* section, Params& params);
+
+  std::string file_;
+  fs::path base_dir_;
+  std::vector<SceneProblem> problems_;
+};
+
+void TableReader::wrong_type(const char* key, const toml::node& node, const char* expected) {
+  parser_.problem(key_path(key), format_node(node),
+                  std::string("expected ") + expected + ", got " + type_name(node));
+}
+
+void TableReader::number(const char* key, double& out) {
+  const toml::node* n = get(key);
+  if (!n) return;
+  if (auto f = n->as_floating_point()) out = f->get();
+  else if (auto i = n->as_integer()) out = static_cast<double>(i->get());
+  else wrong_type(key, *n, "a number");
+}
+
+void TableReader::integer(const char* key, int& out) {
+  const toml::node* n = get(key);
+  if (!n) return;
+  if (auto i = n->as_integer()) {
+    if (i->get() < std::numeric_limits<int>::min() || i->get() > std::numeric_limits<int>::max()) {
+      parser_.problem(key_path(key), format_node(*n), "integer out of range");
+    } else {
+      out = static_cast<int>(i->get());
+    }
+  } else {
+    wrong_type(key, *n, "an integer");
+  }
+}
+
+void TableReader::boolean(const char* key, bool& out) {
+  const toml::node* n = get(key);
+  if (!n) return;
+  if (auto b = n->as_boolean()) out = b->get();
+  else wrong_type(key, *n, "true or false");
+}
+
+void TableReader::string(const char* key, std::string& out) {
+  const toml::node* n = get(key);
+  if (!n) return;
+  if (auto s = n->as_string()) out = s->get();
+  else wrong_type(key, *n, "a string");
+}
+
+namespace {
+// The numbers of an array of exactly `count` numbers, or nullopt.
+std::optional<std::vector<double>> numbers_of(const toml::node& n, std::size_t count) {
+  const toml::array* a = n.as_array();
+  if (!a || (count != 0 && a->size() != count)) return std::nullopt;
+  std::vector<double> v;
+  for (const toml::node& e : *a) {
+    if (auto f = e.as_floating_point()) v.push_back(f->get());
+    else if (auto i = e.as_integer()) v.push_back(static_cast<double>(i->get()));
+    else return std::nullopt;
+  }
+  return v;
+}
+}  // namespace
+
+void TableReader::vec3(const char* key, Eigen::Vector3d& out) {
+  const toml::node* n = get(key);
+  if (!n) return;
+  if (auto v = numbers_of(*n, 3)) out = Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2]);
+  else wrong_type(key, *n, "an array of 3 numbers [x, y, z]");
+}
+
+void TableReader::quaternion(const char* key, Eigen::Quaterniond& out) {
+  const toml::node* n = get(key);
+  if (!n) return;
+  // Written w first, as Eigen's constructor takes it.
+  if (auto v = numbers_of(*n, 4)) out = Eigen::Quaterniond((*v)[0], (*v)[1], (*v)[2], (*v)[3]);
+  else wrong_type(key, *n, "an array of 4 numbers [w, x, y, z]");
+}
+
+void TableReader::number_list(const char* key, std::vector<double>& out) {
+  const toml::node* n = get(key);
+  if (!n) return;
+  if (auto v = numbers_of(*n, 0)) out = *v;
+  else wrong_type(key, *n, "an array of numbers");
+}
+
+const toml::table* TableReader::table(const char* key) {
+  const toml::node* n = get(key);
+  if (!n) return nullptr;
+  if (auto t = n->as_table()) return t;
+  wrong_type(key, *n, "a table");
+  return nullptr;
+}
+
+const toml::array* TableReader::array_of_tables(const char* key) {
+  const toml::node* n = get(key);
+  if (!n) return nullptr;
+  if (auto a = n->as_array()) {
+    if (a->empty() || a->is_array_of_tables()) return a;
+  }
+  const std::string expected = "an array of tables ([[" + std::string(key) + "]])";
+  wrong_type(key, *n, expected.c_str());
+  return nullptr;
+}
+
+void TableReader::finish() {
+  for (auto&& [key, node] : table_) {
+    const std::string k(key.str());
+    if (!known_.count(k)) {
+      std::string expected;
+      for (const auto& known : known_) {
+        if (!expected.empty()) expected += ", ";
+        expected += known;
+      }
+      parser_.problem(key_path(k), format_node(node), "unknown key (known here: " + expected + ")");
+    }
+  }
+}
+
+void Parser::read_mesh(TableReader& parent, const char* key, std::optional<MeshRef>& out) {
+  const toml::table* t = parent.table(key);
+  if (!t) return;
+  const std::string path = parent.key_path(key);
+  TableReader r(*this, *t, path);
+  MeshRef mesh;
+  const toml::node* p = r.raw("path");
+  if (!p) {
+    problem(path + ".path", "", "missing: the mesh file's path");
+  } else if (auto s = p->as_string()) {
+    mesh.path = s->get();
+    require_file(path + ".path", mesh.path);
+  } else {
+    problem(path + ".path", format_node(*p), std::string("expected a string, got ") + type_name(*p));
+  }
+  r.vec3("scale", mesh.scale);
+  r.vec3("origin_m", mesh.origin_m);
+  r.finish();
+  out = mesh;
+}
+
+// The keys of a parameter struct, read through its for_each_field.
+template <class Params>
+void Parser::read_params(TableReader& root, const char* section, Params& params) {
+  const toml::table* t = root.table(section);
+  if (!t) return;
+  TableReader r(*this, *t, section);
+  params.for_each_field([&](const char* key, auto& value) {
+    using T = std::decay_t<decltype(value)>;
+    if constexpr (std::is_same_v<T, double>) r.number(key, value);
+    else if constexpr (std::is_same_v<T, int>) r.integer(key, value);
+    else if constexpr (std::is_same_v<T, bool>) r.boolean(key, value);
+    else if constexpr (std::is_same_v<T, std::string>) r.string(key, value);
+  });
+  r.finish();
+}
+
+SceneSpec Parser::parse(const toml::table& root) {
+  SceneSpec spec;
+  spec.source_path = file_;
+  TableReader top(*this, root, "");
+  top.string("name", spec.name);
+
+  if (const toml::table* t = top.table("physics")) {
+    TableReader r(*this, *t, "physics");
+    r.number("timestep_s", spec.physics.timestep_s);
+    r.integer("substeps_per_action", spec.physics.substeps_per_action);
+    r.vec3("gravity_mps2", spec.physics.gravity_mps2);
+    r.finish();
+  }
+  if (const toml::table* t = top.table("robot")) {
+    TableReader r(*this, *t, "robot");
+    r.string("urdf", spec.robot.urdf);
+    r.vec3("base_position_m", spec.robot.base_position_m);
+    r.quaternion("base_orientation", spec.robot.base_orientation);
+    r.number_list("home_joints", spec.robot.home_joints);
+    r.number("home_finger_opening_m", spec.robot.home_finger_opening_m);
+    r.finish();
+  }
+  require_file("robot.urdf", spec.robot.urdf);
+  if (const toml::table* t = top.table("floor")) {
+    TableReader r(*this, *t, "floor");
+    r.boolean("enabled", spec.floor.enabled);
+    r.number("height_m", spec.floor.height_m);
+    r.finish();
+  }
+  if (const toml::table* t = top.table("ridge")) {
+    TableReader r(*this, *t, "ridge");
+    r.boolean("enabled", spec.ridge.enabled);
+    r.vec3("center_m", spec.ridge.center_m);
+    r.quaternion("orientation", spec.ridge.orientation);
+    r.number("length_m", spec.ridge.length_m);
+    r.number("bottom_width_m", spec.ridge.bottom_width_m);
+    r.number("top_width_m", spec.ridge.top_width_m);
+    r.number("height_m", spec.ridge.height_m);
+    read_mesh(r, "mesh", spec.ridge.mesh);
+    r.finish();
+  }
+  if (const toml::array* fruits = top.array_of_tables("fruits")) {
+    for (std::size_t i = 0; i < fruits->size(); ++i) {
+      const std::string path = "fruits[" + std::to_string(i) + "]";
+      TableReader r(*this, *(*fruits)[i].as_table(), path);
+      FruitSpec f;
+      r.boolean("ripe", f.ripe);
+      r.vec3("position_m", f.position_m);
+      r.quaternion("orientation", f.orientation);
+      r.number("diameter_m", f.diameter_m);
+      r.number("length_m", f.length_m);
+      r.number("mass_kg", f.mass_kg);
+      r.number("stalk_length_m", f.stalk_length_m);
+      r.number("stalk_radius_m", f.stalk_radius_m);
+      std::string attachment = "fixed";
+      r.string("stalk_attachment", attachment);
+      if (attachment == "fixed") {
+        f.stalk_attachment = StalkAttachment::Fixed;
+      } else if (attachment == "pendulum") {
+        f.stalk_attachment = StalkAttachment::Pendulum;
+      } else {
+        problem(path + ".stalk_attachment", format_string(attachment),
+                "expected \"fixed\" or \"pendulum\"");
+      }
+      read_mesh(r, "mesh", f.mesh);
+      r.finish();
+      spec.fruits.push_back(f);
+    }
+  }
+  if (const toml::array* leaves = top.array_of_tables("leaves")) {
+    for (std::size_t i = 0; i < leaves->size(); ++i) {
+      const std::string path = "leaves[" + std::to_string(i) + "]";
+      TableReader r(*this, *(*leaves)[i].as_table(), path);
+      LeafSpec l;
+      r.vec3("position_m", l.position_m);
+      r.quaternion("orientation", l.orientation);
+      r.number("length_m", l.length_m);
+      r.number("width_m", l.width_m);
+      r.number("thickness_m", l.thickness_m);
+      read_mesh(r, "mesh", l.mesh);
+      r.finish();
+      spec.leaves.push_back(l);
+    }
+  }
+  if (const toml::table* t = top.table("randomisation")) {
+    TableReader r(*this, *t, "randomisation");
+    RandomisationSpec& z = spec.randomisation;
+    r.vec3("fruit_offset_m", z.fruit_offset_m);
+    r.number("fruit_tilt_rad", z.fruit_tilt_rad);
+    r.vec3("leaf_offset_m", z.leaf_offset_m);
+    r.number("layout_y_min_m", z.layout_y_min_m);
+    r.number("layout_y_max_m", z.layout_y_max_m);
+    r.boolean("redraw_layout_y", z.redraw_layout_y);
+    r.finish();
+  }
+  read_params(top, kRewardSection, spec.reward);
+  read_params(top, kGraspSection, spec.grasp);
+  top.finish();
+  return spec;
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    throw SceneFileError({{file.string(), "", "", "cannot open the scene file"}});
+  }
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// ---------------------------------------------------------------------------------------
+// Checking.
+
+std::string format_vec(const Eigen::Vector3d& v) {
+  return "[" + format_double(v.x()) + ", " + format_double(v.y()) + ", " + format_double(v.z()) +
+         "]";
+}
+std::string format_quat(const Eigen::Quaterniond& q) {
+  return "[" + format_double(q.w()) + ", " + format_double(q.x()) + ", " + format_double(q.y()) +
+         ", " + format_double(q.z()) + "]";
+}
+
+constexpr double kUnitQuaternionTolerance = 1e-6;
+
+// The Panda's joint limits as the paper's simulation model had them (franka-panda.md).
+constexpr std::array<double, 7> kJointLower{-2.9671, -1.8326, -2.9671, -3.1416,
+                                            -2.9671, -0.0873, -2.9671};
+constexpr std::array<double, 7> kJointUpper{2.9671, 1.8326, 2.9671, 0.0, 2.9671, 3.8223, 2.9671};
+
+class Checker {
+ public:
+  explicit Checker(const SceneSpec& spec) : spec_(spec) {}
+
+  void problem(std::string key, std::string value, std::string message) {
+    problems_.push_back({spec_.source_path, std::move(key), std::move(value), std::move(message)});
+  }
+  void positive(const std::string& key, double v) {
+    if (!(v > 0.0) || !std::isfinite(v)) problem(key, format_double(v), "expected a size > 0");
+  }
+  void non_negative(const std::string& key, double v) {
+    if (!(v >= 0.0) || !std::isfinite(v)) problem(key, format_double(v), "expected a value >= 0");
+  }
+  void finite(const std::string& key, const Eigen::Vector3d& v) {
+    if (!v.allFinite()) problem(key, format_vec(v), "expected finite numbers");
+  }
+  void non_negative(const std::string& key, const Eigen::Vector3d& v) {
+    if (!(v.minCoeff() >= 0.0) || !v.allFinite()) {
+      problem(key, format_vec(v), "expected ranges >= 0 on every axis");
+    }
+  }
+  void unit(const std::string& key, const Eigen::Quaterniond& q) {
+    const double norm = q.coeffs().norm();
+    if (!(std::abs(norm - 1.0) <= kUnitQuaternionTolerance)) {
+      problem(key, format_quat(q),
+              "expected a unit quaternion [w, x, y, z] (its norm is " + format_double(norm) + ")");
+    }
+  }
+  void mesh(const std::string& key, const std::optional<MeshRef>& m) {
+    if (!m) return;
+    if (!m->scale.allFinite() || (m->scale.array() == 0.0).any()) {
+      problem(key + ".scale", format_vec(m->scale), "expected non-zero finite scales");
+    }
+    finite(key + ".origin_m", m->origin_m);
+  }
+
+  // Largest signed distance of a point from the ridge's faces (> 0: outside by that much).
+  double ridge_clearance(const Eigen::Vector3d& world) const {
+    const RidgeSpec& r = spec_.ridge;
+    const Eigen::Vector3d p = r.orientation.normalized().conjugate() * (world - r.center_m);
+    const double b = 0.5 * r.bottom_width_m, t = 0.5 * r.top_width_m, h = 0.5 * r.height_m;
+    double d = std::max({-h - p.z(), p.z() - h, std::abs(p.y()) - 0.5 * r.length_m});
+    // Flanks through (+-b, -h) and (+-t, h); outward normal (h, b - t) / |.| in (|x|, z).
+    const double norm = std::hypot(2.0 * h, b - t);
+    d = std::max(d, (2.0 * h * (std::abs(p.x()) - b) + (b - t) * (p.z() + h)) / norm);
+    return d;
+  }
+
+  // Extent of a fruit body along the unit direction u (an ellipsoid of its size).
+  static double extent_along(const FruitSpec& f, const Eigen::Vector3d& u) {
+    const Eigen::Vector3d local = f.orientation.normalized().conjugate() * u;
+    const Eigen::Vector3d semi(0.5 * f.diameter_m, 0.5 * f.diameter_m, 0.5 * f.length_m);
+    return semi.cwiseProduct(local).norm();
+  }
+
+  // The corners of the box of places a fruit can be moved to by a reset.
+  std::vector<Eigen::Vector3d> reset_corners(const FruitSpec& f) const {
+    const RandomisationSpec& z = spec_.randomisation;
+    std::vector<double> ys{f.position_m.y() - z.fruit_offset_m.y(),
+                           f.position_m.y() + z.fruit_offset_m.y()};
+    if (z.redraw_layout_y && f.ripe) {
+      ys = {z.layout_y_min_m - z.fruit_offset_m.y(), z.layout_y_max_m + z.fruit_offset_m.y()};
+    }
+    std::vector<Eigen::Vector3d> corners;
+    for (int sx = -1; sx <= 1; sx += 2) {
+      for (const double y : ys) {
+        for (int sz = -1; sz <= 1; sz += 2) {
+          corners.push_back({f.position_m.x() + sx * z.fruit_offset_m.x(), y,
+                             f.position_m.z() + sz * z.fruit_offset_m.z()});
+        }
+      }
+    }
+    return corners;
+  }
+
+  std::vector<SceneProblem> run();
+
+ private:
+  const SceneSpec& spec_;
+  std::vector<SceneProblem> problems_;
+};
+
+std::vector<SceneProblem> Checker::run() {
+  const PhysicsSpec& ph = spec_.physics;
+  positive("physics.timestep_s", ph.timestep_s);
+  if (ph.substeps_per_action < 1) {
+    problem("physics.substeps_per_action", std::to_string(ph.substeps_per_action),
+            "expected at least 1 physics step per action");
+  }
+  finite("physics.gravity_mps2", ph.gravity_mps2);
+
+  const RobotSpec& rb = spec_.robot;
+  finite("robot.base_position_m", rb.base_position_m);
+  unit("robot.base_orientation", rb.base_orientation);
+  if (rb.home_joints.size() != kJointLower.size()) {
+    problem("robot.home_joints", std::to_string(rb.home_joints.size()) + " values",
+            "expected 7 joint angles (the Panda's arm joints)");
+  } else {
+    for (std::size_t j = 0; j < rb.home_joints.size(); ++j) {
+      const double q = rb.home_joints[j];
+      if (!(q >= kJointLower[j] && q <= kJointUpper[j])) {
+        problem("robot.home_joints[" + std::to_string(j) + "]", format_double(q),
+                "outside joint " + std::to_string(j + 1) + "'s limits [" +
+                    format_double(kJointLower[j]) + ", " + format_double(kJointUpper[j]) + "]");
+      }
+    }
+  }
+  if (!(rb.home_finger_opening_m >= 0.0 && rb.home_finger_opening_m <= 0.04)) {
+    problem("robot.home_finger_opening_m", format_double(rb.home_finger_opening_m),
+            "expected a finger opening in [0, 0.04] m");
+  }
+  if (!std::isfinite(spec_.floor.height_m)) {
+    problem("floor.height_m", format_double(spec_.floor.height_m), "expected a finite height");
+  }
+
+  const RidgeSpec& rg = spec_.ridge;
+  finite("ridge.center_m", rg.center_m);
+  unit("ridge.orientation", rg.orientation);
+  positive("ridge.length_m", rg.length_m);
+  positive("ridge.bottom_width_m", rg.bottom_width_m);
+  positive("ridge.top_width_m", rg.top_width_m);
+  positive("ridge.height_m", rg.height_m);
+  mesh("ridge.mesh", rg.mesh);
+  const bool ridge_sane = rg.enabled && rg.length_m > 0 && rg.bottom_width_m > 0 &&
+                          rg.top_width_m > 0 && rg.height_m > 0 && rg.center_m.allFinite() &&
+                          rg.orientation.coeffs().norm() > 0;
+
+  const RandomisationSpec& rz = spec_.randomisation;
+  non_negative("randomisation.fruit_offset_m", rz.fruit_offset_m);
+  non_negative("randomisation.leaf_offset_m", rz.leaf_offset_m);
+  if (!(rz.fruit_tilt_rad >= 0.0 && rz.fruit_tilt_rad <= std::numbers::pi)) {
+    problem("randomisation.fruit_tilt_rad", format_double(rz.fruit_tilt_rad),
+            "expected a tilt range in [0, pi]");
+  }
+  if (!(rz.layout_y_min_m <= rz.layout_y_max_m)) {
+    problem("randomisation.layout_y_max_m", format_double(rz.layout_y_max_m),
+            "expected layout_y_max_m >= layout_y_min_m (" + format_double(rz.layout_y_min_m) + ")");
+  }
+
+  if (spec_.ripe_count() == 0) {
+    problem("fruits", std::to_string(spec_.fruits.size()) + " fruit",
+            "expected at least one ripe fruit (the picking targets)");
+  }
+  const Eigen::Vector3d shoulder =
+      rb.base_position_m +
+      rb.base_orientation.normalized() * Eigen::Vector3d(0.0, 0.0, kPandaShoulderHeightM);
+  for (std::size_t i = 0; i < spec_.fruits.size(); ++i) {
+    const FruitSpec& f = spec_.fruits[i];
+    const std::string key = "fruits[" + std::to_string(i) + "]";
+    finite(key + ".position_m", f.position_m);
+    unit(key + ".orientation", f.orientation);
+    positive(key + ".diameter_m", f.diameter_m);
+    positive(key + ".length_m", f.length_m);
+    positive(key + ".mass_kg", f.mass_kg);
+    positive(key + ".stalk_length_m", f.stalk_length_m);
+    positive(key + ".stalk_radius_m", f.stalk_radius_m);
+    mesh(key + ".mesh", f.mesh);
+    if (!f.position_m.allFinite()) continue;
+    const double radius = f.bounding_radius_m();
+    if (ridge_sane) {
+      const double clearance = ridge_clearance(f.position_m);
+      if (clearance < radius) {
+        problem(key + ".position_m", format_vec(f.position_m),
+                "the fruit is inside the ridge (its centre is " + format_double(clearance) +
+                    " m outside the ridge's faces, its body reaches " + format_double(radius) +
+                    " m)");
+      } else {
+        for (const auto& c : reset_corners(f)) {
+          if (ridge_clearance(c) < radius) {
+            problem(key + ".position_m", format_vec(f.position_m),
+                    "randomisation can move the fruit into the ridge (to " + format_vec(c) + ")");
+            break;
+          }
+        }
+      }
+    }
+    if (f.ripe) {
+      const double reach = (f.position_m - shoulder).norm();
+      if (reach > kPandaReachM) {
+        problem(key + ".position_m", format_vec(f.position_m),
+                "out of the arm's reach: " + format_double(reach) + " m from the shoulder at " +
+                    format_vec(shoulder) + ", the Panda reaches " + format_double(kPandaReachM) +
+                    " m");
+      } else {
+        for (const auto& c : reset_corners(f)) {
+          if ((c - shoulder).norm() > kPandaReachM) {
+            problem(key + ".position_m", format_vec(f.position_m),
+                    "randomisation can move the fruit out of the arm's reach (to " +
+                        format_vec(c) + ", " + format_double((c - shoulder).norm()) +
+                        " m from the shoulder)");
+            break;
+          }
+        }
+      }
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const FruitSpec& g = spec_.fruits[j];
+      const Eigen::Vector3d between = f.position_m - g.position_m;
+      const double distance = between.norm();
+      if (!std::isfinite(distance)) continue;
+      const Eigen::Vector3d u = distance > 0 ? Eigen::Vector3d(between / distance)
+                                             : Eigen::Vector3d::UnitX();
+      if (distance < extent_along(f, u) + extent_along(g, u)) {
+        problem(key + ".position_m", format_vec(f.position_m),
+                "the fruit overlaps fruits[" + std::to_string(j) + "] at " +
+                    format_vec(g.position_m));
+      }
+    }
+  }
+  for (std::size_t i = 0; i < spec_.leaves.size(); ++i) {
+    const LeafSpec& l = spec_.leaves[i];
+    const std::string key = "leaves[" + std::to_string(i) + "]";
+    finite(key + ".position_m", l.position_m);
+    unit(key + ".orientation", l.orientation);
+    positive(key + ".length_m", l.length_m);
+    positive(key + ".width_m", l.width_m);
+    positive(key + ".thickness_m", l.thickness_m);
+    mesh(key + ".mesh", l.mesh);
+  }
+
+  // Task parameters: finite, and the few with a hard range.
+  spec_.reward.for_each_field([&](const char* k, const auto& v) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, double>) {
+      if (!std::isfinite(v)) problem(std::string("reward.") + k, format_double(v), "expected a finite number");
+    }
+  });
+  const GraspParams& g = spec_.grasp;
+  positive("grasp.grasp_radius_m", g.grasp_radius_m);
+  if (!(g.angle_error_limit_rad > 0.0 && g.angle_error_limit_rad <= std::numbers::pi + 1e-9)) {
+    problem("grasp.angle_error_limit_rad", format_double(g.angle_error_limit_rad),
+            "expected an angle in (0, pi]");
+  }
+  positive("grasp.finger_close_speed_mps", g.finger_close_speed_mps);
+  positive("grasp.finger_force_n", g.finger_force_n);
+  positive("grasp.close_duration_s", g.close_duration_s);
+  positive("grasp.hold_radius_m", g.hold_radius_m);
+  return std::move(problems_);
+}
+
+// ---------------------------------------------------------------------------------------
+// Writing.
+
+class Writer {
+ public:
+  void line(const std::string& key, const std::string& value) { out_ << key << " = " << value << '\n'; }
+  void number(const std::string& key, double v) { line(key, format_double(v)); }
+  void integer(const std::string& key, int v) { line(key, std::to_string(v)); }
+  void boolean(const std::string& key, bool v) { line(key, v ? "true" : "false"); }
+  void string(const std::string& key, const std::string& v) { line(key, format_string(v)); }
+  void vec3(const std::string& key, const Eigen::Vector3d& v) { line(key, format_vec(v)); }
+  void quaternion(const std::string& key, const Eigen::Quaterniond& q) {
+    line(key, format_quat(q));
+  }
+  void mesh(const std::optional<MeshRef>& m) {
+    if (!m) return;
+    line("mesh", "{ path = " + format_string(m->path) + ", scale = " + format_vec(m->scale) +
+                     ", origin_m = " + format_vec(m->origin_m) + " }");
+  }
+  void raw(const std::string& text) { out_ << text; }
+  template <class Params>
+  void params(const char* section, const Params& p) {
+    out_ << "\n[" << section << "]\n";
+    p.for_each_field([&](const char* key, const auto& v) {
+      using T = std::decay_t<decltype(v)>;
+      if constexpr (std::is_same_v<T, double>) number(key, v);
+      else if constexpr (std::is_same_v<T, int>) integer(key, v);
+      else if constexpr (std::is_same_v<T, bool>) boolean(key, v);
+      else if constexpr (std::is_same_v<T, std::string>) string(key, v);
+    });
+  }
+  std::string str() const { return out_.str(); }
+
+ private:
+  std::ostringstream out_;
+};
+
+// All the fields of a parameter struct as comparable values.
+using FieldValue = std::variant<double, int, bool, std::string>;
+template <class Params>
+std::vector<std::pair<std::string, FieldValue>> field_values(const Params& p) {
+  std::vector<std::pair<std::string, FieldValue>> out;
+  p.for_each_field([&](const char* key, const auto& v) { out.emplace_back(key, FieldValue(v)); });
+  return out;
+}
+
+bool same(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return a.coeffs() == b.coeffs();
+}
+bool same(const std::optional<MeshRef>& a, const std::optional<MeshRef>& b) {
+  if (a.has_value() != b.has_value()) return false;
+  if (!a) return true;
+  return a->path == b->path && a->scale == b->scale && a->origin_m == b->origin_m;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+
+std::string SceneProblem::to_string() const {
+  std::string s = file.empty() ? std::string("<scene>") : file;
+  if (!key_path.empty()) {
+    s += ": " + key_path;
+    if (!value.empty()) s += " = " + value;
+  }
+  return s + ": " + message;
+}
+
+namespace {
+std::string join_problems(const std::vector<SceneProblem>& problems) {
+  std::string s;
+  for (const auto& p : problems) {
+    if (!s.empty()) s += '\n';
+    s += p.to_string();
+  }
+  return s.empty() ? std::string("bad scene") : s;
+}
+}  // namespace
+
+SceneFileError::SceneFileError(std::vector<SceneProblem> problems)
+    : std::invalid_argument(join_problems(problems)), problems_(std::move(problems)) {}
+
+SceneSpec parse_scene(std::string_view toml_text, const std::filesystem::path& file) {
+  const std::string label = file.string();
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, label);
+  } catch (const toml::parse_error& e) {
+    const auto& where = e.source().begin;
+    throw SceneFileError({{label + ":" + std::to_string(where.line) + ":" +
+                               std::to_string(where.column),
+                           "", "", std::string("TOML syntax: ") + std::string(e.description())}});
+  }
+  fs::path base = file.parent_path();
+  if (base.empty()) base = ".";
+  Parser parser(label, base);
+  SceneSpec spec = parser.parse(root);
+  if (!parser.problems().empty()) throw SceneFileError(std::move(parser.problems()));
+  return spec;
+}
+
+SceneSpec load_scene(const std::filesystem::path& file) {
+  SceneSpec spec = parse_scene(read_text(file), file);
+  std::vector<SceneProblem> problems = check_scene(spec);
+  if (!problems.empty()) throw SceneFileError(std::move(problems));
+  return spec;
+}
+
+std::vector<SceneProblem> check_scene(const SceneSpec& spec) { return Checker(spec).run(); }
+
+std::string scene_to_toml(const SceneSpec& spec) {
+  Writer w;
+  w.raw("# fragaria scene (format: docs/scene-format.md). Lengths m, angles rad, masses kg,\n"
+        "# quaternions [w, x, y, z], world frame z up.\n");
+  w.string("name", spec.name);
+  w.raw("\n[physics]\n");
+  w.number("timestep_s", spec.physics.timestep_s);
+  w.integer("substeps_per_action", spec.physics.substeps_per_action);
+  w.vec3("gravity_mps2", spec.physics.gravity_mps2);
+  w.raw("\n[robot]\n");
+  w.string("urdf", spec.robot.urdf);
+  w.vec3("base_position_m", spec.robot.base_position_m);
+  w.quaternion("base_orientation", spec.robot.base_orientation);
+  std::string joints = "[";
+  for (std::size_t j = 0; j < spec.robot.home_joints.size(); ++j) {
+    if (j) joints += ", ";
+    joints += format_double(spec.robot.home_joints[j]);
+  }
+  w.line("home_joints", joints + "]");
+  w.number("home_finger_opening_m", spec.robot.home_finger_opening_m);
+  w.raw("\n[floor]\n");
+  w.boolean("enabled", spec.floor.enabled);
+  w.number("height_m", spec.floor.height_m);
+  w.raw("\n[ridge]\n");
+  w.boolean("enabled", spec.ridge.enabled);
+  w.vec3("center_m", spec.ridge.center_m);
+  w.quaternion("orientation", spec.ridge.orientation);
+  w.number("length_m", spec.ridge.length_m);
+  w.number("bottom_width_m", spec.ridge.bottom_width_m);
+  w.number("top_width_m", spec.ridge.top_width_m);
+  w.number("height_m", spec.ridge.height_m);
+  w.mesh(spec.ridge.mesh);
+  for (const FruitSpec& f : spec.fruits) {
+    w.raw("\n[[fruits]]\n");
+    w.boolean("ripe", f.ripe);
+    w.vec3("position_m", f.position_m);
+    w.quaternion("orientation", f.orientation);
+    w.number("diameter_m", f.diameter_m);
+    w.number("length_m", f.length_m);
+    w.number("mass_kg", f.mass_kg);
+    w.number("stalk_length_m", f.stalk_length_m);
+    w.number("stalk_radius_m", f.stalk_radius_m);
+    w.string("stalk_attachment",
+             f.stalk_attachment == StalkAttachment::Pendulum ? "pendulum" : "fixed");
+    w.mesh(f.mesh);
+  }
+  for (const LeafSpec& l : spec.leaves) {
+    w.raw("\n[[leaves]]\n");
+    w.vec3("position_m", l.position_m);
+    w.quaternion("orientation", l.orientation);
+    w.number("length_m", l.length_m);
+    w.number("width_m", l.width_m);
+    w.number("thickness_m", l.thickness_m);
+    w.mesh(l.mesh);
+  }
+  const RandomisationSpec& z = spec.randomisation;
+  w.raw("\n[randomisation]\n");
+  w.vec3("fruit_offset_m", z.fruit_offset_m);
+  w.number("fruit_tilt_rad", z.fruit_tilt_rad);
+  w.vec3("leaf_offset_m", z.leaf_offset_m);
+  w.number("layout_y_min_m", z.layout_y_min_m);
+  w.number("layout_y_max_m", z.layout_y_max_m);
+  w.boolean("redraw_layout_y", z.redraw_layout_y);
+  w.params(kRewardSection, spec.reward);
+  w.params(kGraspSection, spec.grasp);
+  return w.str();
+}
+
+void save_scene(const SceneSpec& spec, const std::filesystem::path& file) {
+  const std::string text = scene_to_toml(spec);
+  fs::path tmp = file;
+  tmp += ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error("cannot write the scene file " + tmp.string());
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, file, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error("cannot rename " + tmp.string() + " to " + file.string());
+  }
+}
+
+bool scene_specs_equal(const SceneSpec& a, const SceneSpec& b) {
+  if (a.name != b.name) return false;
+  if (a.physics.timestep_s != b.physics.timestep_s ||
+      a.physics.substeps_per_action != b.physics.substeps_per_action ||
+      a.physics.gravity_mps2 != b.physics.gravity_mps2) {
+    return false;
+  }
+  const RobotSpec &ra = a.robot, &rb = b.robot;
+  if (ra.urdf != rb.urdf || ra.base_position_m != rb.base_position_m ||
+      !same(ra.base_orientation, rb.base_orientation) || ra.home_joints != rb.home_joints ||
+      ra.home_finger_opening_m != rb.home_finger_opening_m) {
+    return false;
+  }
+  if (a.floor.enabled != b.floor.enabled || a.floor.height_m != b.floor.height_m) return false;
+  const RidgeSpec &ga = a.ridge, &gb = b.ridge;
+  if (ga.enabled != gb.enabled || ga.center_m != gb.center_m ||
+      !same(ga.orientation, gb.orientation) || ga.length_m != gb.length_m ||
+      ga.bottom_width_m != gb.bottom_width_m || ga.top_width_m != gb.top_width_m ||
+      ga.height_m != gb.height_m || !same(ga.mesh, gb.mesh)) {
+    return false;
+  }
+  if (a.fruits.size() != b.fruits.size() || a.leaves.size() != b.leaves.size()) return false;
+  for (std::size_t i = 0; i < a.fruits.size(); ++i) {
+    const FruitSpec &fa = a.fruits[i], &fb = b.fruits[i];
+    if (fa.ripe != fb.ripe || fa.position_m != fb.position_m ||
+        !same(fa.orientation, fb.orientation) || fa.diameter_m != fb.diameter_m ||
+        fa.length_m != fb.length_m || fa.mass_kg != fb.mass_kg ||
+        fa.stalk_length_m != fb.stalk_length_m || fa.stalk_radius_m != fb.stalk_radius_m ||
+        fa.stalk_attachment != fb.stalk_attachment || !same(fa.mesh, fb.mesh)) {
+      return false;
+    }
+  }
+  for (std::size_t i = 0; i < a.leaves.size(); ++i) {
+    const LeafSpec &la = a.leaves[i], &lb = b.leaves[i];
+    if (la.position_m != lb.position_m || !same(la.orientation, lb.orientation) ||
+        la.length_m != lb.length_m || la.width_m != lb.width_m ||
+        la.thickness_m != lb.thickness_m || !same(la.mesh, lb.mesh)) {
+      return false;
+    }
+  }
+  const RandomisationSpec &za = a.randomisation, &zb = b.randomisation;
+  if (za.fruit_offset_m != zb.fruit_offset_m || za.fruit_tilt_rad != zb.fruit_tilt_rad ||
+      za.leaf_offset_m != zb.leaf_offset_m || za.layout_y_min_m != zb.layout_y_min_m ||
+      za.layout_y_max_m != zb.layout_y_max_m || za.redraw_layout_y != zb.redraw_layout_y) {
+    return false;
+  }
+  return field_values(a.reward) == field_values(b.reward) &&
+         field_values(a.grasp) == field_values(b.grasp);
+}
+
+}  // namespace fragaria::sim

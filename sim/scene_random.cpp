@@ -1,0 +1,99 @@
+// Per-reset randomisation. Each purpose (layout, fruit offsets, tilts, leaves) has its own
+// generator derived from the seed, so that switching one on or off leaves the others'
+// draws unchanged. Uniform numbers are made from the generator's bits directly (not with
+// std::uniform_real_distribution, whose algorithm differs between standard libraries).
+#include "sim/scene_random.h"
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+namespace fragaria::sim {
+namespace {
+
+// SplitMix64 (Steele, Lea, Flood 2014): spreads a seed and a purpose into a generator seed.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+class Uniform {
+ public:
+  Uniform(std::uint64_t seed, std::uint64_t purpose) : rng_(mix(mix(seed) ^ purpose)) {}
+  // U[0, 1) with 53 random bits.
+  double unit() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
+  double between(double lo, double hi) { return lo + (hi - lo) * unit(); }
+  // U[-r, r] per axis (exactly zero where r is zero).
+  Eigen::Vector3d offset(const Eigen::Vector3d& range) {
+    Eigen::Vector3d v;
+    for (int k = 0; k < 3; ++k) v[k] = range[k] * (2.0 * unit() - 1.0);
+    return v;
+  }
+
+ private:
+  std::mt19937_64 rng_;
+};
+
+constexpr std::uint64_t kLayout = 1, kFruitOffset = 2, kFruitTilt = 3, kLeafOffset = 4,
+                        kRedrawLayout = 5;
+constexpr int kLayoutTries = 200;
+
+double extent_along(const FruitSpec& f, const Eigen::Vector3d& u) {
+  const Eigen::Vector3d local = f.orientation.normalized().conjugate() * u;
+  const Eigen::Vector3d semi(0.5 * f.diameter_m, 0.5 * f.diameter_m, 0.5 * f.length_m);
+  return semi.cwiseProduct(local).norm();
+}
+
+bool overlaps(const FruitSpec& a, const FruitSpec& b) {
+  const Eigen::Vector3d between = a.position_m - b.position_m;
+  const double d = between.norm();
+  if (d == 0.0) return true;
+  const Eigen::Vector3d u = between / d;
+  return d < extent_along(a, u) + extent_along(b, u);
+}
+
+}  // namespace
+
+SceneSpec draw_layout(const SceneSpec& spec, std::uint64_t seed) {
+  SceneSpec out = spec;
+  Uniform draw(seed, kLayout);
+  const double lo = spec.randomisation.layout_y_min_m, hi = spec.randomisation.layout_y_max_m;
+  std::vector<bool> placed(out.fruits.size(), false);
+  for (std::size_t i = 0; i < out.fruits.size(); ++i) placed[i] = !out.fruits[i].ripe;
+  for (std::size_t i = 0; i < out.fruits.size(); ++i) {
+    FruitSpec& f = out.fruits[i];
+    if (!f.ripe) continue;
+    for (int attempt = 0; attempt < kLayoutTries; ++attempt) {
+      f.position_m.y() = draw.between(lo, hi);
+      bool clash = false;
+      for (std::size_t j = 0; j < out.fruits.size() && !clash; ++j) {
+        clash = j != i && placed[j] && overlaps(f, out.fruits[j]);
+      }
+      if (!clash) break;  // after kLayoutTries the last draw stays, overlapping
+    }
+    placed[i] = true;
+  }
+  return out;
+}
+
+SceneSpec randomise(const SceneSpec& spec, std::uint64_t seed) {
+  const RandomisationSpec& z = spec.randomisation;
+  SceneSpec out = z.redraw_layout_y ? draw_layout(spec, mix(seed ^ kRedrawLayout)) : spec;
+  Uniform offsets(seed, kFruitOffset), tilts(seed, kFruitTilt), leaves(seed, kLeafOffset);
+  for (FruitSpec& f : out.fruits) {
+    f.position_m += offsets.offset(z.fruit_offset_m);
+    if (z.fruit_tilt_rad > 0.0) {
+      const double heading = tilts.between(0.0, 2.0 * std::numbers::pi);
+      const double angle = tilts.between(0.0, z.fruit_tilt_rad);
+      const Eigen::Vector3d axis(std::cos(heading), std::sin(heading), 0.0);
+      f.orientation = (Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)) * f.orientation)
+                          .normalized();
+    }
+  }
+  for (LeafSpec& l : out.leaves) l.position_m += leaves.offset(z.leaf_offset_m);
+  return out;
+}
+
+}  // namespace fragaria::sim
