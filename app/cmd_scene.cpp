@@ -4,9 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 
 #include "app/commands.h"
@@ -16,27 +14,14 @@ namespace fragaria::app {
 namespace {
 
 int check_scene_file(const std::string& file) {
-  std::vector<sim::SceneProblem> problems;
-  sim::SceneSpec spec;
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    problems.push_back({file, "", "", "cannot open the scene file"});
-  } else {
-    std::ostringstream text;
-    text << in.rdbuf();
-    try {
-      spec = sim::parse_scene(text.str(), file);
-      problems = sim::check_scene(spec);
-    } catch (const sim::SceneFileError& e) {
-      problems = e.problems();  // parse problems; the check needs a parsed spec
-    }
-  }
+  const std::vector<sim::SceneProblem> problems = sim::scene_file_problems(file);
   if (!problems.empty()) {
     for (const auto& p : problems) std::printf("%s\n", p.to_string().c_str());
     std::printf("%s: %zu problem%s\n", file.c_str(), problems.size(),
                 problems.size() == 1 ? "" : "s");
     return 2;
   }
+  const sim::SceneSpec spec = sim::load_scene(file);
   const int ripe = spec.ripe_count();
   const int unripe = static_cast<int>(spec.fruits.size()) - ripe;
   std::printf("%s: ok: scene \"%s\", %d ripe and %d unripe fruit, %zu leaves, %s, robot %s\n",

@@ -5,12 +5,14 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -38,6 +40,13 @@ std::string format_double(double v) {
   return s;
 }
 
+// For messages: 4 significant digits.
+std::string format_short(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
 std::string format_string(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) {
@@ -60,10 +69,38 @@ std::string format_string(const std::string& s) {
   return out + "\"";
 }
 
+// A value as it would be written in the file (floats in their shortest exact form).
 std::string format_node(const toml::node& node) {
-  std::ostringstream os;
-  node.visit([&](const auto& n) { os << n; });
-  std::string s = os.str();
+  std::string s;
+  if (auto f = node.as_floating_point()) {
+    s = format_double(f->get());
+  } else if (auto i = node.as_integer()) {
+    s = std::to_string(i->get());
+  } else if (auto b = node.as_boolean()) {
+    s = b->get() ? "true" : "false";
+  } else if (auto str = node.as_string()) {
+    s = format_string(str->get());
+  } else if (auto a = node.as_array()) {
+    s = "[";
+    for (std::size_t k = 0; k < a->size(); ++k) {
+      if (k) s += ", ";
+      s += format_node((*a)[k]);
+    }
+    s += "]";
+  } else if (auto t = node.as_table()) {
+    s = "{";
+    bool first = true;
+    for (auto&& [key, value] : *t) {
+      s += first ? " " : ", ";
+      first = false;
+      s += std::string(key.str()) + " = " + format_node(value);
+    }
+    s += first ? "}" : " }";
+  } else {
+    std::ostringstream os;
+    node.visit([&](const auto& n) { os << n; });
+    s = os.str();
+  }
   if (s.size() > 120) s = s.substr(0, 117) + "...";
   return s;
 }
@@ -105,20 +142,14 @@ class TableReader {
   const toml::table* table(const char* key);
   const toml::array* array_of_tables(const char* key);
   // A key whose value the caller checks itself.
-  const toml::node* raw(const char* key) {
-    known_.insert(key);
-    return table_.get(key);
-  }
+  const toml::node* raw(const char* key) { return get(key); }
   std::string key_path(const std::string& key) const {
     return path_.empty() ? key : path_ + "." + key;
   }
   void finish();
 
  private:
-  const toml::node* get(const char* key) {
-    known_.insert(key);
-    return table_.get(key);
-  }
+  const toml::node* get(const char* key);
   void wrong_type(const char* key, const toml::node& node, const char* expected);
 
   Parser& parser_;
@@ -132,9 +163,17 @@ class Parser {
   Parser(std::string file_label, fs::path base_dir)
       : file_(std::move(file_label)), base_dir_(std::move(base_dir)) {}
 
-  void problem(std::string key_path, std::string value, std::string message) {
-    problems_.push_back({file_, std::move(key_path), std::move(value), std::move(message)});
+  void problem(std::string key_path, std::string value, std::string message,
+               bool missing_file = false) {
+    const auto at = lines_.find(key_path);
+    const int line = at == lines_.end() ? 0 : at->second;
+    problems_.push_back({file_, std::move(key_path), std::move(value), std::move(message), line});
+    only_missing_files_ = only_missing_files_ && missing_file;
   }
+  void note_line(const std::string& key_path, int line) { lines_[key_path] = line; }
+  const std::map<std::string, int>& lines() const { return lines_; }
+  // Whether every problem so far is a file that does not exist (the spec is then complete).
+  bool only_missing_files() const { return only_missing_files_; }
   const std::string& file() const { return file_; }
   std::vector<SceneProblem>& problems() { return problems_; }
 
@@ -147,7 +186,7 @@ class Parser {
     const fs::path resolved = fs::path(path).is_absolute() ? fs::path(path) : base_dir_ / path;
     std::error_code ec;
     if (!fs::is_regular_file(resolved, ec)) {
-      problem(key_path, format_string(path), "file not found: " + resolved.string());
+      problem(key_path, format_string(path), "file not found: " + resolved.string(), true);
     }
   }
 
@@ -161,7 +200,16 @@ class Parser {
   std::string file_;
   fs::path base_dir_;
   std::vector<SceneProblem> problems_;
+  std::map<std::string, int> lines_;  // key path -> line, of every key read
+  bool only_missing_files_ = true;
 };
+
+const toml::node* TableReader::get(const char* key) {
+  known_.insert(key);
+  const toml::node* n = table_.get(key);
+  if (n) parser_.note_line(key_path(key), static_cast<int>(n->source().begin.line));
+  return n;
+}
 
 void TableReader::wrong_type(const char* key, const toml::node& node, const char* expected) {
   parser_.problem(key_path(key), format_node(node),
@@ -264,6 +312,7 @@ void TableReader::finish() {
   for (auto&& [key, node] : table_) {
     const std::string k(key.str());
     if (!known_.count(k)) {
+      parser_.note_line(key_path(k), static_cast<int>(node.source().begin.line));
       std::string expected;
       for (const auto& known : known_) {
         if (!expected.empty()) expected += ", ";
@@ -412,16 +461,6 @@ SceneSpec Parser::parse(const toml::table& root) {
   return spec;
 }
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    throw SceneFileError({{file.string(), "", "", "cannot open the scene file"}});
-  }
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
 // ---------------------------------------------------------------------------------------
 // Checking.
 
@@ -443,10 +482,24 @@ constexpr std::array<double, 7> kJointUpper{2.9671, 1.8326, 2.9671, 0.0, 2.9671,
 
 class Checker {
  public:
-  explicit Checker(const SceneSpec& spec) : spec_(spec) {}
+  Checker(const SceneSpec& spec, const std::map<std::string, int>* lines)
+      : spec_(spec), lines_(lines) {}
 
   void problem(std::string key, std::string value, std::string message) {
-    problems_.push_back({spec_.source_path, std::move(key), std::move(value), std::move(message)});
+    int line = 0;
+    if (lines_) {
+      // The key itself, or the nearest enclosing table that was written (fruits[2]).
+      for (std::string k = key; !k.empty();) {
+        if (auto at = lines_->find(k); at != lines_->end()) {
+          line = at->second;
+          break;
+        }
+        const auto cut = k.find_last_of(".[");
+        k = cut == std::string::npos ? std::string() : k.substr(0, cut);
+      }
+    }
+    problems_.push_back(
+        {spec_.source_path, std::move(key), std::move(value), std::move(message), line});
   }
   void positive(const std::string& key, double v) {
     if (!(v > 0.0) || !std::isfinite(v)) problem(key, format_double(v), "expected a size > 0");
@@ -466,7 +519,7 @@ class Checker {
     const double norm = q.coeffs().norm();
     if (!(std::abs(norm - 1.0) <= kUnitQuaternionTolerance)) {
       problem(key, format_quat(q),
-              "expected a unit quaternion [w, x, y, z] (its norm is " + format_double(norm) + ")");
+              "expected a unit quaternion [w, x, y, z] (its norm is " + format_short(norm) + ")");
     }
   }
   void mesh(const std::string& key, const std::optional<MeshRef>& m) {
@@ -520,6 +573,7 @@ class Checker {
 
  private:
   const SceneSpec& spec_;
+  const std::map<std::string, int>* lines_;
   std::vector<SceneProblem> problems_;
 };
 
@@ -604,9 +658,12 @@ std::vector<SceneProblem> Checker::run() {
       const double clearance = ridge_clearance(f.position_m);
       if (clearance < radius) {
         problem(key + ".position_m", format_vec(f.position_m),
-                "the fruit is inside the ridge (its centre is " + format_double(clearance) +
-                    " m outside the ridge's faces, its body reaches " + format_double(radius) +
-                    " m)");
+                clearance <= 0.0
+                    ? "the fruit is inside the ridge (its centre " + format_short(-clearance) +
+                          " m deep)"
+                    : "the fruit is inside the ridge (its centre is " + format_short(clearance) +
+                          " m from the ridge's faces, its body reaches " + format_short(radius) +
+                          " m)");
       } else {
         for (const auto& c : reset_corners(f)) {
           if (ridge_clearance(c) < radius) {
@@ -621,7 +678,7 @@ std::vector<SceneProblem> Checker::run() {
       const double reach = (f.position_m - shoulder).norm();
       if (reach > kPandaReachM) {
         problem(key + ".position_m", format_vec(f.position_m),
-                "out of the arm's reach: " + format_double(reach) + " m from the shoulder at " +
+                "out of the arm's reach: " + format_short(reach) + " m from the shoulder at " +
                     format_vec(shoulder) + ", the Panda reaches " + format_double(kPandaReachM) +
                     " m");
       } else {
@@ -629,7 +686,7 @@ std::vector<SceneProblem> Checker::run() {
           if ((c - shoulder).norm() > kPandaReachM) {
             problem(key + ".position_m", format_vec(f.position_m),
                     "randomisation can move the fruit out of the arm's reach (to " +
-                        format_vec(c) + ", " + format_double((c - shoulder).norm()) +
+                        format_vec(c) + ", " + format_short((c - shoulder).norm()) +
                         " m from the shoulder)");
             break;
           }
@@ -741,6 +798,7 @@ bool same(const std::optional<MeshRef>& a, const std::optional<MeshRef>& b) {
 
 std::string SceneProblem::to_string() const {
   std::string s = file.empty() ? std::string("<scene>") : file;
+  if (line > 0) s += ":" + std::to_string(line);
   if (!key_path.empty()) {
     s += ": " + key_path;
     if (!value.empty()) s += " = " + value;
@@ -762,33 +820,91 @@ std::string join_problems(const std::vector<SceneProblem>& problems) {
 SceneFileError::SceneFileError(std::vector<SceneProblem> problems)
     : std::invalid_argument(join_problems(problems)), problems_(std::move(problems)) {}
 
-SceneSpec parse_scene(std::string_view toml_text, const std::filesystem::path& file) {
+namespace {
+
+// Parsing and (when the spec is complete) checking, with every problem collected.
+struct ParseOutcome {
+  SceneSpec spec;
+  std::vector<SceneProblem> problems;
+  bool complete = false;  // the spec holds everything the file says (check it)
+  std::map<std::string, int> lines;
+};
+
+ParseOutcome parse_collecting(std::string_view toml_text, const fs::path& file) {
+  ParseOutcome out;
   const std::string label = file.string();
   toml::table root;
   try {
     root = toml::parse(toml_text, label);
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
-    throw SceneFileError({{label + ":" + std::to_string(where.line) + ":" +
-                               std::to_string(where.column),
-                           "", "", std::string("TOML syntax: ") + std::string(e.description())}});
+    out.problems.push_back({label + ":" + std::to_string(where.line) + ":" +
+                                std::to_string(where.column),
+                            "", "", "TOML syntax: " + std::string(e.description())});
+    return out;
   }
   fs::path base = file.parent_path();
   if (base.empty()) base = ".";
   Parser parser(label, base);
-  SceneSpec spec = parser.parse(root);
-  if (!parser.problems().empty()) throw SceneFileError(std::move(parser.problems()));
-  return spec;
+  out.spec = parser.parse(root);
+  out.problems = std::move(parser.problems());
+  out.complete = parser.only_missing_files();
+  out.lines = parser.lines();
+  return out;
+}
+
+ParseOutcome read_collecting(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    ParseOutcome out;
+    out.problems.push_back({file.string(), "", "", "cannot open the scene file"});
+    return out;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_collecting(text.str(), file);
+}
+
+// Problems in the order of the file; those without a line (whole-spec ones) last.
+void sort_by_line(std::vector<SceneProblem>& problems) {
+  std::stable_sort(problems.begin(), problems.end(), [](const auto& a, const auto& b) {
+    const int la = a.line > 0 ? a.line : std::numeric_limits<int>::max();
+    const int lb = b.line > 0 ? b.line : std::numeric_limits<int>::max();
+    return la < lb;
+  });
+}
+
+std::vector<SceneProblem> all_problems(ParseOutcome& outcome) {
+  std::vector<SceneProblem> problems = std::move(outcome.problems);
+  if (outcome.complete) {
+    std::vector<SceneProblem> checked = Checker(outcome.spec, &outcome.lines).run();
+    problems.insert(problems.end(), checked.begin(), checked.end());
+  }
+  sort_by_line(problems);
+  return problems;
+}
+
+}  // namespace
+
+SceneSpec parse_scene(std::string_view toml_text, const std::filesystem::path& file) {
+  ParseOutcome outcome = parse_collecting(toml_text, file);
+  if (!outcome.problems.empty()) throw SceneFileError(std::move(outcome.problems));
+  return std::move(outcome.spec);
 }
 
 SceneSpec load_scene(const std::filesystem::path& file) {
-  SceneSpec spec = parse_scene(read_text(file), file);
-  std::vector<SceneProblem> problems = check_scene(spec);
+  ParseOutcome outcome = read_collecting(file);
+  std::vector<SceneProblem> problems = all_problems(outcome);
   if (!problems.empty()) throw SceneFileError(std::move(problems));
-  return spec;
+  return std::move(outcome.spec);
 }
 
-std::vector<SceneProblem> check_scene(const SceneSpec& spec) { return Checker(spec).run(); }
+std::vector<SceneProblem> scene_file_problems(const std::filesystem::path& file) {
+  ParseOutcome outcome = read_collecting(file);
+  return all_problems(outcome);
+}
+
+std::vector<SceneProblem> check_scene(const SceneSpec& spec) { return Checker(spec, nullptr).run(); }
 
 std::string scene_to_toml(const SceneSpec& spec) {
   Writer w;

@@ -19,7 +19,8 @@ struct SceneProblem {
   std::string key_path;  // e.g. "fruits[2].position"; "" for the whole file (syntax errors)
   std::string value;     // the offending value as written, or "" if missing
   std::string message;   // what is wrong / what was expected
-  // "FILE: KEY = VALUE: MESSAGE" (FILE:LINE:COL for syntax errors)
+  int line = 0;          // line of the key in the file, 0 if not known
+  // "FILE[:LINE]: KEY = VALUE: MESSAGE" (FILE:LINE:COL for syntax errors)
   std::string to_string() const;
 };
 
@@ -42,6 +43,11 @@ SceneSpec parse_scene(std::string_view toml_text, const std::filesystem::path& f
 // Reads and parses a scene file (parse_scene), then checks it (check_scene); throws
 // SceneFileError listing every problem of either stage (an unreadable file is a problem too).
 SceneSpec load_scene(const std::filesystem::path& file);
+
+// Every problem of a scene file, in the order of the file's lines: read and parse problems,
+// and (unless the file could not be parsed into a meaningful spec: syntax errors, wrong
+// types, unknown keys) the check's. Empty: load_scene(file) succeeds.
+std::vector<SceneProblem> scene_file_problems(const std::filesystem::path& file);
 
 // Semantic problems of a spec: non-positive sizes and timesteps, non-unit quaternions
 // (|q| off 1 by more than 1e-6), joint counts, fruit inside the ridge, ripe fruit out of the

@@ -6,3 +6,4 @@ endif()
 
 fragaria_test(test_geometry SOURCES test_geometry.cpp LIBS fragaria_sim)
 fragaria_test(test_reward SOURCES test_reward.cpp LIBS fragaria_sim)
+fragaria_test(test_scene_file SOURCES test_scene_file.cpp LIBS fragaria_sim)

@@ -1,0 +1,529 @@
+// Scene files: the shipped scenes load and pass the check, a saved spec loads back equal,
+// and bad files are reported with the right key path, value and message.
+#include "sim/scene_file.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "sim/scene_random.h"
+#include "tests/sim/scene_test_util.h"
+
+namespace fragaria::sim {
+namespace {
+
+using testing::TempDir;
+
+// The problems a text gives, from parsing or (if it parses) from the check.
+std::vector<SceneProblem> problems_of(const TempDir& dir, const std::string& text) {
+  const auto file = dir.write("scene.toml", text);
+  try {
+    load_scene(file);
+  } catch (const SceneFileError& e) {
+    return e.problems();
+  }
+  return {};
+}
+
+// The one problem with this key path (fails the test if there is not exactly one).
+SceneProblem only_problem_at(const std::vector<SceneProblem>& problems, const std::string& key) {
+  std::vector<SceneProblem> at;
+  std::string all;
+  for (const auto& p : problems) {
+    all += "\n  " + p.to_string();
+    if (p.key_path == key) at.push_back(p);
+  }
+  EXPECT_EQ(at.size(), 1u) << "problems with key " << key << ":" << all;
+  return at.empty() ? SceneProblem{} : at.front();
+}
+
+const char* kMinimal = R"(
+name = "minimal"
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+)";
+
+TEST(SceneFile, ShippedScenesLoadAndPassTheCheck) {
+  TempDir dir;
+  for (const char* name : {"four.toml", "eight.toml"}) {
+    const auto file = dir.copy(testing::source_dir() / "scenes" / name, name);
+    SCOPED_TRACE(name);
+    SceneSpec spec;
+    ASSERT_NO_THROW(spec = load_scene(file));
+    EXPECT_TRUE(check_scene(spec).empty());
+    const int ripe = std::string(name) == "four.toml" ? 4 : 8;
+    EXPECT_EQ(spec.ripe_count(), ripe);
+    EXPECT_EQ(spec.fruits.size(), static_cast<std::size_t>(ripe + 2));
+    EXPECT_EQ(spec.leaves.size(), 4u);
+    EXPECT_TRUE(spec.ridge.enabled);
+    EXPECT_EQ(spec.source_path, file.string());
+    EXPECT_DOUBLE_EQ(spec.physics.timestep_s, 1.0 / 120.0);
+    EXPECT_EQ(spec.physics.substeps_per_action, 4);
+    EXPECT_EQ(spec.robot.base_position_m, Eigen::Vector3d(0, 0, 0.2));
+    EXPECT_EQ(spec.robot.home_joints,
+              (std::vector<double>{0.0, 0.0, 0.0, -2.546, 0.0, 3.0, 0.75}));
+    // The paper's layout: ripe fruit at x = 0.6, z = 0.3, y in [-0.25, 0.25]; unripe ones at
+    // (0.6, 0.4, 0.3) and (0.6, 0.0, 0.3).
+    for (const auto& f : spec.fruits) {
+      EXPECT_DOUBLE_EQ(f.position_m.x(), 0.6);
+      EXPECT_DOUBLE_EQ(f.position_m.z(), 0.3);
+      if (f.ripe) {
+        EXPECT_GE(f.position_m.y(), -0.25);
+        EXPECT_LE(f.position_m.y(), 0.25);
+      }
+    }
+    EXPECT_FALSE(spec.fruits[ripe].ripe);
+    EXPECT_DOUBLE_EQ(spec.fruits[ripe].position_m.y(), 0.4);
+    EXPECT_DOUBLE_EQ(spec.fruits[ripe + 1].position_m.y(), 0.0);
+    // Every ripe fruit, moved anywhere a reset can move it, stays within the Panda's reach of
+    // the shoulder at (0, 0, 0.2 + 0.333) (worst corner of the +-0.05 box, by hand).
+    const Eigen::Vector3d shoulder(0.0, 0.0, 0.533);
+    for (const auto& f : spec.fruits) {
+      if (!f.ripe) continue;
+      const Eigen::Vector3d far(0.65, std::abs(f.position_m.y()) + 0.05, 0.25);
+      EXPECT_LT((far - shoulder).norm(), 0.855);
+    }
+    // Leaves around (0.6..0.7, 0.2..0.3, 0.25..0.3).
+    for (const auto& l : spec.leaves) {
+      EXPECT_GE(l.position_m.x(), 0.6);
+      EXPECT_LE(l.position_m.x(), 0.7);
+      EXPECT_GE(l.position_m.y(), 0.2);
+      EXPECT_LE(l.position_m.y(), 0.3);
+      EXPECT_GE(l.position_m.z(), 0.25);
+      EXPECT_LE(l.position_m.z(), 0.3);
+    }
+    // And every reset of it passes the check as well.
+    for (std::uint64_t seed = 0; seed < 20; ++seed) {
+      SceneSpec r = randomise(spec, seed);
+      r.randomisation.fruit_offset_m.setZero();  // the check of a drawn scene, offsets spent
+      for (const auto& p : check_scene(r)) {
+        // Random offsets may bring two fruit close; nothing else may go wrong.
+        EXPECT_NE(p.message.find("overlaps"), std::string::npos) << p.to_string();
+      }
+    }
+  }
+}
+
+TEST(SceneFile, MissingKeysTakeTheDefaults) {
+  TempDir dir;
+  const SceneSpec spec = load_scene(dir.write("scene.toml", kMinimal));
+  EXPECT_EQ(spec.name, "minimal");
+  ASSERT_EQ(spec.fruits.size(), 1u);
+  EXPECT_TRUE(spec.fruits[0].ripe);
+  EXPECT_DOUBLE_EQ(spec.fruits[0].diameter_m, 0.03);
+  EXPECT_EQ(spec.fruits[0].stalk_attachment, StalkAttachment::Fixed);
+  EXPECT_EQ(spec.robot.urdf, "robots/panda.urdf");
+  EXPECT_DOUBLE_EQ(spec.reward.delta2, 150.0);
+  EXPECT_DOUBLE_EQ(spec.grasp.grasp_radius_m, 0.08);
+}
+
+TEST(SceneFile, SavedSpecLoadsBackEqual) {
+  TempDir dir;
+  dir.write("meshes/berry.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  SceneSpec spec = load_scene(dir.copy(testing::source_dir() / "scenes/four.toml", "four.toml"));
+  // Values that do not print exactly in few digits, and every optional part.
+  spec.name = "round \"trip\"\t\\ test";
+  spec.physics.timestep_s = 1.0 / 3.0;
+  spec.physics.gravity_mps2 = {1e-300, -0.0, -9.80665};
+  spec.robot.base_orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()));
+  spec.ridge.mesh = MeshRef{"meshes/berry.obj", {0.001, 0.002, 0.003}, {0.1, 0.2, 0.3}};
+  spec.fruits[1].mesh = MeshRef{"meshes/berry.obj", {1, 1, 1}, {0, 0, 0}};
+  spec.fruits[2].stalk_attachment = StalkAttachment::Pendulum;
+  spec.fruits[3].orientation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
+  spec.leaves[0].mesh = MeshRef{"meshes/berry.obj", {2, 2, 2}, {0, 0, 0.01}};
+  spec.randomisation.fruit_tilt_rad = 0.2;
+  spec.randomisation.redraw_layout_y = true;
+  spec.reward = RewardParams::authors_code();
+  spec.reward.delta1 = 123.456789012345;
+  spec.grasp.hold_requires_both_pads = false;
+  spec.grasp.angle_error_limit_rad = std::numbers::pi;
+
+  const auto file = dir.path() / "saved.toml";
+  save_scene(spec, file);
+  const SceneSpec back = load_scene(file);
+  EXPECT_TRUE(scene_specs_equal(spec, back)) << scene_to_toml(back);
+  EXPECT_EQ(back.name, spec.name);
+  EXPECT_EQ(back.physics.timestep_s, 1.0 / 3.0);
+  EXPECT_EQ(back.fruits[2].stalk_attachment, StalkAttachment::Pendulum);
+  // Nothing else was left behind in the folder (the temporary file was renamed).
+  int entries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+    (void)e;
+    ++entries;
+  }
+  EXPECT_EQ(entries, 4);  // robots/, meshes/, four.toml, saved.toml
+  // The equality does see differences.
+  SceneSpec changed = back;
+  changed.fruits[3].stalk_radius_m += 1e-12;
+  EXPECT_FALSE(scene_specs_equal(spec, changed));
+  changed = back;
+  changed.reward.touch_picks_ripe = false;
+  EXPECT_FALSE(scene_specs_equal(spec, changed));
+  // Saving twice gives the same text.
+  EXPECT_EQ(scene_to_toml(back), scene_to_toml(spec));
+}
+
+TEST(SceneFile, SaveIntoAMissingFolderFails) {
+  SceneSpec spec;
+  EXPECT_THROW(save_scene(spec, "/nonexistent-folder-fragaria/x.toml"), std::runtime_error);
+}
+
+TEST(SceneFile, UnknownKeysAreReportedWithTheirPath) {
+  TempDir dir;
+  const auto problems = problems_of(dir, "colour = \"red\"\n" + std::string(kMinimal) + R"(
+[[fruits]]
+positon_m = [0.6, 0.1, 0.3]
+[ridge]
+hieght_m = 0.2
+[grasp]
+radius = 0.1
+)");
+  EXPECT_EQ(problems.size(), 4u);
+  const auto p = only_problem_at(problems, "fruits[1].positon_m");
+  EXPECT_EQ(p.value, "[0.6, 0.1, 0.3]");
+  EXPECT_NE(p.message.find("unknown key"), std::string::npos);
+  EXPECT_NE(p.message.find("position_m"), std::string::npos);  // says what is known there
+  EXPECT_EQ(p.file, (dir.path() / "scene.toml").string());
+  EXPECT_EQ(p.line, 8);
+  EXPECT_EQ(only_problem_at(problems, "colour").line, 1);
+  only_problem_at(problems, "ridge.hieght_m");
+  only_problem_at(problems, "grasp.radius");
+}
+
+TEST(SceneFile, WrongTypesAreReportedWithValueAndExpectation) {
+  TempDir dir;
+  const auto problems = problems_of(dir, R"(
+[physics]
+substeps_per_action = 4.5
+[robot]
+home_joints = [0, 0, "x"]
+[[fruits]]
+position_m = [0.6, 0.0]
+orientation = [1, 0, 0]
+ripe = "yes"
+[[fruits]]
+diameter_m = "big"
+stalk_attachment = "glued"
+[reward]
+delta1 = "a hundred"
+[randomisation]
+fruit_offset_m = 0.05
+)");
+  auto p = only_problem_at(problems, "fruits[1].diameter_m");
+  EXPECT_EQ(p.value, "\"big\"");
+  EXPECT_EQ(p.message, "expected a number, got a string");
+  p = only_problem_at(problems, "fruits[0].position_m");
+  EXPECT_NE(p.message.find("3 numbers"), std::string::npos);
+  p = only_problem_at(problems, "fruits[0].orientation");
+  EXPECT_NE(p.message.find("[w, x, y, z]"), std::string::npos);
+  p = only_problem_at(problems, "fruits[0].ripe");
+  EXPECT_NE(p.message.find("true or false"), std::string::npos);
+  p = only_problem_at(problems, "fruits[1].stalk_attachment");
+  EXPECT_EQ(p.value, "\"glued\"");
+  p = only_problem_at(problems, "physics.substeps_per_action");
+  EXPECT_EQ(p.value, "4.5");
+  EXPECT_EQ(p.message, "expected an integer, got a float");
+  only_problem_at(problems, "robot.home_joints");
+  only_problem_at(problems, "reward.delta1");
+  only_problem_at(problems, "randomisation.fruit_offset_m");
+  EXPECT_EQ(problems.size(), 9u);
+}
+
+TEST(SceneFile, MissingFilesAreResolvedFromTheSceneFolder) {
+  TempDir dir;
+  dir.write("sub/meshes/here.stl", "solid x\nendsolid x\n");
+  dir.write("sub/robots/panda.urdf", "<robot/>");
+  const auto file = dir.write("sub/scene.toml", R"(
+[robot]
+urdf = "robots/panda.urdf"
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+mesh = { path = "meshes/here.stl" }
+[[fruits]]
+position_m = [0.6, 0.1, 0.3]
+mesh = { path = "meshes/missing.obj", scale = [1, 1, 1] }
+[[leaves]]
+mesh = { scale = [1, 1, 1] }
+)");
+  std::vector<SceneProblem> problems;
+  try {
+    load_scene(file);
+  } catch (const SceneFileError& e) {
+    problems = e.problems();
+  }
+  ASSERT_EQ(problems.size(), 2u);
+  auto p = only_problem_at(problems, "fruits[1].mesh.path");
+  EXPECT_EQ(p.value, "\"meshes/missing.obj\"");
+  EXPECT_NE(p.message.find((dir.path() / "sub/meshes/missing.obj").string()), std::string::npos);
+  p = only_problem_at(problems, "leaves[0].mesh.path");
+  EXPECT_NE(p.message.find("missing"), std::string::npos);
+
+  // The robot file too.
+  const auto no_robot = dir.write("elsewhere/scene.toml", kMinimal);
+  try {
+    load_scene(no_robot);
+    ADD_FAILURE() << "a missing URDF must be a problem";
+  } catch (const SceneFileError& e) {
+    ASSERT_EQ(e.problems().size(), 1u);
+    EXPECT_EQ(e.problems()[0].key_path, "robot.urdf");
+    EXPECT_EQ(e.problems()[0].value, "\"robots/panda.urdf\"");
+  }
+}
+
+TEST(SceneFile, AllProblemsOfAFileInLineOrder) {
+  TempDir dir;
+  // A missing mesh does not stop the check; a problem of the check gets its key's line.
+  const auto file = dir.write("scene.toml", R"([[fruits]]
+position_m = [0.6, 0.0, 0.3]
+orientation = [2.0, 0.0, 0.0, 0.0]
+[[fruits]]
+position_m = [0.6, 0.2, 0.3]
+mesh = { path = "nowhere.obj" }
+[[leaves]]
+width_m = 0.0
+)");
+  const auto problems = scene_file_problems(file);
+  ASSERT_EQ(problems.size(), 3u);
+  EXPECT_EQ(problems[0].key_path, "fruits[0].orientation");
+  EXPECT_EQ(problems[0].line, 3);
+  EXPECT_EQ(problems[1].key_path, "fruits[1].mesh.path");
+  EXPECT_EQ(problems[1].line, 6);
+  EXPECT_EQ(problems[2].key_path, "leaves[0].width_m");
+  EXPECT_EQ(problems[2].line, 8);
+  EXPECT_EQ(problems[0].to_string(), file.string() +
+                                         ":3: fruits[0].orientation = [2.0, 0.0, 0.0, 0.0]: "
+                                         "expected a unit quaternion [w, x, y, z] (its norm is 2)");
+  EXPECT_TRUE(scene_file_problems(dir.copy(testing::source_dir() / "scenes/eight.toml", "e.toml"))
+                  .empty());
+}
+
+TEST(SceneFile, SyntaxErrorsNameFileLineAndColumn) {
+  TempDir dir;
+  const auto problems = problems_of(dir, "name = \"x\"\n[[fruits]]\nposition_m = [0.6, 0.0,\n");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].file.rfind((dir.path() / "scene.toml").string() + ":", 0), 0u)
+      << problems[0].file;
+  EXPECT_NE(problems[0].file.find(":3:"), std::string::npos) << problems[0].file;
+  EXPECT_NE(problems[0].message.find("TOML syntax"), std::string::npos);
+}
+
+TEST(SceneFile, UnreadableFileIsBadInput) {
+  try {
+    load_scene("/nonexistent-folder-fragaria/scene.toml");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent-folder-fragaria/scene.toml"),
+              std::string::npos);
+  }
+}
+
+TEST(SceneCheck, SizesQuaternionsAndRanges) {
+  TempDir dir;
+  const auto problems = problems_of(dir, R"(
+[physics]
+timestep_s = 0.0
+[robot]
+home_joints = [0, 0, 0, -2.5, 0, 3]
+[ridge]
+height_m = -0.1
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+orientation = [1.0, 0.0, 0.0, 0.1]
+[[fruits]]
+position_m = [0.6, 0.2, 0.3]
+diameter_m = -0.03
+[[leaves]]
+width_m = -0.01
+[randomisation]
+layout_y_min_m = 0.3
+layout_y_max_m = -0.3
+fruit_offset_m = [0.05, -0.01, 0.05]
+[grasp]
+angle_error_limit_rad = 4.0
+)");
+  auto p = only_problem_at(problems, "fruits[0].orientation");
+  EXPECT_EQ(p.value, "[1.0, 0.0, 0.0, 0.1]");
+  EXPECT_NE(p.message.find("unit quaternion"), std::string::npos);
+  p = only_problem_at(problems, "fruits[1].diameter_m");
+  EXPECT_EQ(p.value, "-0.03");
+  only_problem_at(problems, "leaves[0].width_m");
+  only_problem_at(problems, "ridge.height_m");
+  only_problem_at(problems, "physics.timestep_s");
+  only_problem_at(problems, "robot.home_joints");
+  only_problem_at(problems, "randomisation.layout_y_max_m");
+  only_problem_at(problems, "randomisation.fruit_offset_m");
+  only_problem_at(problems, "grasp.angle_error_limit_rad");
+  EXPECT_EQ(problems.size(), 9u);
+}
+
+TEST(SceneCheck, HomePoseOutsideTheJointLimits) {
+  TempDir dir;
+  const auto problems = problems_of(dir, std::string(kMinimal) + R"(
+[robot]
+home_joints = [0, 0, 0, 0.5, 0, 3, 0.75]
+)");
+  const auto p = only_problem_at(problems, "robot.home_joints[3]");
+  EXPECT_EQ(p.value, "0.5");
+}
+
+TEST(SceneCheck, FruitInsideTheRidge) {
+  TempDir dir;
+  // The default ridge: centre (0.78, 0.2, 0.14), bottom 0.30 wide, top 0.16, 0.28 high.
+  // Its near flank passes x = 0.63 + 0.25 z; at z = 0.1 it is at x = 0.655.
+  const auto problems = problems_of(dir, R"(
+[randomisation]
+fruit_offset_m = [0.0, 0.0, 0.0]
+[[fruits]]
+ripe = false
+position_m = [0.78, 0.2, 0.14]
+[[fruits]]
+position_m = [0.66, 0.0, 0.1]
+[[fruits]]
+position_m = [0.62, 0.0, 0.1]
+[[fruits]]
+position_m = [0.6, 0.3, 0.1]
+)");
+  // fruits[2]: 0.035 m before the flank horizontally, 0.034 m normal to it: clear of 0.02.
+  // fruits[3]: 0.055 m before it.
+  ASSERT_EQ(problems.size(), 2u) << problems[0].to_string();
+  auto p = only_problem_at(problems, "fruits[0].position_m");
+  EXPECT_EQ(p.value, "[0.78, 0.2, 0.14]");
+  EXPECT_NE(p.message.find("inside the ridge"), std::string::npos);
+  only_problem_at(problems, "fruits[1].position_m");
+}
+
+TEST(SceneCheck, RandomisationCanPushAFruitIntoTheRidge) {
+  TempDir dir;
+  const auto problems = problems_of(dir, R"(
+[randomisation]
+fruit_offset_m = [0.05, 0.0, 0.0]
+[[fruits]]
+position_m = [0.6, 0.0, 0.1]
+)");
+  // At x = 0.65 it is 0.005 m before the flank (x = 0.655 at z = 0.1).
+  const auto p = only_problem_at(problems, "fruits[0].position_m");
+  EXPECT_NE(p.message.find("randomisation can move the fruit into the ridge"), std::string::npos);
+}
+
+TEST(SceneCheck, RipeFruitOutOfReach) {
+  TempDir dir;
+  // Shoulder at (0, 0, 0.533). (0.9, 0, 0.3) is 0.9297 m away; (0.8, 0, 0.4) is 0.8110 m,
+  // but with +-0.05 offsets its corner (0.85, 0.05, 0.35) is 0.8703 m away.
+  // The unripe one is far but not a target.
+  const auto problems = problems_of(dir, R"(
+[ridge]
+enabled = false
+[[fruits]]
+position_m = [0.9, 0.0, 0.3]
+[[fruits]]
+position_m = [0.8, 0.0, 0.4]
+[[fruits]]
+ripe = false
+position_m = [1.5, 0.0, 0.3]
+[[fruits]]
+position_m = [0.7, 0.0, 0.4]
+)");
+  ASSERT_EQ(problems.size(), 2u);
+  auto p = only_problem_at(problems, "fruits[0].position_m");
+  EXPECT_NE(p.message.find("out of the arm's reach: 0.9297 m"), std::string::npos) << p.message;
+  p = only_problem_at(problems, "fruits[1].position_m");
+  EXPECT_NE(p.message.find("randomisation can move the fruit out of the arm's reach"),
+            std::string::npos);
+  // Layout redraws widen the y range that must be reachable.
+  const auto redrawn = problems_of(dir, R"(
+[ridge]
+enabled = false
+[randomisation]
+redraw_layout_y = true
+layout_y_min_m = -0.6
+layout_y_max_m = 0.6
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+)");
+  only_problem_at(redrawn, "fruits[0].position_m");
+}
+
+TEST(SceneCheck, OverlappingFruit) {
+  TempDir dir;
+  // Upright fruit 0.03 wide and 0.04 long: side by side they need 0.03 between centres,
+  // one above the other 0.04.
+  const auto problems = problems_of(dir, R"(
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+[[fruits]]
+position_m = [0.6, 0.031, 0.3]
+[[fruits]]
+position_m = [0.6, 0.055, 0.3]
+[[fruits]]
+position_m = [0.6, 0.1, 0.3]
+[[fruits]]
+position_m = [0.6, 0.1, 0.339]
+)");
+  ASSERT_EQ(problems.size(), 2u);
+  auto p = only_problem_at(problems, "fruits[2].position_m");
+  EXPECT_NE(p.message.find("overlaps fruits[1]"), std::string::npos);
+  p = only_problem_at(problems, "fruits[4].position_m");
+  EXPECT_NE(p.message.find("overlaps fruits[3]"), std::string::npos);
+}
+
+TEST(SceneCheck, NoRipeFruit) {
+  TempDir dir;
+  const auto problems = problems_of(dir, "[[fruits]]\nripe = false\n");
+  only_problem_at(problems, "fruits");
+}
+
+TEST(SceneCheck, ProblemsFormatAsFileKeyValueMessage) {
+  const SceneProblem p{"a.toml", "fruits[2].position_m", "[1, 2, 3]", "out of reach"};
+  EXPECT_EQ(p.to_string(), "a.toml: fruits[2].position_m = [1, 2, 3]: out of reach");
+  const SceneFileError e({p, {"a.toml:3:4", "", "", "TOML syntax: x"}});
+  EXPECT_STREQ(e.what(),
+               "a.toml: fruits[2].position_m = [1, 2, 3]: out of reach\na.toml:3:4: TOML syntax: x");
+}
+
+// `fragaria scene check` on fixture files of tests/data/scenes (if the executable is built).
+TEST(SceneCheckCommand, ExitCodesAndOutput) {
+  const std::string binary = FRAGARIA_BINARY;
+  if (binary.empty() || !std::filesystem::exists(binary)) GTEST_SKIP() << "fragaria not built";
+  TempDir dir;
+  const auto run = [&](const std::filesystem::path& file, std::string& out) {
+    const auto out_file = dir.path() / "out.txt";
+    const std::string command = binary + " scene check '" + file.string() + "' > '" +
+                                out_file.string() + "' 2>&1";
+    const int status = std::system(command.c_str());
+    std::ifstream in(out_file);
+    std::stringstream text;
+    text << in.rdbuf();
+    out = text.str();
+    return WEXITSTATUS(status);
+  };
+  std::string out;
+  const auto four = dir.copy(testing::source_dir() / "scenes/four.toml", "four.toml");
+  EXPECT_EQ(run(four, out), 0) << out;
+  EXPECT_NE(out.find("ok: scene \"four\", 4 ripe and 2 unripe fruit, 4 leaves"), std::string::npos)
+      << out;
+  const auto bad = dir.copy(testing::source_dir() / "tests/data" / "scenes/bad_values.toml",
+                            "bad_values.toml");
+  EXPECT_EQ(run(bad, out), 2) << out;
+  EXPECT_NE(out.find(bad.string() + ":18: fruits[1].position_m = [0.78, 0.2, 0.14]: the fruit is "
+                                    "inside the ridge"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find(bad.string() + ":22: leaves[0].length_m = -0.08: expected a size > 0"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("3 problems"), std::string::npos) << out;
+  const auto unknown = dir.copy(testing::source_dir() / "tests/data" /
+                                    "scenes/unknown_key.toml",
+                                "unknown_key.toml");
+  EXPECT_EQ(run(unknown, out), 2) << out;
+  EXPECT_NE(out.find("fruits[0].colour = \"red\": unknown key"), std::string::npos) << out;
+  EXPECT_EQ(run(dir.path() / "nothing-here.toml", out), 2) << out;
+}
+
+}  // namespace
+}  // namespace fragaria::sim
