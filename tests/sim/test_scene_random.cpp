@@ -1,0 +1,125 @@
+// Per-reset randomisation: deterministic, within its ranges, uniform, and a no-op without
+// ranges; the layout draw keeps fruit apart.
+#include "sim/scene_random.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/scene_file.h"
+
+namespace fragaria::sim {
+namespace {
+
+SceneSpec three_fruit() {
+  SceneSpec spec;
+  for (const double y : {-0.2, 0.0, 0.2}) {
+    FruitSpec f;
+    f.position_m = {0.6, y, 0.3};
+    spec.fruits.push_back(f);
+  }
+  spec.fruits[1].ripe = false;
+  spec.leaves.push_back(LeafSpec{});
+  return spec;
+}
+
+TEST(Randomise, SameSeedSameSceneOtherSeedOtherScene) {
+  SceneSpec spec = three_fruit();
+  spec.randomisation.fruit_tilt_rad = 0.3;
+  spec.randomisation.leaf_offset_m = {0.01, 0.02, 0.0};
+  spec.randomisation.redraw_layout_y = true;
+  EXPECT_TRUE(scene_specs_equal(randomise(spec, 7), randomise(spec, 7)));
+  EXPECT_FALSE(scene_specs_equal(randomise(spec, 7), randomise(spec, 8)));
+  EXPECT_FALSE(scene_specs_equal(randomise(spec, 7), spec));
+}
+
+TEST(Randomise, NoRangesNoChange) {
+  SceneSpec spec = three_fruit();
+  spec.randomisation.fruit_offset_m.setZero();
+  EXPECT_TRUE(scene_specs_equal(randomise(spec, 123), spec));
+}
+
+TEST(Randomise, OffsetsAreUniformWithinTheirRangePerAxis) {
+  SceneSpec spec = three_fruit();
+  spec.randomisation.fruit_offset_m = {0.05, 0.02, 0.0};
+  spec.randomisation.leaf_offset_m = {0.0, 0.0, 0.01};
+  const int n = 4000;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum_sq = Eigen::Vector3d::Zero();
+  for (int seed = 0; seed < n; ++seed) {
+    const SceneSpec r = randomise(spec, static_cast<std::uint64_t>(seed));
+    for (std::size_t i = 0; i < r.fruits.size(); ++i) {
+      const Eigen::Vector3d d = r.fruits[i].position_m - spec.fruits[i].position_m;
+      ASSERT_LE(std::abs(d.x()), 0.05);
+      ASSERT_LE(std::abs(d.y()), 0.02);
+      ASSERT_EQ(d.z(), 0.0);
+      // Orientation, size and stalk stay.
+      ASSERT_EQ(r.fruits[i].orientation.coeffs(), spec.fruits[i].orientation.coeffs());
+      if (i == 0) {
+        sum += d;
+        sum_sq += d.cwiseProduct(d);
+      }
+    }
+    const Eigen::Vector3d dl = r.leaves[0].position_m - spec.leaves[0].position_m;
+    ASSERT_EQ(dl.x(), 0.0);
+    ASSERT_LE(std::abs(dl.z()), 0.01);
+  }
+  // U[-o, o]: mean 0, variance o^2 / 3 (sampling error of the mean o / sqrt(3 n) ~ 0.0005).
+  EXPECT_NEAR(sum.x() / n, 0.0, 0.0025);
+  EXPECT_NEAR(sum_sq.x() / n, 0.05 * 0.05 / 3.0, 0.05 * 0.05 / 3.0 * 0.06);
+  EXPECT_NEAR(sum_sq.y() / n, 0.02 * 0.02 / 3.0, 0.02 * 0.02 / 3.0 * 0.06);
+}
+
+TEST(Randomise, TiltIsAboutAHorizontalAxisWithinTheRange) {
+  SceneSpec spec = three_fruit();
+  spec.randomisation.fruit_offset_m.setZero();
+  spec.randomisation.fruit_tilt_rad = 0.4;
+  double largest = 0.0;
+  for (std::uint64_t seed = 0; seed < 500; ++seed) {
+    const SceneSpec r = randomise(spec, seed);
+    for (const auto& f : r.fruits) {
+      // From the identity: the rotation axis lies in the xy plane, the angle within 0.4.
+      const Eigen::AngleAxisd aa(f.orientation);
+      ASSERT_LE(aa.angle(), 0.4 + 1e-12);
+      if (aa.angle() > 1e-6) {
+        ASSERT_NEAR(aa.axis().z(), 0.0, 1e-9);
+      }
+      ASSERT_NEAR(f.orientation.norm(), 1.0, 1e-12);
+      largest = std::max(largest, aa.angle());
+    }
+  }
+  EXPECT_GT(largest, 0.39);  // the whole range is used
+}
+
+TEST(DrawLayout, YWithinTheRangeFruitApartOthersStay) {
+  SceneSpec spec = three_fruit();
+  for (int k = 0; k < 5; ++k) {
+    FruitSpec f;
+    f.position_m = {0.6, 0.0, 0.3};
+    spec.fruits.push_back(f);  // all at y = 0 until drawn
+  }
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const SceneSpec r = draw_layout(spec, seed);
+    ASSERT_EQ(r.fruits.size(), spec.fruits.size());
+    for (std::size_t i = 0; i < r.fruits.size(); ++i) {
+      const auto& f = r.fruits[i];
+      ASSERT_EQ(f.position_m.x(), 0.6);
+      ASSERT_EQ(f.position_m.z(), 0.3);
+      if (!f.ripe) {
+        ASSERT_EQ(f.position_m.y(), 0.0);  // the unripe fruit is not redrawn
+        continue;
+      }
+      ASSERT_GE(f.position_m.y(), -0.25);
+      ASSERT_LT(f.position_m.y(), 0.25);
+      // Upright fruit 0.03 wide at the same x and z must be 0.03 apart in y.
+      for (std::size_t j = 0; j < i; ++j) {
+        ASSERT_GE(std::abs(f.position_m.y() - r.fruits[j].position_m.y()), 0.03)
+            << "seed " << seed << " fruit " << i << " and " << j;
+      }
+    }
+    ASSERT_TRUE(scene_specs_equal(draw_layout(spec, seed), r));
+  }
+}
+
+}  // namespace
+}  // namespace fragaria::sim
