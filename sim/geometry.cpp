@@ -96,8 +96,8 @@ TriangleMesh extrude_along_y(const std::vector<Eigen::Vector2d>& section, double
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector2d& p = section[i];
     const Eigen::Vector2d& q = section[(i + 1) % n];
-    add_flat_face(mesh, {{p.x(), y1, p.y()}, {q.x(), y1, q.y()}, {q.x(), y0, q.y()},
-                         {p.x(), y0, p.y()}});
+    add_flat_face(mesh,
+                  {{p.x(), y1, p.y()}, {q.x(), y1, q.y()}, {q.x(), y0, q.y()}, {p.x(), y0, p.y()}});
   }
   std::vector<Eigen::Vector3d> front, back;  // y = y0 (normal -y) and y = y1 (normal +y)
   for (std::size_t i = 0; i < n; ++i) front.push_back({section[i].x(), y0, section[i].y()});
@@ -138,8 +138,8 @@ TriangleMesh make_strawberry(double diameter_m, double length_m, int segments, i
     // Cosine spacing: denser samples near the tip and the top, where the profile bends most.
     const double t = 0.5 * (1.0 - std::cos(kPi * k / rings));
     const double r = radius * strawberry_profile(t);
-    const double df_dt = strawberry_profile(t) *
-                         (kBerryTipExponent / t - kBerryShoulderExponent / (1.0 - t));
+    const double df_dt =
+        strawberry_profile(t) * (kBerryTipExponent / t - kBerryShoulderExponent / (1.0 - t));
     const double dr_dz = radius * df_dt / length_m;
     const double norm = std::hypot(1.0, dr_dz);
     profile.push_back({r, -0.5 * length_m + t * length_m, 1.0 / norm, -dr_dz / norm});
@@ -202,8 +202,8 @@ TriangleMesh make_capsule(double radius_m, double cylinder_length_m, int segment
       const bool pole = (half == 0 && k == 0) || (half == 1 && k == rings);
       if (half == 1 && k == 0 && cylinder_length_m == 0.0) continue;  // same equator twice
       const double r = pole ? 0.0 : radius_m * std::sin(polar);
-      profile.push_back({r, centre_z + radius_m * std::cos(polar), std::sin(polar),
-                         std::cos(polar)});
+      profile.push_back(
+          {r, centre_z + radius_m * std::cos(polar), std::sin(polar), std::cos(polar)});
     }
   }
   return revolve(profile, segments);
@@ -249,8 +249,10 @@ TriangleMesh make_leaf(double length_m, double width_m, double thickness_m, int 
     auto lower = [&](int i) { return ids[i]; };
     auto upper = [&](int i) { return ids[i == 0 ? 0 : n - i]; };
     auto tri = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-      if (face == 0) add_triangle(mesh, a, b, c);
-      else add_triangle(mesh, a, c, b);
+      if (face == 0)
+        add_triangle(mesh, a, b, c);
+      else
+        add_triangle(mesh, a, c, b);
     };
     tri(lower(0), lower(1), upper(1));
     for (int i = 1; i + 1 < segments; ++i) {
@@ -263,8 +265,8 @@ TriangleMesh make_leaf(double length_m, double width_m, double thickness_m, int 
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector2d& p = outline[i];
     const Eigen::Vector2d& q = outline[(i + 1) % n];
-    add_flat_face(mesh, {{p.x(), p.y(), -zt}, {q.x(), q.y(), -zt}, {q.x(), q.y(), zt},
-                         {p.x(), p.y(), zt}});
+    add_flat_face(
+        mesh, {{p.x(), p.y(), -zt}, {q.x(), q.y(), -zt}, {q.x(), q.y(), zt}, {p.x(), p.y(), zt}});
   }
   return mesh;
 }

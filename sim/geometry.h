@@ -17,8 +17,7 @@ double strawberry_profile(double t);
 
 // A strawberry body of revolution about local z, centred at half its length: tip at
 // z = -length/2, top (calyx) at z = +length/2, widest diameter `diameter_m`.
-TriangleMesh make_strawberry(double diameter_m, double length_m, int segments = 24,
-                             int rings = 16);
+TriangleMesh make_strawberry(double diameter_m, double length_m, int segments = 24, int rings = 16);
 
 // Cylinder along local z, centred, with flat capped ends.
 TriangleMesh make_cylinder(double radius_m, double length_m, int segments = 16);
@@ -44,8 +43,7 @@ double leaf_outline(double s);
 
 // A leaf blade: a thin slab of `thickness_m` along z whose outline in the xy plane is
 // leaf_outline, base at x = -length/2, tip at x = +length/2, widest width `width_m` along y.
-TriangleMesh make_leaf(double length_m, double width_m, double thickness_m,
-                       int segments = 24);
+TriangleMesh make_leaf(double length_m, double width_m, double thickness_m, int segments = 24);
 
 // The ridge: a prism along local y of `length_m`, trapezoid cross-section in xz, bottom
 // (z = -height/2) `bottom_width_m` wide, top (z = +height/2) `top_width_m` wide, centred on

@@ -19,13 +19,11 @@ Eigen::Matrix4d to_eigen(const aiMatrix4x4& m) {
 }
 
 void append_node(const aiScene& scene, const aiNode& node, const Eigen::Matrix4d& parent,
-                 const Eigen::Vector3d& scale, const Eigen::Vector3d& origin_m,
-                 TriangleMesh& out) {
+                 const Eigen::Vector3d& scale, const Eigen::Vector3d& origin_m, TriangleMesh& out) {
   const Eigen::Matrix4d world = parent * to_eigen(node.mTransformation);
   const Eigen::Matrix3d linear = world.topLeftCorner<3, 3>();
   // Normals transform with the inverse transpose, including the per-axis scale.
-  const Eigen::Matrix3d normal_matrix =
-      (scale.asDiagonal() * linear).inverse().transpose();
+  const Eigen::Matrix3d normal_matrix = (scale.asDiagonal() * linear).inverse().transpose();
   // A mirroring transform turns the winding inside out; swap two indices to keep it outward.
   const bool mirrored = (scale.asDiagonal() * linear).determinant() < 0.0;
   for (unsigned k = 0; k < node.mNumMeshes; ++k) {
@@ -39,10 +37,12 @@ void append_node(const aiScene& scene, const aiNode& node, const Eigen::Matrix4d
       out.vertices.push_back(placed.cast<float>());
       Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
       if (mesh.mNormals) {
-        n = normal_matrix * Eigen::Vector3d(mesh.mNormals[v].x, mesh.mNormals[v].y,
-                                            mesh.mNormals[v].z);
-        if (n.norm() > 0) n.normalize();
-        else n = Eigen::Vector3d::UnitZ();
+        n = normal_matrix *
+            Eigen::Vector3d(mesh.mNormals[v].x, mesh.mNormals[v].y, mesh.mNormals[v].z);
+        if (n.norm() > 0)
+          n.normalize();
+        else
+          n = Eigen::Vector3d::UnitZ();
       }
       out.normals.push_back(n.cast<float>());
     }

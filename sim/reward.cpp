@@ -40,14 +40,22 @@ double reward_truncation(bool episode_ends_this_step, const RewardParams& p) {
 
 double collision_penalty(ContactKind kind, bool is_target_stalk, const RewardParams& p) {
   switch (kind) {
-    case ContactKind::TargetFruit: return 0.0;
-    case ContactKind::OtherRipeFruit: return p.penalty_other_ripe;
-    case ContactKind::UnripeFruit: return p.risk_unripe;
-    case ContactKind::Stalk: return is_target_stalk ? 0.0 : p.risk_stalk;
-    case ContactKind::Leaf: return p.risk_leaf;
-    case ContactKind::Ridge: return p.risk_ridge;
-    case ContactKind::Floor: return p.risk_floor;
-    case ContactKind::SelfCollision: return p.risk_self_collision;
+    case ContactKind::TargetFruit:
+      return 0.0;
+    case ContactKind::OtherRipeFruit:
+      return p.penalty_other_ripe;
+    case ContactKind::UnripeFruit:
+      return p.risk_unripe;
+    case ContactKind::Stalk:
+      return is_target_stalk ? 0.0 : p.risk_stalk;
+    case ContactKind::Leaf:
+      return p.risk_leaf;
+    case ContactKind::Ridge:
+      return p.risk_ridge;
+    case ContactKind::Floor:
+      return p.risk_floor;
+    case ContactKind::SelfCollision:
+      return p.risk_self_collision;
   }
   return 0.0;
 }
@@ -59,8 +67,8 @@ double reward_collision(std::span<const Contact> contacts, int target_fruit_inde
   // An object touched by several links (or listed twice) is paid once.
   std::set<std::pair<int, int>> seen;
   for (const Contact& c : contacts) {
-    const bool target_stalk =
-        c.kind == ContactKind::Stalk && target_fruit_index >= 0 && c.object_index == target_fruit_index;
+    const bool target_stalk = c.kind == ContactKind::Stalk && target_fruit_index >= 0 &&
+                              c.object_index == target_fruit_index;
     const double penalty = collision_penalty(c.kind, target_stalk, p);
     largest = std::max(largest, penalty);
     int object = c.object_index;

@@ -37,10 +37,10 @@ double angle_error_rad(const Eigen::Quaterniond& q_p,
 
 // Inputs of r_dis for one step.
 struct DistanceInputs {
-  double distance_m = 0.0;        // d_t: end-effector (mean of the two fingers) to target
-  double target_z_m = 0.0;        // z_T
-  double end_effector_z_m = 0.0;  // z_P
-  double angle_error_rad = 0.0;   // theta_error (Eq. 1)
+  double distance_m = 0.0;                  // d_t: end-effector (mean of the two fingers) to target
+  double target_z_m = 0.0;                  // z_T
+  double end_effector_z_m = 0.0;            // z_P
+  double angle_error_rad = 0.0;             // theta_error (Eq. 1)
   double finger_height_difference_m = 0.0;  // z of one finger minus the other (authors' variant)
 };
 

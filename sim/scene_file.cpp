@@ -5,6 +5,7 @@
 
 #include <toml++/toml.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -17,7 +18,6 @@
 #include <set>
 #include <sstream>
 #include <system_error>
-#include <unistd.h>
 #include <variant>
 
 namespace fragaria::sim {
@@ -51,11 +51,21 @@ std::string format_string(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char esc[8];
@@ -107,16 +117,26 @@ std::string format_node(const toml::node& node) {
 
 const char* type_name(const toml::node& node) {
   switch (node.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    default: return "nothing";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    default:
+      return "nothing";
   }
 }
 
@@ -219,9 +239,12 @@ void TableReader::wrong_type(const char* key, const toml::node& node, const char
 void TableReader::number(const char* key, double& out) {
   const toml::node* n = get(key);
   if (!n) return;
-  if (auto f = n->as_floating_point()) out = f->get();
-  else if (auto i = n->as_integer()) out = static_cast<double>(i->get());
-  else wrong_type(key, *n, "a number");
+  if (auto f = n->as_floating_point())
+    out = f->get();
+  else if (auto i = n->as_integer())
+    out = static_cast<double>(i->get());
+  else
+    wrong_type(key, *n, "a number");
 }
 
 void TableReader::integer(const char* key, int& out) {
@@ -241,15 +264,19 @@ void TableReader::integer(const char* key, int& out) {
 void TableReader::boolean(const char* key, bool& out) {
   const toml::node* n = get(key);
   if (!n) return;
-  if (auto b = n->as_boolean()) out = b->get();
-  else wrong_type(key, *n, "true or false");
+  if (auto b = n->as_boolean())
+    out = b->get();
+  else
+    wrong_type(key, *n, "true or false");
 }
 
 void TableReader::string(const char* key, std::string& out) {
   const toml::node* n = get(key);
   if (!n) return;
-  if (auto s = n->as_string()) out = s->get();
-  else wrong_type(key, *n, "a string");
+  if (auto s = n->as_string())
+    out = s->get();
+  else
+    wrong_type(key, *n, "a string");
 }
 
 namespace {
@@ -259,9 +286,12 @@ std::optional<std::vector<double>> numbers_of(const toml::node& n, std::size_t c
   if (!a || (count != 0 && a->size() != count)) return std::nullopt;
   std::vector<double> v;
   for (const toml::node& e : *a) {
-    if (auto f = e.as_floating_point()) v.push_back(f->get());
-    else if (auto i = e.as_integer()) v.push_back(static_cast<double>(i->get()));
-    else return std::nullopt;
+    if (auto f = e.as_floating_point())
+      v.push_back(f->get());
+    else if (auto i = e.as_integer())
+      v.push_back(static_cast<double>(i->get()));
+    else
+      return std::nullopt;
   }
   return v;
 }
@@ -270,23 +300,29 @@ std::optional<std::vector<double>> numbers_of(const toml::node& n, std::size_t c
 void TableReader::vec3(const char* key, Eigen::Vector3d& out) {
   const toml::node* n = get(key);
   if (!n) return;
-  if (auto v = numbers_of(*n, 3)) out = Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2]);
-  else wrong_type(key, *n, "an array of 3 numbers [x, y, z]");
+  if (auto v = numbers_of(*n, 3))
+    out = Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2]);
+  else
+    wrong_type(key, *n, "an array of 3 numbers [x, y, z]");
 }
 
 void TableReader::quaternion(const char* key, Eigen::Quaterniond& out) {
   const toml::node* n = get(key);
   if (!n) return;
   // Written w first, as Eigen's constructor takes it.
-  if (auto v = numbers_of(*n, 4)) out = Eigen::Quaterniond((*v)[0], (*v)[1], (*v)[2], (*v)[3]);
-  else wrong_type(key, *n, "an array of 4 numbers [w, x, y, z]");
+  if (auto v = numbers_of(*n, 4))
+    out = Eigen::Quaterniond((*v)[0], (*v)[1], (*v)[2], (*v)[3]);
+  else
+    wrong_type(key, *n, "an array of 4 numbers [w, x, y, z]");
 }
 
 void TableReader::number_list(const char* key, std::vector<double>& out) {
   const toml::node* n = get(key);
   if (!n) return;
-  if (auto v = numbers_of(*n, 0)) out = *v;
-  else wrong_type(key, *n, "an array of numbers");
+  if (auto v = numbers_of(*n, 0))
+    out = *v;
+  else
+    wrong_type(key, *n, "an array of numbers");
 }
 
 const toml::table* TableReader::table(const char* key) {
@@ -336,7 +372,8 @@ void Parser::read_mesh(TableReader& parent, const char* key, std::optional<MeshR
     mesh.path = s->get();
     require_file(path + ".path", mesh.path);
   } else {
-    problem(path + ".path", format_node(*p), std::string("expected a string, got ") + type_name(*p));
+    problem(path + ".path", format_node(*p),
+            std::string("expected a string, got ") + type_name(*p));
   }
   r.vec3("scale", mesh.scale);
   r.vec3("origin_m", mesh.origin_m);
@@ -352,10 +389,14 @@ void Parser::read_params(TableReader& root, const char* section, Params& params)
   TableReader r(*this, *t, section);
   params.for_each_field([&](const char* key, auto& value) {
     using T = std::decay_t<decltype(value)>;
-    if constexpr (std::is_same_v<T, double>) r.number(key, value);
-    else if constexpr (std::is_same_v<T, int>) r.integer(key, value);
-    else if constexpr (std::is_same_v<T, bool>) r.boolean(key, value);
-    else if constexpr (std::is_same_v<T, std::string>) r.string(key, value);
+    if constexpr (std::is_same_v<T, double>)
+      r.number(key, value);
+    else if constexpr (std::is_same_v<T, int>)
+      r.integer(key, value);
+    else if constexpr (std::is_same_v<T, bool>)
+      r.boolean(key, value);
+    else if constexpr (std::is_same_v<T, std::string>)
+      r.string(key, value);
   });
   r.finish();
 }
@@ -685,9 +726,8 @@ std::vector<SceneProblem> Checker::run() {
         for (const auto& c : reset_corners(f)) {
           if ((c - shoulder).norm() > kPandaReachM) {
             problem(key + ".position_m", format_vec(f.position_m),
-                    "randomisation can move the fruit out of the arm's reach (to " +
-                        format_vec(c) + ", " + format_short((c - shoulder).norm()) +
-                        " m from the shoulder)");
+                    "randomisation can move the fruit out of the arm's reach (to " + format_vec(c) +
+                        ", " + format_short((c - shoulder).norm()) + " m from the shoulder)");
             break;
           }
         }
@@ -698,12 +738,12 @@ std::vector<SceneProblem> Checker::run() {
       const Eigen::Vector3d between = f.position_m - g.position_m;
       const double distance = between.norm();
       if (!std::isfinite(distance)) continue;
-      const Eigen::Vector3d u = distance > 0 ? Eigen::Vector3d(between / distance)
-                                             : Eigen::Vector3d::UnitX();
+      const Eigen::Vector3d u =
+          distance > 0 ? Eigen::Vector3d(between / distance) : Eigen::Vector3d::UnitX();
       if (distance < extent_along(f, u) + extent_along(g, u)) {
-        problem(key + ".position_m", format_vec(f.position_m),
-                "the fruit overlaps fruits[" + std::to_string(j) + "] at " +
-                    format_vec(g.position_m));
+        problem(
+            key + ".position_m", format_vec(f.position_m),
+            "the fruit overlaps fruits[" + std::to_string(j) + "] at " + format_vec(g.position_m));
       }
     }
   }
@@ -721,7 +761,8 @@ std::vector<SceneProblem> Checker::run() {
   // Task parameters: finite, and the few with a hard range.
   spec_.reward.for_each_field([&](const char* k, const auto& v) {
     if constexpr (std::is_same_v<std::decay_t<decltype(v)>, double>) {
-      if (!std::isfinite(v)) problem(std::string("reward.") + k, format_double(v), "expected a finite number");
+      if (!std::isfinite(v))
+        problem(std::string("reward.") + k, format_double(v), "expected a finite number");
     }
   });
   const GraspParams& g = spec_.grasp;
@@ -742,7 +783,9 @@ std::vector<SceneProblem> Checker::run() {
 
 class Writer {
  public:
-  void line(const std::string& key, const std::string& value) { out_ << key << " = " << value << '\n'; }
+  void line(const std::string& key, const std::string& value) {
+    out_ << key << " = " << value << '\n';
+  }
   void number(const std::string& key, double v) { line(key, format_double(v)); }
   void integer(const std::string& key, int v) { line(key, std::to_string(v)); }
   void boolean(const std::string& key, bool v) { line(key, v ? "true" : "false"); }
@@ -762,10 +805,14 @@ class Writer {
     out_ << "\n[" << section << "]\n";
     p.for_each_field([&](const char* key, const auto& v) {
       using T = std::decay_t<decltype(v)>;
-      if constexpr (std::is_same_v<T, double>) number(key, v);
-      else if constexpr (std::is_same_v<T, int>) integer(key, v);
-      else if constexpr (std::is_same_v<T, bool>) boolean(key, v);
-      else if constexpr (std::is_same_v<T, std::string>) string(key, v);
+      if constexpr (std::is_same_v<T, double>)
+        number(key, v);
+      else if constexpr (std::is_same_v<T, int>)
+        integer(key, v);
+      else if constexpr (std::is_same_v<T, bool>)
+        boolean(key, v);
+      else if constexpr (std::is_same_v<T, std::string>)
+        string(key, v);
     });
   }
   std::string str() const { return out_.str(); }
@@ -838,9 +885,9 @@ ParseOutcome parse_collecting(std::string_view toml_text, const fs::path& file) 
     root = toml::parse(toml_text, label);
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
-    out.problems.push_back({label + ":" + std::to_string(where.line) + ":" +
-                                std::to_string(where.column),
-                            "", "", "TOML syntax: " + std::string(e.description())});
+    out.problems.push_back(
+        {label + ":" + std::to_string(where.line) + ":" + std::to_string(where.column), "", "",
+         "TOML syntax: " + std::string(e.description())});
     return out;
   }
   fs::path base = file.parent_path();
@@ -904,12 +951,15 @@ std::vector<SceneProblem> scene_file_problems(const std::filesystem::path& file)
   return all_problems(outcome);
 }
 
-std::vector<SceneProblem> check_scene(const SceneSpec& spec) { return Checker(spec, nullptr).run(); }
+std::vector<SceneProblem> check_scene(const SceneSpec& spec) {
+  return Checker(spec, nullptr).run();
+}
 
 std::string scene_to_toml(const SceneSpec& spec) {
   Writer w;
-  w.raw("# fragaria scene (format: docs/scene-format.md). Lengths m, angles rad, masses kg,\n"
-        "# quaternions [w, x, y, z], world frame z up.\n");
+  w.raw(
+      "# fragaria scene (format: docs/scene-format.md). Lengths m, angles rad, masses kg,\n"
+      "# quaternions [w, x, y, z], world frame z up.\n");
   w.string("name", spec.name);
   w.raw("\n[physics]\n");
   w.number("timestep_s", spec.physics.timestep_s);

@@ -88,8 +88,8 @@ SceneSpec randomise(const SceneSpec& spec, std::uint64_t seed) {
       const double heading = tilts.between(0.0, 2.0 * std::numbers::pi);
       const double angle = tilts.between(0.0, z.fruit_tilt_rad);
       const Eigen::Vector3d axis(std::cos(heading), std::sin(heading), 0.0);
-      f.orientation = (Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)) * f.orientation)
-                          .normalized();
+      f.orientation =
+          (Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)) * f.orientation).normalized();
     }
   }
   for (LeafSpec& l : out.leaves) l.position_m += leaves.offset(z.leaf_offset_m);

@@ -16,9 +16,10 @@ namespace fragaria::sim {
 
 // A mesh file (STL, OBJ, FBX, glTF...) used instead of procedural geometry.
 struct MeshRef {
-  std::string path;                                   // relative to the scene file
-  Eigen::Vector3d scale = Eigen::Vector3d::Ones();    // per axis, applied first
-  Eigen::Vector3d origin_m = Eigen::Vector3d::Zero(); // offset of the mesh origin in the body frame
+  std::string path;                                 // relative to the scene file
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();  // per axis, applied first
+  Eigen::Vector3d origin_m =
+      Eigen::Vector3d::Zero();  // offset of the mesh origin in the body frame
 };
 
 struct PhysicsSpec {
@@ -28,11 +29,11 @@ struct PhysicsSpec {
 };
 
 struct RobotSpec {
-  std::string urdf = "robots/panda.urdf";             // relative to the scene file
+  std::string urdf = "robots/panda.urdf";  // relative to the scene file
   Eigen::Vector3d base_position_m{0.0, 0.0, 0.2};
   Eigen::Quaterniond base_orientation = Eigen::Quaterniond::Identity();
   std::vector<double> home_joints{0.0, 0.0, 0.0, -2.546, 0.0, 3.0, 0.75};
-  double home_finger_opening_m = 0.04;                // each finger
+  double home_finger_opening_m = 0.04;  // each finger
 };
 
 struct FloorSpec {
@@ -45,12 +46,12 @@ struct FloorSpec {
 // near flank stands just behind the fruit hanging at x = 0.6 (top at z = 0.28).
 struct RidgeSpec {
   bool enabled = true;
-  Eigen::Vector3d center_m{0.78, 0.2, 0.14};          // centre of the prism's bounding box
+  Eigen::Vector3d center_m{0.78, 0.2, 0.14};  // centre of the prism's bounding box
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
-  double length_m = 1.4;                              // along local y
-  double bottom_width_m = 0.30;                       // along local x, at local z = -height/2
-  double top_width_m = 0.16;                          // at local z = +height/2
-  double height_m = 0.28;                             // along local z
+  double length_m = 1.4;         // along local y
+  double bottom_width_m = 0.30;  // along local x, at local z = -height/2
+  double top_width_m = 0.16;     // at local z = +height/2
+  double height_m = 0.28;        // along local z
   std::optional<MeshRef> mesh;
 };
 
@@ -63,13 +64,13 @@ enum class StalkAttachment {
 // A strawberry: a body of revolution about its local z axis, tip at local -z (it hangs tip
 // down with the identity orientation), the stalk leaving its top (calyx) along local +z.
 struct FruitSpec {
-  bool ripe = true;                                   // ripe fruit are the picking targets
-  Eigen::Vector3d position_m{0.6, 0.0, 0.3};          // centre of the fruit body
+  bool ripe = true;                           // ripe fruit are the picking targets
+  Eigen::Vector3d position_m{0.6, 0.0, 0.3};  // centre of the fruit body
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
-  double diameter_m = 0.03;                           // widest, across local z
-  double length_m = 0.04;                             // tip to top, along local z
+  double diameter_m = 0.03;  // widest, across local z
+  double length_m = 0.04;    // tip to top, along local z
   double mass_kg = 0.02;
-  double stalk_length_m = 0.06;                       // from the fruit's top to its attachment
+  double stalk_length_m = 0.06;  // from the fruit's top to its attachment
   double stalk_radius_m = 0.002;
   StalkAttachment stalk_attachment = StalkAttachment::Fixed;
   std::optional<MeshRef> mesh;
@@ -98,17 +99,17 @@ struct LeafSpec {
 
 // What changes at each reset, drawn from the reset's seed.
 struct RandomisationSpec {
-  Eigen::Vector3d fruit_offset_m{0.05, 0.05, 0.05};   // each fruit moves by U[-o, o] per axis
-  double fruit_tilt_rad = 0.0;                        // random tilt of each fruit, up to this
+  Eigen::Vector3d fruit_offset_m{0.05, 0.05, 0.05};  // each fruit moves by U[-o, o] per axis
+  double fruit_tilt_rad = 0.0;                       // random tilt of each fruit, up to this
   Eigen::Vector3d leaf_offset_m{0.0, 0.0, 0.0};
-  double layout_y_min_m = -0.25;                      // layout draw range of the ripe fruit's y
+  double layout_y_min_m = -0.25;  // layout draw range of the ripe fruit's y
   double layout_y_max_m = 0.25;
-  bool redraw_layout_y = false;                       // draw the ripe fruit's y anew at each reset
+  bool redraw_layout_y = false;  // draw the ripe fruit's y anew at each reset
 };
 
 struct SceneSpec {
   std::string name;
-  std::string source_path;                            // the file it was read from, if any
+  std::string source_path;  // the file it was read from, if any
   PhysicsSpec physics;
   RobotSpec robot;
   FloorSpec floor;
@@ -116,8 +117,8 @@ struct SceneSpec {
   std::vector<FruitSpec> fruits;
   std::vector<LeafSpec> leaves;
   RandomisationSpec randomisation;
-  RewardParams reward;                                // [reward]: the task's constants for this scene
-  GraspParams grasp;                                  // [grasp]
+  RewardParams reward;  // [reward]: the task's constants for this scene
+  GraspParams grasp;    // [grasp]
 
   int ripe_count() const {
     int n = 0;

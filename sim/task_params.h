@@ -39,7 +39,8 @@ struct RewardParams {
   // The paper leaves R_i open; the authors' code added 500 x (number picked so far).
   double success_reward = 500.0;
   bool success_reward_grows = true;
-  // Authors' code: once after a pick, -(home_distance_weight * |home end-effector - next target|)^2.
+  // Authors' code: once after a pick, -(home_distance_weight * |home end-effector - next
+  // target|)^2.
   bool home_distance_penalty = false;
   double home_distance_weight = 10.0;
   // Authors' code: touching another ripe fruit takes it away as picked, adding

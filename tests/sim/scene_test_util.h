@@ -44,6 +44,8 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-inline std::filesystem::path source_dir() { return FRAGARIA_SOURCE_DIR; }
+inline std::filesystem::path source_dir() {
+  return FRAGARIA_SOURCE_DIR;
+}
 
 }  // namespace fragaria::sim::testing

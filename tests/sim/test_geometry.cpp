@@ -51,7 +51,9 @@ void expect_bounds(const TriangleMesh& mesh, const Eigen::Vector3d& lo, const Ei
 }
 
 // Area of a regular n-gon inscribed in a circle of radius r: (n/2) r^2 sin(2 pi / n).
-double polygon_area(double r, int n) { return 0.5 * n * r * r * std::sin(2.0 * kPi / n); }
+double polygon_area(double r, int n) {
+  return 0.5 * n * r * r * std::sin(2.0 * kPi / n);
+}
 
 TEST(Geometry, BoxVolumeBoundsAndNormals) {
   const TriangleMesh box = make_box({0.1, 0.2, 0.3});

@@ -115,11 +115,14 @@ TEST(RewardCollision, SumOverDistinctObjects) {
   p.collision_sum_over_objects = true;
   // Two leaves (5 + 5), the same ripe fruit by two links (25 once), the ridge (100),
   // self-collision 3-6 reported from both sides (5 once).
-  const std::vector<Contact> contacts{
-      touch(ContactKind::Leaf, 0),           touch(ContactKind::Leaf, 1),
-      touch(ContactKind::OtherRipeFruit, 2, 7), touch(ContactKind::OtherRipeFruit, 2, 8),
-      touch(ContactKind::Ridge, -1),         touch(ContactKind::SelfCollision, 6, 3),
-      touch(ContactKind::SelfCollision, 3, 6), touch(ContactKind::TargetFruit, 0)};
+  const std::vector<Contact> contacts{touch(ContactKind::Leaf, 0),
+                                      touch(ContactKind::Leaf, 1),
+                                      touch(ContactKind::OtherRipeFruit, 2, 7),
+                                      touch(ContactKind::OtherRipeFruit, 2, 8),
+                                      touch(ContactKind::Ridge, -1),
+                                      touch(ContactKind::SelfCollision, 6, 3),
+                                      touch(ContactKind::SelfCollision, 3, 6),
+                                      touch(ContactKind::TargetFruit, 0)};
   EXPECT_EQ(reward_collision(contacts, 0, p), -140.0);
 }
 

@@ -4,11 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
 #include <sstream>
-#include <sys/wait.h>
 
 #include "sim/scene_random.h"
 #include "tests/sim/scene_test_util.h"
@@ -64,8 +64,7 @@ TEST(SceneFile, ShippedScenesLoadAndPassTheCheck) {
     EXPECT_DOUBLE_EQ(spec.physics.timestep_s, 1.0 / 120.0);
     EXPECT_EQ(spec.physics.substeps_per_action, 4);
     EXPECT_EQ(spec.robot.base_position_m, Eigen::Vector3d(0, 0, 0.2));
-    EXPECT_EQ(spec.robot.home_joints,
-              (std::vector<double>{0.0, 0.0, 0.0, -2.546, 0.0, 3.0, 0.75}));
+    EXPECT_EQ(spec.robot.home_joints, (std::vector<double>{0.0, 0.0, 0.0, -2.546, 0.0, 3.0, 0.75}));
     // The paper's layout: ripe fruit at x = 0.6, z = 0.3, y in [-0.25, 0.25]; unripe ones at
     // (0.6, 0.4, 0.3) and (0.6, 0.0, 0.3).
     for (const auto& f : spec.fruits) {
@@ -129,7 +128,8 @@ TEST(SceneFile, SavedSpecLoadsBackEqual) {
   spec.name = "round \"trip\"\t\\ test";
   spec.physics.timestep_s = 1.0 / 3.0;
   spec.physics.gravity_mps2 = {1e-300, -0.0, -9.80665};
-  spec.robot.base_orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()));
+  spec.robot.base_orientation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()));
   spec.ridge.mesh = MeshRef{"meshes/berry.obj", {0.001, 0.002, 0.003}, {0.1, 0.2, 0.3}};
   spec.fruits[1].mesh = MeshRef{"meshes/berry.obj", {1, 1, 1}, {0, 0, 0}};
   spec.fruits[2].stalk_attachment = StalkAttachment::Pendulum;
@@ -298,8 +298,8 @@ width_m = 0.0
   EXPECT_EQ(problems[0].to_string(), file.string() +
                                          ":3: fruits[0].orientation = [2.0, 0.0, 0.0, 0.0]: "
                                          "expected a unit quaternion [w, x, y, z] (its norm is 2)");
-  EXPECT_TRUE(scene_file_problems(dir.copy(testing::source_dir() / "scenes/eight.toml", "e.toml"))
-                  .empty());
+  EXPECT_TRUE(
+      scene_file_problems(dir.copy(testing::source_dir() / "scenes/eight.toml", "e.toml")).empty());
 }
 
 TEST(SceneFile, SyntaxErrorsNameFileLineAndColumn) {
@@ -481,8 +481,9 @@ TEST(SceneCheck, ProblemsFormatAsFileKeyValueMessage) {
   const SceneProblem p{"a.toml", "fruits[2].position_m", "[1, 2, 3]", "out of reach"};
   EXPECT_EQ(p.to_string(), "a.toml: fruits[2].position_m = [1, 2, 3]: out of reach");
   const SceneFileError e({p, {"a.toml:3:4", "", "", "TOML syntax: x"}});
-  EXPECT_STREQ(e.what(),
-               "a.toml: fruits[2].position_m = [1, 2, 3]: out of reach\na.toml:3:4: TOML syntax: x");
+  EXPECT_STREQ(
+      e.what(),
+      "a.toml: fruits[2].position_m = [1, 2, 3]: out of reach\na.toml:3:4: TOML syntax: x");
 }
 
 // `fragaria scene check` on fixture files of tests/data/scenes (if the executable is built).
@@ -492,8 +493,8 @@ TEST(SceneCheckCommand, ExitCodesAndOutput) {
   TempDir dir;
   const auto run = [&](const std::filesystem::path& file, std::string& out) {
     const auto out_file = dir.path() / "out.txt";
-    const std::string command = binary + " scene check '" + file.string() + "' > '" +
-                                out_file.string() + "' 2>&1";
+    const std::string command =
+        binary + " scene check '" + file.string() + "' > '" + out_file.string() + "' 2>&1";
     const int status = std::system(command.c_str());
     std::ifstream in(out_file);
     std::stringstream text;
@@ -506,8 +507,8 @@ TEST(SceneCheckCommand, ExitCodesAndOutput) {
   EXPECT_EQ(run(four, out), 0) << out;
   EXPECT_NE(out.find("ok: scene \"four\", 4 ripe and 2 unripe fruit, 4 leaves"), std::string::npos)
       << out;
-  const auto bad = dir.copy(testing::source_dir() / "tests/data" / "scenes/bad_values.toml",
-                            "bad_values.toml");
+  const auto bad =
+      dir.copy(testing::source_dir() / "tests/data" / "scenes/bad_values.toml", "bad_values.toml");
   EXPECT_EQ(run(bad, out), 2) << out;
   EXPECT_NE(out.find(bad.string() + ":18: fruits[1].position_m = [0.78, 0.2, 0.14]: the fruit is "
                                     "inside the ridge"),
@@ -517,8 +518,7 @@ TEST(SceneCheckCommand, ExitCodesAndOutput) {
             std::string::npos)
       << out;
   EXPECT_NE(out.find("3 problems"), std::string::npos) << out;
-  const auto unknown = dir.copy(testing::source_dir() / "tests/data" /
-                                    "scenes/unknown_key.toml",
+  const auto unknown = dir.copy(testing::source_dir() / "tests/data" / "scenes/unknown_key.toml",
                                 "unknown_key.toml");
   EXPECT_EQ(run(unknown, out), 2) << out;
   EXPECT_NE(out.find("fruits[0].colour = \"red\": unknown key"), std::string::npos) << out;
