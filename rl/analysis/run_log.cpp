@@ -1,0 +1,171 @@
+#include "rl/analysis/run_log.h"
+
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "rl/analysis/csv_table.h"
+
+namespace fragaria::rl {
+namespace {
+
+const std::vector<double>& column_of(const RunLog& log, Metric metric) {
+  switch (metric) {
+    case Metric::FS:
+      return log.first_success;
+    case Metric::TO:
+      return log.timeout;
+    case Metric::AE:
+      return log.angle_error;
+    case Metric::AR:
+      return log.reward;
+    case Metric::PS:
+      return log.success_rate;
+  }
+  throw std::logic_error("unknown metric");
+}
+
+void require_epochs(const RunLog& log) {
+  if (log.epochs() < kMetricEpochs) {
+    throw std::invalid_argument(log.file.string() + ": " + std::to_string(log.epochs()) +
+                                " epochs, at least " + std::to_string(kMetricEpochs) +
+                                " are needed (the metrics use the last " +
+                                std::to_string(kMetricEpochs) + ")");
+  }
+}
+
+}  // namespace
+
+std::string_view metric_name(Metric metric) {
+  switch (metric) {
+    case Metric::FS:
+      return "FS";
+    case Metric::TO:
+      return "TO";
+    case Metric::AE:
+      return "AE";
+    case Metric::AR:
+      return "AR";
+    case Metric::PS:
+      return "PS";
+  }
+  return "?";
+}
+
+std::string_view metric_description(Metric metric) {
+  switch (metric) {
+    case Metric::FS:
+      return "steps to the first successful episode";
+    case Metric::TO:
+      return "truncated episodes (cumulative)";
+    case Metric::AE:
+      return "mean angle error of the picks (rad)";
+    case Metric::AR:
+      return "mean epoch reward, last 10 epochs";
+    case Metric::PS:
+      return "picking success rate, last 10 epochs";
+  }
+  return "?";
+}
+
+double RunMetrics::value(Metric metric) const {
+  switch (metric) {
+    case Metric::FS:
+      return first_success_steps;
+    case Metric::TO:
+      return timeouts;
+    case Metric::AE:
+      return angle_error_rad;
+    case Metric::AR:
+      return average_reward;
+    case Metric::PS:
+      return picking_success;
+  }
+  throw std::logic_error("unknown metric");
+}
+
+RunLog read_run(const std::filesystem::path& dir) {
+  std::filesystem::path file;
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(dir, ec)) {
+    file = dir;
+  } else if (std::filesystem::is_directory(dir, ec)) {
+    if (std::filesystem::exists(dir / "epochs.csv", ec)) {
+      file = dir / "epochs.csv";
+    } else if (std::filesystem::exists(dir / "epoch_stats.csv", ec)) {
+      file = dir / "epoch_stats.csv";
+    } else {
+      throw std::invalid_argument(dir.string() +
+                                  ": not a run directory (no epochs.csv or epoch_stats.csv)");
+    }
+  } else {
+    throw std::invalid_argument(dir.string() + ": no such run directory");
+  }
+
+  const CsvTable table = read_csv(file);
+  RunLog log;
+  log.file = file;
+  // Check every column exists before reading cells so that a wrong format is
+  // reported as such rather than as the first bad cell.
+  for (const char* name : {"epoch", "success_count", "reset_count", "success_rate", "reward",
+                           "first_success", "angle_error"}) {
+    if (!table.has(name)) {
+      throw std::invalid_argument(file.string() + ":1: missing column '" + name + "'");
+    }
+  }
+  if (!table.has("collision", {"collsion"})) {
+    throw std::invalid_argument(file.string() + ":1: missing column 'collision' (or 'collsion')");
+  }
+  if (!table.has("timeout", {"outtime"})) {
+    throw std::invalid_argument(file.string() + ":1: missing column 'timeout' (or 'outtime')");
+  }
+  log.epoch_steps = table.numbers("epoch");
+  log.success_count = table.numbers("success_count");
+  log.reset_count = table.numbers("reset_count");
+  log.success_rate = table.numbers("success_rate");
+  log.reward = table.numbers("reward");
+  log.collision = table.numbers("collision", {"collsion"});
+  log.timeout = table.numbers("timeout", {"outtime"});
+  log.first_success = table.numbers("first_success");
+  log.angle_error = table.numbers("angle_error");
+  require_epochs(log);
+  return log;
+}
+
+RunMetrics run_metrics(const RunLog& log) {
+  require_epochs(log);
+  const auto last_mean = [&](const std::vector<double>& v) {
+    return std::accumulate(v.end() - kMetricEpochs, v.end(), 0.0) /
+           static_cast<double>(kMetricEpochs);
+  };
+  RunMetrics m;
+  m.average_reward = last_mean(log.reward);
+  m.picking_success = last_mean(log.success_rate);
+  m.angle_error_rad = log.angle_error.back();
+  m.first_success_steps = log.first_success.back();
+  m.timeouts = log.timeout.back();
+  return m;
+}
+
+std::vector<double> last_epochs(const RunLog& log, Metric metric) {
+  require_epochs(log);
+  const auto& v = column_of(log, metric);
+  if (v.size() != log.epochs()) {
+    throw std::invalid_argument(log.file.string() + ": column '" +
+                                std::string(metric_name(metric)) +
+                                "' has a different length than 'epoch'");
+  }
+  return {v.end() - kMetricEpochs, v.end()};
+}
+
+std::vector<double> pooled_last_epochs(const std::vector<RunLog>& runs, Metric metric) {
+  std::vector<double> pooled;
+  pooled.reserve(runs.size() * kMetricEpochs);
+  for (const auto& run : runs) {
+    const auto part = last_epochs(run, metric);
+    pooled.insert(pooled.end(), part.begin(), part.end());
+  }
+  return pooled;
+}
+
+}  // namespace fragaria::rl
