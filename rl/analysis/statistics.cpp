@@ -288,9 +288,45 @@ TestResult one_way_anova(Samples groups) {
 
 namespace {
 
-using Kronrod = boost::math::quadrature::gauss_kronrod<double, 21>;
-constexpr double kQuadratureTolerance = 1e-12;
-constexpr unsigned kQuadratureDepth = 12;
+using Kronrod = boost::math::quadrature::gauss_kronrod<double, 15>;
+
+// Adaptive Gauss-Kronrod with an absolute tolerance: Boost's own driver only
+// knows a relative one, which never settles on pieces where the integrand is
+// zero or tiny compared with the whole integral.
+template <class F>
+double adaptive_piece(const F& f, double a, double b, double abs_tol, int depth) {
+  double error = 0;
+  const double r = Kronrod::integrate(f, a, b, 0, 0.0, &error);
+  if (error <= abs_tol || depth == 0) return r;
+  const double mid = 0.5 * (a + b);
+  return adaptive_piece(f, a, mid, 0.5 * abs_tol, depth - 1) +
+         adaptive_piece(f, mid, b, 0.5 * abs_tol, depth - 1);
+}
+
+// The integral over consecutive pieces [cuts[i], cuts[i+1]] to a relative
+// accuracy `rel_tol` of the whole, judged from a first coarse pass.
+// Depth is capped: noise in an integrand that is itself a quadrature must not
+// drive the bisection on forever.
+template <class F>
+double integrate_pieces(const F& f, const std::vector<double>& cuts, double rel_tol,
+                        int max_depth) {
+  double coarse = 0;
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+    coarse += std::abs(Kronrod::integrate(f, cuts[i], cuts[i + 1], 0, 0.0));
+  }
+  if (coarse == 0) return 0;
+  const double abs_tol = rel_tol * coarse / static_cast<double>(cuts.size());
+  double total = 0;
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+    total += adaptive_piece(f, cuts[i], cuts[i + 1], abs_tol, max_depth);
+  }
+  return total;
+}
+
+// The inner integral (over z) is done more tightly than the outer one (over
+// s) so that the outer error estimate is not dominated by inner noise.
+constexpr double kInnerTolerance = 1e-13;
+constexpr double kOuterTolerance = 1e-10;
 
 // P(range of k standard normals > w) when `upper`, else P(range <= w):
 //   P(R <= w) = k \int phi(z) (Phi(z) - Phi(z - w))^(k-1) dz.
@@ -320,12 +356,7 @@ double range_probability(double w, int k, bool upper) {
   std::vector<double> cuts = {-12.0, 0.0, 0.5 * w, w, std::max(12.0, 0.5 * w + 12.0)};
   std::sort(cuts.begin(), cuts.end());
   cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
-  double total = 0;
-  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
-    total +=
-        Kronrod::integrate(integrand, cuts[i], cuts[i + 1], kQuadratureDepth, kQuadratureTolerance);
-  }
-  return total;
+  return integrate_pieces(integrand, cuts, kInnerTolerance, 12);
 }
 
 double studentized_range(double q, int k, double df, bool upper) {
@@ -354,14 +385,9 @@ double studentized_range(double q, int k, double df, bool upper) {
   for (double p : {1e-3, 1e-8, 1e-20}) {
     cuts.push_back(std::sqrt(boost::math::quantile(boost::math::complement(chi2, p)) / df));
   }
-  double total = 0;
-  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
-    if (cuts[i + 1] > cuts[i]) {
-      total += Kronrod::integrate(integrand, cuts[i], cuts[i + 1], kQuadratureDepth,
-                                  kQuadratureTolerance);
-    }
-  }
-  return std::clamp(total, 0.0, 1.0);
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+  return std::clamp(integrate_pieces(integrand, cuts, kOuterTolerance, 8), 0.0, 1.0);
 }
 
 }  // namespace
