@@ -1,3 +1,3 @@
-add_executable(fragaria main.cpp)
+add_executable(fragaria main.cpp cmd_report.cpp)
 target_include_directories(fragaria PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(fragaria PRIVATE CLI11::CLI11 fragaria_options)
+target_link_libraries(fragaria PRIVATE CLI11::CLI11 fragaria_rl fragaria_options)

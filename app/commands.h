@@ -14,4 +14,7 @@ namespace fragaria::app {
 
 using Runner = std::function<int()>;
 
+// fragaria report: Tables 1 to 3 from groups of run directories (app/cmd_report.cpp).
+void add_report_command(CLI::App& cli, Runner& run);
+
 }  // namespace fragaria::app

@@ -1,0 +1,140 @@
+// fragaria report: the paper's Tables 1 to 3 from groups of run directories.
+#include <glob.h>
+#include <unistd.h>
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#include "rl/analysis/report.h"
+
+namespace fragaria::app {
+namespace {
+
+struct ReportArgs {
+  std::vector<std::string> groups;  // NAME=GLOB
+  std::string baseline;
+  bool all_pairs = false;
+  bool transfer = false;
+  std::string format = "md";
+  std::string out;
+};
+
+// Every path matching `pattern`, sorted; a pattern without wildcards names
+// itself. Throws when nothing matches.
+std::vector<std::filesystem::path> expand(const std::string& group, const std::string& pattern) {
+  glob_t matches{};
+  const int rc = ::glob(pattern.c_str(), GLOB_NOCHECK | GLOB_TILDE, nullptr, &matches);
+  std::vector<std::filesystem::path> paths;
+  if (rc == 0) {
+    for (std::size_t i = 0; i < matches.gl_pathc; ++i) paths.emplace_back(matches.gl_pathv[i]);
+  }
+  globfree(&matches);
+  // GLOB_NOCHECK returns the pattern itself when nothing matched.
+  std::vector<std::filesystem::path> existing;
+  for (auto& p : paths) {
+    if (std::filesystem::exists(p)) existing.push_back(std::move(p));
+  }
+  if (existing.empty()) {
+    throw std::invalid_argument("--group " + group + ": '" + pattern +
+                                "' matches no run directory (an empty group)");
+  }
+  return existing;
+}
+
+// Write to a temporary name in the same folder, flush, then rename, so that a
+// reader never sees half a report.
+void write_atomically(const std::filesystem::path& path, const std::string& text) {
+  const auto tmp = path.string() + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(tmp + ": cannot open for writing");
+    out << text;
+    out.flush();
+    if (!out) {
+      std::filesystem::remove(tmp);
+      throw std::runtime_error(tmp + ": write failed");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp);
+    throw std::runtime_error(path.string() + ": cannot rename into place: " + ec.message());
+  }
+}
+
+int run_report(const ReportArgs& args) {
+  const auto format = rl::parse_report_format(args.format);
+  // Groups in command-line order; the same name given twice adds patterns.
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<std::filesystem::path>> paths;
+  for (const auto& spec : args.groups) {
+    const auto eq = spec.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size()) {
+      throw std::invalid_argument("--group '" + spec + "': expected NAME=GLOB");
+    }
+    const std::string name = spec.substr(0, eq);
+    if (!paths.count(name)) order.push_back(name);
+    for (auto& p : expand(name, spec.substr(eq + 1))) paths[name].push_back(std::move(p));
+  }
+  std::vector<rl::RunGroup> groups;
+  for (const auto& name : order) {
+    rl::RunGroup g;
+    g.name = name;
+    std::set<std::filesystem::path> seen;
+    for (const auto& p : paths[name]) {
+      if (seen.insert(std::filesystem::weakly_canonical(p)).second)
+        g.runs.push_back(rl::read_run(p));
+    }
+    groups.push_back(std::move(g));
+  }
+  rl::ReportOptions options;
+  options.baseline = args.baseline;
+  options.all_pairs = args.all_pairs;
+  options.transfer = args.transfer;
+  const std::string text = rl::format_report(rl::make_report(groups, options), format);
+  if (args.out.empty()) {
+    std::cout << text << std::flush;
+  } else {
+    write_atomically(args.out, text);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_report_command(CLI::App& cli, Runner& run) {
+  auto args = std::make_shared<ReportArgs>();
+  auto* cmd = cli.add_subcommand(
+      "report",
+      "The paper's tables from run directories: Table 1 (mean +- standard error per group), "
+      "Table 2 (each group against the baseline: relative improvement, p-value, Cohen's d, the "
+      "test chosen by the omnibus protocol), or Table 3 with --transfer. A run directory holds "
+      "epochs.csv or the authors' epoch_stats.csv. See docs/statistics.md.");
+  cmd->add_option("--group", args->groups,
+                  "NAME=GLOB: a group of run directories (quote the glob; repeatable, the same "
+                  "NAME again adds more runs)")
+      ->required();
+  cmd->add_option("--baseline", args->baseline, "the group every other group is compared with")
+      ->required();
+  cmd->add_flag("--all-pairs", args->all_pairs, "also compare every pair of the other groups");
+  cmd->add_flag("--transfer", args->transfer,
+                "title the output as the paper's Table 3 (a transfer comparison)");
+  cmd->add_option("--format", args->format, "md, csv, json or latex")
+      ->check(CLI::IsMember({"md", "csv", "json", "latex"}))
+      ->capture_default_str();
+  cmd->add_option("--out", args->out, "write to FILE (atomically) instead of standard output");
+  cmd->callback([args, &run] { run = [args] { return run_report(*args); }; });
+}
+
+}  // namespace fragaria::app
