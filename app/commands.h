@@ -16,5 +16,7 @@ using Runner = std::function<int()>;
 
 // fragaria scene check FILE (app/cmd_scene.cpp)
 void add_scene_command(CLI::App& cli, Runner& run);
+// fragaria report: Tables 1 to 3 from groups of run directories (app/cmd_report.cpp).
+void add_report_command(CLI::App& cli, Runner& run);
 
 }  // namespace fragaria::app
