@@ -1,0 +1,103 @@
+// The learner interface: TQC (with GFWN and Dynamic L2), SAC and DDPG behind one type.
+//
+// Usage by a trainer (stable-baselines3's loop):
+//   auto agent = make_agent("drfw-tqc", obs_dim, act_dim, low, high, config, seed);
+//   ReplayBuffer buffer(config.common.buffer_size, obs_dim, act_dim, seed + 1);
+//   for step t = 1, 2, ...:
+//     if t <= learning_starts: agent->random_action(a) else agent->act(obs, a, false);
+//     env step; buffer.add(obs, a, r, next_obs, terminated); if episode ended: on_episode_end()
+//     if t > learning_starts and t % train_freq == 0: gradient_steps x agent->update(buffer, t)
+// Actions are in the environment's box [low, high]; internally the networks see actions
+// normalised to [-1, 1].
+#pragma once
+
+#include "rl/agents/config.h"
+#include "rl/agents/replay_buffer.h"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <iosfwd>
+#include <memory>
+#include <span>
+#include <string_view>
+
+namespace fragaria::rl::agents {
+
+/// What one gradient step did. Values that do not apply to an algorithm are 0 (alpha for
+/// DDPG, dl2_term and lambda without DL2). `finite` is false when a loss or a parameter
+/// became NaN or infinite; the update itself never throws.
+struct UpdateStats {
+  double critic_loss = 0;  // quantile Huber (TQC) or MSE (SAC, DDPG), without the DL2 term
+  double actor_loss = 0;
+  double alpha = 0;       // entropy coefficient used in this update
+  double alpha_loss = 0;
+  double dl2_term = 0;    // pairwise quantile spread (Eq. 16) before weighting
+  double lambda = 0;      // DL2 weight at this step (Eq. 17)
+  bool finite = true;
+};
+
+class Agent {
+ public:
+  virtual ~Agent() = default;
+
+  virtual std::string_view variant() const = 0;
+  virtual int obs_dim() const = 0;
+  virtual int act_dim() const = 0;
+  virtual const AgentConfig& config() const = 0;
+
+  /// One observation -> one action in [low, high]. Exploration (sampling, DDPG's noise) uses
+  /// the agent's own seeded generator; deterministic gives the mean action (no noise).
+  /// Does not allocate.
+  virtual void act(std::span<const float> obs, std::span<float> action, bool deterministic) = 0;
+  /// Uniform action in [low, high] from the exploration generator (before learning_starts).
+  virtual void random_action(std::span<float> action) = 0;
+  /// Resets per-episode exploration state (the Ornstein-Uhlenbeck noise).
+  virtual void on_episode_end() {}
+
+  /// One gradient step on a minibatch sampled from `buffer` (which must hold at least one
+  /// transition). env_step is the number of environment steps so far (DL2's t).
+  virtual UpdateStats update(const ReplayBuffer& buffer, std::int64_t env_step) = 0;
+  /// Gradient steps done so far.
+  virtual std::int64_t update_count() const = 0;
+  virtual bool parameters_finite() const = 0;
+
+  /// Networks, target networks, optimiser states, entropy coefficient, every generator and
+  /// counter, and the live settings (learning rate, K, DL2 schedule). load throws
+  /// std::invalid_argument (naming the record) for another variant, other shapes or a
+  /// damaged stream; after a successful load the agent continues bit-identically.
+  virtual void save(std::ostream& out) const = 0;
+  virtual void load(std::istream& in) = 0;
+  /// Transfer strategy: copies actor, critics, target networks and the entropy coefficient
+  /// from an agent of the same variant and shapes (optimiser states and generators are
+  /// kept). Throws std::invalid_argument otherwise.
+  virtual void load_networks_from(const Agent& other) = 0;
+
+  /// Live changes, applied between updates.
+  virtual void set_learning_rate(double learning_rate) = 0;
+  /// Rebuilds the actor's GFWN with K groups (norm_groups follows K unless it was set apart
+  /// and still divides 256/K), keeping every other weight and optimiser state. Throws
+  /// std::invalid_argument unless K > 0 divides hidden_units. Without GFWN only the setting
+  /// is stored.
+  virtual void set_gfwn_groups(int groups) = 0;
+  virtual void set_dl2_schedule(double lambda0, double horizon_steps) = 0;
+  /// Entropy coefficient now (0 for DDPG).
+  virtual double alpha() const = 0;
+
+  /// Multiply-adds of one update at the configured batch size (for the GFLOP/s figures).
+  virtual std::int64_t macs_per_update() const = 0;
+};
+
+/// Builds a variant (tqc, tqc+dl2, tqc+gfwn, drfw-tqc, sac, ddpg). The variant's own flags
+/// (gfwn.enabled, dl2.enabled) are applied on top of `config`. Throws std::invalid_argument
+/// for an unknown variant (listing the valid names) or invalid settings.
+std::unique_ptr<Agent> make_agent(std::string_view variant, int obs_dim, int act_dim,
+                                  const Eigen::VectorXf& action_low,
+                                  const Eigen::VectorXf& action_high, const AgentConfig& config,
+                                  std::uint64_t seed);
+
+/// Threads used by the network products (Eigen with OpenMP): 1 or 2 on this machine.
+void set_num_threads(int threads);
+int num_threads();
+
+}  // namespace fragaria::rl::agents

@@ -1,0 +1,181 @@
+// Network layers with hand-written forward and backward passes.
+//
+// Every activation is batch-major: a matrix with one row per sample and one column per
+// feature (column-major storage, so a feature column of the batch is contiguous). Weights
+// follow PyTorch's layout, W is (out x in), so y = x W^T + b.
+//
+// The layers are templates over the scalar so that the tests can check every backward pass
+// against central finite differences in double precision; the agents use float. Both are
+// instantiated in layers.cpp.
+//
+// Workspaces: each layer keeps the buffers its backward pass needs and resizes them only when
+// the batch size changes, so repeated forward/backward calls at one batch size do not allocate.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace fragaria::rl::nn {
+
+template <class Scalar>
+using MatrixT = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+using Matrix = MatrixT<float>;
+using MatrixD = MatrixT<double>;
+
+/// A trainable tensor and its gradient, as seen by optimisers, Polyak averaging and the
+/// binary format. `name` is unique within one network ("l0.weight", "gfwn.gamma", ...).
+template <class Scalar>
+struct ParamViewT {
+  std::string name;
+  MatrixT<Scalar>* value = nullptr;
+  MatrixT<Scalar>* grad = nullptr;
+};
+using ParamView = ParamViewT<float>;
+
+/// Fully connected layer y = x W^T + b with PyTorch's default initialisation: weights and
+/// biases uniform in +-1/sqrt(fan_in).
+template <class Scalar>
+class LinearT {
+ public:
+  LinearT() = default;
+  LinearT(int in_features, int out_features, std::mt19937_64& rng);
+
+  int in_features() const { return static_cast<int>(weight.cols()); }
+  int out_features() const { return static_cast<int>(weight.rows()); }
+
+  /// y (batch x out) = x (batch x in) W^T + b.
+  void forward(const MatrixT<Scalar>& x, MatrixT<Scalar>& y) const;
+  /// Given dL/dy, writes dL/dW, dL/db into the gradients (overwriting them) when
+  /// `param_grads`, and dL/dx into *dx when dx is not null.
+  void backward(const MatrixT<Scalar>& x, const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx,
+                bool param_grads);
+  void collect(const std::string& prefix, std::vector<ParamViewT<Scalar>>& out);
+
+  MatrixT<Scalar> weight, bias;            // (out x in), (1 x out)
+  MatrixT<Scalar> grad_weight, grad_bias;  // same shapes
+};
+
+/// In-place ReLU and its backward (dy masked where the forward output was not positive).
+template <class Scalar>
+void relu_inplace(MatrixT<Scalar>& x);
+template <class Scalar>
+void relu_backward_inplace(const MatrixT<Scalar>& relu_output, MatrixT<Scalar>& grad);
+
+/// Row-wise softmax over columns (each row sums to one), numerically stabilised.
+template <class Scalar>
+void softmax_rows(const MatrixT<Scalar>& z, MatrixT<Scalar>& a);
+/// dL/dz from dL/da for a = softmax_rows(z): dz = a * (da - sum(da * a)).
+template <class Scalar>
+void softmax_rows_backward(const MatrixT<Scalar>& a, const MatrixT<Scalar>& da,
+                           MatrixT<Scalar>& dz);
+
+/// PyTorch's GroupNorm on (batch x channels): per sample, the channels are cut into `groups`
+/// contiguous groups, each normalised by its own mean and biased variance (eps 1e-5), then an
+/// affine per channel (gamma starts at 1, beta at 0).
+template <class Scalar>
+class GroupNormT {
+ public:
+  GroupNormT() = default;
+  GroupNormT(int channels, int groups);
+
+  int channels() const { return static_cast<int>(gamma.cols()); }
+  int groups() const { return groups_; }
+
+  /// x, y: (batch x channels); y may not alias x.
+  void forward(const MatrixT<Scalar>& x, MatrixT<Scalar>& y);
+  /// Uses the statistics of the last forward; overwrites the parameter gradients when
+  /// `param_grads`, writes dL/dx into *dx if not null.
+  void backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, bool param_grads);
+  void collect(const std::string& prefix, std::vector<ParamViewT<Scalar>>& out);
+
+  MatrixT<Scalar> gamma, beta;            // (1 x channels)
+  MatrixT<Scalar> grad_gamma, grad_beta;  // (1 x channels)
+  Scalar eps = Scalar(1e-5);
+
+  // Saved by forward for backward: normalised values and 1/sigma per (sample, group).
+  MatrixT<Scalar> normalised, inv_std;
+  MatrixT<Scalar> d_normalised;
+
+ private:
+  int groups_ = 1;
+};
+
+/// Group-wise feature weighting (the paper's Section 2.4.2, Fig. 4, as the authors ran it):
+/// the `features` inputs are cut into K groups of c = features/K channels. Each group x_k is
+/// normalised by one GroupNorm(norm_groups, c) shared by all groups (n_k), two Linear(c -> c)
+/// branches shared by all groups are softmaxed over the group's channels (w1_k, w2_k), and the
+/// group's output is gamma * (w1_k * n_k + w2_k * n_k) with one learnable scalar gamma
+/// (starting at 1). The groups are concatenated again. norm_groups = K reproduces the paper
+/// (statistics over c/K channels; at K = 16 that is one channel and the output collapses to 0).
+template <class Scalar>
+class GfwnT {
+ public:
+  GfwnT() = default;
+  /// Throws std::invalid_argument unless groups divides features and norm_groups divides
+  /// features/groups.
+  GfwnT(int features, int groups, int norm_groups, std::mt19937_64& rng);
+
+  int features() const { return features_; }
+  int groups() const { return groups_; }
+  int norm_groups() const { return norm_.groups(); }
+
+  void forward(const MatrixT<Scalar>& x, MatrixT<Scalar>& y);
+  /// Overwrites the parameter gradients when `param_grads`; writes dL/dx into *dx if not null.
+  void backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, bool param_grads);
+  void collect(const std::string& prefix, std::vector<ParamViewT<Scalar>>& out);
+
+  MatrixT<Scalar> gamma, grad_gamma;  // (1 x 1), the learnable scale
+
+ private:
+  int features_ = 0, groups_ = 1;
+  GroupNormT<Scalar> norm_;
+  LinearT<Scalar> branch1_, branch2_;
+  // The groups are stacked into one (K*batch x c) matrix, rows k*batch..k*batch+batch-1
+  // holding group k, so that the shared layers run as one product each.
+  MatrixT<Scalar> stacked_, n_, z1_, a1_, z2_, a2_, sum_a_;
+  MatrixT<Scalar> d_stacked_, d_n_, d_a_, d_z_, d_n_branch_, d_x_stacked_;
+};
+
+/// A stack of Linear layers with ReLU between them, optionally also after the last one.
+/// forward keeps a pointer to its input and the activations until backward; the input must
+/// stay alive and unchanged in between.
+template <class Scalar>
+class MlpT {
+ public:
+  MlpT() = default;
+  /// sizes = {in, h1, ..., out}; with one entry the network is the identity.
+  MlpT(const std::vector<int>& sizes, bool relu_on_output, std::mt19937_64& rng);
+
+  int in_features() const { return in_features_; }
+  int out_features() const;
+  bool empty() const { return layers_.empty(); }
+
+  const MatrixT<Scalar>& forward(const MatrixT<Scalar>& x);
+  /// dL/d(output) -> parameter gradients (overwritten) when `param_grads`, dL/dx into *dx.
+  void backward(const MatrixT<Scalar>& dout, MatrixT<Scalar>* dx, bool param_grads);
+  void collect(const std::string& prefix, std::vector<ParamViewT<Scalar>>& out);
+  /// Multiply-adds of one forward pass per sample (a backward with parameter gradients costs
+  /// twice that, without them once).
+  std::int64_t macs_per_sample() const;
+
+  std::vector<LinearT<Scalar>>& layers() { return layers_; }
+
+ private:
+  int in_features_ = 0;
+  bool relu_on_output_ = false;
+  std::vector<LinearT<Scalar>> layers_;
+  std::vector<MatrixT<Scalar>> outputs_;  // output of each layer (after its ReLU)
+  MatrixT<Scalar> grad_a_, grad_b_;
+  const MatrixT<Scalar>* input_ = nullptr;
+};
+
+using Linear = LinearT<float>;
+using GroupNorm = GroupNormT<float>;
+using Gfwn = GfwnT<float>;
+using Mlp = MlpT<float>;
+
+}  // namespace fragaria::rl::nn

@@ -1,0 +1,57 @@
+// Adam with PyTorch's semantics and Polyak averaging of target networks.
+#pragma once
+
+#include "rl/nn/layers.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace fragaria::rl::nn {
+
+class BinaryWriter;
+class BinaryReader;
+
+/// torch.optim.Adam (no weight decay, no amsgrad): per parameter
+///   m = b1 m + (1 - b1) g,  v = b2 v + (1 - b2) g^2,  t += 1,
+///   p -= lr / (1 - b1^t) * m / (sqrt(v) / sqrt(1 - b2^t) + eps).
+/// Each parameter has its own step count, as in PyTorch, so a parameter that joins later
+/// (a rebuilt GFWN) starts its bias correction from zero.
+class Adam {
+ public:
+  Adam() = default;
+  explicit Adam(double learning_rate, double beta1 = 0.9, double beta2 = 0.999,
+                double eps = 1e-8);
+
+  /// Binds the parameters to optimise. State (moments, step) of a parameter already bound
+  /// (same value pointer) is kept; new parameters start with zero state.
+  void bind(const std::vector<ParamView>& params);
+  /// One step using the gradients currently stored in the bound parameters.
+  void step();
+
+  double learning_rate() const { return learning_rate_; }
+  void set_learning_rate(double lr) { learning_rate_ = lr; }
+  const std::vector<ParamView>& params() const { return params_; }
+
+  /// Moments and step counts (named after the parameters; shapes checked on load).
+  void save(BinaryWriter& out, const std::string& prefix) const;
+  void load(BinaryReader& in, const std::string& prefix);
+
+ private:
+  struct State {
+    Matrix m, v;
+    std::int64_t step = 0;
+  };
+  double learning_rate_ = 3e-4, beta1_ = 0.9, beta2_ = 0.999, eps_ = 1e-8;
+  std::vector<ParamView> params_;
+  std::vector<State> state_;
+};
+
+/// target = (1 - tau) target + tau source, parameter by parameter (shapes must match).
+void polyak_update(const std::vector<ParamView>& source, const std::vector<ParamView>& target,
+                   double tau);
+/// target = source, parameter by parameter.
+void copy_parameters(const std::vector<ParamView>& source, const std::vector<ParamView>& target);
+/// True when no parameter holds a NaN or infinity.
+bool all_finite(const std::vector<ParamView>& params);
+
+}  // namespace fragaria::rl::nn
