@@ -5,11 +5,15 @@
 #include "rl/nn/layers.h"
 
 #include <cstdint>
+#include <type_traits>
 
 namespace fragaria::rl::agents {
 
 template <class Scalar>
 using MatrixT = nn::MatrixT<Scalar>;
+/// Gradient outputs do not take part in deducing Scalar (so nullptr can be passed).
+template <class Scalar>
+using GradPtr = std::type_identity_t<MatrixT<Scalar>>*;
 
 /// Quantile Huber loss of one critic (Eqs. 13 to 15) as sb3-contrib computes it: the mean
 /// over batch b, quantile m and target atom i of
@@ -18,17 +22,17 @@ using MatrixT = nn::MatrixT<Scalar>;
 /// grad_scale) when grad is not null. The total TQC critic loss is the mean over critics.
 template <class Scalar>
 double quantile_huber_loss(const MatrixT<Scalar>& current, const MatrixT<Scalar>& target,
-                           double kappa, MatrixT<Scalar>* grad, double grad_scale = 1.0);
+                           double kappa, GradPtr<Scalar> grad, double grad_scale = 1.0);
 
 /// Dynamic L2 spread of one critic's quantiles (Eq. 16): the mean over the batch of
 ///   2 / (M (M - 1)) sum_{i<j} (theta_i - theta_j)^2,
 /// computed in O(M) with sum_{i<j} (x_i - x_j)^2 = M sum x^2 - (sum x)^2. Adds
 /// grad_scale * dTerm/dcurrent to *grad when grad is not null.
 template <class Scalar>
-double dl2_spread(const MatrixT<Scalar>& current, MatrixT<Scalar>* grad, double grad_scale = 1.0);
+double dl2_spread(const MatrixT<Scalar>& current, GradPtr<Scalar> grad, double grad_scale = 1.0);
 /// The same by the loop over pairs, O(M^2): the reference for the test.
 template <class Scalar>
-double dl2_spread_pairwise(const MatrixT<Scalar>& current, MatrixT<Scalar>* grad,
+double dl2_spread_pairwise(const MatrixT<Scalar>& current, GradPtr<Scalar> grad,
                            double grad_scale = 1.0);
 
 /// Eq. 17: lambda(t) = max(0, lambda0 (1 - t / T)).

@@ -1,0 +1,343 @@
+// The shared part of TQC and SAC (see soft_agent.h).
+#include "rl/agents/soft_agent.h"
+
+#include "rl/agents/losses.h"
+#include "rl/nn/serialize.h"
+
+#include <cmath>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+
+namespace fragaria::rl::agents {
+
+namespace {
+
+// SplitMix64: derives independent generator seeds from the one agent seed.
+std::uint64_t split_seed(std::uint64_t seed, std::uint64_t stream) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+template <class M>
+void ensure_shape(M& m, Eigen::Index rows, Eigen::Index cols) {
+  if (m.rows() != rows || m.cols() != cols) m.resize(rows, cols);
+}
+
+}  // namespace
+
+void fill_standard_normal(Matrix& m, std::mt19937_64& rng) {
+  constexpr double kTwoPi = 6.283185307179586476925;
+  constexpr double kScale = 1.0 / 9007199254740992.0;  // 2^-53
+  float* data = m.data();
+  const Eigen::Index n = m.size();
+  for (Eigen::Index i = 0; i < n; i += 2) {
+    const double u1 = (static_cast<double>(rng() >> 11) + 1.0) * kScale;  // (0, 1]
+    const double u2 = static_cast<double>(rng() >> 11) * kScale;          // [0, 1)
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    data[i] = static_cast<float>(r * std::cos(kTwoPi * u2));
+    if (i + 1 < n) data[i + 1] = static_cast<float>(r * std::sin(kTwoPi * u2));
+  }
+}
+
+ActionBox::ActionBox(const Eigen::VectorXf& low_, const Eigen::VectorXf& high_)
+    : low(low_), high(high_), center((high_ + low_) / 2), half_range((high_ - low_) / 2) {}
+
+void ActionBox::normalise(const Matrix& env_actions, Matrix& out) const {
+  ensure_shape(out, env_actions.rows(), env_actions.cols());
+  for (Eigen::Index j = 0; j < env_actions.cols(); ++j)
+    out.col(j) = (env_actions.col(j).array() - center(j)) / half_range(j);
+}
+
+void ActionBox::to_env(const float* normalised, float* env, int dims) const {
+  for (int j = 0; j < dims; ++j) {
+    const float a = std::clamp(normalised[j], -1.0f, 1.0f);
+    env[j] = center(j) + a * half_range(j);
+  }
+}
+
+SoftAgentBase::SoftAgentBase(std::string variant, int obs_dim, int act_dim, const ActionBox& box,
+                             const AgentConfig& config, std::uint64_t seed,
+                             bool auto_target_entropy, double target_entropy,
+                             double initial_alpha)
+    : variant_(std::move(variant)),
+      obs_dim_(obs_dim),
+      act_dim_(act_dim),
+      box_(box),
+      config_(config),
+      init_rng_(split_seed(seed, 0)),
+      explore_rng_(split_seed(seed, 1)),
+      update_rng_(split_seed(seed, 2)),
+      actor_(obs_dim, act_dim, config.common, config.gfwn, init_rng_),
+      policy_(actor_),
+      actor_opt_(config.common.learning_rate),
+      critic_opt_(config.common.learning_rate),
+      alpha_opt_(config.common.learning_rate),
+      target_entropy_(auto_target_entropy ? -static_cast<double>(act_dim) : target_entropy) {
+  log_alpha_.setConstant(1, 1, static_cast<float>(std::log(initial_alpha)));
+  grad_log_alpha_.setZero(1, 1);
+  rebind_actor();
+  alpha_opt_.bind({{"log_alpha", &log_alpha_, &grad_log_alpha_}});
+}
+
+void SoftAgentBase::rebind_actor() {
+  actor_params_ = actor_.params();
+  actor_opt_.bind(actor_params_);
+  policy_ = actor_;
+  policy_params_ = policy_.params();
+  policy_stale_ = true;
+}
+
+void SoftAgentBase::init_critics(int n_critics, int outputs) {
+  critics_ = CriticEnsemble(obs_dim_, act_dim_, n_critics, outputs, config_.common, init_rng_);
+  target_critics_ = critics_;  // the targets start as copies (stable-baselines3)
+  critic_params_ = critics_.params();
+  target_params_ = target_critics_.params();
+  critic_opt_.bind(critic_params_);
+  grad_outputs_.assign(n_critics, Matrix());
+}
+
+void SoftAgentBase::act(std::span<const float> obs, std::span<float> action, bool deterministic) {
+  if (policy_stale_) {
+    nn::copy_parameters(actor_params_, policy_params_);
+    policy_stale_ = false;
+  }
+  ensure_shape(obs1_, 1, obs_dim_);
+  for (int i = 0; i < obs_dim_; ++i) obs1_(0, i) = obs[i];
+  policy_.forward(obs1_);
+  if (deterministic) {
+    ensure_shape(action1_, 1, act_dim_);
+    action1_ = policy_.mean().array().tanh();
+  } else {
+    ensure_shape(eps1_, 1, act_dim_);
+    fill_standard_normal(eps1_, explore_rng_);
+    squashed_gaussian_forward(policy_.mean(), policy_.raw_log_std(), eps1_, action1_, log_prob1_);
+  }
+  box_.to_env(action1_.data(), action.data(), act_dim_);
+}
+
+void SoftAgentBase::random_action(std::span<float> action) {
+  std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
+  for (int j = 0; j < act_dim_; ++j) {
+    const float a = uniform(explore_rng_);
+    action[j] = box_.center(j) + a * box_.half_range(j);
+  }
+}
+
+UpdateStats SoftAgentBase::update(const ReplayBuffer& buffer, std::int64_t env_step) {
+  UpdateStats stats;
+  const int batch = config_.common.batch_size;
+  buffer.sample(batch, batch_);
+  box_.normalise(batch_.actions, actions_);
+
+  // Next actions for the target (no gradient), then the current policy's actions, whose
+  // activations stay in the actor until its backward pass below.
+  ensure_shape(eps_, batch, act_dim_);
+  fill_standard_normal(eps_, update_rng_);
+  actor_.forward(batch_.next_obs);
+  squashed_gaussian_forward(actor_.mean(), actor_.raw_log_std(), eps_, next_actions_,
+                            next_log_prob_);
+  fill_standard_normal(eps_, update_rng_);
+  actor_.forward(batch_.obs);
+  squashed_gaussian_forward(actor_.mean(), actor_.raw_log_std(), eps_, pi_actions_, log_prob_);
+
+  // Eq. 7: J(alpha) = E[-log(alpha) (log pi + H_T)], stepped on log(alpha). Every loss of
+  // this update uses alpha from before the step.
+  const float log_alpha = log_alpha_(0, 0);
+  const float alpha = std::exp(log_alpha);
+  stats.alpha = alpha;
+  const double mean_entropy_gap = log_prob_.array().mean() + target_entropy_;
+  stats.alpha_loss = -static_cast<double>(log_alpha) * mean_entropy_gap;
+  grad_log_alpha_(0, 0) = static_cast<float>(-mean_entropy_gap);
+  alpha_opt_.step();
+
+  critic_update(batch_, actions_, next_actions_, next_log_prob_, alpha, env_step, stats);
+
+  // Eq. 10: J(pi) = E[alpha log pi(a|s) - Q(s, a)], a reparameterised, the critics just
+  // updated.
+  critics_.forward(batch_.obs, pi_actions_);
+  ensure_shape(value_, batch, 1);
+  actor_value(value_, grad_outputs_);
+  stats.actor_loss = (alpha * log_prob_.array() - value_.array()).mean();
+  const float inv_batch = 1.0f / static_cast<float>(batch);
+  for (auto& g : grad_outputs_) g *= -inv_batch;
+  critics_.backward_to_actions(grad_outputs_, grad_actions_);
+  ensure_shape(grad_log_prob_, batch, 1);
+  grad_log_prob_.setConstant(alpha * inv_batch);
+  squashed_gaussian_backward(actor_.mean(), actor_.raw_log_std(), eps_, grad_actions_,
+                             grad_log_prob_, grad_mean_, grad_log_std_);
+  actor_.backward(grad_mean_, grad_log_std_);
+  actor_opt_.step();
+  policy_stale_ = true;
+
+  nn::polyak_update(critic_params_, target_params_, config_.common.tau);
+  ++updates_;
+  stats.finite = std::isfinite(stats.critic_loss) && std::isfinite(stats.actor_loss) &&
+                 std::isfinite(stats.alpha_loss) && std::isfinite(stats.dl2_term) &&
+                 std::isfinite(static_cast<double>(log_alpha_(0, 0)));
+  return stats;
+}
+
+bool SoftAgentBase::parameters_finite() const {
+  return nn::all_finite(actor_params_) && nn::all_finite(critic_params_) &&
+         nn::all_finite(target_params_) && std::isfinite(log_alpha_(0, 0));
+}
+
+double SoftAgentBase::alpha() const { return std::exp(static_cast<double>(log_alpha_(0, 0))); }
+
+void SoftAgentBase::write(nn::BinaryWriter& out) const {
+  out.string("variant", variant_);
+  out.i64("obs_dim", obs_dim_);
+  out.i64("act_dim", act_dim_);
+  out.i64("gfwn_groups", actor_.trunk().gfwn_groups());
+  out.i64("gfwn_norm_groups", config_.gfwn.norm_groups);
+  out.f64("dl2_lambda0", config_.dl2.lambda0);
+  out.f64("dl2_horizon_steps", config_.dl2.horizon_steps);
+  out.params("actor.", actor_params_);
+  out.params("critic.", critic_params_);
+  out.params("target.", target_params_);
+  actor_opt_.save(out, "actor_opt.");
+  critic_opt_.save(out, "critic_opt.");
+  out.matrix("log_alpha", log_alpha_);
+  alpha_opt_.save(out, "alpha_opt.");
+  out.f64("target_entropy", target_entropy_);
+  out.rng("init_rng", init_rng_);
+  out.rng("explore_rng", explore_rng_);
+  out.rng("update_rng", update_rng_);
+  out.i64("updates", updates_);
+}
+
+void SoftAgentBase::read(nn::BinaryReader& in) {
+  const std::string variant = in.string("variant");
+  if (variant != variant_)
+    throw std::invalid_argument("agent file holds variant '" + variant + "', expected '" +
+                                variant_ + "'");
+  const std::int64_t obs = in.i64("obs_dim"), act = in.i64("act_dim");
+  if (obs != obs_dim_ || act != act_dim_)
+    throw std::invalid_argument("agent file has obs_dim " + std::to_string(obs) + ", act_dim " +
+                                std::to_string(act) + "; expected " + std::to_string(obs_dim_) +
+                                ", " + std::to_string(act_dim_));
+  const std::int64_t groups = in.i64("gfwn_groups");
+  const std::int64_t norm_groups = in.i64("gfwn_norm_groups");
+  if ((groups > 0) != actor_.trunk().has_gfwn())
+    throw std::invalid_argument(std::string("agent file ") +
+                                (groups > 0 ? "has" : "has no") + " GFWN layer, this agent " +
+                                (actor_.trunk().has_gfwn() ? "has one" : "has none"));
+  config_.gfwn.norm_groups = static_cast<int>(norm_groups);
+  if (groups > 0 && groups != actor_.trunk().gfwn_groups()) set_gfwn_groups(static_cast<int>(groups));
+  config_.dl2.lambda0 = in.f64("dl2_lambda0");
+  config_.dl2.horizon_steps = in.f64("dl2_horizon_steps");
+  in.params("actor.", actor_params_);
+  in.params("critic.", critic_params_);
+  in.params("target.", target_params_);
+  actor_opt_.load(in, "actor_opt.");
+  critic_opt_.load(in, "critic_opt.");
+  in.matrix("log_alpha", log_alpha_);
+  alpha_opt_.load(in, "alpha_opt.");
+  config_.common.learning_rate = actor_opt_.learning_rate();
+  target_entropy_ = in.f64("target_entropy");
+  in.rng("init_rng", init_rng_);
+  in.rng("explore_rng", explore_rng_);
+  in.rng("update_rng", update_rng_);
+  updates_ = in.i64("updates");
+  policy_stale_ = true;
+}
+
+void SoftAgentBase::save(std::ostream& out) const {
+  nn::BinaryWriter writer(out, "agent");
+  write(writer);
+  if (!out) throw std::runtime_error("writing the agent failed");
+}
+
+void SoftAgentBase::load(std::istream& in) {
+  // Read into a scratch agent first so that a damaged or mismatched file leaves this agent
+  // untouched.
+  const std::string data{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  {
+    auto scratch = make_agent(variant_, obs_dim_, act_dim_, box_.low, box_.high, config_, 0);
+    std::istringstream first(data);
+    nn::BinaryReader reader(first, "agent");
+    dynamic_cast<SoftAgentBase&>(*scratch).read(reader);
+  }
+  std::istringstream second(data);
+  nn::BinaryReader reader(second, "agent");
+  read(reader);
+}
+
+void SoftAgentBase::load_networks_from(const Agent& other_agent) {
+  const auto* other = dynamic_cast<const SoftAgentBase*>(&other_agent);
+  if (other == nullptr || other->variant_ != variant_ || other->obs_dim_ != obs_dim_ ||
+      other->act_dim_ != act_dim_)
+    throw std::invalid_argument("cannot transfer networks from a '" +
+                                std::string(other_agent.variant()) + "' agent (obs " +
+                                std::to_string(other_agent.obs_dim()) + ", act " +
+                                std::to_string(other_agent.act_dim()) + ") to a '" + variant_ +
+                                "' agent (obs " + std::to_string(obs_dim_) + ", act " +
+                                std::to_string(act_dim_) + ")");
+  if (other->actor_.trunk().gfwn_groups() != actor_.trunk().gfwn_groups())
+    set_gfwn_groups(other->actor_.trunk().gfwn_groups());
+  auto check_and_copy = [](const std::vector<ParamView>& from, const std::vector<ParamView>& to) {
+    if (from.size() != to.size())
+      throw std::invalid_argument("cannot transfer networks: different layer counts");
+    for (std::size_t i = 0; i < from.size(); ++i)
+      if (from[i].value->rows() != to[i].value->rows() ||
+          from[i].value->cols() != to[i].value->cols())
+        throw std::invalid_argument("cannot transfer networks: '" + from[i].name +
+                                    "' has another shape");
+    nn::copy_parameters(from, to);
+  };
+  check_and_copy(other->actor_params_, actor_params_);
+  check_and_copy(other->critic_params_, critic_params_);
+  check_and_copy(other->target_params_, target_params_);
+  log_alpha_ = other->log_alpha_;
+  policy_stale_ = true;
+}
+
+void SoftAgentBase::set_learning_rate(double learning_rate) {
+  if (!(learning_rate > 0))
+    throw std::invalid_argument("agent.learning_rate = " + std::to_string(learning_rate) +
+                                ": expected a positive number");
+  actor_opt_.set_learning_rate(learning_rate);
+  critic_opt_.set_learning_rate(learning_rate);
+  alpha_opt_.set_learning_rate(learning_rate);
+  config_.common.learning_rate = learning_rate;
+}
+
+void SoftAgentBase::set_gfwn_groups(int groups) {
+  const int units = config_.common.hidden_units;
+  if (groups <= 0 || units % groups != 0)
+    throw std::invalid_argument("gfwn.groups = " + std::to_string(groups) +
+                                ": expected a positive divisor of " + std::to_string(units));
+  const int channels = units / groups;
+  int norm_groups = config_.gfwn.norm_groups;
+  if (norm_groups <= 0 || channels % norm_groups != 0) norm_groups = groups;
+  if (channels % norm_groups != 0) norm_groups = 1;
+  config_.gfwn.groups = groups;
+  if (!actor_.trunk().has_gfwn()) return;
+  actor_.trunk().rebuild_gfwn(groups, norm_groups, init_rng_);
+  rebind_actor();
+}
+
+void SoftAgentBase::set_dl2_schedule(double lambda0, double horizon_steps) {
+  if (!(lambda0 >= 0) || !(horizon_steps > 0))
+    throw std::invalid_argument("dl2: lambda0 = " + std::to_string(lambda0) +
+                                ", horizon_steps = " + std::to_string(horizon_steps) +
+                                ": expected lambda0 >= 0 and horizon_steps > 0");
+  config_.dl2.lambda0 = lambda0;
+  config_.dl2.horizon_steps = horizon_steps;
+}
+
+std::int64_t SoftAgentBase::macs_per_update() const {
+  const std::int64_t batch = config_.common.batch_size;
+  const std::int64_t actor = actor_.macs_per_sample();
+  const std::int64_t critics = critics_.macs_per_sample();
+  // Actor: forward on next_obs and on obs, backward with parameter gradients (2x, minus the
+  // input gradient of the first layer, which is not computed). Critics: target forward,
+  // forward, backward with parameter gradients (2x), forward on the policy's actions and
+  // backward to the actions only (1x).
+  return batch * (2 * actor + 2 * actor + critics + critics + 2 * critics + critics + critics);
+}
+
+}  // namespace fragaria::rl::agents

@@ -1,0 +1,26 @@
+// TQC, optionally with GFWN in the actor and Dynamic L2 in the critic loss (internal to
+// rl/agents; build agents with make_agent).
+#pragma once
+
+#include "rl/agents/soft_agent.h"
+
+namespace fragaria::rl::agents {
+
+class TqcAgent final : public SoftAgentBase {
+ public:
+  TqcAgent(std::string variant, int obs_dim, int act_dim, const ActionBox& box,
+           const AgentConfig& config, std::uint64_t seed);
+
+ private:
+  void critic_update(const Batch& batch, const Matrix& actions, const Matrix& next_actions,
+                     const Matrix& next_log_prob, float alpha, std::int64_t env_step,
+                     UpdateStats& stats) override;
+  void actor_value(Matrix& value, std::vector<Matrix>& grad_outputs) override;
+  std::int64_t critic_output_count() const override;
+
+  int kept_ = 0;               // G = N M - d N atoms in the target
+  std::vector<float> pooled_;  // one sample's N M target quantiles
+  Matrix target_;              // (batch x G)
+};
+
+}  // namespace fragaria::rl::agents

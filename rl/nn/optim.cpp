@@ -1,0 +1,97 @@
+// Adam (PyTorch semantics) and target-network averaging.
+#include "rl/nn/optim.h"
+
+#include "rl/nn/serialize.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace fragaria::rl::nn {
+
+Adam::Adam(double learning_rate, double beta1, double beta2, double eps)
+    : learning_rate_(learning_rate), beta1_(beta1), beta2_(beta2), eps_(eps) {}
+
+void Adam::bind(const std::vector<ParamView>& params) {
+  std::vector<State> state(params.size());
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    bool kept = false;
+    for (std::size_t j = 0; j < params_.size(); ++j) {
+      if (params_[j].value == params[i].value &&
+          state_[j].m.rows() == params[i].value->rows() &&
+          state_[j].m.cols() == params[i].value->cols()) {
+        state[i] = std::move(state_[j]);
+        kept = true;
+        break;
+      }
+    }
+    if (!kept) {
+      state[i].m.setZero(params[i].value->rows(), params[i].value->cols());
+      state[i].v.setZero(params[i].value->rows(), params[i].value->cols());
+      state[i].step = 0;
+    }
+  }
+  params_ = params;
+  state_ = std::move(state);
+}
+
+void Adam::step() {
+  const float b1 = static_cast<float>(beta1_), b2 = static_cast<float>(beta2_);
+  for (std::size_t i = 0; i < params_.size(); ++i) {
+    State& s = state_[i];
+    const Matrix& g = *params_[i].grad;
+    ++s.step;
+    // PyTorch computes the bias corrections in double and the update in the tensor's type.
+    const double bias_correction1 = 1.0 - std::pow(beta1_, static_cast<double>(s.step));
+    const double bias_correction2 = 1.0 - std::pow(beta2_, static_cast<double>(s.step));
+    const float step_size = static_cast<float>(learning_rate_ / bias_correction1);
+    const float inv_sqrt_bc2 = static_cast<float>(1.0 / std::sqrt(bias_correction2));
+    const float eps = static_cast<float>(eps_);
+    s.m.array() = b1 * s.m.array() + (1.0f - b1) * g.array();
+    s.v.array() = b2 * s.v.array() + (1.0f - b2) * g.array().square();
+    params_[i].value->array() -=
+        step_size * s.m.array() / (s.v.array().sqrt() * inv_sqrt_bc2 + eps);
+  }
+}
+
+void Adam::save(BinaryWriter& out, const std::string& prefix) const {
+  out.f64(prefix + "learning_rate", learning_rate_);
+  out.i64(prefix + "count", static_cast<std::int64_t>(params_.size()));
+  for (std::size_t i = 0; i < params_.size(); ++i) {
+    out.matrix(prefix + params_[i].name + ".exp_avg", state_[i].m);
+    out.matrix(prefix + params_[i].name + ".exp_avg_sq", state_[i].v);
+    out.i64(prefix + params_[i].name + ".step", state_[i].step);
+  }
+}
+
+void Adam::load(BinaryReader& in, const std::string& prefix) {
+  learning_rate_ = in.f64(prefix + "learning_rate");
+  const std::int64_t count = in.i64(prefix + "count");
+  if (count != static_cast<std::int64_t>(params_.size()))
+    throw std::invalid_argument("optimiser " + prefix + ": " + std::to_string(count) +
+                                " parameters stored, expected " +
+                                std::to_string(params_.size()));
+  for (std::size_t i = 0; i < params_.size(); ++i) {
+    in.matrix(prefix + params_[i].name + ".exp_avg", state_[i].m);
+    in.matrix(prefix + params_[i].name + ".exp_avg_sq", state_[i].v);
+    state_[i].step = in.i64(prefix + params_[i].name + ".step");
+  }
+}
+
+void polyak_update(const std::vector<ParamView>& source, const std::vector<ParamView>& target,
+                   double tau) {
+  const float t = static_cast<float>(tau), keep = static_cast<float>(1.0 - tau);
+  for (std::size_t i = 0; i < source.size(); ++i)
+    target[i].value->array() = keep * target[i].value->array() + t * source[i].value->array();
+}
+
+void copy_parameters(const std::vector<ParamView>& source, const std::vector<ParamView>& target) {
+  for (std::size_t i = 0; i < source.size(); ++i) *target[i].value = *source[i].value;
+}
+
+bool all_finite(const std::vector<ParamView>& params) {
+  for (const auto& p : params)
+    if (!p.value->allFinite()) return false;
+  return true;
+}
+
+}  // namespace fragaria::rl::nn

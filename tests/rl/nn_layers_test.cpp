@@ -1,0 +1,233 @@
+// Gradient checks (central differences, double) and known values for the network layers.
+#include "rl/nn/layers.h"
+
+#include "tests/rl/gradient_check.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace fragaria::rl::nn {
+namespace {
+
+using test::expect_gradient;
+using test::random_matrix;
+
+// Loss = sum(R * y) with a fixed random R, so dL/dy = R.
+double weighted_sum(const MatrixD& y, const MatrixD& r) { return (y.array() * r.array()).sum(); }
+
+TEST(Linear, PytorchInitialisationBounds) {
+  std::mt19937_64 rng(1);
+  Linear layer(16, 300, rng);
+  const double bound = 1.0 / std::sqrt(16.0);  // 0.25
+  EXPECT_LE(layer.weight.cwiseAbs().maxCoeff(), bound);
+  EXPECT_LE(layer.bias.cwiseAbs().maxCoeff(), bound);
+  // Uniform on [-b, b]: the largest of 4800 draws comes within 1% of b, the mean near 0
+  // and the variance near b^2 / 3.
+  EXPECT_GT(layer.weight.cwiseAbs().maxCoeff(), 0.99 * bound);
+  EXPECT_NEAR(layer.weight.mean(), 0.0, 0.01);
+  const double var = (layer.weight.array() - layer.weight.mean()).square().mean();
+  EXPECT_NEAR(var, bound * bound / 3.0, 0.002);
+}
+
+TEST(Linear, ForwardByHand) {
+  std::mt19937_64 rng(2);
+  LinearT<double> layer(2, 1, rng);
+  layer.weight << 2.0, -1.0;
+  layer.bias << 0.5;
+  MatrixD x(2, 2);
+  x << 1.0, 3.0,  //
+      -2.0, 0.0;
+  MatrixD y;
+  layer.forward(x, y);
+  EXPECT_DOUBLE_EQ(y(0, 0), 2.0 - 3.0 + 0.5);
+  EXPECT_DOUBLE_EQ(y(1, 0), -4.0 + 0.5);
+}
+
+TEST(Linear, GradientCheck) {
+  std::mt19937_64 rng(3);
+  LinearT<double> layer(5, 4, rng);
+  MatrixD x = random_matrix(3, 5, rng);
+  const MatrixD r = random_matrix(3, 4, rng);
+  MatrixD y, dx;
+  auto loss = [&] {
+    layer.forward(x, y);
+    return weighted_sum(y, r);
+  };
+  loss();
+  layer.backward(x, r, &dx, true);
+  const MatrixD gw = layer.grad_weight, gb = layer.grad_bias;
+  expect_gradient(x, loss, dx, "Linear dx");
+  expect_gradient(layer.weight, loss, gw, "Linear dW");
+  expect_gradient(layer.bias, loss, gb, "Linear db");
+}
+
+TEST(Relu, ForwardAndBackward) {
+  MatrixD x(1, 4);
+  x << -1.0, 0.0, 2.0, 0.5;
+  relu_inplace(x);
+  EXPECT_EQ(x(0, 0), 0.0);
+  EXPECT_EQ(x(0, 2), 2.0);
+  MatrixD g(1, 4);
+  g << 1.0, 1.0, 1.0, -3.0;
+  relu_backward_inplace(x, g);
+  EXPECT_EQ(g(0, 0), 0.0);
+  EXPECT_EQ(g(0, 1), 0.0);  // the subgradient at 0 is taken as 0, as PyTorch does
+  EXPECT_EQ(g(0, 2), 1.0);
+  EXPECT_EQ(g(0, 3), -3.0);
+}
+
+TEST(Softmax, ValuesByHand) {
+  MatrixD z(1, 3);
+  z << 0.0, std::log(2.0), std::log(5.0);  // exp: 1, 2, 5
+  MatrixD a;
+  softmax_rows(z, a);
+  EXPECT_NEAR(a(0, 0), 1.0 / 8, 1e-15);
+  EXPECT_NEAR(a(0, 1), 2.0 / 8, 1e-15);
+  EXPECT_NEAR(a(0, 2), 5.0 / 8, 1e-15);
+  MatrixD big(1, 2);
+  big << 1000.0, 1000.0;  // stabilised: no overflow
+  softmax_rows(big, a);
+  EXPECT_DOUBLE_EQ(a(0, 0), 0.5);
+}
+
+TEST(Softmax, GradientCheck) {
+  std::mt19937_64 rng(4);
+  MatrixD z = random_matrix(4, 6, rng);
+  const MatrixD r = random_matrix(4, 6, rng);
+  MatrixD a, dz;
+  auto loss = [&] {
+    softmax_rows(z, a);
+    return weighted_sum(a, r);
+  };
+  loss();
+  softmax_rows_backward(a, r, dz);
+  expect_gradient(z, loss, dz, "softmax dz");
+}
+
+TEST(GroupNorm, NormalisesEachGroup) {
+  GroupNormT<double> norm(4, 2);
+  MatrixD x(1, 4);
+  x << 1.0, 3.0, 10.0, 10.0;
+  MatrixD y;
+  norm.forward(x, y);
+  // Group 1: mean 2, variance 1 -> -1/sqrt(1 + 1e-5), +1/sqrt(1 + 1e-5).
+  EXPECT_NEAR(y(0, 0), -1.0 / std::sqrt(1.0 + 1e-5), 1e-12);
+  EXPECT_NEAR(y(0, 1), 1.0 / std::sqrt(1.0 + 1e-5), 1e-12);
+  // Group 2 is constant: normalised to 0.
+  EXPECT_EQ(y(0, 2), 0.0);
+  EXPECT_EQ(y(0, 3), 0.0);
+  EXPECT_THROW(GroupNormT<double>(6, 4), std::invalid_argument);
+}
+
+TEST(GroupNorm, GradientCheck) {
+  std::mt19937_64 rng(5);
+  GroupNormT<double> norm(6, 3);
+  norm.gamma = random_matrix(1, 6, rng);
+  norm.beta = random_matrix(1, 6, rng);
+  MatrixD x = random_matrix(4, 6, rng);
+  const MatrixD r = random_matrix(4, 6, rng);
+  MatrixD y, dx;
+  auto loss = [&] {
+    norm.forward(x, y);
+    return weighted_sum(y, r);
+  };
+  loss();
+  norm.backward(r, &dx, true);
+  const MatrixD gg = norm.grad_gamma, gb = norm.grad_beta;
+  expect_gradient(x, loss, dx, "GroupNorm dx", 1e-6, 1e-5);
+  expect_gradient(norm.gamma, loss, gg, "GroupNorm dgamma");
+  expect_gradient(norm.beta, loss, gb, "GroupNorm dbeta");
+}
+
+TEST(Gfwn, GradientCheckEveryParameterAndInput) {
+  std::mt19937_64 rng(6);
+  // 16 features, K = 2 groups of 8 channels, GroupNorm with 2 groups inside each group.
+  GfwnT<double> gfwn(16, 2, 2, rng);
+  gfwn.gamma(0, 0) = 0.7;
+  MatrixD x = random_matrix(3, 16, rng);
+  const MatrixD r = random_matrix(3, 16, rng);
+  MatrixD y, dx;
+  auto loss = [&] {
+    gfwn.forward(x, y);
+    return weighted_sum(y, r);
+  };
+  std::vector<ParamViewT<double>> params;
+  gfwn.collect("gfwn.", params);
+  ASSERT_EQ(params.size(), 7u);  // norm weight, bias; fc1 W, b; fc2 W, b; gamma
+  // Perturb the GroupNorm affine so that its gradient is not the trivial one.
+  *params[0].value = random_matrix(1, 8, rng);
+  *params[1].value = random_matrix(1, 8, rng, 0.1);
+  loss();
+  gfwn.backward(r, &dx, true);
+  expect_gradient(x, loss, dx, "GFWN dx", 1e-6, 1e-5);
+  for (auto& p : params) {
+    const MatrixD analytic = *p.grad;
+    expect_gradient(*p.value, loss, analytic, p.name.c_str(), 1e-6, 1e-5);
+  }
+}
+
+TEST(Gfwn, OutputWithUniformWeightsIsTwiceGammaTimesNormalised) {
+  std::mt19937_64 rng(7);
+  GfwnT<double> gfwn(8, 2, 1, rng);
+  std::vector<ParamViewT<double>> params;
+  gfwn.collect("", params);
+  // Zero branch weights and biases: each softmax is uniform 1/c = 1/4.
+  for (int i = 2; i < 6; ++i) params[i].value->setZero();
+  gfwn.gamma(0, 0) = 2.0;
+  MatrixD x(1, 8);
+  x << 1, 2, 3, 4, 5, 5, 5, 5;
+  MatrixD y;
+  gfwn.forward(x, y);
+  // Group 1: mean 2.5, variance 1.25. y = 2 * (1/4 + 1/4) * (x - 2.5)/sqrt(1.25 + 1e-5).
+  EXPECT_NEAR(y(0, 0), (1 - 2.5) / std::sqrt(1.25 + 1e-5), 1e-12);
+  EXPECT_NEAR(y(0, 3), (4 - 2.5) / std::sqrt(1.25 + 1e-5), 1e-12);
+  EXPECT_EQ(y(0, 5), 0.0);  // constant group
+}
+
+TEST(Gfwn, SixteenGroupsCollapseToZero) {
+  // The paper's K = 16 with norm_groups = K: 256/16 = 16 channels per group, GroupNorm with
+  // 16 groups -> one channel per statistic, every normalised value 0 (Fig. 9's collapse).
+  std::mt19937_64 rng(8);
+  Gfwn gfwn(256, 16, 16, rng);
+  std::mt19937_64 data_rng(9);
+  Matrix x = random_matrix(5, 256, data_rng).cast<float>();
+  Matrix y;
+  gfwn.forward(x, y);
+  EXPECT_EQ(y.cwiseAbs().maxCoeff(), 0.0f);
+  // With norm_groups = 1 the same K keeps information.
+  Gfwn separate(256, 16, 1, rng);
+  separate.forward(x, y);
+  EXPECT_GT(y.cwiseAbs().maxCoeff(), 0.01f);
+}
+
+TEST(Gfwn, RejectsGroupCountsThatDoNotDivide) {
+  std::mt19937_64 rng(10);
+  EXPECT_THROW(Gfwn(256, 3, 3, rng), std::invalid_argument);
+  EXPECT_THROW(Gfwn(256, 4, 3, rng), std::invalid_argument);
+  EXPECT_NO_THROW(Gfwn(256, 8, 8, rng));
+}
+
+TEST(Mlp, GradientCheckThroughReluStack) {
+  std::mt19937_64 rng(11);
+  MlpT<double> mlp({4, 7, 6, 3}, false, rng);
+  MatrixD x = random_matrix(5, 4, rng);
+  const MatrixD r = random_matrix(5, 3, rng);
+  MatrixD dx;
+  auto loss = [&] { return weighted_sum(mlp.forward(x), r); };
+  loss();
+  mlp.backward(r, &dx, true);
+  expect_gradient(x, loss, dx, "Mlp dx");
+  std::vector<ParamViewT<double>> params;
+  mlp.collect("", params);
+  ASSERT_EQ(params.size(), 6u);
+  for (auto& p : params) {
+    const MatrixD analytic = *p.grad;
+    expect_gradient(*p.value, loss, analytic, p.name.c_str());
+  }
+  EXPECT_EQ(mlp.macs_per_sample(), 4 * 7 + 7 * 6 + 6 * 3);
+}
+
+}  // namespace
+}  // namespace fragaria::rl::nn
