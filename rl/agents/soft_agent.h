@@ -54,6 +54,13 @@ class SoftAgentBase : public Agent {
   double alpha() const override;
   std::int64_t macs_per_update() const override;
 
+  // Inspection (tests, bench): the parameter lists and the actor's optimiser.
+  const std::vector<ParamView>& actor_parameters() const { return actor_params_; }
+  const std::vector<ParamView>& critic_parameters() const { return critic_params_; }
+  const std::vector<ParamView>& target_parameters() const { return target_params_; }
+  const nn::Adam& actor_optimizer() const { return actor_opt_; }
+  const nn::Adam& critic_optimizer() const { return critic_opt_; }
+
  protected:
   /// Builds the critics and their targets (called by the derived constructor).
   void init_critics(int n_critics, int outputs);

@@ -31,6 +31,9 @@ class Adam {
   double learning_rate() const { return learning_rate_; }
   void set_learning_rate(double lr) { learning_rate_ = lr; }
   const std::vector<ParamView>& params() const { return params_; }
+  /// State of parameter i (for inspection).
+  const Matrix& exp_avg(std::size_t i) const { return state_[i].m; }
+  std::int64_t step_count(std::size_t i) const { return state_[i].step; }
 
   /// Moments and step counts (named after the parameters; shapes checked on load).
   void save(BinaryWriter& out, const std::string& prefix) const;

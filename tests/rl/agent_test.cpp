@@ -1,0 +1,312 @@
+// The agent interface: variants, determinism, exact save/load, transfer, live changes.
+#include "rl/agents/agent.h"
+
+#include "rl/agents/soft_agent.h"
+#include "tests/rl/control_tasks.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace fragaria::rl::agents {
+namespace {
+
+AgentConfig small(std::string_view variant) {
+  AgentConfig c = config_for_variant(variant);
+  c.common.hidden_units = 32;
+  c.common.batch_size = 16;
+  c.common.learning_starts = 10;
+  return c;
+}
+
+std::unique_ptr<Agent> make(std::string_view variant, const AgentConfig& c, std::uint64_t seed) {
+  return make_agent(variant, 3, 2, Eigen::VectorXf::Constant(2, -2.0f),
+                    Eigen::VectorXf::Constant(2, 2.0f), c, seed);
+}
+
+ReplayBuffer filled_buffer(int n, std::uint64_t seed) {
+  ReplayBuffer buffer(1000, 3, 2, seed);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<float> normal;
+  for (int i = 0; i < n; ++i) {
+    const float o[3] = {normal(rng), normal(rng), normal(rng)};
+    const float a[2] = {normal(rng), normal(rng)};
+    const float n2[3] = {normal(rng), normal(rng), normal(rng)};
+    buffer.add(o, a, normal(rng), n2, i % 7 == 0);
+  }
+  return buffer;
+}
+
+std::string bytes(const Agent& agent) {
+  std::ostringstream out;
+  agent.save(out);
+  return out.str();
+}
+
+// Runs k updates and k acts, returning everything observable as text.
+std::string run(Agent& agent, const ReplayBuffer& buffer, int k, std::int64_t first_step) {
+  std::ostringstream log;
+  log.precision(9);
+  const float obs[3] = {0.1f, -0.2f, 0.3f};
+  float action[2];
+  for (int i = 0; i < k; ++i) {
+    const UpdateStats s = agent.update(buffer, first_step + i);
+    agent.act(obs, action, false);
+    log << s.critic_loss << ' ' << s.actor_loss << ' ' << s.alpha << ' ' << s.dl2_term << ' '
+        << action[0] << ' ' << action[1] << '\n';
+  }
+  return log.str();
+}
+
+TEST(Variants, NamesFlagsAndUnknown) {
+  EXPECT_EQ(variant_names().size(), 6u);
+  EXPECT_TRUE(config_for_variant("drfw-tqc").gfwn.enabled);
+  EXPECT_TRUE(config_for_variant("drfw-tqc").dl2.enabled);
+  EXPECT_TRUE(config_for_variant("tqc+gfwn").gfwn.enabled);
+  EXPECT_FALSE(config_for_variant("tqc+gfwn").dl2.enabled);
+  EXPECT_TRUE(config_for_variant("tqc+dl2").dl2.enabled);
+  EXPECT_FALSE(config_for_variant("tqc").gfwn.enabled);
+  // Defaults that the paper ran.
+  const AgentConfig c = config_for_variant("tqc");
+  EXPECT_EQ(c.common.batch_size, 256);
+  EXPECT_EQ(c.common.hidden_layers, 4);
+  EXPECT_EQ(c.tqc.n_quantiles, 25);
+  EXPECT_EQ(c.gfwn.groups, 4);
+  EXPECT_DOUBLE_EQ(c.ddpg.learning_rate, 1e-3);
+  try {
+    make("td3", small("tqc"), 1);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("drfw-tqc"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("td3"), std::string::npos) << e.what();
+  }
+  AgentConfig bad = small("tqc");
+  bad.common.gamma = 1.5;
+  EXPECT_THROW(make("tqc", bad, 1), std::invalid_argument);
+}
+
+TEST(Agent, ActionsStayInTheBox) {
+  for (const auto& variant : variant_names()) {
+    auto agent = make(variant, small(variant), 3);
+    const float obs[3] = {5.0f, -5.0f, 1.0f};
+    float action[2];
+    for (int i = 0; i < 50; ++i) {
+      agent->act(obs, action, i % 2 == 0);
+      EXPECT_LE(std::abs(action[0]), 2.0f);
+      agent->random_action(action);
+      EXPECT_LE(std::abs(action[1]), 2.0f);
+    }
+  }
+}
+
+TEST(Agent, SameSeedSameResultsDifferentSeedDifferent) {
+  set_num_threads(1);
+  for (const auto& variant : variant_names()) {
+    ReplayBuffer b1 = filled_buffer(100, 5), b2 = filled_buffer(100, 5), b3 = filled_buffer(100, 5);
+    auto a1 = make(variant, small(variant), 7), a2 = make(variant, small(variant), 7),
+         a3 = make(variant, small(variant), 8);
+    EXPECT_EQ(run(*a1, b1, 5, 100), run(*a2, b2, 5, 100)) << variant;
+    EXPECT_TRUE(bytes(*a1) == bytes(*a2)) << variant;
+    EXPECT_NE(run(*a1, b1, 5, 105), run(*a3, b3, 5, 100)) << variant;
+    EXPECT_EQ(a1->update_count(), 10);
+  }
+}
+
+TEST(Agent, SaveLoadContinuesBitIdentically) {
+  set_num_threads(1);
+  for (const auto& variant : variant_names()) {
+    AgentConfig c = small(variant);
+    c.ddpg.noise = "ou";
+    ReplayBuffer buffer = filled_buffer(200, 9);
+    auto original = make(variant, c, 11);
+    run(*original, buffer, 4, 200);
+    std::stringstream agent_file, buffer_file;
+    original->save(agent_file);
+    buffer.save(buffer_file);
+    const std::string expected = run(*original, buffer, 6, 204);
+
+    auto restored = make(variant, c, 999);  // another seed: everything must come from the file
+    ReplayBuffer restored_buffer(1000, 3, 2, 12345);
+    restored->load(agent_file);
+    restored_buffer.load(buffer_file);
+    EXPECT_EQ(run(*restored, restored_buffer, 6, 204), expected) << variant;
+    EXPECT_TRUE(bytes(*restored) == bytes(*original)) << variant;
+  }
+}
+
+TEST(Agent, LoadRejectsOtherVariantsShapesAndDamageAndLeavesAgentUntouched) {
+  auto tqc = make("tqc", small("tqc"), 1);
+  auto sac = make("sac", small("sac"), 1);
+  const std::string before = bytes(*sac);
+  std::stringstream file(bytes(*tqc));
+  EXPECT_THROW(sac->load(file), std::invalid_argument);
+  EXPECT_TRUE(bytes(*sac) == before);
+
+  AgentConfig wide = small("tqc");
+  wide.common.hidden_units = 64;
+  auto wide_tqc = make("tqc", wide, 1);
+  std::stringstream file2(bytes(*wide_tqc));
+  try {
+    tqc->load(file2);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("shape"), std::string::npos) << e.what();
+  }
+  std::string truncated = bytes(*tqc);
+  truncated.resize(truncated.size() / 2);
+  std::stringstream file3(truncated);
+  EXPECT_THROW(tqc->load(file3), std::invalid_argument);
+  std::stringstream garbage("not an agent");
+  EXPECT_THROW(tqc->load(garbage), std::invalid_argument);
+}
+
+TEST(Agent, ChangingKRebuildsOnlyGfwnAndKeepsOptimiserState) {
+  set_num_threads(1);
+  AgentConfig c = small("drfw-tqc");
+  ReplayBuffer buffer = filled_buffer(100, 13);
+  auto agent = make("drfw-tqc", c, 14);
+  run(*agent, buffer, 3, 100);
+  auto& soft = dynamic_cast<SoftAgentBase&>(*agent);
+  auto snapshot = [](const std::vector<nn::ParamView>& ps) {
+    std::map<std::string, nn::Matrix> out;
+    for (const auto& p : ps) out[p.name] = *p.value;
+    return out;
+  };
+  const auto actor_before = snapshot(soft.actor_parameters());
+  const auto critic_before = snapshot(soft.critic_parameters());
+  std::map<std::string, nn::Matrix> moments_before;
+  for (std::size_t i = 0; i < soft.actor_optimizer().params().size(); ++i)
+    moments_before[soft.actor_optimizer().params()[i].name] = soft.actor_optimizer().exp_avg(i);
+
+  EXPECT_THROW(agent->set_gfwn_groups(3), std::invalid_argument);
+  EXPECT_THROW(agent->set_gfwn_groups(0), std::invalid_argument);
+  agent->set_gfwn_groups(2);  // 32 units: groups of 16, GroupNorm with 2 groups
+  EXPECT_EQ(agent->config().gfwn.groups, 2);
+  const auto actor_after = snapshot(soft.actor_parameters());
+  int kept = 0, rebuilt = 0;
+  for (const auto& [name, value] : actor_after) {
+    if (name.rfind("gfwn.", 0) == 0) {
+      ++rebuilt;
+      if (name == "gfwn.fc1.weight") EXPECT_EQ(value.rows(), 16);
+      continue;
+    }
+    ++kept;
+    EXPECT_EQ(value, actor_before.at(name)) << name;
+  }
+  EXPECT_EQ(rebuilt, 7);
+  EXPECT_GT(kept, 4);
+  EXPECT_EQ(snapshot(soft.critic_parameters()), critic_before);
+  const auto& opt = soft.actor_optimizer();
+  for (std::size_t i = 0; i < opt.params().size(); ++i) {
+    const std::string& name = opt.params()[i].name;
+    if (name.rfind("gfwn.", 0) == 0) {
+      EXPECT_EQ(opt.step_count(i), 0) << name;
+    } else {
+      EXPECT_EQ(opt.step_count(i), 3) << name;
+      EXPECT_EQ(opt.exp_avg(i), moments_before.at(name)) << name;
+    }
+  }
+  // It keeps learning, and a save/load round trip carries the new K.
+  run(*agent, buffer, 2, 103);
+  EXPECT_TRUE(agent->parameters_finite());
+  auto other = make("drfw-tqc", c, 15);
+  std::stringstream file(bytes(*agent));
+  other->load(file);
+  EXPECT_EQ(other->config().gfwn.groups, 2);
+  EXPECT_TRUE(bytes(*other) == bytes(*agent));
+}
+
+TEST(Agent, TransferCopiesNetworksAndAlpha) {
+  set_num_threads(1);
+  ReplayBuffer buffer = filled_buffer(100, 16);
+  auto source = make("drfw-tqc", small("drfw-tqc"), 17);
+  run(*source, buffer, 5, 100);
+  auto target = make("drfw-tqc", small("drfw-tqc"), 18);
+  target->load_networks_from(*source);
+  EXPECT_DOUBLE_EQ(target->alpha(), source->alpha());
+  const float obs[3] = {0.3f, 0.1f, -0.5f};
+  float a1[2], a2[2];
+  source->act(obs, a1, true);
+  target->act(obs, a2, true);
+  EXPECT_EQ(a1[0], a2[0]);
+  EXPECT_EQ(a1[1], a2[1]);
+  auto sac = make("sac", small("sac"), 1);
+  EXPECT_THROW(sac->load_networks_from(*source), std::invalid_argument);
+}
+
+TEST(Agent, Dl2ScheduleAndLiveLearningRate) {
+  set_num_threads(1);
+  ReplayBuffer buffer = filled_buffer(100, 19);
+  auto agent = make("tqc+dl2", small("tqc+dl2"), 20);
+  UpdateStats s = agent->update(buffer, 25000);
+  EXPECT_DOUBLE_EQ(s.lambda, 0.75e-3);
+  EXPECT_GT(s.dl2_term, 0.0);
+  agent->set_dl2_schedule(2e-3, 50000);
+  s = agent->update(buffer, 25000);
+  EXPECT_DOUBLE_EQ(s.lambda, 1e-3);
+  s = agent->update(buffer, 60000);
+  EXPECT_DOUBLE_EQ(s.lambda, 0.0);
+  auto plain = make("tqc", small("tqc"), 20);
+  EXPECT_EQ(plain->update(buffer, 0).lambda, 0.0);
+  agent->set_learning_rate(1e-4);
+  EXPECT_DOUBLE_EQ(agent->config().common.learning_rate, 1e-4);
+  EXPECT_THROW(agent->set_learning_rate(-1), std::invalid_argument);
+}
+
+TEST(Agent, TqcFlopCountMatchesTheIssueFigure) {
+  // The paper's networks: observation 10, action 7, 4 x 256, batch 256.
+  auto agent = make_agent("drfw-tqc", 10, 7, Eigen::VectorXf::Constant(7, -0.5f),
+                          Eigen::VectorXf::Constant(7, 0.5f), config_for_variant("drfw-tqc"), 1);
+  const double gflop = 2.0 * static_cast<double>(agent->macs_per_update()) / 1e9;
+  // 4 actor passes + 6 critic passes of 256 samples: 1.756 GFLOP (PyTorch also computes the
+  // critics' weight gradients in the actor step, 1.97). See docs/performance.md.
+  EXPECT_GT(gflop, 1.75);
+  EXPECT_LT(gflop, 1.76);
+}
+
+TEST(ReplayBuffer, RingSampleSaveLoad) {
+  ReplayBuffer buffer(4, 1, 1, 3);
+  for (int i = 0; i < 6; ++i) {
+    const float o = static_cast<float>(i), a = 10.0f + i, n = 100.0f + i;
+    buffer.add({&o, 1}, {&a, 1}, static_cast<float>(-i), {&n, 1}, i == 5);
+  }
+  EXPECT_EQ(buffer.size(), 4u);
+  Batch batch;
+  buffer.sample(64, batch);
+  std::set<int> seen;
+  for (int b = 0; b < 64; ++b) {
+    const int i = static_cast<int>(batch.obs(b, 0));
+    seen.insert(i);
+    EXPECT_GE(i, 2);  // 0 and 1 were overwritten
+    EXPECT_EQ(batch.actions(b, 0), 10.0f + i);
+    EXPECT_EQ(batch.next_obs(b, 0), 100.0f + i);
+    EXPECT_EQ(batch.rewards(b, 0), -i);
+    EXPECT_EQ(batch.terminated(b, 0), i == 5 ? 1.0f : 0.0f);
+  }
+  EXPECT_EQ(seen.size(), 4u);
+  std::stringstream file;
+  buffer.save(file);
+  Batch expected;
+  buffer.sample(16, expected);
+  ReplayBuffer copy(4, 1, 1, 77);
+  copy.load(file);
+  Batch got;
+  copy.sample(16, got);
+  EXPECT_EQ(got.obs, expected.obs);
+  ReplayBuffer other_dims(4, 2, 1);
+  std::stringstream file2;
+  buffer.save(file2);
+  EXPECT_THROW(other_dims.load(file2), std::invalid_argument);
+  // A larger buffer takes the transitions (the transfer strategy) and appends after them.
+  std::stringstream file3;
+  buffer.save(file3);
+  ReplayBuffer larger(10, 1, 1);
+  larger.load(file3);
+  EXPECT_EQ(larger.size(), 4u);
+}
+
+}  // namespace
+}  // namespace fragaria::rl::agents
