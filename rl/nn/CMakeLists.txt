@@ -7,3 +7,7 @@ target_link_libraries(fragaria_rl PUBLIC OpenMP::OpenMP_CXX)
 # Eigen's packet code is inlined (not in our code).
 set_property(SOURCE layers.cpp optim.cpp serialize.cpp TARGET_DIRECTORY fragaria_rl APPEND PROPERTY COMPILE_OPTIONS
              -Wno-maybe-uninitialized)
+# Eigen's matrix products put their packed blocks (up to 256 KiB at our sizes) on the stack
+# below this limit and on the heap above it; 1 MiB keeps every single-threaded update free of
+# allocations (tests/rl/no_allocation_test.cpp).
+target_compile_definitions(fragaria_rl PUBLIC EIGEN_STACK_ALLOCATION_LIMIT=1048576)

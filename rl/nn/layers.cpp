@@ -1,6 +1,7 @@
 // Forward and backward passes of the network layers (see layers.h).
 #include "rl/nn/layers.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -74,29 +75,48 @@ void relu_backward_inplace(const MatrixT<Scalar>& relu_output, MatrixT<Scalar>& 
   grad = (relu_output.array() > Scalar(0)).select(grad, Scalar(0));
 }
 
+// Row statistics are computed for blocks of kRowChunk rows in stack buffers, so the
+// column-major inner loops stay contiguous (vectorised) and nothing is allocated.
+constexpr Eigen::Index kRowChunk = 256;
+
 template <class Scalar>
 void softmax_rows(const MatrixT<Scalar>& z, MatrixT<Scalar>& a) {
+  using Column = Eigen::Map<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>;
   resize_if_needed(a, z.rows(), z.cols());
   const Eigen::Index rows = z.rows(), cols = z.cols();
-  // Column-major: work column by column so every inner loop is contiguous and vectorises.
-  // The row maxima and sums live in the first column of scratch space kept in `a` itself.
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> row_max = z.col(0);
-  for (Eigen::Index c = 1; c < cols; ++c) row_max = row_max.cwiseMax(z.col(c));
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> row_sum = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(rows);
-  for (Eigen::Index c = 0; c < cols; ++c) {
-    a.col(c) = (z.col(c) - row_max).array().exp();
-    row_sum += a.col(c);
+  alignas(64) Scalar max_buffer[kRowChunk], sum_buffer[kRowChunk];
+  for (Eigen::Index r0 = 0; r0 < rows; r0 += kRowChunk) {
+    const Eigen::Index n = std::min(kRowChunk, rows - r0);
+    Column row_max(max_buffer, n), row_sum(sum_buffer, n);
+    row_max = z.col(0).segment(r0, n);
+    for (Eigen::Index c = 1; c < cols; ++c) row_max = row_max.cwiseMax(z.col(c).segment(r0, n));
+    row_sum.setZero();
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      a.col(c).segment(r0, n) = (z.col(c).segment(r0, n) - row_max).array().exp();
+      row_sum += a.col(c).segment(r0, n);
+    }
+    row_sum = row_sum.cwiseInverse();
+    for (Eigen::Index c = 0; c < cols; ++c) a.col(c).segment(r0, n).array() *= row_sum.array();
   }
-  const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> inv_sum = row_sum.cwiseInverse();
-  for (Eigen::Index c = 0; c < cols; ++c) a.col(c).array() *= inv_sum.array();
 }
 
 template <class Scalar>
 void softmax_rows_backward(const MatrixT<Scalar>& a, const MatrixT<Scalar>& da,
                            MatrixT<Scalar>& dz) {
+  using Column = Eigen::Map<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>;
   resize_if_needed(dz, a.rows(), a.cols());
-  const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> dot = (a.array() * da.array()).rowwise().sum();
-  dz = a.array() * (da.array().colwise() - dot.array());
+  const Eigen::Index rows = a.rows(), cols = a.cols();
+  alignas(64) Scalar dot_buffer[kRowChunk];
+  for (Eigen::Index r0 = 0; r0 < rows; r0 += kRowChunk) {
+    const Eigen::Index n = std::min(kRowChunk, rows - r0);
+    Column dot(dot_buffer, n);
+    dot.setZero();
+    for (Eigen::Index c = 0; c < cols; ++c)
+      dot.array() += a.col(c).segment(r0, n).array() * da.col(c).segment(r0, n).array();
+    for (Eigen::Index c = 0; c < cols; ++c)
+      dz.col(c).segment(r0, n) =
+          a.col(c).segment(r0, n).array() * (da.col(c).segment(r0, n) - dot).array();
+  }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -123,13 +143,17 @@ void GroupNormT<Scalar>::forward(const MatrixT<Scalar>& x, MatrixT<Scalar>& y) {
   resize_if_needed(y, batch, channels);
   for (int g = 0; g < groups_; ++g) {
     auto xg = x.middleCols(g * per_group, per_group);
-    const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> mean = xg.rowwise().sum() / Scalar(per_group);
     auto ng = normalised.middleCols(g * per_group, per_group);
-    ng = xg.colwise() - mean;
-    const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> var =
-        ng.array().square().rowwise().sum() / Scalar(per_group);
-    inv_std.col(g) = (var.array() + eps).rsqrt();
-    ng.array().colwise() *= inv_std.col(g).array();
+    // mean, then the biased variance, both into inv_std's column to avoid temporaries.
+    auto stat = inv_std.col(g);
+    stat = xg.col(0);
+    for (int c = 1; c < per_group; ++c) stat += xg.col(c);
+    stat /= Scalar(per_group);
+    for (int c = 0; c < per_group; ++c) ng.col(c) = xg.col(c) - stat;
+    stat.setZero();
+    for (int c = 0; c < per_group; ++c) stat.array() += ng.col(c).array().square();
+    stat = (stat.array() / Scalar(per_group) + eps).rsqrt();
+    for (int c = 0; c < per_group; ++c) ng.col(c).array() *= stat.array();
   }
   y = (normalised.array().rowwise() * gamma.row(0).array()).rowwise() + beta.row(0).array();
 }
@@ -145,19 +169,27 @@ void GroupNormT<Scalar>::backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx
   const Eigen::Index batch = dy.rows(), channels = dy.cols();
   const int per_group = static_cast<int>(channels / groups_);
   resize_if_needed(d_normalised, batch, channels);
+  resize_if_needed(stats_, batch, 2);
   resize_if_needed(*dx, batch, channels);
   d_normalised = dy.array().rowwise() * gamma.row(0).array();
   // dx = inv_std * (dn - mean(dn) - n * mean(dn * n)) within each (sample, group).
   for (int g = 0; g < groups_; ++g) {
     auto dn = d_normalised.middleCols(g * per_group, per_group);
     auto n = normalised.middleCols(g * per_group, per_group);
-    const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> mean_dn = dn.rowwise().sum() / Scalar(per_group);
-    const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> mean_dn_n =
-        (dn.array() * n.array()).rowwise().sum() / Scalar(per_group);
+    auto mean_dn = stats_.col(0);
+    auto mean_dn_n = stats_.col(1);
+    mean_dn.setZero();
+    mean_dn_n.setZero();
+    for (int c = 0; c < per_group; ++c) {
+      mean_dn += dn.col(c);
+      mean_dn_n.array() += dn.col(c).array() * n.col(c).array();
+    }
+    mean_dn /= Scalar(per_group);
+    mean_dn_n /= Scalar(per_group);
     auto dxg = dx->middleCols(g * per_group, per_group);
-    dxg = ((dn.array().colwise() - mean_dn.array()) - n.array().colwise() * mean_dn_n.array())
-              .colwise() *
-          inv_std.col(g).array();
+    for (int c = 0; c < per_group; ++c)
+      dxg.col(c) = ((dn.col(c) - mean_dn).array() - n.col(c).array() * mean_dn_n.array()) *
+                   inv_std.col(g).array();
   }
 }
 
@@ -253,6 +285,7 @@ MlpT<Scalar>::MlpT(const std::vector<int>& sizes, bool relu_on_output, std::mt19
   for (std::size_t i = 0; i + 1 < sizes.size(); ++i)
     layers_.emplace_back(sizes[i], sizes[i + 1], rng);
   outputs_.resize(layers_.size());
+  grad_inputs_.resize(layers_.size());
 }
 
 template <class Scalar>
@@ -279,17 +312,22 @@ void MlpT<Scalar>::backward(const MatrixT<Scalar>& dout, MatrixT<Scalar>* dx, bo
     if (dx != nullptr) *dx = dout;
     return;
   }
-  // Two gradient buffers used alternately, layer by layer from the output.
-  MatrixT<Scalar>* grad = &grad_a_;
-  MatrixT<Scalar>* next = &grad_b_;
-  resize_if_needed(*grad, dout.rows(), dout.cols());
-  *grad = dout;
+  // One gradient buffer per layer input, so that no buffer changes shape between calls.
+  const MatrixT<Scalar>* grad = &dout;
+  if (relu_on_output_) {
+    resize_if_needed(grad_output_, dout.rows(), dout.cols());
+    grad_output_ = dout;
+    relu_backward_inplace(outputs_.back(), grad_output_);
+    grad = &grad_output_;
+  }
   for (std::size_t j = layers_.size(); j-- > 0;) {
-    if (j + 1 < layers_.size() || relu_on_output_) relu_backward_inplace(outputs_[j], *grad);
     const MatrixT<Scalar>& layer_input = j == 0 ? *input_ : outputs_[j - 1];
-    MatrixT<Scalar>* layer_dx = j == 0 ? dx : next;
+    MatrixT<Scalar>* layer_dx = j == 0 ? dx : &grad_inputs_[j];
     layers_[j].backward(layer_input, *grad, layer_dx, param_grads);
-    std::swap(grad, next);
+    if (j > 0) {
+      relu_backward_inplace(outputs_[j - 1], grad_inputs_[j]);  // every inner layer has ReLU
+      grad = &grad_inputs_[j];
+    }
   }
 }
 

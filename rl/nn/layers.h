@@ -98,7 +98,7 @@ class GroupNormT {
 
   // Saved by forward for backward: normalised values and 1/sigma per (sample, group).
   MatrixT<Scalar> normalised, inv_std;
-  MatrixT<Scalar> d_normalised;
+  MatrixT<Scalar> d_normalised, stats_;
 
  private:
   int groups_ = 1;
@@ -168,8 +168,9 @@ class MlpT {
   int in_features_ = 0;
   bool relu_on_output_ = false;
   std::vector<LinearT<Scalar>> layers_;
-  std::vector<MatrixT<Scalar>> outputs_;  // output of each layer (after its ReLU)
-  MatrixT<Scalar> grad_a_, grad_b_;
+  std::vector<MatrixT<Scalar>> outputs_;      // output of each layer (after its ReLU)
+  std::vector<MatrixT<Scalar>> grad_inputs_;  // dL/d(input of layer j), j >= 1
+  MatrixT<Scalar> grad_output_;
   const MatrixT<Scalar>* input_ = nullptr;
 };
 
