@@ -11,3 +11,14 @@ set_property(SOURCE layers.cpp optim.cpp serialize.cpp TARGET_DIRECTORY fragaria
 # below this limit and on the heap above it; 1 MiB keeps every single-threaded update free of
 # allocations (tests/rl/no_allocation_test.cpp).
 target_compile_definitions(fragaria_rl PUBLIC EIGEN_STACK_ALLOCATION_LIMIT=1048576)
+
+# Optional: let Eigen's products call OpenBLAS's sgemm (measured in docs/performance.md,
+# "Learners"; needs libopenblas-dev). Off by default: with this machine's
+# OPENBLAS_CORETYPE=Haswell, OpenBLAS is slower than Eigen on one thread.
+option(FRAGARIA_EIGEN_BLAS "Eigen products through OpenBLAS (EIGEN_USE_BLAS)" OFF)
+if(FRAGARIA_EIGEN_BLAS)
+  set(BLA_VENDOR OpenBLAS)
+  find_package(BLAS REQUIRED)
+  target_compile_definitions(fragaria_rl PUBLIC EIGEN_USE_BLAS)
+  target_link_libraries(fragaria_rl PUBLIC BLAS::BLAS)
+endif()
