@@ -10,6 +10,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "sim/geometry.h"
 #include "sim/scene_random.h"
 #include "tests/sim/scene_test_util.h"
 
@@ -395,6 +396,42 @@ position_m = [0.6, 0.3, 0.1]
   EXPECT_EQ(p.value, "[0.78, 0.2, 0.14]");
   EXPECT_NE(p.message.find("inside the ridge"), std::string::npos);
   only_problem_at(problems, "fruits[1].position_m");
+}
+
+TEST(SceneCheck, RidgeFlankIsWhereTheRidgeMeshPutsIt) {
+  // A 2 mm fruit just outside / just inside the middle of the near flank of the default ridge
+  // as make_ridge builds it, placed at the ridge's centre.
+  const RidgeSpec ridge;
+  const TriangleMesh mesh =
+      make_ridge(ridge.bottom_width_m, ridge.top_width_m, ridge.height_m, ridge.length_m);
+  Eigen::Vector3d bottom_near(1e9, 0, 0), top_near(1e9, 0, 0);
+  for (const auto& v : mesh.vertices) {
+    const Eigen::Vector3d w = ridge.center_m + v.cast<double>();
+    if (v.z() < 0 && w.x() < bottom_near.x()) bottom_near = w;
+    if (v.z() > 0 && w.x() < top_near.x()) top_near = w;
+  }
+  Eigen::Vector3d middle = 0.5 * (bottom_near + top_near);
+  middle.y() = ridge.center_m.y();  // halfway along the ridge
+  const Eigen::Vector3d along = (top_near - bottom_near).normalized();
+  const Eigen::Vector3d outward = Eigen::Vector3d(-along.z(), 0, along.x()).normalized();
+  ASSERT_LT(outward.x(), 0.0);  // the near flank faces the robot
+  for (const double distance : {0.0015, 0.0005}) {
+    SceneSpec spec;
+    spec.source_path = "flank";
+    spec.robot.urdf = "";
+    spec.randomisation.fruit_offset_m.setZero();
+    FruitSpec f;
+    f.diameter_m = f.length_m = 0.002;
+    f.position_m = middle + distance * outward;
+    spec.fruits.push_back(f);
+    const auto problems = check_scene(spec);
+    if (distance > 0.001) {
+      EXPECT_TRUE(problems.empty()) << problems.front().to_string();
+    } else {
+      ASSERT_EQ(problems.size(), 1u);
+      EXPECT_NE(problems[0].message.find("inside the ridge"), std::string::npos);
+    }
+  }
 }
 
 TEST(SceneCheck, RandomisationCanPushAFruitIntoTheRidge) {
