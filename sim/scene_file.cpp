@@ -1031,7 +1031,7 @@ void save_scene(const SceneSpec& spec, const std::filesystem::path& file) {
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out << text;
-    out.flush();
+    out.close();  // flushes; a full disk shows here
     if (!out) {
       std::error_code ec;
       fs::remove(tmp, ec);
