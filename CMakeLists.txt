@@ -23,6 +23,11 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 add_library(fragaria_options INTERFACE)
 target_compile_features(fragaria_options INTERFACE cxx_std_20)
 target_compile_options(fragaria_options INTERFACE -Wall -Wextra)
+# GCC 12 reports false 'may be used uninitialized' warnings inside its own AVX-512
+# intrinsics headers whenever Eigen is inlined with -march=native.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(fragaria_options INTERFACE -Wno-maybe-uninitialized)
+endif()
 if(FRAGARIA_NATIVE)
   target_compile_options(fragaria_options INTERFACE -march=native)
 endif()

@@ -9,7 +9,7 @@ function(fragaria_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main fragaria_options)
   target_compile_definitions(${name} PRIVATE
     FRAGARIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    FRAGARIA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    FRAGARIA_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
     FRAGARIA_BINARY="$<$<TARGET_EXISTS:fragaria>:$<TARGET_FILE:fragaria>>")
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
