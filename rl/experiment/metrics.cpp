@@ -1,0 +1,82 @@
+#include "rl/experiment/metrics.h"
+
+#include "rl/experiment/binary_io.h"
+#include "rl/experiment/run_files.h"
+
+namespace fragaria::rl {
+
+std::string format_epoch_row(const EpochRow& r) {
+  std::string s;
+  s += std::to_string(r.epoch) + ",";
+  s += std::to_string(r.success_count) + ",";
+  s += std::to_string(r.reset_count) + ",";
+  s += format_number(r.success_rate) + ",";
+  s += format_number(r.reward) + ",";
+  s += std::to_string(r.collision) + ",";
+  s += std::to_string(r.timeout) + ",";
+  s += std::to_string(r.first_success) + ",";
+  s += format_number(r.angle_error);
+  return s;
+}
+
+void EpochMetrics::on_step(double reward, bool collided, std::span<const double> pick_angle_errors) {
+  reward_ += reward;
+  collisions_ += collided ? 1 : 0;
+  for (double e : pick_angle_errors) {
+    angle_error_sum_ += e;
+    ++picks_;
+  }
+}
+
+void EpochMetrics::on_episode_end(bool success, bool truncated, std::int64_t step) {
+  ++episodes_;
+  successes_ += success ? 1 : 0;
+  timeouts_ += truncated ? 1 : 0;
+  if (success && first_success_ == 0) first_success_ = step;
+}
+
+EpochRow EpochMetrics::peek(std::int64_t step) const {
+  EpochRow r;
+  r.epoch = step;
+  r.success_count = successes_;
+  r.reset_count = episodes_;
+  r.success_rate = episodes_ > 0 ? static_cast<double>(successes_) / static_cast<double>(episodes_) : 0.0;
+  r.reward = reward_;
+  r.collision = collisions_;
+  r.timeout = timeouts_;
+  r.first_success = first_success_;
+  r.angle_error = picks_ > 0 ? angle_error_sum_ / static_cast<double>(picks_) : 0.0;
+  return r;
+}
+
+EpochRow EpochMetrics::close_epoch(std::int64_t step) {
+  const EpochRow r = peek(step);
+  successes_ = 0;
+  episodes_ = 0;
+  reward_ = 0.0;
+  return r;
+}
+
+void EpochMetrics::save(std::ostream& out) const {
+  write_pod(out, successes_);
+  write_pod(out, episodes_);
+  write_pod(out, reward_);
+  write_pod(out, collisions_);
+  write_pod(out, timeouts_);
+  write_pod(out, first_success_);
+  write_pod(out, angle_error_sum_);
+  write_pod(out, picks_);
+}
+
+void EpochMetrics::load(std::istream& in) {
+  successes_ = read_pod<std::int64_t>(in);
+  episodes_ = read_pod<std::int64_t>(in);
+  reward_ = read_pod<double>(in);
+  collisions_ = read_pod<std::int64_t>(in);
+  timeouts_ = read_pod<std::int64_t>(in);
+  first_success_ = read_pod<std::int64_t>(in);
+  angle_error_sum_ = read_pod<double>(in);
+  picks_ = read_pod<std::int64_t>(in);
+}
+
+}  // namespace fragaria::rl
