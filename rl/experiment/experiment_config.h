@@ -1,0 +1,66 @@
+// The whole configuration of a training run, one struct per concern, bound to
+// one Settings so that config files, --set, config.toml in the run directory,
+// live changes and the TUI all use the same "section.key" names.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "rl/agents/config.h"
+#include "rl/experiment/settings.h"
+#include "sim/picking_env.h"
+
+namespace fragaria::rl {
+
+// [train]: the run itself. Defaults are the paper's protocol.
+struct TrainParams {
+  std::string scene = "scenes/four.toml";
+  std::string algo = "drfw-tqc";
+  std::int64_t seed = 0;
+  int steps_per_epoch = 1980;  // 200,000 / 101
+  int epochs = 111;            // 219,780 steps
+  int checkpoint_every_epochs = 1;
+  int threads = 1;             // for the network products
+  bool log_contacts = true;    // contacts.csv
+
+  std::int64_t total_steps() const {
+    return static_cast<std::int64_t>(steps_per_epoch) * epochs;
+  }
+
+  template <class V>
+  void for_each_field(V&& v) {
+    v("scene", scene); v("algo", algo); v("seed", seed); v("steps_per_epoch", steps_per_epoch);
+    v("epochs", epochs); v("checkpoint_every_epochs", checkpoint_every_epochs);
+    v("threads", threads); v("log_contacts", log_contacts);
+  }
+  void validate() const {
+    if (steps_per_epoch < 1) throw std::invalid_argument("steps_per_epoch must be at least 1");
+    if (epochs < 1) throw std::invalid_argument("epochs must be at least 1");
+    if (checkpoint_every_epochs < 0) {
+      throw std::invalid_argument("checkpoint_every_epochs must be >= 0 (0: only at the end)");
+    }
+    if (threads < 1 || threads > 64) throw std::invalid_argument("threads must be 1 to 64");
+  }
+};
+
+struct ExperimentConfig {
+  TrainParams train;
+  sim::EnvParams env;
+  agents::AgentConfig agent;
+};
+
+// Registers every section of `config` in `settings` ([train], [env], [reward],
+// [grasp], [agent], [tqc], [gfwn], [dl2], [sac], [ddpg]).
+void bind_settings(ExperimentConfig& config, Settings& settings);
+
+// A configuration and its settings view, kept together and in place.
+struct BoundConfig {
+  ExperimentConfig config;
+  Settings settings;
+  BoundConfig() { bind_settings(config, settings); }
+  BoundConfig(const BoundConfig&) = delete;
+  BoundConfig& operator=(const BoundConfig&) = delete;
+};
+
+}  // namespace fragaria::rl

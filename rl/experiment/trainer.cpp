@@ -1,0 +1,815 @@
+// The training loop in stable-baselines3's order: act (uniform random before
+// learning_starts), step the env, store the transition (truncation is not
+// terminal), reset at episode end, then gradient steps once past
+// learning_starts. Epoch ends write epochs.csv and checkpoint.
+#include "rl/experiment/trainer.h"
+
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "rl/agents/agent.h"
+#include "rl/agents/replay_buffer.h"
+#include "rl/experiment/binary_io.h"
+#include "rl/experiment/experiment_config.h"
+#include "rl/experiment/run_files.h"
+#include "sim/picking_env.h"
+#include "sim/scene_file.h"
+
+namespace fragaria::rl {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+const char* const kEpisodesHeader =
+    "episode,seed,start_step,steps,return,picks,targets,success,terminated,truncated,ee_x,ee_y,"
+    "ee_z,target_x,target_y,target_z,grasp_correct,angle_error";
+static const char* const kContactsHeader = "step,episode,fruit,target,picked,angle_error,link";
+static constexpr std::uint32_t kStateVersion = 1;
+
+std::string format_episode_row(const EpisodeRecord& e) {
+  std::string s;
+  auto add = [&](const std::string& v) {
+    if (!s.empty()) s += ",";
+    s += v;
+  };
+  add(std::to_string(e.episode));
+  add(std::to_string(e.seed));
+  add(std::to_string(e.start_step));
+  add(std::to_string(e.steps));
+  add(format_number(e.episode_return));
+  add(std::to_string(e.picks));
+  add(std::to_string(e.targets));
+  add(e.success ? "1" : "0");
+  add(e.terminated ? "1" : "0");
+  add(e.truncated ? "1" : "0");
+  for (double v : e.ee) add(format_number(v));
+  for (double v : e.target) add(format_number(v));
+  add(e.grasp_correct ? "1" : "0");
+  add(std::isnan(e.mean_angle_error) ? "" : format_number(e.mean_angle_error));
+  return s;
+}
+
+namespace {
+
+fs::path resolve_scene(const std::string& scene, const fs::path& base) {
+  fs::path p(scene);
+  if (p.is_relative() && !fs::exists(p) && !base.empty() && fs::exists(base / p)) p = base / p;
+  return p;
+}
+
+std::string rng_text(const std::mt19937_64& rng) {
+  std::ostringstream s;
+  s << rng;
+  return s.str();
+}
+
+void rng_from_text(std::mt19937_64& rng, const std::string& text) {
+  std::istringstream s(text);
+  s >> rng;
+  if (!s) throw std::invalid_argument("damaged generator state");
+}
+
+// Replay-buffer and checkpoint size estimate for the disk-space check.
+std::uint64_t estimated_run_bytes(const ExperimentConfig& c, int obs_dim, int act_dim) {
+  const std::uint64_t transitions = std::min<std::uint64_t>(
+      static_cast<std::uint64_t>(c.train.total_steps()),
+      static_cast<std::uint64_t>(c.agent.common.buffer_size));
+  const std::uint64_t per = sizeof(float) * (2ull * obs_dim + act_dim + 2);
+  // The checkpoint and its temporary copy, plus logs and networks.
+  return 2 * transitions * per + (64ull << 20);
+}
+
+}  // namespace
+
+struct Trainer::Impl {
+  BoundConfig bound;
+  ExperimentConfig& cfg = bound.config;
+  fs::path dir;
+  sim::SceneSpec scene;
+  std::unique_ptr<sim::PickingEnv> env;
+  std::unique_ptr<agents::Agent> agent;
+  std::unique_ptr<agents::ReplayBuffer> buffer;
+
+  AppendLog epochs_log, episodes_log, contacts_log, events_log;
+  EpochMetrics metrics;
+  std::mt19937_64 episode_seeds;  // the seed of each reset
+
+  // Counters
+  std::int64_t step = 0;
+  int epochs_done = 0;
+  std::int64_t episode = 0;
+  RunState state = RunState::Running;
+  std::string failure;
+
+  // The episode in progress (what a resume replays).
+  std::uint64_t episode_seed = 0;
+  std::int64_t episode_start_step = 0;
+  std::vector<float> episode_actions;
+  struct EpisodeChange {
+    int episode_step;
+    std::string key, value;
+  };
+  std::vector<EpisodeChange> episode_changes;
+  std::string episode_start_config;  // settings at the episode's reset
+  EpisodeRecord running;             // sums so far
+  double episode_angle_sum = 0;
+  int episode_picks = 0;
+
+  std::vector<float> obs, action;
+  std::vector<std::pair<int, int>> touching, touching_now;  // (fruit, kind) pairs last step
+
+  ParamQueue queue;
+  std::vector<ParamChange> schedule;
+  std::size_t schedule_next = 0;
+
+  // Rates
+  Clock::time_point epoch_clock = Clock::now();
+  std::int64_t epoch_clock_step = 0, epoch_clock_updates = 0;
+  double steps_per_s = 0, updates_per_s = 0;
+  agents::UpdateStats last_stats;
+
+  mutable std::mutex snapshot_mutex;
+  TrainerSnapshot snap;
+
+  void build(const std::string& config_toml, const std::string& origin) {
+    bound.settings.load_toml_string(config_toml, origin);
+    agents::apply_variant_flags(cfg.train.algo, cfg.agent);
+    bound.settings.validate_all();
+    const fs::path scene_path = resolve_scene(cfg.train.scene, fs::current_path());
+    scene = sim::load_scene(scene_path);
+    env = std::make_unique<sim::PickingEnv>(scene, cfg.env);
+    const int obs_dim = env->observation_size();
+    const int act_dim = env->action_size();
+    agents::validate(cfg.agent, act_dim);
+    const Eigen::VectorXf high =
+        Eigen::VectorXf::Constant(act_dim, static_cast<float>(cfg.env.action_limit_rad));
+    agents::set_num_threads(cfg.train.threads);
+    const auto seed = static_cast<std::uint64_t>(cfg.train.seed);
+    agent = agents::make_agent(cfg.train.algo, obs_dim, act_dim, -high, high, cfg.agent, seed);
+    buffer = std::make_unique<agents::ReplayBuffer>(
+        static_cast<std::size_t>(cfg.agent.common.buffer_size), obs_dim, act_dim,
+        seed ^ 0x9e3779b97f4a7c15ull);
+    episode_seeds.seed(seed * 0x2545f4914f6cdd1dull + 1);
+    obs.assign(static_cast<std::size_t>(obs_dim), 0.f);
+    action.assign(static_cast<std::size_t>(act_dim), 0.f);
+    snap.algo = cfg.train.algo;
+    snap.scene = cfg.train.scene;
+    snap.seed = cfg.train.seed;
+    snap.run_dir = dir.string();
+  }
+
+  void event(const JsonLine& line) {
+    events_log.write_line(line.str());
+    std::lock_guard lock(snapshot_mutex);
+    snap.recent_events.push_back(line.str());
+    while (snap.recent_events.size() > 50) snap.recent_events.pop_front();
+  }
+
+  void begin_episode() {
+    episode_seed = episode_seeds();
+    episode_start_step = step;
+    episode_actions.clear();
+    episode_changes.clear();
+    episode_start_config = bound.settings.to_toml();
+    const std::vector<float>& o = env->reset(episode_seed);
+    obs.assign(o.begin(), o.end());
+    running = EpisodeRecord{};
+    episode_angle_sum = 0;
+    episode_picks = 0;
+    touching.clear();
+  }
+
+  // Applies one live change; returns false (with an event) when it is refused.
+  bool apply_change(const std::string& key, const std::string& value, const char* source,
+                    bool log) {
+    const std::string origin = std::string(source) + " at step " + std::to_string(step);
+    try {
+      if (!is_live_key(key)) {
+        throw std::invalid_argument(origin + ": " + key + " cannot be changed during training");
+      }
+      const std::string previous = bound.settings.get(key);
+      bound.settings.set(key, value, origin);
+      try {
+        if (key.rfind("reward.", 0) == 0) env->set_reward_params(cfg.env.reward);
+        else if (key.rfind("grasp.", 0) == 0) env->set_grasp_params(cfg.env.grasp);
+        else if (key.rfind("dl2.", 0) == 0) agent->set_dl2_schedule(cfg.agent.dl2.lambda0, cfg.agent.dl2.horizon_steps);
+        else if (key == "gfwn.groups") agent->set_gfwn_groups(cfg.agent.gfwn.groups);
+        else if (key == "agent.learning_rate") agent->set_learning_rate(cfg.agent.common.learning_rate);
+      } catch (const std::invalid_argument& e) {
+        bound.settings.set(key, previous, "revert");
+        throw std::invalid_argument(origin + ": " + key + " = '" + value + "': " + e.what());
+      }
+      episode_changes.push_back({static_cast<int>(step - episode_start_step), key, value});
+      if (log) {
+        event(JsonLine(step, "param").add("key", key).add("value", bound.settings.get(key))
+                  .add("previous", previous).add("source", source));
+        std::lock_guard lock(snapshot_mutex);
+        snap.change_steps.push_back(step);
+      }
+      return true;
+    } catch (const std::invalid_argument& e) {
+      if (log) event(JsonLine(step, "error").add("key", key).add("value", value).add("message", e.what()));
+      return false;
+    }
+  }
+
+  void apply_due_changes() {
+    while (schedule_next < schedule.size() && schedule[schedule_next].at_step <= step) {
+      const auto& c = schedule[schedule_next++];
+      apply_change(c.key, c.value, "schedule", true);
+    }
+    for (const auto& c : queue.drain()) apply_change(c.key, c.value, "tui", true);
+  }
+
+  void log_contacts(const sim::StepResult& r) {
+    touching_now.clear();
+    for (const auto& c : r.contacts) {
+      const bool fruit = c.kind == sim::ContactKind::TargetFruit ||
+                         c.kind == sim::ContactKind::OtherRipeFruit ||
+                         c.kind == sim::ContactKind::UnripeFruit;
+      if (!fruit) continue;
+      const std::pair<int, int> key{c.object_index, static_cast<int>(c.kind)};
+      bool seen = false;
+      for (const auto& t : touching_now) seen = seen || t == key;
+      if (seen) continue;
+      touching_now.push_back(key);
+      bool before = false;
+      for (const auto& t : touching) before = before || t == key;
+      if (before || !cfg.train.log_contacts) continue;
+      const bool target = c.kind == sim::ContactKind::TargetFruit;
+      contacts_log.write_line(std::to_string(step) + "," + std::to_string(episode) + "," +
+                              std::to_string(c.object_index) + "," + (target ? "1" : "0") +
+                              ",0," + format_number(r.angle_error_rad) + "," +
+                              std::to_string(c.arm_link));
+    }
+    std::swap(touching, touching_now);
+    if (!cfg.train.log_contacts) return;
+    for (std::size_t i = 0; i < r.picked_fruits.size(); ++i) {
+      const double err = i < r.pick_angle_errors.size() ? r.pick_angle_errors[i] : r.angle_error_rad;
+      const int fruit = r.picked_fruits[i];
+      contacts_log.write_line(std::to_string(step) + "," + std::to_string(episode) + "," +
+                              std::to_string(fruit) + "," + (r.picked_targets[i] ? "1" : "0") +
+                              ",1," + format_number(err) + ",-1");
+    }
+  }
+
+  void end_episode(const sim::StepResult& r) {
+    EpisodeRecord& e = running;
+    e.episode = episode;
+    e.seed = episode_seed;
+    e.start_step = episode_start_step;
+    e.steps = static_cast<int>(step - episode_start_step);
+    e.picks = r.picked_total;
+    e.targets = env->target_count();
+    e.success = r.success;
+    e.terminated = r.terminated;
+    e.truncated = r.truncated;
+    for (int i = 0; i < 3; ++i) {
+      e.ee[i] = r.end_effector_m[i];
+      e.target[i] = r.target_position_m[i];
+    }
+    e.grasp_correct = r.grasp_correct;
+    e.mean_angle_error = episode_picks > 0 ? episode_angle_sum / episode_picks : std::nan("");
+    episodes_log.write_line(format_episode_row(e));
+    metrics.on_episode_end(r.success, r.truncated, step);
+    agent->on_episode_end();
+    {
+      std::lock_guard lock(snapshot_mutex);
+      snap.recent_episodes.push_back(e);
+      while (snap.recent_episodes.size() > 20) snap.recent_episodes.pop_front();
+    }
+    ++episode;
+    begin_episode();
+  }
+
+  void fail(const std::string& message) {
+    failure = message;
+    state = RunState::Failed;
+    event(JsonLine(step, "error").add("message", message));
+    std::lock_guard lock(snapshot_mutex);
+    snap.state = state;
+    snap.message = message;
+  }
+
+  bool check_stats(const agents::UpdateStats& s) {
+    const std::pair<const char*, double> values[] = {
+        {"critic loss", s.critic_loss}, {"actor loss", s.actor_loss}, {"alpha", s.alpha},
+        {"alpha loss", s.alpha_loss}, {"dl2 term", s.dl2_term}};
+    for (const auto& [name, v] : values) {
+      if (!std::isfinite(v)) {
+        fail("step " + std::to_string(step) + ": the " + name + " is " + format_number(v) +
+             "; training stopped, the last good checkpoint is kept");
+        return false;
+      }
+    }
+    if (!s.finite) {
+      fail("step " + std::to_string(step) +
+           ": a network weight became NaN or infinite; training stopped, the last good "
+           "checkpoint is kept");
+      return false;
+    }
+    return true;
+  }
+
+  bool step_once() {
+    if (state == RunState::Failed || state == RunState::Finished) return false;
+    apply_due_changes();
+    if (step < cfg.agent.common.learning_starts) {
+      agent->random_action(action);
+    } else {
+      agent->act(obs, action, false);
+    }
+    const sim::StepResult& r = env->step(action);
+    episode_actions.insert(episode_actions.end(), action.begin(), action.end());
+    buffer->add(obs, action, static_cast<float>(r.reward), r.observation, r.terminated);
+    ++step;
+    metrics.on_step(r.reward, r.reward_collision != 0.0, r.pick_angle_errors);
+    running.episode_return += r.reward;
+    running.r_dis += r.reward_distance;
+    running.r_tru += r.reward_truncation;
+    running.r_col += r.reward_collision;
+    running.r_suc += r.reward_success;
+    for (double a : r.pick_angle_errors) {
+      episode_angle_sum += a;
+      ++episode_picks;
+    }
+    log_contacts(r);
+    if (r.terminated || r.truncated) {
+      end_episode(r);
+    } else {
+      obs.assign(r.observation.begin(), r.observation.end());
+    }
+    const auto& common = cfg.agent.common;
+    if (step > common.learning_starts && step % common.train_freq == 0) {
+      for (int g = 0; g < common.gradient_steps; ++g) {
+        last_stats = agent->update(*buffer, step);
+        if (!check_stats(last_stats)) return false;
+      }
+    }
+    if (step % cfg.train.steps_per_epoch == 0) end_epoch();
+    return state != RunState::Failed && state != RunState::Finished;
+  }
+
+  void end_epoch() {
+    const EpochRow row = metrics.close_epoch(step);
+    epochs_log.write_line(format_epoch_row(row));
+    ++epochs_done;
+    const auto now = Clock::now();
+    const double dt = std::chrono::duration<double>(now - epoch_clock).count();
+    if (dt > 0) {
+      steps_per_s = static_cast<double>(step - epoch_clock_step) / dt;
+      updates_per_s = static_cast<double>(agent->update_count() - epoch_clock_updates) / dt;
+    }
+    epoch_clock = now;
+    epoch_clock_step = step;
+    epoch_clock_updates = agent->update_count();
+    if (!agent->parameters_finite()) {
+      fail("step " + std::to_string(step) +
+           ": a network weight became NaN or infinite; training stopped, the last good "
+           "checkpoint is kept");
+      return;
+    }
+    {
+      std::lock_guard lock(snapshot_mutex);
+      snap.epochs.push_back(row);
+    }
+    const bool last = epochs_done >= cfg.train.epochs;
+    const int every = cfg.train.checkpoint_every_epochs;
+    if (last || (every > 0 && epochs_done % every == 0)) write_checkpoint();
+    if (last) {
+      state = RunState::Finished;
+      event(JsonLine(step, "finish").add("epochs", epochs_done));
+    }
+  }
+
+  ProgressState progress() const {
+    ProgressState p;
+    p.step = step;
+    p.total_steps = cfg.train.total_steps();
+    p.epoch = epochs_done;
+    p.epochs = cfg.train.epochs;
+    p.steps_per_s = steps_per_s;
+    p.updates_per_s = updates_per_s;
+    std::lock_guard lock(snapshot_mutex);
+    if (!snap.epochs.empty()) {
+      p.last_success_rate = snap.epochs.back().success_rate;
+      p.last_reward = snap.epochs.back().reward;
+    }
+    return p;
+  }
+
+  // ---- checkpoints -----------------------------------------------------------
+  std::string state_blob() const {
+    std::ostringstream out;
+    write_pod(out, kStateVersion);
+    write_pod(out, step);
+    write_pod(out, epochs_done);
+    write_pod(out, episode);
+    write_pod(out, episode_seed);
+    write_pod(out, episode_start_step);
+    write_vector(out, episode_actions);
+    write_pod<std::uint64_t>(out, episode_changes.size());
+    for (const auto& c : episode_changes) {
+      write_pod(out, c.episode_step);
+      write_string(out, c.key);
+      write_string(out, c.value);
+    }
+    write_string(out, episode_start_config);
+    write_pod(out, running.episode_return);
+    write_pod(out, running.r_dis);
+    write_pod(out, running.r_tru);
+    write_pod(out, running.r_col);
+    write_pod(out, running.r_suc);
+    write_pod(out, episode_angle_sum);
+    write_pod(out, episode_picks);
+    write_vector(out, obs);
+    write_pod<std::uint64_t>(out, touching.size());
+    for (const auto& t : touching) {
+      write_pod(out, t.first);
+      write_pod(out, t.second);
+    }
+    metrics.save(out);
+    write_string(out, rng_text(episode_seeds));
+    write_pod<std::uint64_t>(out, schedule_next);
+    write_pod(out, epochs_log.bytes());
+    write_pod(out, episodes_log.bytes());
+    write_pod(out, contacts_log.bytes());
+    write_pod(out, events_log.bytes());
+    return std::move(out).str();
+  }
+
+  void write_checkpoint() {
+    // The event goes in first so that the checkpoint's recorded log length includes it.
+    event(JsonLine(step, "checkpoint").add("epoch", epochs_done));
+    BlobFile file;
+    file.blobs["config"] = bound.settings.to_toml();
+    file.blobs["state"] = state_blob();
+    std::ostringstream a, b;
+    agent->save(a);
+    buffer->save(b);
+    file.blobs["agent"] = std::move(a).str();
+    file.blobs["buffer"] = std::move(b).str();
+    epochs_log.sync();
+    episodes_log.sync();
+    contacts_log.sync();
+    events_log.sync();
+    fs::create_directories(dir / "checkpoint");
+    file.save_atomic(dir / "checkpoint" / "checkpoint.bin");
+  }
+
+  void restore(const BlobFile& file, const fs::path& what) {
+    std::istringstream in(file.at("state", what));
+    try {
+      if (read_pod<std::uint32_t>(in) != kStateVersion) {
+        throw std::invalid_argument("unsupported trainer state version");
+      }
+      step = read_pod<std::int64_t>(in);
+      epochs_done = read_pod<int>(in);
+      episode = read_pod<std::int64_t>(in);
+      episode_seed = read_pod<std::uint64_t>(in);
+      episode_start_step = read_pod<std::int64_t>(in);
+      const auto actions = read_vector<float>(in);
+      std::vector<EpisodeChange> changes(read_pod<std::uint64_t>(in));
+      for (auto& c : changes) {
+        c.episode_step = read_pod<int>(in);
+        c.key = read_string(in);
+        c.value = read_string(in);
+      }
+      const std::string start_config = read_string(in);
+      EpisodeRecord sums;
+      sums.episode_return = read_pod<double>(in);
+      sums.r_dis = read_pod<double>(in);
+      sums.r_tru = read_pod<double>(in);
+      sums.r_col = read_pod<double>(in);
+      sums.r_suc = read_pod<double>(in);
+      const double angle_sum = read_pod<double>(in);
+      const int picks = read_pod<int>(in);
+      const auto saved_obs = read_vector<float>(in);
+      std::vector<std::pair<int, int>> saved_touching(read_pod<std::uint64_t>(in));
+      for (auto& t : saved_touching) {
+        t.first = read_pod<int>(in);
+        t.second = read_pod<int>(in);
+      }
+      metrics.load(in);
+      const std::string rng = read_string(in);
+      schedule_next = read_pod<std::uint64_t>(in);
+      const auto epochs_bytes = read_pod<std::uint64_t>(in);
+      const auto episodes_bytes = read_pod<std::uint64_t>(in);
+      const auto contacts_bytes = read_pod<std::uint64_t>(in);
+      const auto events_bytes = read_pod<std::uint64_t>(in);
+
+      std::istringstream a(file.at("agent", what)), b(file.at("buffer", what));
+      agent->load(a);
+      buffer->load(b);
+
+      // Replay the episode in progress from its seed, with the settings it began
+      // with and the changes it saw, to reach the same simulator state.
+      const std::string final_config = bound.settings.to_toml();
+      bound.settings.load_toml_string(start_config, what.string() + " (episode start)");
+      env->set_reward_params(cfg.env.reward);
+      env->set_grasp_params(cfg.env.grasp);
+      const std::vector<float>& o = env->reset(episode_seed);
+      std::vector<float> replay_obs(o.begin(), o.end());
+      const std::size_t act_dim = action.size();
+      const std::size_t n = actions.size() / act_dim;
+      std::size_t next_change = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        while (next_change < changes.size() &&
+               changes[next_change].episode_step <= static_cast<int>(i)) {
+          bound.settings.set(changes[next_change].key, changes[next_change].value, "replay");
+          env->set_reward_params(cfg.env.reward);
+          env->set_grasp_params(cfg.env.grasp);
+          ++next_change;
+        }
+        const auto& r = env->step(std::span<const float>(actions.data() + i * act_dim, act_dim));
+        replay_obs.assign(r.observation.begin(), r.observation.end());
+      }
+      bound.settings.load_toml_string(final_config, what.string());
+      env->set_reward_params(cfg.env.reward);
+      env->set_grasp_params(cfg.env.grasp);
+      if (replay_obs != saved_obs) {
+        throw std::runtime_error(
+            "replaying the episode in progress did not reach the checkpointed state (the "
+            "scene file or the build changed since the checkpoint)");
+      }
+      obs = saved_obs;
+      episode_actions = actions;
+      episode_changes = changes;
+      episode_start_config = start_config;
+      running = sums;
+      episode_angle_sum = angle_sum;
+      episode_picks = picks;
+      touching = saved_touching;
+      rng_from_text(episode_seeds, rng);
+
+      epochs_log = AppendLog::open_at(dir / "epochs.csv", epochs_bytes);
+      episodes_log = AppendLog::open_at(dir / "episodes.csv", episodes_bytes);
+      contacts_log = AppendLog::open_at(dir / "contacts.csv", contacts_bytes);
+      events_log = AppendLog::open_at(dir / "events.jsonl", events_bytes);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(what.string() + ": " + e.what());
+    }
+  }
+};
+
+Trainer::Trainer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Trainer::~Trainer() = default;
+
+std::unique_ptr<Trainer> Trainer::create(const std::string& config_toml, const fs::path& out_dir,
+                                         const TransferOptions& transfer,
+                                         std::vector<ParamChange> schedule) {
+  auto impl = std::make_unique<Impl>();
+  impl->dir = out_dir;
+  impl->build(config_toml, "configuration");
+  impl->schedule = std::move(schedule);
+
+  // Transfer sources are read before anything is written.
+  std::unique_ptr<agents::Agent> source_agent;
+  std::unique_ptr<agents::ReplayBuffer> source_buffer;
+  if (!transfer.from.empty()) {
+    const fs::path ckpt = transfer.from / "checkpoint" / "checkpoint.bin";
+    const BlobFile file = BlobFile::load(ckpt);
+    BoundConfig source;
+    source.settings.load_toml_string(file.at("config", ckpt), ckpt.string());
+    agents::apply_variant_flags(source.config.train.algo, source.config.agent);
+    const int obs_dim = impl->env->observation_size();
+    const int act_dim = impl->env->action_size();
+    {
+      std::istringstream peek(file.at("buffer", ckpt));
+      // A buffer of other dimensions refuses to load: the sizes differ.
+      source_buffer = std::make_unique<agents::ReplayBuffer>(
+          static_cast<std::size_t>(impl->cfg.agent.common.buffer_size), obs_dim, act_dim);
+      try {
+        source_buffer->load(peek);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(transfer.from.string() +
+                                    ": its observation or action size differs from this "
+                                    "scene's (" + std::to_string(obs_dim) + ", " +
+                                    std::to_string(act_dim) + "): " + e.what());
+      }
+    }
+    if (transfer.networks) {
+      const Eigen::VectorXf high = Eigen::VectorXf::Constant(
+          act_dim, static_cast<float>(source.config.env.action_limit_rad));
+      source_agent = agents::make_agent(source.config.train.algo, obs_dim, act_dim, -high, high,
+                                        source.config.agent, 0);
+      std::istringstream a(file.at("agent", ckpt));
+      source_agent->load(a);
+      if (source_agent->obs_dim() != obs_dim || source_agent->act_dim() != act_dim) {
+        throw std::invalid_argument(transfer.from.string() +
+                                    ": observation or action size differs");
+      }
+      impl->agent->load_networks_from(*source_agent);
+    }
+    if (!transfer.buffer) source_buffer.reset();
+  }
+
+  check_output_directory(out_dir, false,
+                         estimated_run_bytes(impl->cfg, impl->env->observation_size(),
+                                             impl->env->action_size()));
+  write_file_atomic(out_dir / "config.toml", impl->bound.settings.to_toml());
+  impl->epochs_log = AppendLog::create(out_dir / "epochs.csv", kEpochsHeader);
+  impl->episodes_log = AppendLog::create(out_dir / "episodes.csv", kEpisodesHeader);
+  impl->contacts_log = AppendLog::create(out_dir / "contacts.csv", kContactsHeader);
+  impl->events_log = AppendLog::create(out_dir / "events.jsonl", "");
+  impl->event(JsonLine(0, "start").add("algo", impl->cfg.train.algo)
+                  .add("scene", impl->cfg.train.scene).add("seed", impl->cfg.train.seed));
+  if (!transfer.from.empty()) {
+    if (source_buffer) {
+      std::ostringstream tmp;
+      source_buffer->save(tmp);
+      std::istringstream in(std::move(tmp).str());
+      impl->buffer->load(in);
+      impl->buffer->reseed(static_cast<std::uint64_t>(impl->cfg.train.seed) ^ 0x9e3779b97f4a7c15ull);
+    }
+    impl->event(JsonLine(0, "transfer").add("from", transfer.from.string())
+                    .add("networks", transfer.networks).add("buffer", transfer.buffer)
+                    .add("transitions", static_cast<std::int64_t>(impl->buffer->size())));
+  }
+  impl->begin_episode();
+  return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
+}
+
+std::unique_ptr<Trainer> Trainer::resume(const fs::path& run_dir, std::vector<ParamChange> schedule) {
+  std::error_code ec;
+  if (!fs::is_directory(run_dir, ec)) {
+    throw std::invalid_argument(run_dir.string() + ": no such run directory");
+  }
+  const fs::path ckpt = run_dir / "checkpoint" / "checkpoint.bin";
+  if (!fs::exists(ckpt, ec)) {
+    throw std::invalid_argument(run_dir.string() +
+                                ": has no checkpoint yet (checkpoint/checkpoint.bin); start "
+                                "it again instead");
+  }
+  const BlobFile file = BlobFile::load(ckpt);
+  auto impl = std::make_unique<Impl>();
+  impl->dir = run_dir;
+  impl->build(file.at("config", ckpt), ckpt.string());
+  impl->schedule = std::move(schedule);
+  impl->restore(file, ckpt);
+  if (impl->epochs_done >= impl->cfg.train.epochs) impl->state = RunState::Finished;
+  // Epochs already in the log, for the dashboard.
+  impl->event(JsonLine(impl->step, "resume").add("epoch", impl->epochs_done));
+  return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
+}
+
+RunState Trainer::run(RunControl& control, const ProgressFn& on_progress) {
+  Impl& m = *impl_;
+  auto last_report = Clock::now();
+  m.epoch_clock = Clock::now();
+  m.epoch_clock_step = m.step;
+  m.epoch_clock_updates = m.agent->update_count();
+  while (m.state != RunState::Finished && m.state != RunState::Failed) {
+    if (control.stop.load()) {
+      m.write_checkpoint();
+      m.event(JsonLine(m.step, "stop").add("message", "stopped on request"));
+      m.state = RunState::Stopped;
+      break;
+    }
+    if (control.checkpoint_now.exchange(false)) m.write_checkpoint();
+    if (control.paused.load()) {
+      if (control.single_steps.load() <= 0) {
+        {
+          std::lock_guard lock(m.snapshot_mutex);
+          m.snap.state = RunState::Paused;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        continue;
+      }
+      control.single_steps.fetch_sub(1);
+    }
+    const int epochs_before = m.epochs_done;
+    m.step_once();
+    const auto now = Clock::now();
+    const bool epoch_end = m.epochs_done != epochs_before;
+    if (epoch_end || now - last_report > std::chrono::milliseconds(100)) {
+      last_report = now;
+      if (!epoch_end) {
+        // Rates within the epoch so far.
+        const double dt = std::chrono::duration<double>(now - m.epoch_clock).count();
+        if (dt > 0.5) {
+          m.steps_per_s = static_cast<double>(m.step - m.epoch_clock_step) / dt;
+          m.updates_per_s =
+              static_cast<double>(m.agent->update_count() - m.epoch_clock_updates) / dt;
+        }
+      }
+      const ProgressState p = m.progress();
+      {
+        std::lock_guard lock(m.snapshot_mutex);
+        m.snap.progress = p;
+        m.snap.current = m.metrics.peek(m.step);
+        m.snap.state = control.paused.load() ? RunState::Paused : m.state;
+        m.snap.critic_loss = m.last_stats.critic_loss;
+        m.snap.actor_loss = m.last_stats.actor_loss;
+        m.snap.alpha = m.agent->alpha();
+        m.snap.lambda = m.last_stats.lambda;
+        m.snap.dl2_term = m.last_stats.dl2_term;
+        m.snap.updates = m.agent->update_count();
+      }
+      if (on_progress) on_progress(p, epoch_end);
+    }
+  }
+  std::lock_guard lock(m.snapshot_mutex);
+  m.snap.state = m.state;
+  if (m.state == RunState::Failed) m.snap.message = m.failure;
+  return m.state;
+}
+
+bool Trainer::step_once() { return impl_->step_once(); }
+void Trainer::checkpoint() { impl_->write_checkpoint(); }
+ParamQueue& Trainer::param_queue() { return impl_->queue; }
+std::int64_t Trainer::step() const { return impl_->step; }
+std::int64_t Trainer::total_steps() const { return impl_->cfg.train.total_steps(); }
+const fs::path& Trainer::run_dir() const { return impl_->dir; }
+const std::string& Trainer::failure() const { return impl_->failure; }
+
+TrainerSnapshot Trainer::snapshot() const {
+  std::lock_guard lock(impl_->snapshot_mutex);
+  return impl_->snap;
+}
+
+EvalResult evaluate_run(const fs::path& run_dir, int episodes, bool deterministic,
+                        std::uint64_t seed, const std::string& scene_override) {
+  if (episodes < 1) throw std::invalid_argument("--episodes must be at least 1");
+  std::error_code ec;
+  if (!fs::is_directory(run_dir, ec)) {
+    throw std::invalid_argument(run_dir.string() + ": no such run directory");
+  }
+  const fs::path ckpt = run_dir / "checkpoint" / "checkpoint.bin";
+  if (!fs::exists(ckpt, ec)) {
+    throw std::invalid_argument(run_dir.string() + ": has no checkpoint to evaluate");
+  }
+  const BlobFile file = BlobFile::load(ckpt);
+  BoundConfig b;
+  b.settings.load_toml_string(file.at("config", ckpt), ckpt.string());
+  if (!scene_override.empty()) b.config.train.scene = scene_override;
+  agents::apply_variant_flags(b.config.train.algo, b.config.agent);
+  const sim::SceneSpec scene = sim::load_scene(b.config.train.scene);
+  sim::PickingEnv env(scene, b.config.env);
+  const int act_dim = env.action_size();
+  const Eigen::VectorXf high =
+      Eigen::VectorXf::Constant(act_dim, static_cast<float>(b.config.env.action_limit_rad));
+  auto agent = agents::make_agent(b.config.train.algo, env.observation_size(), act_dim, -high,
+                                  high, b.config.agent, seed);
+  std::istringstream a(file.at("agent", ckpt));
+  agent->load(a);
+
+  EvalResult out;
+  std::mt19937_64 seeds(seed);
+  std::vector<float> obs, action(static_cast<std::size_t>(act_dim));
+  double angle_sum = 0, steps_sum = 0, return_sum = 0;
+  int picks_total = 0, angle_count = 0;
+  for (int ep = 0; ep < episodes; ++ep) {
+    EpisodeRecord rec;
+    rec.episode = ep;
+    rec.seed = seeds();
+    const auto& o = env.reset(rec.seed);
+    obs.assign(o.begin(), o.end());
+    double ep_angle = 0;
+    int ep_picks = 0;
+    while (true) {
+      agent->act(obs, action, deterministic);
+      const sim::StepResult& r = env.step(action);
+      ++rec.steps;
+      rec.episode_return += r.reward;
+      for (double e : r.pick_angle_errors) {
+        ep_angle += e;
+        ++ep_picks;
+      }
+      if (r.terminated || r.truncated) {
+        rec.picks = r.picked_total;
+        rec.targets = env.target_count();
+        rec.success = r.success;
+        rec.terminated = r.terminated;
+        rec.truncated = r.truncated;
+        for (int i = 0; i < 3; ++i) {
+          rec.ee[i] = r.end_effector_m[i];
+          rec.target[i] = r.target_position_m[i];
+        }
+        rec.grasp_correct = r.grasp_correct;
+        break;
+      }
+      obs.assign(r.observation.begin(), r.observation.end());
+    }
+    rec.mean_angle_error = ep_picks > 0 ? ep_angle / ep_picks : std::nan("");
+    angle_sum += ep_angle;
+    angle_count += ep_picks;
+    picks_total += rec.picks;
+    steps_sum += rec.steps;
+    return_sum += rec.episode_return;
+    out.successes += rec.success ? 1 : 0;
+    out.records.push_back(rec);
+  }
+  out.episodes = episodes;
+  out.success_rate = static_cast<double>(out.successes) / episodes;
+  out.picks_per_episode = static_cast<double>(picks_total) / episodes;
+  out.mean_angle_error = angle_count > 0 ? angle_sum / angle_count : std::nan("");
+  out.mean_steps = steps_sum / episodes;
+  out.mean_return = return_sum / episodes;
+  return out;
+}
+
+}  // namespace fragaria::rl

@@ -1,0 +1,141 @@
+// Trainer: runs the picking environment and a learner through the paper's
+// protocol, cuts steps into epochs, writes the run directory
+// (docs/run-directory.md), checkpoints, resumes, transfers, and applies live
+// parameter changes at step boundaries. One thread drives it (run() or
+// step_once()); others talk to it only through RunControl, the ParamQueue and
+// snapshot().
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rl/experiment/live_params.h"
+#include "rl/experiment/metrics.h"
+#include "rl/experiment/progress.h"
+
+namespace fragaria::rl {
+
+// What to take from a finished run (the paper's transfer strategy, Section 2.4.4).
+struct TransferOptions {
+  std::filesystem::path from;  // empty: no transfer
+  bool networks = true;        // actor, critics, target critics, entropy coefficient
+  bool buffer = true;          // the replay buffer (the offline dataset)
+};
+
+// Flags another thread may set while run() goes on.
+struct RunControl {
+  std::atomic<bool> stop{false};            // checkpoint and return Stopped
+  std::atomic<bool> paused{false};          // run() idles between steps
+  std::atomic<int> single_steps{0};         // while paused: steps still to do
+  std::atomic<bool> checkpoint_now{false};  // checkpoint at the next step boundary
+};
+
+enum class RunState { Running, Paused, Finished, Stopped, Failed };
+
+// One ended episode, as episodes.csv records it.
+struct EpisodeRecord {
+  std::int64_t episode = 0;
+  std::uint64_t seed = 0;
+  std::int64_t start_step = 0;
+  int steps = 0;
+  double episode_return = 0.0;
+  int picks = 0;
+  int targets = 0;
+  bool success = false;
+  bool terminated = false;
+  bool truncated = false;
+  double ee[3] = {0, 0, 0};
+  double target[3] = {0, 0, 0};
+  bool grasp_correct = false;
+  double mean_angle_error = 0.0;  // NaN when the episode picked nothing
+  // Sums of each reward term over the episode (for the dashboard).
+  double r_dis = 0, r_tru = 0, r_col = 0, r_suc = 0;
+};
+
+// What the dashboard shows; copied out under a lock.
+struct TrainerSnapshot {
+  std::string algo, scene, run_dir;
+  std::int64_t seed = 0;
+  RunState state = RunState::Running;
+  std::string message;  // why it stopped or failed
+  ProgressState progress;
+  std::vector<EpochRow> epochs;        // every finished epoch
+  EpochRow current;                    // the epoch in progress, as it stands
+  std::deque<EpisodeRecord> recent_episodes;  // newest last, at most 20
+  std::deque<std::string> recent_events;      // newest last, at most 50
+  std::vector<std::int64_t> change_steps;     // steps at which a live change applied
+  double critic_loss = 0, actor_loss = 0, alpha = 0, lambda = 0, dl2_term = 0;
+  std::int64_t updates = 0;
+};
+
+class Trainer {
+ public:
+  // A new run: `config_toml` is the resolved configuration (every section).
+  // Validates it, builds the scene, env and agent, checks and creates `out_dir`
+  // (refused if it exists, is not writable or lacks space), writes config.toml
+  // and the log headers, and applies `transfer`. Throws std::invalid_argument
+  // on bad input, before anything is written.
+  static std::unique_ptr<Trainer> create(const std::string& config_toml,
+                                         const std::filesystem::path& out_dir,
+                                         const TransferOptions& transfer = {},
+                                         std::vector<ParamChange> schedule = {});
+  // Continues a stopped or killed run from its last checkpoint; the logs are
+  // cut back to what the checkpoint recorded. `schedule` changes at steps not
+  // yet reached still apply.
+  static std::unique_ptr<Trainer> resume(const std::filesystem::path& run_dir,
+                                         std::vector<ParamChange> schedule = {});
+  ~Trainer();
+  Trainer(const Trainer&) = delete;
+  Trainer& operator=(const Trainer&) = delete;
+
+  // Runs to the end of the protocol, a stop request or a failure. `on_progress`
+  // is called at most every 100 ms and at each epoch end (epoch_end = true).
+  using ProgressFn = std::function<void(const ProgressState&, bool epoch_end)>;
+  RunState run(RunControl& control, const ProgressFn& on_progress = {});
+  // One environment step (and its updates, epoch end, checkpoint). Returns
+  // false once the run is finished or failed.
+  bool step_once();
+  // Writes a checkpoint now (also what SIGINT and RunControl::stop do).
+  void checkpoint();
+
+  ParamQueue& param_queue();
+  TrainerSnapshot snapshot() const;
+  std::int64_t step() const;
+  std::int64_t total_steps() const;
+  const std::filesystem::path& run_dir() const;
+  // The failure message when step_once() returned false on a failure.
+  const std::string& failure() const;
+
+ private:
+  struct Impl;
+  explicit Trainer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Evaluation of a trained actor without learning (`fragaria eval`).
+struct EvalResult {
+  int episodes = 0;
+  int successes = 0;
+  double success_rate = 0.0;
+  double picks_per_episode = 0.0;
+  double mean_angle_error = 0.0;  // over all picks; NaN when none
+  double mean_steps = 0.0;
+  double mean_return = 0.0;
+  std::vector<EpisodeRecord> records;
+};
+EvalResult evaluate_run(const std::filesystem::path& run_dir, int episodes, bool deterministic,
+                        std::uint64_t seed, const std::string& scene_override = "");
+
+// Header of episodes.csv and one formatted row.
+extern const char* const kEpisodesHeader;
+std::string format_episode_row(const EpisodeRecord& e);
+
+}  // namespace fragaria::rl
