@@ -1,0 +1,149 @@
+// The trainer end to end on the real picking world with small networks: resume
+// after a kill continues byte for byte, live changes apply at the step named,
+// numerical faults stop the run and keep the last good checkpoint, transfer
+// carries the buffer over, and bad output directories are refused.
+#include "rl/experiment/trainer.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "rl/experiment/binary_io.h"
+#include "rl/experiment/experiment_config.h"
+
+namespace fragaria::rl {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("fragaria-trainer-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Small and fast, but every mechanism of the real protocol.
+std::string small_config(const std::string& algo, int steps_per_epoch, int epochs,
+                         const std::string& scene = "scenes/four.toml") {
+  BoundConfig b;
+  b.settings.set("train.scene", scene, "test");
+  b.settings.set("train.algo", algo, "test");
+  b.settings.set("train.seed", "3", "test");
+  b.settings.set("train.steps_per_epoch", std::to_string(steps_per_epoch), "test");
+  b.settings.set("train.epochs", std::to_string(epochs), "test");
+  b.settings.set("agent.hidden_units", "32", "test");
+  b.settings.set("agent.batch_size", "16", "test");
+  b.settings.set("agent.learning_starts", "40", "test");
+  b.settings.set("agent.buffer_size", "5000", "test");
+  return b.settings.to_toml();
+}
+
+void run_to_end(Trainer& t) {
+  while (t.step_once()) {
+  }
+}
+
+TEST(Trainer, ResumeAfterKillContinuesByteForByte) {
+  const fs::path a = scratch("straight"), b = scratch("killed");
+  const std::string config = small_config("drfw-tqc", 120, 2);
+  {
+    auto t = Trainer::create(config, a);
+    run_to_end(*t);
+    ASSERT_TRUE(t->failure().empty()) << t->failure();
+  }
+  {
+    auto t = Trainer::create(config, b);
+    // One epoch (checkpointed at its end), then 37 steps into the next, then
+    // "killed": destroyed without another checkpoint, the logs ahead of it.
+    while (t->step() < 120 + 37) t->step_once();
+  }
+  {
+    auto t = Trainer::resume(b);
+    EXPECT_EQ(t->step(), 120);
+    run_to_end(*t);
+  }
+  const std::string straight = slurp(a / "epochs.csv");
+  EXPECT_EQ(std::count(straight.begin(), straight.end(), '\n'), 3);  // header + 2 epochs
+  EXPECT_EQ(slurp(b / "epochs.csv"), straight);
+  EXPECT_EQ(slurp(b / "episodes.csv"), slurp(a / "episodes.csv"));
+  EXPECT_NE(slurp(b / "events.jsonl").find("\"type\":\"resume\""), std::string::npos);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Trainer, ScheduledChangeAppliesAtItsStepAndIsLogged) {
+  const fs::path dir = scratch("schedule");
+  std::vector<ParamChange> schedule{{"reward.delta1", "55", 60}, {"gfwn.groups", "8", 80},
+                                    {"gfwn.groups", "5", 90}};  // 5 does not divide 32
+  auto t = Trainer::create(small_config("drfw-tqc", 100, 1), dir, {}, schedule);
+  run_to_end(*t);
+  const std::string events = slurp(dir / "events.jsonl");
+  EXPECT_NE(events.find(R"({"step":60,"type":"param","key":"reward.delta1","value":"55.0","previous":"100.0")"),
+            std::string::npos)
+      << events;
+  EXPECT_NE(events.find(R"({"step":80,"type":"param","key":"gfwn.groups","value":"8")"),
+            std::string::npos);
+  EXPECT_NE(events.find(R"({"step":90,"type":"error","key":"gfwn.groups","value":"5")"),
+            std::string::npos);
+  const std::string config = slurp(dir / "config.toml");
+  EXPECT_NE(config.find("delta1 = 100.0"), std::string::npos);  // the configuration as started
+  fs::remove_all(dir);
+}
+
+TEST(Trainer, NonFiniteLossStopsAndKeepsLastCheckpoint) {
+  const fs::path dir = scratch("nan");
+  // In the second epoch the reward weight overflows float: the critic loss is
+  // no longer finite.
+  std::vector<ParamChange> schedule{{"reward.delta1", "1e300", 130}};
+  auto t = Trainer::create(small_config("tqc", 100, 3), dir, {}, schedule);
+  run_to_end(*t);
+  EXPECT_NE(t->failure().find("critic loss"), std::string::npos) << t->failure();
+  EXPECT_NE(t->failure().find("step 1"), std::string::npos) << t->failure();
+  // The checkpoint of epoch 1 is the last one and is intact.
+  const BlobFile f = BlobFile::load(dir / "checkpoint" / "checkpoint.bin");
+  auto resumed = Trainer::resume(dir);
+  EXPECT_EQ(resumed->step(), 100);
+  fs::remove_all(dir);
+}
+
+TEST(Trainer, TransferCarriesNetworksAndBuffer) {
+  const fs::path src = scratch("src"), dst = scratch("dst");
+  {
+    auto t = Trainer::create(small_config("drfw-tqc", 100, 1), src);
+    run_to_end(*t);
+  }
+  TransferOptions transfer;
+  transfer.from = src;
+  auto t = Trainer::create(small_config("drfw-tqc", 100, 1, "scenes/eight.toml"), dst, transfer);
+  const std::string events = slurp(dst / "events.jsonl");
+  EXPECT_NE(events.find(R"("type":"transfer")"), std::string::npos);
+  EXPECT_NE(events.find(R"("transitions":100)"), std::string::npos) << events;
+  run_to_end(*t);
+  EXPECT_TRUE(t->failure().empty()) << t->failure();
+  fs::remove_all(src);
+  fs::remove_all(dst);
+}
+
+TEST(Trainer, RefusesExistingOutputAndMissingRun) {
+  const fs::path dir = scratch("exists");
+  fs::create_directories(dir);
+  EXPECT_THROW(Trainer::create(small_config("sac", 50, 1), dir), std::invalid_argument);
+  EXPECT_THROW(Trainer::resume(dir / "nope"), std::invalid_argument);
+  EXPECT_THROW(Trainer::resume(dir), std::invalid_argument);  // no checkpoint
+  EXPECT_THROW(Trainer::create(small_config("tqc++", 50, 1), scratch("bad")), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(scratch("bad")));  // nothing written for bad input
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace fragaria::rl
