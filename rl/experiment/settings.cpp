@@ -113,6 +113,15 @@ std::string Settings::get(std::string_view key) const {
       entries_[static_cast<std::size_t>(i)].target);
 }
 
+std::string Settings::get_json(std::string_view key) const {
+  const int i = find(key);
+  const std::string v = get(key);
+  if (std::holds_alternative<std::string*>(entries_[static_cast<std::size_t>(i)].target)) {
+    return quote(v);
+  }
+  return v;
+}
+
 void Settings::validate_section(const std::string& section, std::string_view origin,
                                 std::string_view key, std::string_view value) const {
   for (const auto& v : validators_) {

@@ -40,6 +40,8 @@ class Settings {
   void set(std::string_view key, std::string_view value, std::string_view origin);
   // The value as text, the way set() reads it and to_toml() writes it.
   std::string get(std::string_view key) const;
+  // The value as a JSON value: a number or boolean bare, a string quoted.
+  std::string get_json(std::string_view key) const;
 
   // Reads a TOML document: [section] tables of key = value. Unknown sections
   // or keys, wrong types and invalid values are errors naming origin, key, value.

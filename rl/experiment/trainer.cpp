@@ -191,6 +191,7 @@ struct Trainer::Impl {
         throw std::invalid_argument(origin + ": " + key + " cannot be changed during training");
       }
       const std::string previous = bound.settings.get(key);
+      const std::string previous_json = bound.settings.get_json(key);
       bound.settings.set(key, value, origin);
       try {
         if (key.rfind("reward.", 0) == 0) env->set_reward_params(cfg.env.reward);
@@ -204,8 +205,8 @@ struct Trainer::Impl {
       }
       episode_changes.push_back({static_cast<int>(step - episode_start_step), key, value});
       if (log) {
-        event(JsonLine(step, "param").add("key", key).add("value", bound.settings.get(key))
-                  .add("previous", previous).add("source", source));
+        event(JsonLine(step, "param").add("key", key).add_raw("value", bound.settings.get_json(key))
+                  .add_raw("previous", previous_json).add("source", source));
         std::lock_guard lock(snapshot_mutex);
         snap.change_steps.push_back(step);
       }
