@@ -30,6 +30,13 @@ class Settings {
     }
   }
 
+  // The same with an outside validator: validate(params) throws std::invalid_argument.
+  template <class Params, class Validate>
+  void add_section(const std::string& section, Params& params, Validate validate) {
+    params.for_each_field([&](const char* key, auto& field) { add(section, key, &field); });
+    validators_.push_back({section, [&params, validate] { validate(params); }});
+  }
+
   bool has(std::string_view key) const { return find(key) >= 0; }
   std::vector<std::string> keys() const;
   std::vector<std::string> sections() const;

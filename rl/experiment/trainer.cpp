@@ -249,10 +249,13 @@ struct Trainer::Impl {
     std::swap(touching, touching_now);
     if (!cfg.train.log_contacts) return;
     for (std::size_t i = 0; i < r.picked_fruits.size(); ++i) {
-      const double err = i < r.pick_angle_errors.size() ? r.pick_angle_errors[i] : r.angle_error_rad;
-      const int fruit = r.picked_fruits[i];
+      const double err =
+          i < r.pick_angle_errors_rad.size() ? r.pick_angle_errors_rad[i] : r.angle_error_rad;
+      // A grasp's pick is of the target it was judged on; any other pick in the step
+      // was a touch pick of another ripe fruit (the authors' option).
+      const bool target = r.grasp_attempted && i == 0;
       contacts_log.write_line(std::to_string(step) + "," + std::to_string(episode) + "," +
-                              std::to_string(fruit) + "," + (r.picked_targets[i] ? "1" : "0") +
+                              std::to_string(r.picked_fruits[i]) + "," + (target ? "1" : "0") +
                               ",1," + format_number(err) + ",-1");
     }
   }
@@ -270,9 +273,9 @@ struct Trainer::Impl {
     e.truncated = r.truncated;
     for (int i = 0; i < 3; ++i) {
       e.ee[i] = r.end_effector_m[i];
-      e.target[i] = r.target_position_m[i];
+      e.target[i] = r.target_m[i];
     }
-    e.grasp_correct = r.grasp_correct;
+    e.grasp_correct = r.final_grasp_correct;
     e.mean_angle_error = episode_picks > 0 ? episode_angle_sum / episode_picks : std::nan("");
     episodes_log.write_line(format_episode_row(e));
     metrics.on_episode_end(r.success, r.truncated, step);
@@ -327,13 +330,13 @@ struct Trainer::Impl {
     episode_actions.insert(episode_actions.end(), action.begin(), action.end());
     buffer->add(obs, action, static_cast<float>(r.reward), r.observation, r.terminated);
     ++step;
-    metrics.on_step(r.reward, r.reward_collision != 0.0, r.pick_angle_errors);
+    metrics.on_step(r.reward, r.terms.collision != 0.0, r.pick_angle_errors_rad);
     running.episode_return += r.reward;
-    running.r_dis += r.reward_distance;
-    running.r_tru += r.reward_truncation;
-    running.r_col += r.reward_collision;
-    running.r_suc += r.reward_success;
-    for (double a : r.pick_angle_errors) {
+    running.r_dis += r.terms.distance;
+    running.r_tru += r.terms.truncation;
+    running.r_col += r.terms.collision;
+    running.r_suc += r.terms.success;
+    for (double a : r.pick_angle_errors_rad) {
       episode_angle_sum += a;
       ++episode_picks;
     }
@@ -776,7 +779,7 @@ EvalResult evaluate_run(const fs::path& run_dir, int episodes, bool deterministi
       const sim::StepResult& r = env.step(action);
       ++rec.steps;
       rec.episode_return += r.reward;
-      for (double e : r.pick_angle_errors) {
+      for (double e : r.pick_angle_errors_rad) {
         ep_angle += e;
         ++ep_picks;
       }
@@ -788,9 +791,9 @@ EvalResult evaluate_run(const fs::path& run_dir, int episodes, bool deterministi
         rec.truncated = r.truncated;
         for (int i = 0; i < 3; ++i) {
           rec.ee[i] = r.end_effector_m[i];
-          rec.target[i] = r.target_position_m[i];
+          rec.target[i] = r.target_m[i];
         }
-        rec.grasp_correct = r.grasp_correct;
+        rec.grasp_correct = r.final_grasp_correct;
         break;
       }
       obs.assign(r.observation.begin(), r.observation.end());
