@@ -35,18 +35,19 @@ EFFORT = [87.0] * 4 + [12.0] * 3
 MASS = [4.971, 0.647, 3.229, 3.588, 1.226, 1.667, 0.736]
 
 # Capsules (start, end, radius) in each link's own frame, following the chain of the
-# DH table: link i spans from joint i towards joint i+1. Radii 0.06 (links 1-4) and
+# DH table: link i spans from joint i towards joint i+1 (the elbow offset belongs to
+# link 4, the wrist housing to link 6). Radii 0.06 (links 1-4) and
 # 0.05-0.055 (5-7) as in the facts file; the hemispherical caps overlap neighbours,
 # whose contacts the world ignores (parent-child pairs).
 CAPSULES = {
     "panda_link0": [((0, 0, 0.05), (0, 0, 0.10), 0.06)],
     "panda_link1": [((0, 0, -0.19), (0, 0, -0.03), 0.06)],
     "panda_link2": [((0, 0, -0.05), (0, 0, 0.05), 0.06), ((0, 0, 0), (0, -0.14, 0), 0.06)],
-    "panda_link3": [((0, 0, -0.16), (0, 0, -0.02), 0.06), ((0, 0, 0), (0.0825, 0, 0), 0.055)],
+    "panda_link3": [((0, 0, -0.16), (0, 0, -0.03), 0.06)],
     "panda_link4": [((0, 0, -0.04), (0, 0, 0.04), 0.06), ((0, 0, 0), (-0.0825, 0, 0), 0.055)],
-    "panda_link5": [((0, 0, -0.33), (0, 0, -0.08), 0.055)],
+    "panda_link5": [((0, 0, -0.32), (0, 0, -0.14), 0.055)],
     "panda_link6": [((0, 0, -0.035), (0, 0, 0.035), 0.05), ((0, 0, 0), (0.088, 0, 0), 0.05)],
-    "panda_link7": [((0, 0, 0.0), (0, 0, 0.05), 0.05)],
+    "panda_link7": [((0, 0, 0.01), (0, 0, 0.05), 0.045)],
 }
 BASE_MASS = 2.8  # not in the facts file; the base is fixed, so it only has to be positive
 

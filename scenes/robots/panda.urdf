@@ -65,17 +65,13 @@
   </joint>
   <link name="panda_link3">
     <inertial>
-      <origin xyz="0.01510419532 0 -0.05704539202" rpy="0 0 0"/>
+      <origin xyz="0 0 -0.095" rpy="0 0 0"/>
       <mass value="3.229"/>
-      <inertia ixx="0.0165227" ixy="0" ixz="-0.00278219" iyy="0.0187665" iyz="0" izz="0.0077161"/>
+      <inertia ixx="0.01262" ixy="0" ixz="0" iyy="0.01262" iyz="0" izz="0.0058122"/>
     </inertial>
     <collision>
-      <origin xyz="0 0 -0.09" rpy="0 0 0"/>
-      <geometry><capsule radius="0.06" length="0.14"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="0.04125 0 0" rpy="0 1.570796327 0"/>
-      <geometry><capsule radius="0.055" length="0.0825"/></geometry>
+      <origin xyz="0 0 -0.095" rpy="0 0 0"/>
+      <geometry><capsule radius="0.06" length="0.13"/></geometry>
     </collision>
   </link>
   <joint name="panda_joint4" type="revolute">
@@ -109,13 +105,13 @@
   </joint>
   <link name="panda_link5">
     <inertial>
-      <origin xyz="0 0 -0.205" rpy="0 0 0"/>
+      <origin xyz="0 0 -0.23" rpy="0 0 0"/>
       <mass value="1.226"/>
-      <inertia ixx="0.0104312" ixy="0" ixz="0" iyy="0.0104312" iyz="0" izz="0.00185433"/>
+      <inertia ixx="0.00656932" ixy="0" ixz="0" iyy="0.00656932" iyz="0" izz="0.00185433"/>
     </inertial>
     <collision>
-      <origin xyz="0 0 -0.205" rpy="0 0 0"/>
-      <geometry><capsule radius="0.055" length="0.25"/></geometry>
+      <origin xyz="0 0 -0.23" rpy="0 0 0"/>
+      <geometry><capsule radius="0.055" length="0.18"/></geometry>
     </collision>
   </link>
   <joint name="panda_joint6" type="revolute">
@@ -149,13 +145,13 @@
   </joint>
   <link name="panda_link7">
     <inertial>
-      <origin xyz="0 0 0.025" rpy="0 0 0"/>
+      <origin xyz="0 0 0.03" rpy="0 0 0"/>
       <mass value="0.736"/>
-      <inertia ixx="0.00107333" ixy="0" ixz="0" iyy="0.00107333" iyz="0" izz="0.00092"/>
+      <inertia ixx="0.000815733" ixy="0" ixz="0" iyy="0.000815733" iyz="0" izz="0.0007452"/>
     </inertial>
     <collision>
-      <origin xyz="0 0 0.025" rpy="0 0 0"/>
-      <geometry><capsule radius="0.05" length="0.05"/></geometry>
+      <origin xyz="0 0 0.03" rpy="0 0 0"/>
+      <geometry><capsule radius="0.045" length="0.04"/></geometry>
     </collision>
   </link>
   <joint name="panda_hand_joint" type="fixed">

@@ -9,3 +9,4 @@ fragaria_test(test_reward SOURCES test_reward.cpp LIBS fragaria_sim)
 
 # World stage.
 fragaria_test(test_robot_model SOURCES test_robot_model.cpp LIBS fragaria_sim)
+fragaria_test(test_world SOURCES test_world.cpp LIBS fragaria_sim)

@@ -1,0 +1,211 @@
+// World: the Bullet picking world built from a SceneSpec. Kinematics against the facts
+// file, the servo's limits, contact classification on bodies placed by hand, fingers
+// closing on a fruit in the physics.
+#include "sim/world.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace fragaria::sim {
+namespace {
+
+// A scene with nothing but the arm (no ridge, floor at the default height).
+SceneSpec bare_scene() {
+  SceneSpec spec;
+  spec.source_path = std::string(FRAGARIA_SOURCE_DIR) + "/scenes/unit-test.toml";
+  spec.ridge.enabled = false;
+  return spec;
+}
+
+bool has_contact(const World& w, ContactKind kind, int arm_link, int object = -2) {
+  return std::any_of(w.contacts().begin(), w.contacts().end(), [&](const Contact& c) {
+    return c.kind == kind && (arm_link < 0 || c.arm_link == arm_link) &&
+           (object == -2 || c.object_index == object);
+  });
+}
+
+TEST(World, HomePoseEndEffectorOnThePedestal) {
+  World w(bare_scene());
+  ASSERT_EQ(w.arm_joint_count(), 7);
+  // Facts: TCP at (0.5376, 0, 0.2269) from the base; the base stands at z = 0.2.
+  EXPECT_LT((w.end_effector_position() - Eigen::Vector3d(0.5376, 0, 0.4269)).norm(), 1e-3);
+  EXPECT_NEAR(w.finger_opening_m(), 0.04, 1e-9);
+  // q7 = 0.75 at home, not quite pi/4: the jaw is 1.2 mm off level.
+  EXPECT_NEAR(w.finger_height_difference_m(), 0.0, 2e-3);
+  EXPECT_TRUE(w.contacts().empty());
+}
+
+TEST(World, ServoHoldsHomeAgainstGravity) {
+  World w(bare_scene());
+  const std::vector<double> home(w.arm_joint_positions().begin(), w.arm_joint_positions().end());
+  w.step(240);  // two seconds
+  for (int i = 0; i < 7; ++i) EXPECT_NEAR(w.arm_joint_positions()[i], home[i], 5e-3) << i;
+  EXPECT_TRUE(w.contacts().empty()) << "self-contact or floor at the home pose";
+}
+
+TEST(World, ServoRespectsVelocityLimitAndReachesTarget) {
+  World w(bare_scene());
+  std::vector<double> target(w.arm_joint_positions().begin(), w.arm_joint_positions().end());
+  const double start = target[0];
+  target[0] += 0.5;
+  w.set_arm_targets(target);
+  w.step(4);  // one environment step, 1/30 s
+  const double moved = w.arm_joint_positions()[0] - start;
+  EXPECT_GT(moved, 0.02);
+  EXPECT_LE(moved, 2.175 * 4.0 / 120.0 + 1e-3);  // joint 1's velocity limit
+  w.step(60);
+  EXPECT_NEAR(w.arm_joint_positions()[0], start + 0.5, 5e-3);
+  // Targets are clipped to the joint limits.
+  target[3] = 1.0;  // joint 4's upper limit is 0
+  w.set_arm_targets(target);
+  EXPECT_DOUBLE_EQ(w.arm_targets()[3], 0.0);
+}
+
+TEST(World, FloorAndLeafContactsNameTheFingerLink) {
+  SceneSpec spec = bare_scene();
+  // The fingertips point down at z ~ 0.40 at home; raise the floor into them.
+  spec.floor.height_m = 0.41;
+  LeafSpec leaf;
+  leaf.position_m = Eigen::Vector3d(0.0, 0.5, 0.5);  // far from the arm
+  spec.leaves.push_back(leaf);
+  World w(spec);
+  w.step(1);
+  EXPECT_TRUE(has_contact(w, ContactKind::Floor, w.left_finger_link()));
+  EXPECT_TRUE(has_contact(w, ContactKind::Floor, w.right_finger_link()));
+  EXPECT_FALSE(has_contact(w, ContactKind::Leaf, -1));
+}
+
+TEST(World, FruitKindsAndStalk) {
+  SceneSpec spec = bare_scene();
+  const Eigen::Vector3d tcp = World(spec).end_effector_position();  // (0.5376, 0, 0.4269)
+  // A ripe fruit centred between the open jaws, on a short stalk that stays below the
+  // hand, and a second one far away.
+  FruitSpec left;
+  left.position_m = tcp;
+  left.stalk_length_m = 0.02;
+  FruitSpec far_fruit;
+  far_fruit.position_m = Eigen::Vector3d(0.3, 0.4, 0.3);
+  spec.fruits = {left, far_fruit};
+  {
+    World w(spec);
+    // The fruit hangs between the open fingers: nothing touches yet.
+    w.set_target_fruit(0);
+    w.step(1);
+    EXPECT_FALSE(has_contact(w, ContactKind::TargetFruit, -1));
+    // Close: both pads end on the target fruit, the opening at about its radius.
+    w.set_finger_command(0.0, 0.1, 20.0);
+    w.step(60);
+    EXPECT_TRUE(has_contact(w, ContactKind::TargetFruit, w.left_finger_link(), 0));
+    EXPECT_TRUE(has_contact(w, ContactKind::TargetFruit, w.right_finger_link(), 0));
+    // The pads' inner faces sit 1 mm inside the finger frames; the fruit is ~13 mm in
+    // radius at its centre's height.
+    EXPECT_NEAR(w.finger_opening_m(), 0.012, 0.003);
+    // The same fruit when it is not the target.
+    w.set_target_fruit(1);
+    w.step(1);
+    EXPECT_TRUE(has_contact(w, ContactKind::OtherRipeFruit, w.left_finger_link(), 0));
+    // Taken away: the fingers close fully and nothing is touched.
+    w.remove_fruit(0);
+    w.step(30);
+    EXPECT_FALSE(has_contact(w, ContactKind::OtherRipeFruit, -1));
+    EXPECT_LT(w.finger_opening_m(), 0.002);
+    EXPECT_FALSE(w.fruit_present(0));
+  }
+  {
+    spec.fruits[0].ripe = false;
+    World w(spec);
+    w.set_finger_command(0.0, 0.1, 20.0);
+    w.step(60);
+    EXPECT_TRUE(has_contact(w, ContactKind::UnripeFruit, w.left_finger_link(), 0));
+  }
+  {
+    // Lower the fruit so that the pads close on its stalk instead.
+    spec.fruits[0].ripe = true;
+    spec.fruits[0].position_m = tcp - Eigen::Vector3d(0, 0, 0.065);
+    spec.fruits[0].stalk_length_m = 0.06;
+    World w(spec);
+    w.set_target_fruit(0);
+    w.set_finger_command(0.0, 0.1, 20.0);
+    w.step(60);
+    EXPECT_TRUE(has_contact(w, ContactKind::Stalk, -1, 0));
+    EXPECT_FALSE(has_contact(w, ContactKind::TargetFruit, -1));
+    EXPECT_NEAR(w.finger_opening_m(), 0.001, 0.001);  // stalk radius 2 mm, faces 1 mm in
+  }
+}
+
+TEST(World, SwingingFruitMovesWhenPushed) {
+  SceneSpec spec = bare_scene();
+  FruitSpec f;
+  f.stalk_attachment = StalkAttachment::Pendulum;
+  // Beside the hand on the +y side (the hand is 0.20 wide across the jaws).
+  f.position_m = Eigen::Vector3d(0.5376, 0.13, 0.4269);
+  spec.fruits = {f};
+  World w(spec);
+  w.step(30);
+  // Hanging still from its stalk's top: gravity keeps it where the spec put it.
+  EXPECT_LT((w.fruit_position(0) - f.position_m).norm(), 2e-3);
+  // Sweep the hand across (joint 1 turns the arm about z towards +y).
+  std::vector<double> target(w.arm_joint_positions().begin(), w.arm_joint_positions().end());
+  target[0] += 0.3;
+  w.set_arm_targets(target);
+  bool touched = false;
+  for (int i = 0; i < 30; ++i) {
+    w.step(4);
+    touched = touched || has_contact(w, ContactKind::OtherRipeFruit, -1, 0) ||
+              has_contact(w, ContactKind::Stalk, -1, 0);
+  }
+  EXPECT_TRUE(touched);
+  EXPECT_GT((w.fruit_position(0) - f.position_m).norm(), 0.003);
+}
+
+TEST(World, SelfCollisionWhenFolded) {
+  World w(bare_scene());
+  // Arm stretched up with the hand folded down along the forearm (q6 = 0): the
+  // forearm's root meets the upper arm and the hand meets the forearm.
+  const std::vector<double> folded{0.0, 0.0, 0.0, -0.1, 0.0, 0.0, 0.0};
+  w.teleport_arm(folded, 0.04);
+  w.step(1);
+  const bool self = std::any_of(w.contacts().begin(), w.contacts().end(), [](const Contact& c) {
+    return c.kind == ContactKind::SelfCollision && c.object_index != c.arm_link;
+  });
+  EXPECT_TRUE(self);
+}
+
+TEST(World, VisualsCoverEveryBody) {
+  SceneSpec spec = bare_scene();
+  spec.ridge.enabled = true;
+  spec.fruits = {FruitSpec{}};
+  spec.fruits[0].position_m = Eigen::Vector3d(0.6, -0.2, 0.3);
+  spec.leaves = {LeafSpec{}};
+  World w(spec);
+  const auto visuals = w.visuals();
+  auto count = [&](Material m) {
+    return std::count_if(visuals.begin(), visuals.end(),
+                         [&](const VisualInstance& v) { return v.material == m; });
+  };
+  EXPECT_EQ(count(Material::RipeFruit), 1);
+  EXPECT_EQ(count(Material::Stalk), 1);
+  EXPECT_EQ(count(Material::Leaf), 1);
+  EXPECT_EQ(count(Material::Soil), 1);
+  EXPECT_EQ(count(Material::Floor), 1);
+  EXPECT_EQ(count(Material::Finger), 2);
+  EXPECT_GE(count(Material::ArmLink), 8);
+  for (const auto& v : visuals) {
+    ASSERT_TRUE(v.mesh);
+    EXPECT_FALSE(v.mesh->indices.empty());
+    ASSERT_GE(v.object_id, 0);
+  }
+  // The fruit's visual sits where the fruit is.
+  for (const auto& v : visuals)
+    if (v.material == Material::RipeFruit) {
+      EXPECT_LT((v.pose.translation().cast<double>() - spec.fruits[0].position_m).norm(), 1e-5);
+    }
+  w.remove_fruit(0);
+  EXPECT_EQ(w.visuals().size(), visuals.size() - 2);
+}
+
+}  // namespace
+}  // namespace fragaria::sim
