@@ -16,5 +16,9 @@ using Runner = std::function<int()>;
 
 // fragaria scene check FILE (app/cmd_scene.cpp)
 void add_scene_command(CLI::App& cli, Runner& run);
+// fragaria train (app/cmd_train.cpp)
+void add_train_command(CLI::App& cli, Runner& run);
+// fragaria eval (app/cmd_eval.cpp)
+void add_eval_command(CLI::App& cli, Runner& run);
 
 }  // namespace fragaria::app
