@@ -151,9 +151,8 @@ struct World::Impl {
   btCollisionShape* convex_hull(const TriangleMesh& mesh) {
     auto* hull = new btConvexHullShape();
     for (const auto& v : mesh.vertices) hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
-    hull->recalcLocalAabb();
-    hull->optimizeConvexHull();
     hull->setMargin(kMargin);
+    hull->recalcLocalAabb();
     return keep(hull);
   }
 
@@ -287,13 +286,23 @@ struct World::Impl {
         visuals.push_back(v);
       }
       if (link.collisions.empty()) continue;
-      auto* compound = new btCompoundShape(true, static_cast<int>(link.collisions.size()));
-      keep(compound);
-      for (const auto& s : link.collisions)
-        compound->addChildShape(bt(Eigen::Isometry3d(Eigen::Translation3d(-link.com_m) * s.origin)),
-                                primitive(s));
+      btCollisionShape* link_shape = nullptr;
+      const Eigen::Isometry3d first(Eigen::Translation3d(-link.com_m) * link.collisions[0].origin);
+      const bool at_com = first.translation().norm() < 1e-12 &&
+                          (first.linear() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-12;
+      if (link.collisions.size() == 1 && at_com) {
+        link_shape = primitive(link.collisions[0]);  // no compound needed
+      } else {
+        auto* compound = new btCompoundShape(true, static_cast<int>(link.collisions.size()));
+        keep(compound);
+        for (const auto& s : link.collisions)
+          compound->addChildShape(bt(Eigen::Isometry3d(Eigen::Translation3d(-link.com_m) * s.origin)),
+                                  primitive(s));
+        link_shape = compound;
+      }
       auto collider = std::make_unique<btMultiBodyLinkCollider>(arm.get(), l - 1);
-      collider->setCollisionShape(compound);
+      collider->setCollisionShape(link_shape);
+      collider->forceActivationState(DISABLE_DEACTIVATION);
       collider->setUserIndex(object);
       collider->setFriction(1.0f);
       const int group = l == 0 ? int(btBroadphaseProxy::StaticFilter) : int(btBroadphaseProxy::DefaultFilter);
@@ -428,16 +437,33 @@ struct World::Impl {
         shape = triangle_mesh(mesh);
       } else {
         mesh = std::make_shared<TriangleMesh>(make_leaf(leaf.length_m, leaf.width_m, leaf.thickness_m));
-        // The blade's outline is close to convex; its hull is cheap to collide with.
-        shape = convex_hull(make_leaf(leaf.length_m, leaf.width_m, leaf.thickness_m, 12));
+        // A thin box over the blade's middle (the ovate outline covers about 3/4 of its
+        // bounding rectangle); boxes collide robustly with the pads.
+        auto* box = new btBoxShape(btVector3(btScalar(0.5 * leaf.length_m),
+                                             btScalar(0.375 * leaf.width_m),
+                                             btScalar(0.5 * leaf.thickness_m)));
+        box->setMargin(std::min<btScalar>(kMargin, btScalar(0.25 * leaf.thickness_m)));
+        shape = keep(box);
       }
       const Eigen::Isometry3d at = pose(leaf.position_m, leaf.orientation);
       add_static(shape, at, object);
+      // Leaves bend out of the way: touching one is reported (and priced) but does not
+      // stop the arm, as a rigid plate would.
+      statics.back()->setCollisionFlags(statics.back()->getCollisionFlags() |
+                                        btCollisionObject::CF_NO_CONTACT_RESPONSE);
       visuals.push_back({mesh, at, Material::Leaf, object, -1, -1});
     }
     // Fruit with stalks.
     fruits.resize(spec.fruits.size());
     for (std::size_t i = 0; i < spec.fruits.size(); ++i) build_fruit(static_cast<int>(i));
+    // Stalks bend away from the palm (the hand's body) instead of stopping it; the
+    // fingers still collide with them and can hold one.
+    for (auto& collider : link_colliders) {
+      const int link = collider->m_link + 1;
+      if (!contains(robot->links[link].name, "hand")) continue;
+      for (const Fruit& fruit : fruits)
+        if (fruit.stalk) fruit.stalk->setIgnoreCollisionCheck(collider.get(), true);
+    }
   }
 
   void build_fruit(int i) {
@@ -456,11 +482,28 @@ struct World::Impl {
       mesh = std::make_shared<TriangleMesh>(make_strawberry(f.diameter_m, f.length_m));
       hull_source = make_strawberry(f.diameter_m, f.length_m, 12, 8);
     }
-    btCollisionShape* fruit_shape = convex_hull(hull_source);
-    auto* stalk_shape = new btCylinderShapeZ(btVector3(btScalar(f.stalk_radius_m),
-                                                       btScalar(f.stalk_radius_m),
-                                                       btScalar(f.stalk_length_m / 2)));
-    stalk_shape->setMargin(kMargin);
+    // Collision: a mesh file's hull, or for the procedural berry the hull of two spheres
+    // (the shoulders touching the top, a small one at the tip). Bullet's GJK misses
+    // contacts between boxes (the finger pads) and flat-faceted hulls of this size in
+    // some orientations; sphere hulls are smooth and always found.
+    btCollisionShape* fruit_shape = nullptr;
+    if (f.mesh) {
+      fruit_shape = convex_hull(hull_source);
+    } else {
+      const double shoulder_r = 0.5 * f.diameter_m;
+      const double tip_r = 0.15 * shoulder_r;
+      const double shoulder_z = 0.5 * f.length_m - shoulder_r;
+      const double tip_z = -0.5 * f.length_m + tip_r;
+      btVector3 centres[2] = {btVector3(0, 0, btScalar(shoulder_z)), btVector3(0, 0, btScalar(tip_z))};
+      btScalar radii[2] = {btScalar(shoulder_r), btScalar(tip_r)};
+      const int count = shoulder_z > tip_z ? 2 : 1;
+      if (count == 1) centres[0] = btVector3(0, 0, 0);
+      fruit_shape = keep(new btMultiSphereShape(centres, radii, count));
+      fruit_shape->setMargin(kMargin);  // the default 4 cm would exceed the radii
+    }
+    // The stalk as a capsule of its length (smooth, like the fruit).
+    auto* stalk_shape = new btCapsuleShapeZ(
+        btScalar(f.stalk_radius_m), btScalar(std::max(0.0, f.stalk_length_m - 2 * f.stalk_radius_m)));
     keep(stalk_shape);
     // Stalk centre in the fruit frame: it leaves the top (z = +length/2) along +z.
     const Eigen::Isometry3d stalk_local(
@@ -700,6 +743,34 @@ int World::target_fruit() const { return impl_->target; }
 
 Eigen::Isometry3d World::base_pose() const { return impl_->base; }
 Eigen::Isometry3d World::link_pose(int link) const { return impl_->link_poses.at(link); }
+const std::vector<Eigen::Isometry3d>& World::link_poses() const { return impl_->link_poses; }
+
+Eigen::Isometry3d World::physics_link_pose(int link) const {
+  const Impl& w = *impl_;
+  // Bullet's link frames sit at the centre of mass, with the URDF link's axes.
+  const btTransform com = link == 0 ? w.arm->getBaseWorldTransform()
+                                    : w.arm->getLink(link - 1).m_cachedWorldTransform;
+  return eig(com) * Eigen::Translation3d(-w.robot->links[link].com_m);
+}
+std::span<const int> World::arm_dof_indices() const { return impl_->arm_dofs; }
+
+int World::end_effector_link() const {
+  const Impl& w = *impl_;
+  if (w.left_finger >= 0 && w.right_finger >= 0)
+    return w.robot->joints[w.robot->links[w.left_finger].parent_joint].parent_link;
+  return static_cast<int>(w.link_poses.size()) - 1;
+}
+
+Eigen::Vector3d World::end_effector_point_in_link() const {
+  const Impl& w = *impl_;
+  if (w.left_finger >= 0 && w.right_finger >= 0) {
+    const auto& left = w.robot->joints[w.robot->links[w.left_finger].parent_joint];
+    const auto& right = w.robot->joints[w.robot->links[w.right_finger].parent_joint];
+    return 0.5 * (left.origin.translation() + right.origin.translation());
+  }
+  return Eigen::Vector3d::Zero();
+}
+
 int World::left_finger_link() const { return impl_->left_finger; }
 int World::right_finger_link() const { return impl_->right_finger; }
 

@@ -181,16 +181,25 @@ def main():
     out.append('  <joint name="panda_hand_joint" type="fixed">\n'
                '    <parent link="panda_link7"/>\n    <child link="panda_hand"/>\n'
                f'    <origin xyz="0 0 {FLANGE_D}" rpy="0 0 {-PI/4:.9f}"/>\n  </joint>\n')
+    # Collision shapes are capsules rather than boxes: Bullet's GJK misses contacts between
+    # thin small-margin boxes and convex hulls in some orientations, capsules are robust.
+    # The hand box becomes one capsule across the finger travel (its radius half the box's
+    # height); each finger pad two capsules side by side spanning the pad's width.
     hz = HAND_BOX[2] / 2
     out.append('  <link name="panda_hand">\n')
     out.append(inertial_xml((0, 0, hz), box_inertia(HAND_MASS, HAND_BOX), HAND_MASS))
-    out.append(box_xml((0, 0, hz), HAND_BOX))
+    half_travel = HAND_BOX[1] / 2 - hz
+    out.append(capsule_xml((0, -half_travel, hz), (0, half_travel, hz), hz))
     out.append('  </link>\n')
     for side, sign in (("left", 1.0), ("right", -1.0)):
-        center = (0.0, sign * (FINGER_INNER_GAP + FINGER_BOX[1] / 2), FINGER_BOX_Z)
+        r = FINGER_BOX[1] / 2
+        center = (0.0, sign * (FINGER_INNER_GAP + r), FINGER_BOX_Z)
         out.append(f'  <link name="panda_{side}finger">\n')
         out.append(inertial_xml(center, box_inertia(FINGER_MASS, FINGER_BOX), FINGER_MASS))
-        out.append(box_xml(center, FINGER_BOX))
+        half_len = FINGER_BOX[2] / 2 - r
+        dx = FINGER_BOX[0] / 2 - r
+        for x in (-dx, dx):
+            out.append(capsule_xml((x, center[1], center[2] - half_len), (x, center[1], center[2] + half_len), r))
         out.append('  </link>\n')
         out.append(f'  <joint name="panda_finger_joint{1 if sign > 0 else 2}" type="prismatic">\n'
                    f'    <parent link="panda_hand"/>\n    <child link="panda_{side}finger"/>\n'

@@ -166,8 +166,8 @@
       <inertia ixx="0.00265233" ixy="0" ixz="0" iyy="0.000438" iyz="0" izz="0.00265233"/>
     </inertial>
     <collision>
-      <origin xyz="0 0 0.03" rpy="0 0 0"/>
-      <geometry><box size="0.06 0.2 0.06"/></geometry>
+      <origin xyz="0 0 0.03" rpy="0 1.570796327 1.570796327"/>
+      <geometry><capsule radius="0.03" length="0.14"/></geometry>
     </collision>
   </link>
   <link name="panda_leftfinger">
@@ -177,8 +177,12 @@
       <inertia ixx="6.305e-06" ixy="0" ixz="0" iyy="6.625e-06" iyz="0" izz="6.8e-07"/>
     </inertial>
     <collision>
-      <origin xyz="0 0.007 -0.01" rpy="0 0 0"/>
-      <geometry><box size="0.02 0.012 0.07"/></geometry>
+      <origin xyz="-0.004 0.007 -0.01" rpy="0 0 0"/>
+      <geometry><capsule radius="0.006" length="0.058"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.004 0.007 -0.01" rpy="0 0 0"/>
+      <geometry><capsule radius="0.006" length="0.058"/></geometry>
     </collision>
   </link>
   <joint name="panda_finger_joint1" type="prismatic">
@@ -195,8 +199,12 @@
       <inertia ixx="6.305e-06" ixy="0" ixz="0" iyy="6.625e-06" iyz="0" izz="6.8e-07"/>
     </inertial>
     <collision>
-      <origin xyz="0 -0.007 -0.01" rpy="0 0 0"/>
-      <geometry><box size="0.02 0.012 0.07"/></geometry>
+      <origin xyz="-0.004 -0.007 -0.01" rpy="0 0 0"/>
+      <geometry><capsule radius="0.006" length="0.058"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.004 -0.007 -0.01" rpy="0 0 0"/>
+      <geometry><capsule radius="0.006" length="0.058"/></geometry>
     </collision>
   </link>
   <joint name="panda_finger_joint2" type="prismatic">

@@ -67,7 +67,8 @@ TEST(RobotModel, PandaStructure) {
   ASSERT_EQ(link1.collisions.size(), 1u);
   EXPECT_EQ(link1.collisions[0].type, ShapeType::Capsule);
   EXPECT_NEAR(link1.collisions[0].radius_m, 0.06, 1e-12);
-  EXPECT_EQ(m.links[m.require_link("panda_hand")].collisions[0].type, ShapeType::Box);
+  EXPECT_EQ(m.links[m.require_link("panda_hand")].collisions[0].type, ShapeType::Capsule);
+  EXPECT_EQ(m.links[m.require_link("panda_leftfinger")].collisions.size(), 2u);  // pad capsules
 }
 
 TEST(RobotModel, FlangeAndTcpAtZero) {

@@ -191,7 +191,7 @@ TEST(World, VisualsCoverEveryBody) {
   EXPECT_EQ(count(Material::Leaf), 1);
   EXPECT_EQ(count(Material::Soil), 1);
   EXPECT_EQ(count(Material::Floor), 1);
-  EXPECT_EQ(count(Material::Finger), 2);
+  EXPECT_EQ(count(Material::Finger), 4);  // two capsules per pad
   EXPECT_GE(count(Material::ArmLink), 8);
   for (const auto& v : visuals) {
     ASSERT_TRUE(v.mesh);
