@@ -10,3 +10,5 @@ fragaria_test(test_reward SOURCES test_reward.cpp LIBS fragaria_sim)
 # World stage.
 fragaria_test(test_robot_model SOURCES test_robot_model.cpp LIBS fragaria_sim)
 fragaria_test(test_world SOURCES test_world.cpp LIBS fragaria_sim)
+fragaria_test(test_picking_env SOURCES test_picking_env.cpp LIBS fragaria_sim)
+fragaria_test(test_scripted_policy SOURCES test_scripted_policy.cpp LIBS fragaria_sim TIMEOUT 120)

@@ -209,3 +209,31 @@ TEST(World, VisualsCoverEveryBody) {
 
 }  // namespace
 }  // namespace fragaria::sim
+
+namespace fragaria::sim {
+namespace {
+
+TEST(World, MultibodyAgreesWithModelKinematics) {
+  World w(bare_scene());
+  std::uint64_t state = 99;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lo + (hi - lo) * static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<double> q(7);
+    for (int i = 0; i < 7; ++i) q[i] = uniform(w.arm_lower_limits()[i], w.arm_upper_limits()[i]);
+    w.teleport_arm(q, uniform(0.0, 0.04));
+    for (int l = 0; l < static_cast<int>(w.link_poses().size()); ++l) {
+      const Eigen::Isometry3d a = w.link_pose(l), b = w.physics_link_pose(l);
+      EXPECT_LT((a.translation() - b.translation()).norm(), 1e-5) << "link " << l;
+      EXPECT_LT(Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle(), 1e-4) << "link " << l;
+    }
+    // The end-effector is the midpoint of the fingers at any opening.
+    EXPECT_LT((w.link_pose(w.end_effector_link()) * w.end_effector_point_in_link() -
+               w.end_effector_position()).norm(), 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace fragaria::sim
