@@ -6,6 +6,9 @@ endif()
 
 fragaria_test(test_geometry SOURCES test_geometry.cpp LIBS fragaria_sim)
 fragaria_test(test_reward SOURCES test_reward.cpp LIBS fragaria_sim)
+fragaria_test(test_scene_file SOURCES test_scene_file.cpp LIBS fragaria_sim)
+fragaria_test(test_scene_random SOURCES test_scene_random.cpp LIBS fragaria_sim)
+fragaria_test(test_mesh_file SOURCES test_mesh_file.cpp LIBS fragaria_sim)
 
 # World stage.
 fragaria_test(test_robot_model SOURCES test_robot_model.cpp LIBS fragaria_sim)
