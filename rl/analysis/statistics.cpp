@@ -351,9 +351,14 @@ double range_probability(double w, int k, bool upper) {
     }
     return k * phi * low * sum;
   };
-  // Break points where the integrand can be concentrated: at 0 (phi) and at
-  // w / 2 (the peak of phi(z) Phi(z - w) for large w).
-  std::vector<double> cuts = {-12.0, 0.0, 0.5 * w, w, std::max(12.0, 0.5 * w + 12.0)};
+  // Break points where the integrand is concentrated: around 0 (phi, small w)
+  // and around w / 2, where phi(z) Phi(z - w) peaks with width 1 / sqrt(2)
+  // for large w. Pieces that each hold a smooth bump keep the coarse first
+  // pass of integrate_pieces close to the answer, which sets the tolerance.
+  const double upper_z = std::max(12.0, 0.5 * w + 12.0);
+  std::vector<double> cuts = {-12.0, -3.0, 0.0, 3.0, w, upper_z};
+  for (double d : {-3.0, -1.0, 0.0, 1.0, 3.0}) cuts.push_back(0.5 * w + d);
+  std::erase_if(cuts, [&](double c) { return c < -12.0 || c > upper_z; });
   std::sort(cuts.begin(), cuts.end());
   cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
   return integrate_pieces(integrand, cuts, kInnerTolerance, 12);
@@ -384,6 +389,16 @@ double studentized_range(double q, int k, double df, bool upper) {
   }
   for (double p : {1e-3, 1e-8, 1e-20}) {
     cuts.push_back(std::sqrt(boost::math::quantile(boost::math::complement(chi2, p)) / df));
+  }
+  if (upper) {
+    // For a large q the tail P(R > q s) ~ exp(-q^2 s^2 / 4) pulls the
+    // integrand's peak far below s = 1, to about sqrt((df - 1) / (df + q^2 / 2))
+    // with width 1 / sqrt(2 df + q^2): cut around it as well.
+    const double peak = std::sqrt(std::max(df - 1, 0.0) / (df + 0.5 * q * q));
+    const double width = 1 / std::sqrt(2 * df + q * q);
+    for (double d : {-6.0, -3.0, -1.0, 0.0, 1.0, 3.0, 6.0}) {
+      if (peak + d * width > 0) cuts.push_back(peak + d * width);
+    }
   }
   std::sort(cuts.begin(), cuts.end());
   cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
