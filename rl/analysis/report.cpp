@@ -268,6 +268,16 @@ std::string comparison_name(const Comparison& c) {
   return c.group + " vs " + c.reference;
 }
 
+// A '|' would end a Markdown table cell.
+std::string md(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 std::string markdown(const Report& r) {
   std::ostringstream o;
   o << "## " << table1_title(r) << "\n\n| Group | Runs |";
@@ -276,7 +286,7 @@ std::string markdown(const Report& r) {
   for (std::size_t i = 0; i < kAllMetrics.size(); ++i) o << "---|";
   o << '\n';
   for (const auto& g : r.table1) {
-    o << "| " << g.name << " | " << g.runs << " |";
+    o << "| " << md(g.name) << " | " << g.runs << " |";
     for (std::size_t m = 0; m < kAllMetrics.size(); ++m) {
       o << ' ' << mean_se_text(g.metrics[m], kAllMetrics[m], " ± ") << " |";
     }
@@ -287,7 +297,7 @@ std::string markdown(const Report& r) {
       << "\n\n| Comparison | Metric | Relative improvement | p-value | Cohen's d | Test |\n"
          "|---|---|---|---|---|---|\n";
     for (const auto& c : r.comparisons) {
-      o << "| " << comparison_name(c) << " | " << metric_name(c.metric) << " | "
+      o << "| " << md(comparison_name(c)) << " | " << metric_name(c.metric) << " | "
         << fmt("%+.1f%%", 100 * c.relative_improvement) << " | " << p_text(c.p_value) << " | "
         << fmt("%.2f", c.cohens_d) << " | " << c.test << " |\n";
     }
@@ -296,10 +306,11 @@ std::string markdown(const Report& r) {
     for (const auto& om : r.omnibus) {
       o << "| " << metric_name(om.metric) << " | ";
       for (std::size_t i = 0; i < om.groups.size(); ++i) {
-        o << (i ? ", " : "") << om.groups[i] << ' ' << p_text(om.shapiro_p[i]);
+        o << (i ? ", " : "") << md(om.groups[i]) << ' ' << p_text(om.shapiro_p[i]);
       }
       o << " | " << p_text(om.levene_p) << " | " << om.test << " " << fmt("%.4g", om.statistic)
-        << ", p = " << p_text(om.p_value) << " | " << om.post_hoc << " | " << om.reason << " |\n";
+        << ", p = " << p_text(om.p_value) << " | " << om.post_hoc << " | " << md(om.reason)
+        << " |\n";
     }
   }
   if (!r.notes.empty()) {
