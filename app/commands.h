@@ -20,5 +20,9 @@ void add_scene_command(CLI::App& cli, Runner& run);
 void add_train_command(CLI::App& cli, Runner& run);
 // fragaria eval (app/cmd_eval.cpp)
 void add_eval_command(CLI::App& cli, Runner& run);
+// fragaria report: Tables 1 to 3 from groups of run directories (app/cmd_report.cpp).
+void add_report_command(CLI::App& cli, Runner& run);
+// fragaria summary (app/cmd_summary.cpp)
+void add_summary_command(CLI::App& cli, Runner& run);
 
 }  // namespace fragaria::app
