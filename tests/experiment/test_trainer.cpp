@@ -91,8 +91,9 @@ TEST(Trainer, ScheduledChangeAppliesAtItsStepAndIsLogged) {
   EXPECT_NE(events.find(R"({"step":60,"type":"param","key":"reward.delta1","value":55.0,"previous":100.0)"),
             std::string::npos)
       << events;
-  EXPECT_NE(events.find(R"({"step":80,"type":"param","key":"gfwn.groups","value":8,"previous":4"),
-            std::string::npos);
+  EXPECT_NE(events.find(R"({"step":80,"type":"param","key":"gfwn.groups","value":8,"previous":4)"),
+            std::string::npos)
+      << events;
   EXPECT_NE(events.find(R"({"step":90,"type":"error","key":"gfwn.groups","value":"5")"),
             std::string::npos);
   const std::string config = slurp(dir / "config.toml");
