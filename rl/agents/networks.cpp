@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include <Eigen/Core>
+
 namespace fragaria::rl::agents {
 
 namespace {
@@ -168,6 +170,7 @@ CriticEnsemble::CriticEnsemble(int obs_dim, int act_dim, int n_critics, int outp
   sizes.push_back(outputs);
   for (int n = 0; n < n_critics; ++n) critics_.emplace_back(sizes, false, rng);
   outputs_.assign(critics_.size(), nullptr);
+  grad_inputs_.resize(critics_.size());
 }
 
 void CriticEnsemble::forward(const Matrix& obs, const Matrix& actions) {
@@ -175,22 +178,35 @@ void CriticEnsemble::forward(const Matrix& obs, const Matrix& actions) {
     input_.resize(obs.rows(), obs_dim_ + act_dim_);
   input_.leftCols(obs_dim_) = obs;
   input_.rightCols(act_dim_) = actions;
-  for (std::size_t n = 0; n < critics_.size(); ++n) outputs_[n] = &critics_[n].forward(input_);
+  const int count = size(), threads = worker_threads();
+  // The critics are independent: with two threads each runs on its own core (Eigen's products
+  // inside an OpenMP region stay single-threaded), which scales better than splitting every
+  // product. Each critic's arithmetic is the same as on one thread.
+#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
+  for (int n = 0; n < count; ++n) outputs_[n] = &critics_[n].forward(input_);
+}
+
+int CriticEnsemble::worker_threads() const {
+  return std::max(1, std::min(Eigen::nbThreads(), size()));
 }
 
 void CriticEnsemble::backward(const std::vector<Matrix>& grad_outputs) {
-  for (std::size_t n = 0; n < critics_.size(); ++n)
-    critics_[n].backward(grad_outputs[n], nullptr, true);
+  const int count = size(), threads = worker_threads();
+#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
+  for (int n = 0; n < count; ++n) critics_[n].backward(grad_outputs[n], nullptr, true);
 }
 
 void CriticEnsemble::backward_to_actions(const std::vector<Matrix>& grad_outputs,
                                          Matrix& grad_actions) {
-  for (std::size_t n = 0; n < critics_.size(); ++n) {
-    critics_[n].backward(grad_outputs[n], &grad_input_, false);
+  const int count = size(), threads = worker_threads();
+#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
+  for (int n = 0; n < count; ++n) critics_[n].backward(grad_outputs[n], &grad_inputs_[n], false);
+  // Summed in critic order, whatever the thread count.
+  for (int n = 0; n < count; ++n) {
     if (n == 0)
-      grad_actions = grad_input_.rightCols(act_dim_);
+      grad_actions = grad_inputs_[n].rightCols(act_dim_);
     else
-      grad_actions += grad_input_.rightCols(act_dim_);
+      grad_actions += grad_inputs_[n].rightCols(act_dim_);
   }
 }
 

@@ -113,10 +113,13 @@ class CriticEnsemble {
   std::int64_t macs_per_sample() const;  // all critics, forward
 
  private:
+  int worker_threads() const;
+
   int obs_dim_ = 0, act_dim_ = 0;
   std::vector<nn::Mlp> critics_;
   std::vector<const Matrix*> outputs_;
-  Matrix input_, grad_input_;
+  Matrix input_;
+  std::vector<Matrix> grad_inputs_;  // per critic, dL/d[obs, action]
 };
 
 }  // namespace fragaria::rl::agents

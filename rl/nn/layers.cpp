@@ -39,8 +39,10 @@ LinearT<Scalar>::LinearT(int in_features, int out_features, std::mt19937_64& rng
 template <class Scalar>
 void LinearT<Scalar>::forward(const MatrixT<Scalar>& x, MatrixT<Scalar>& y) const {
   resize_if_needed(y, x.rows(), weight.rows());
-  y.noalias() = x * weight.transpose();
-  y.rowwise() += bias.row(0);
+  // Bias first, then accumulate the product: Eigen's "=" would clear y and then add anyway,
+  // so this saves one pass over y.
+  y.rowwise() = bias.row(0);
+  y.noalias() += x * weight.transpose();
 }
 
 template <class Scalar>
