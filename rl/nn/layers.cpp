@@ -218,8 +218,10 @@ GfwnT<Scalar>::GfwnT(int features, int groups, int norm_groups, std::mt19937_64&
                                 ": expected a positive divisor of the " +
                                 std::to_string(channels) + " channels of a group");
   norm_ = GroupNormT<Scalar>(channels, norm_groups);
-  branch1_ = LinearT<Scalar>(channels, channels, rng);
-  branch2_ = LinearT<Scalar>(channels, channels, rng);
+  // The two branches Linear(c -> c) are stored as one Linear(c -> 2c): rows 0..c-1 are
+  // branch 1, rows c..2c-1 branch 2. Each is initialised as PyTorch initialises a
+  // Linear(c, c) (same fan-in, same bound), and one product serves both.
+  branches_ = LinearT<Scalar>(channels, 2 * channels, rng);
   gamma.setOnes(1, 1);
   grad_gamma.setZero(1, 1);
 }
@@ -231,10 +233,15 @@ void GfwnT<Scalar>::forward(const MatrixT<Scalar>& x, MatrixT<Scalar>& y) {
   resize_if_needed(stacked_, batch * groups_, c);
   for (int k = 0; k < groups_; ++k) stacked_.middleRows(k * batch, batch) = x.middleCols(k * c, c);
   norm_.forward(stacked_, n_);
-  branch1_.forward(n_, z1_);
-  branch2_.forward(n_, z2_);
-  softmax_rows(z1_, a1_);
-  softmax_rows(z2_, a2_);
+  branches_.forward(n_, z_);
+  resize_if_needed(a1_, batch * groups_, c);
+  resize_if_needed(a2_, batch * groups_, c);
+  // Softmax of each branch over the group's channels (column blocks of z_).
+  resize_if_needed(z_half_, batch * groups_, c);
+  z_half_ = z_.leftCols(c);
+  softmax_rows(z_half_, a1_);
+  z_half_ = z_.rightCols(c);
+  softmax_rows(z_half_, a2_);
   resize_if_needed(sum_a_, batch * groups_, c);
   sum_a_ = a1_ + a2_;
   resize_if_needed(y, batch, features_);
@@ -258,11 +265,12 @@ void GfwnT<Scalar>::backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, boo
   d_n_ = g * (d_stacked_.array() * sum_a_.array());
   resize_if_needed(d_a_, batch * groups_, c);
   d_a_ = g * (d_stacked_.array() * n_.array());
-  softmax_rows_backward(a1_, d_a_, d_z_);
-  branch1_.backward(n_, d_z_, &d_n_branch_, param_grads);
-  d_n_ += d_n_branch_;
-  softmax_rows_backward(a2_, d_a_, d_z_);
-  branch2_.backward(n_, d_z_, &d_n_branch_, param_grads);
+  resize_if_needed(d_z_, batch * groups_, 2 * c);
+  softmax_rows_backward(a1_, d_a_, d_z_part_);
+  d_z_.leftCols(c) = d_z_part_;
+  softmax_rows_backward(a2_, d_a_, d_z_part_);
+  d_z_.rightCols(c) = d_z_part_;
+  branches_.backward(n_, d_z_, &d_n_branch_, param_grads);
   d_n_ += d_n_branch_;
   norm_.backward(d_n_, dx != nullptr ? &d_x_stacked_ : nullptr, param_grads);
   if (dx == nullptr) return;
@@ -273,8 +281,7 @@ void GfwnT<Scalar>::backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, boo
 template <class Scalar>
 void GfwnT<Scalar>::collect(const std::string& prefix, std::vector<ParamViewT<Scalar>>& out) {
   norm_.collect(prefix + "norm.", out);
-  branch1_.collect(prefix + "fc1.", out);
-  branch2_.collect(prefix + "fc2.", out);
+  branches_.collect(prefix + "branches.", out);
   out.push_back({prefix + "gamma", &gamma, &grad_gamma});
 }
 

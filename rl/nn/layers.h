@@ -133,11 +133,11 @@ class GfwnT {
  private:
   int features_ = 0, groups_ = 1;
   GroupNormT<Scalar> norm_;
-  LinearT<Scalar> branch1_, branch2_;
+  LinearT<Scalar> branches_;  // both branches: Linear(c -> 2c)
   // The groups are stacked into one (K*batch x c) matrix, rows k*batch..k*batch+batch-1
   // holding group k, so that the shared layers run as one product each.
-  MatrixT<Scalar> stacked_, n_, z1_, a1_, z2_, a2_, sum_a_;
-  MatrixT<Scalar> d_stacked_, d_n_, d_a_, d_z_, d_n_branch_, d_x_stacked_;
+  MatrixT<Scalar> stacked_, n_, z_, z_half_, a1_, a2_, sum_a_;
+  MatrixT<Scalar> d_stacked_, d_n_, d_a_, d_z_, d_z_part_, d_n_branch_, d_x_stacked_;
 };
 
 /// A stack of Linear layers with ReLU between them, optionally also after the last one.

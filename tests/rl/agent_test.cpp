@@ -190,13 +190,13 @@ TEST(Agent, ChangingKRebuildsOnlyGfwnAndKeepsOptimiserState) {
   for (const auto& [name, value] : actor_after) {
     if (name.rfind("gfwn.", 0) == 0) {
       ++rebuilt;
-      if (name == "gfwn.fc1.weight") EXPECT_EQ(value.rows(), 16);
+      if (name == "gfwn.branches.weight") EXPECT_EQ(value.rows(), 32);  // 2 x 16 channels
       continue;
     }
     ++kept;
     EXPECT_EQ(value, actor_before.at(name)) << name;
   }
-  EXPECT_EQ(rebuilt, 7);
+  EXPECT_EQ(rebuilt, 5);
   EXPECT_GT(kept, 4);
   EXPECT_EQ(snapshot(soft.critic_parameters()), critic_before);
   const auto& opt = soft.actor_optimizer();

@@ -155,7 +155,9 @@ TEST(Gfwn, GradientCheckEveryParameterAndInput) {
   };
   std::vector<ParamViewT<double>> params;
   gfwn.collect("gfwn.", params);
-  ASSERT_EQ(params.size(), 7u);  // norm weight, bias; fc1 W, b; fc2 W, b; gamma
+  ASSERT_EQ(params.size(), 5u);  // norm weight, bias; both branches' W (16 x 8), b; gamma
+  EXPECT_EQ(params[2].value->rows(), 16);
+  EXPECT_EQ(params[2].value->cols(), 8);
   // Perturb the GroupNorm affine so that its gradient is not the trivial one.
   *params[0].value = random_matrix(1, 8, rng);
   *params[1].value = random_matrix(1, 8, rng, 0.1);
@@ -174,7 +176,7 @@ TEST(Gfwn, OutputWithUniformWeightsIsTwiceGammaTimesNormalised) {
   std::vector<ParamViewT<double>> params;
   gfwn.collect("", params);
   // Zero branch weights and biases: each softmax is uniform 1/c = 1/4.
-  for (int i = 2; i < 6; ++i) params[i].value->setZero();
+  for (int i = 2; i < 4; ++i) params[i].value->setZero();
   gfwn.gamma(0, 0) = 2.0;
   MatrixD x(1, 8);
   x << 1, 2, 3, 4, 5, 5, 5, 5;
