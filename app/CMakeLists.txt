@@ -1,5 +1,6 @@
 add_executable(fragaria main.cpp)
 target_sources(fragaria PRIVATE cmd_scene.cpp)
+target_sources(fragaria PRIVATE cmd_rollout.cpp)
 target_include_directories(fragaria PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(fragaria PRIVATE CLI11::CLI11 fragaria_options)
 target_link_libraries(fragaria PRIVATE fragaria_sim)

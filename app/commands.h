@@ -17,4 +17,7 @@ using Runner = std::function<int()>;
 // fragaria scene check FILE (app/cmd_scene.cpp)
 void add_scene_command(CLI::App& cli, Runner& run);
 
+// fragaria rollout --scene FILE --policy scripted|random ... (app/cmd_rollout.cpp)
+void add_rollout_command(CLI::App& cli, Runner& run);
+
 }  // namespace fragaria::app
