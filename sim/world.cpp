@@ -659,7 +659,11 @@ World::World(const SceneSpec& spec, std::shared_ptr<const RobotModel> robot)
   // Deterministic, history-free solving: no random constraint order, no warm start
   // across a rebuilt world (a fresh World always starts from the same state anyway).
   w.world->getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
-  w.world->getSolverInfo().m_numIterations = 50;
+  // The joint motors are solved iteratively with the whole arm coupled through its mass
+  // matrix; Bullet's default 10 iterations leave joint 1 far below its torque-limited
+  // acceleration. 25 gets the servo close to its limits (test_world) at ~6,700 env
+  // steps/s; 50 (pybullet's default) costs 20% more for little gain.
+  w.world->getSolverInfo().m_numIterations = 25;
 
   w.build_robot();
   w.build_scene();
