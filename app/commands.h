@@ -25,4 +25,7 @@ void add_report_command(CLI::App& cli, Runner& run);
 // fragaria summary (app/cmd_summary.cpp)
 void add_summary_command(CLI::App& cli, Runner& run);
 
+// fragaria rollout --scene FILE --policy scripted|random ... (app/cmd_rollout.cpp)
+void add_rollout_command(CLI::App& cli, Runner& run);
+
 }  // namespace fragaria::app
