@@ -1,0 +1,218 @@
+// Figures 6 and 9: mean learning curves over runs with standard-error bands.
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "render/figures.h"
+#include "render/plot_ticks.h"
+
+namespace fragaria::render {
+namespace {
+
+cv::Scalar scalar(Rgb c) { return cv::Scalar(c[0], c[1], c[2]); }  // images are RGB
+
+cv::Point to_point(const Eigen::Vector2d& p) {
+  // Sub-pixel precision for anti-aliased drawing: 4 fractional bits (shift = 4).
+  return cv::Point(static_cast<int>(std::lround(p.x() * 16.0)), static_cast<int>(std::lround(p.y() * 16.0)));
+}
+
+int text_width(const std::string& text, double scale, int thickness = 1) {
+  int baseline = 0;
+  return cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, thickness, &baseline).width;
+}
+
+Image to_image(const cv::Mat& mat) {
+  Image image(mat.cols, mat.rows);
+  for (int y = 0; y < mat.rows; ++y)
+    std::copy_n(mat.ptr<std::uint8_t>(y), mat.cols * 3, image.rgb.begin() + static_cast<std::ptrdiff_t>(y) * mat.cols * 3);
+  return image;
+}
+
+}  // namespace
+
+Eigen::Vector2d PlotFrame::pixel(double x, double y) const {
+  const double u = (x - x_min) / (x_max - x_min), v = (y - y_min) / (y_max - y_min);
+  return Eigen::Vector2d(left_px + u * (right_px - left_px), bottom_px - v * (bottom_px - top_px));
+}
+
+Rgb series_colour(std::size_t index) {
+  // Distinct hues that stay apart for colour-blind readers (Okabe-Ito order).
+  static constexpr Rgb palette[] = {{0, 114, 178},  {213, 94, 0},   {0, 158, 115}, {204, 121, 167},
+                                    {230, 159, 0},  {86, 180, 233}, {120, 120, 120}, {0, 0, 0}};
+  return palette[index % std::size(palette)];
+}
+
+CurveSeries mean_and_standard_error(std::string name, const std::vector<std::vector<double>>& x_per_run,
+                                    const std::vector<std::vector<double>>& y_per_run) {
+  if (x_per_run.empty() || x_per_run.size() != y_per_run.size())
+    throw std::invalid_argument("curve '" + name + "': " + std::to_string(x_per_run.size()) + " x series and " +
+                                std::to_string(y_per_run.size()) + " y series; expected the same number, at least one");
+  std::size_t longest = 0;
+  for (std::size_t r = 0; r < x_per_run.size(); ++r) {
+    if (x_per_run[r].size() != y_per_run[r].size())
+      throw std::invalid_argument("curve '" + name + "', run " + std::to_string(r) + ": " +
+                                  std::to_string(x_per_run[r].size()) + " x values and " +
+                                  std::to_string(y_per_run[r].size()) + " y values");
+    longest = std::max(longest, x_per_run[r].size());
+  }
+  CurveSeries series;
+  series.name = std::move(name);
+  for (std::size_t epoch = 0; epoch < longest; ++epoch) {
+    double sum_x = 0.0, sum_y = 0.0;
+    int n = 0;
+    for (std::size_t r = 0; r < y_per_run.size(); ++r)
+      if (epoch < y_per_run[r].size()) {
+        sum_x += x_per_run[r][epoch];
+        sum_y += y_per_run[r][epoch];
+        ++n;
+      }
+    const double mean = sum_y / n;
+    double squares = 0.0;
+    for (std::size_t r = 0; r < y_per_run.size(); ++r)
+      if (epoch < y_per_run[r].size()) squares += (y_per_run[r][epoch] - mean) * (y_per_run[r][epoch] - mean);
+    series.x.push_back(sum_x / n);
+    series.mean.push_back(mean);
+    series.standard_error.push_back(n > 1 ? std::sqrt(squares / (n - 1)) / std::sqrt(static_cast<double>(n)) : 0.0);
+    series.runs.push_back(n);
+  }
+  return series;
+}
+
+Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptions& options, PlotFrame* frame_out) {
+  if (series.empty()) throw std::invalid_argument("learning curves: no series to draw");
+  if (options.width_px < 200 || options.height_px < 150)
+    throw std::invalid_argument("learning curves: size " + std::to_string(options.width_px) + "x" +
+                                std::to_string(options.height_px) + ": expected at least 200x150");
+  double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
+  for (const auto& s : series) {
+    if (s.x.size() != s.mean.size() || (!s.standard_error.empty() && s.standard_error.size() != s.mean.size()))
+      throw std::invalid_argument("learning curves: series '" + s.name + "' has x, mean and error of different lengths");
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      const double e = s.standard_error.empty() ? 0.0 : s.standard_error[i];
+      x_lo = std::min(x_lo, s.x[i]);
+      x_hi = std::max(x_hi, s.x[i]);
+      y_lo = std::min(y_lo, s.mean[i] - e);
+      y_hi = std::max(y_hi, s.mean[i] + e);
+    }
+  }
+  if (!std::isfinite(x_lo)) throw std::invalid_argument("learning curves: the series hold no points");
+  if (x_hi == x_lo) x_hi = x_lo + 1.0;
+  if (y_hi == y_lo) {
+    y_lo -= 0.5;
+    y_hi += 0.5;
+  }
+  const double y_pad = 0.05 * (y_hi - y_lo);
+  y_lo -= y_pad;
+  y_hi += y_pad;
+
+  const int title_h = options.title.empty() ? 16 : 44;
+  PlotFrame frame;
+  frame.x_min = x_lo;
+  frame.x_max = x_hi;
+  frame.y_min = y_lo;
+  frame.y_max = y_hi;
+  const std::vector<double> y_ticks = nice_ticks(y_lo, y_hi, 6);
+  const double y_step = nice_tick_step(y_lo, y_hi, 6);
+  int widest_y_label = 0;
+  for (const double t : y_ticks) widest_y_label = std::max(widest_y_label, text_width(format_tick(t, y_step), 0.5));
+  frame.left_px = 40 + widest_y_label + 12;
+  frame.right_px = options.width_px - 24;
+  frame.top_px = title_h;
+  frame.bottom_px = options.height_px - 62;
+
+  cv::Mat image(options.height_px, options.width_px, CV_8UC3, cv::Scalar(255, 255, 255));
+  const cv::Scalar grid(228, 228, 228), axis(60, 60, 60), text(30, 30, 30);
+  const std::vector<double> x_ticks = nice_ticks(x_lo, x_hi, 6);
+  const double x_step = nice_tick_step(x_lo, x_hi, 6);
+  for (const double t : x_ticks) {
+    const Eigen::Vector2d p = frame.pixel(t, y_lo);
+    cv::line(image, cv::Point(static_cast<int>(p.x()), frame.top_px), cv::Point(static_cast<int>(p.x()), frame.bottom_px), grid, 1);
+    const std::string label = format_tick(t, x_step);
+    cv::putText(image, label, cv::Point(static_cast<int>(p.x()) - text_width(label, 0.5) / 2, frame.bottom_px + 22),
+                cv::FONT_HERSHEY_SIMPLEX, 0.5, text, 1, cv::LINE_AA);
+  }
+  for (const double t : y_ticks) {
+    const Eigen::Vector2d p = frame.pixel(x_lo, t);
+    cv::line(image, cv::Point(frame.left_px, static_cast<int>(p.y())), cv::Point(frame.right_px, static_cast<int>(p.y())), grid, 1);
+    const std::string label = format_tick(t, y_step);
+    cv::putText(image, label, cv::Point(frame.left_px - 8 - text_width(label, 0.5), static_cast<int>(p.y()) + 5),
+                cv::FONT_HERSHEY_SIMPLEX, 0.5, text, 1, cv::LINE_AA);
+  }
+
+  // Bands first (blended), then the mean lines over them.
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const auto& s = series[k];
+    if (s.standard_error.empty() || s.x.size() < 2) continue;
+    std::vector<cv::Point> band;
+    for (std::size_t i = 0; i < s.x.size(); ++i) band.push_back(to_point(frame.pixel(s.x[i], s.mean[i] + s.standard_error[i])));
+    for (std::size_t i = s.x.size(); i-- > 0;) band.push_back(to_point(frame.pixel(s.x[i], s.mean[i] - s.standard_error[i])));
+    cv::Mat layer = image.clone();
+    cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{band}, scalar(series_colour(k)), cv::LINE_AA, 4);
+    cv::addWeighted(layer, 0.22, image, 0.78, 0.0, image);
+  }
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const auto& s = series[k];
+    std::vector<cv::Point> line;
+    for (std::size_t i = 0; i < s.x.size(); ++i) line.push_back(to_point(frame.pixel(s.x[i], s.mean[i])));
+    if (line.size() == 1) cv::circle(image, line[0], 3 * 16, scalar(series_colour(k)), cv::FILLED, cv::LINE_AA, 4);
+    cv::polylines(image, std::vector<std::vector<cv::Point>>{line}, false, scalar(series_colour(k)), 2, cv::LINE_AA, 4);
+  }
+  cv::rectangle(image, cv::Point(frame.left_px, frame.top_px), cv::Point(frame.right_px, frame.bottom_px), axis, 1);
+
+  // Axis labels and title.
+  cv::putText(image, options.x_label,
+              cv::Point((frame.left_px + frame.right_px - text_width(options.x_label, 0.6)) / 2, options.height_px - 16),
+              cv::FONT_HERSHEY_SIMPLEX, 0.6, text, 1, cv::LINE_AA);
+  if (!options.y_label.empty()) {
+    const int w = text_width(options.y_label, 0.6);
+    cv::Mat label(28, w + 8, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::putText(label, options.y_label, cv::Point(4, 20), cv::FONT_HERSHEY_SIMPLEX, 0.6, text, 1, cv::LINE_AA);
+    cv::Mat rotated;
+    cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+    const int top = std::clamp((frame.top_px + frame.bottom_px - rotated.rows) / 2, 0, options.height_px - rotated.rows);
+    if (rotated.rows <= options.height_px) rotated.copyTo(image(cv::Rect(6, top, rotated.cols, rotated.rows)));
+  }
+  if (!options.title.empty())
+    cv::putText(image, options.title, cv::Point((options.width_px - text_width(options.title, 0.75, 2)) / 2, 30),
+                cv::FONT_HERSHEY_SIMPLEX, 0.75, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+
+  // Legend in the plot corner that the curves cross least.
+  int legend_w = 0;
+  for (const auto& s : series) legend_w = std::max(legend_w, text_width(s.name, 0.55));
+  legend_w += 56;
+  const int legend_h = 12 + 24 * static_cast<int>(series.size());
+  const cv::Rect corners[] = {
+      {frame.right_px - legend_w - 10, frame.bottom_px - legend_h - 10, legend_w, legend_h},
+      {frame.left_px + 10, frame.top_px + 10, legend_w, legend_h},
+      {frame.right_px - legend_w - 10, frame.top_px + 10, legend_w, legend_h},
+      {frame.left_px + 10, frame.bottom_px - legend_h - 10, legend_w, legend_h}};
+  const cv::Rect* best = &corners[0];
+  std::size_t fewest = std::numeric_limits<std::size_t>::max();
+  for (const auto& corner : corners) {
+    std::size_t inside = 0;
+    for (const auto& s : series)
+      for (std::size_t i = 0; i < s.x.size(); ++i) {
+        const Eigen::Vector2d p = frame.pixel(s.x[i], s.mean[i]);
+        if (corner.contains(cv::Point(static_cast<int>(p.x()), static_cast<int>(p.y())))) ++inside;
+      }
+    if (inside < fewest) {
+      fewest = inside;
+      best = &corner;
+    }
+  }
+  cv::rectangle(image, *best, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::rectangle(image, *best, cv::Scalar(180, 180, 180), 1);
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const int y = best->y + 18 + 24 * static_cast<int>(k);
+    cv::line(image, cv::Point(best->x + 10, y), cv::Point(best->x + 40, y), scalar(series_colour(k)), 3, cv::LINE_AA);
+    cv::putText(image, series[k].name, cv::Point(best->x + 48, y + 6), cv::FONT_HERSHEY_SIMPLEX, 0.55, text, 1, cv::LINE_AA);
+  }
+  if (frame_out) *frame_out = frame;
+  return to_image(image);
+}
+
+}  // namespace fragaria::render

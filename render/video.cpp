@@ -1,0 +1,124 @@
+#include "render/video.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+#include <vector>
+
+namespace fragaria::render {
+
+namespace fs = std::filesystem;
+
+struct VideoSink::Impl {
+  int width_px = 0, height_px = 0;
+  fs::path final_path, temporary_path, frames_folder;
+  cv::VideoWriter writer;
+  bool png = false, closed = false;
+  std::string message;
+  int frames = 0;
+};
+
+namespace {
+
+std::string lower_extension(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+}  // namespace
+
+VideoSink::VideoSink(const fs::path& out, int width_px, int height_px, double frames_per_s)
+    : impl_(std::make_unique<Impl>()) {
+  if (width_px <= 0 || height_px <= 0)
+    throw std::invalid_argument("video size " + std::to_string(width_px) + "x" + std::to_string(height_px) +
+                                ": expected positive width and height");
+  if (!(frames_per_s > 0.0) || frames_per_s > 1000.0)
+    throw std::invalid_argument("video frame rate " + std::to_string(frames_per_s) + ": expected 0 < fps <= 1000");
+  Impl& s = *impl_;
+  s.width_px = width_px;
+  s.height_px = height_px;
+  const std::string text = out.string();
+  const bool folder = (!text.empty() && text.back() == '/') || fs::is_directory(out) || !out.has_extension();
+  if (folder) {
+    s.png = true;
+    s.frames_folder = out;
+    fs::create_directories(out);
+    return;
+  }
+  s.final_path = out;
+  if (out.has_parent_path()) fs::create_directories(out.parent_path());
+  std::string temporary_name = out.stem().string();
+  temporary_name.insert(0, 1, '.');
+  temporary_name += ".partial";
+  temporary_name += out.extension().string();
+  s.temporary_path = out.parent_path() / temporary_name;
+  const std::string ext = lower_extension(out);
+  std::vector<std::string> codecs = {"mp4v", "avc1"};
+  if (ext == ".avi") codecs = {"MJPG", "XVID"};
+  for (const auto& codec : codecs) {
+    const int fourcc = cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]);
+    if (s.writer.open(s.temporary_path.string(), cv::CAP_ANY, fourcc, frames_per_s,
+                      cv::Size(width_px, height_px), true) &&
+        s.writer.isOpened())
+      return;
+  }
+  std::error_code ignored;
+  fs::remove(s.temporary_path, ignored);
+  s.png = true;
+  s.frames_folder = out.parent_path() / (out.stem().string() + "_frames");
+  fs::create_directories(s.frames_folder);
+  s.message = "no video codec for " + out.string() + " is available here; writing PNG frames to " +
+              s.frames_folder.string() + "/ instead";
+  std::cerr << "fragaria: " << s.message << "\n";
+}
+
+VideoSink::~VideoSink() {
+  try {
+    close();
+  } catch (...) {
+  }
+}
+
+void VideoSink::add(const Image& frame) {
+  Impl& s = *impl_;
+  if (s.closed) throw std::runtime_error("video sink: frame added after close()");
+  if (frame.width != s.width_px || frame.height != s.height_px)
+    throw std::invalid_argument("video frame " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
+                                ": expected " + std::to_string(s.width_px) + "x" + std::to_string(s.height_px));
+  if (s.png) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%06d.png", s.frames);
+    write_png(frame, s.frames_folder / name);
+  } else {
+    const cv::Mat rgb(frame.height, frame.width, CV_8UC3, const_cast<std::uint8_t*>(frame.rgb.data()));
+    cv::Mat bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    s.writer.write(bgr);
+  }
+  ++s.frames;
+}
+
+void VideoSink::close() {
+  Impl& s = *impl_;
+  if (s.closed) return;
+  s.closed = true;
+  if (s.png) return;
+  s.writer.release();
+  std::error_code error;
+  fs::rename(s.temporary_path, s.final_path, error);
+  if (error) throw std::runtime_error("cannot rename " + s.temporary_path.string() + " to " + s.final_path.string());
+}
+
+bool VideoSink::png_sequence() const { return impl_->png; }
+fs::path VideoSink::output() const { return impl_->png ? impl_->frames_folder : impl_->final_path; }
+const std::string& VideoSink::message() const { return impl_->message; }
+int VideoSink::frame_count() const { return impl_->frames; }
+
+}  // namespace fragaria::render
