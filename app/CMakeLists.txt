@@ -1,3 +1,5 @@
 add_executable(fragaria main.cpp)
+target_sources(fragaria PRIVATE cmd_render.cpp cmd_plot.cpp)
+target_link_libraries(fragaria PRIVATE fragaria_render fragaria_rl)
 target_include_directories(fragaria PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(fragaria PRIVATE CLI11::CLI11 fragaria_options)

@@ -14,4 +14,7 @@ namespace fragaria::app {
 
 using Runner = std::function<int()>;
 
+void add_render_command(CLI::App& cli, Runner& run);  // app/cmd_render.cpp
+void add_plot_command(CLI::App& cli, Runner& run);    // app/cmd_plot.cpp
+
 }  // namespace fragaria::app

@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   cli.set_version_flag("--version", "fragaria 0.1.0");
 
   fragaria::app::Runner run;
+  fragaria::app::add_render_command(cli, run);
+  fragaria::app::add_plot_command(cli, run);
 
   try {
     cli.parse(argc, argv);

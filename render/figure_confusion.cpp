@@ -54,10 +54,15 @@ ConfusionCounts count_confusion(const std::vector<bool>& is_target, const std::v
 
 Rgb confusion_shade(double share) {
   share = std::clamp(share, 0.0, 1.0);
-  // White to a dark blue, like the paper's matrices.
-  const Rgb light{247, 251, 255}, dark{8, 48, 107};
+  // White through a clear blue to a dark blue (like the paper's matrices);
+  // the square root spreads the small shares that most cells have.
+  const Rgb stops[] = {{247, 251, 255}, {107, 174, 214}, {8, 48, 107}};
+  const double t = std::sqrt(share) * 2.0;
+  const int segment = t >= 1.0 ? 1 : 0;
+  const double f = t - segment;
   Rgb c;
-  for (int k = 0; k < 3; ++k) c[k] = static_cast<std::uint8_t>(std::lround(light[k] + share * (dark[k] - light[k])));
+  for (int k = 0; k < 3; ++k)
+    c[k] = static_cast<std::uint8_t>(std::lround(stops[segment][k] + f * (stops[segment + 1][k] - stops[segment][k])));
   return c;
 }
 
@@ -82,7 +87,7 @@ Image plot_confusion(const ConfusionCounts& counts, const ConfusionFigureOptions
       const Rgb shade = confusion_shade(share);
       cv::rectangle(image, rect, cv::Scalar(shade[0], shade[1], shade[2]), cv::FILLED);
       cv::rectangle(image, rect, cv::Scalar(120, 120, 120), 1);
-      const cv::Scalar ink = share > 0.45 ? cv::Scalar(255, 255, 255) : cv::Scalar(0, 0, 0);
+      const cv::Scalar ink = share > 0.2 ? cv::Scalar(255, 255, 255) : cv::Scalar(0, 0, 0);
       const cv::Point centre(rect.x + rect.width / 2, rect.y + rect.height / 2);
       centred(image, std::to_string(counts.cells[row][column]), centre + cv::Point(0, -6), 0.9, 2, ink);
       char percent[32];

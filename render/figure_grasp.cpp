@@ -326,42 +326,72 @@ void draw_panel_text(cv::Mat& image, const GraspPanel& panel, const GraspPanelVi
       cv::line(image, p, p + outward * 5.0, cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
       centred_text(image, format_tick(tick, step), p + outward * (axis == 2 ? 26.0 : 20.0), 0.42);
     }
-    centred_text(image, names[axis], middle + outward * (axis == 2 ? 62.0 : 46.0), 0.5, 1, {0, 0, 0});
+    centred_text(image, names[axis], middle + outward * (axis == 2 ? 62.0 : 58.0), 0.5, 1, {0, 0, 0});
   }
   if (!panel.title.empty())
     centred_text(image, panel.title, cv::Point2d(view.origin_x_px + view.width_px / 2.0, view.origin_y_px - kTitleHeightPx / 2.0),
                  0.7, 2, {0, 0, 0});
 }
 
-void draw_legend(cv::Mat& image, int top_px) {
-  struct Entry {
-    Rgb colour;
-    const char* label;
-    bool box;
-  };
-  const Entry entries[] = {{kCorrectColour, "correct grasp point", false},
-                           {kIncorrectColour, "incorrect", false},
-                           {kProjectionXyColour, "XY projection", false},
-                           {kProjectionXzColour, "XZ projection", false},
-                           {kProjectionYzColour, "YZ projection", false},
-                           {kTargetRegionColour, "target region", true}};
+// Entries in as many centred lines as the width needs.
+std::vector<std::vector<int>> legend_lines(const std::vector<int>& widths, int image_width_px) {
+  std::vector<std::vector<int>> lines(1);
+  int used = 0;
+  for (int i = 0; i < static_cast<int>(widths.size()); ++i) {
+    if (!lines.back().empty() && used + widths[i] > image_width_px - 16) {
+      lines.emplace_back();
+      used = 0;
+    }
+    lines.back().push_back(i);
+    used += widths[i];
+  }
+  return lines;
+}
+
+struct LegendEntry {
+  Rgb colour;
+  const char* label;
+  bool box;
+};
+
+constexpr LegendEntry kLegend[] = {{kCorrectColour, "correct grasp point", false},
+                                   {kIncorrectColour, "incorrect", false},
+                                   {kProjectionXyColour, "XY projection", false},
+                                   {kProjectionXzColour, "XZ projection", false},
+                                   {kProjectionYzColour, "YZ projection", false},
+                                   {kTargetRegionColour, "target region", true}};
+
+std::vector<int> legend_widths() {
   std::vector<int> widths;
-  int total = 0;
-  for (const auto& entry : entries) {
+  for (const auto& entry : kLegend) {
     int baseline = 0;
     widths.push_back(cv::getTextSize(entry.label, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline).width + 44);
-    total += widths.back();
   }
-  int x = std::max((image.cols - total) / 2, 8);
-  const int y = top_px + kLegendHeightPx / 2;
-  for (std::size_t i = 0; i < std::size(entries); ++i) {
-    if (entries[i].box)
-      cv::rectangle(image, cv::Point(x + 6, y - 7), cv::Point(x + 20, y + 7), scalar(entries[i].colour), 2, cv::LINE_AA);
-    else
-      cv::circle(image, cv::Point(x + 13, y), 6, scalar(entries[i].colour), cv::FILLED, cv::LINE_AA);
-    cv::putText(image, entries[i].label, cv::Point(x + 26, y + 6), cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
-    x += widths[i];
+  return widths;
+}
+
+int legend_height_px(int image_width_px) {
+  return kLegendHeightPx + 26 * (static_cast<int>(legend_lines(legend_widths(), image_width_px).size()) - 1);
+}
+
+void draw_legend(cv::Mat& image, int top_px) {
+  const std::vector<int> widths = legend_widths();
+  const auto lines = legend_lines(widths, image.cols);
+  for (std::size_t line = 0; line < lines.size(); ++line) {
+    int total = 0;
+    for (const int i : lines[line]) total += widths[i];
+    int x = std::max((image.cols - total) / 2, 8);
+    const int y = top_px + kLegendHeightPx / 2 + 26 * static_cast<int>(line);
+    for (const int i : lines[line]) {
+      const LegendEntry& entry = kLegend[i];
+      if (entry.box)
+        cv::rectangle(image, cv::Point(x + 6, y - 7), cv::Point(x + 20, y + 7), scalar(entry.colour), 2, cv::LINE_AA);
+      else
+        cv::circle(image, cv::Point(x + 13, y), 6, scalar(entry.colour), cv::FILLED, cv::LINE_AA);
+      cv::putText(image, entry.label, cv::Point(x + 26, y + 6), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(30, 30, 30), 1,
+                  cv::LINE_AA);
+      x += widths[i];
+    }
   }
 }
 
@@ -388,7 +418,8 @@ Image plot_grasp_scatter(const std::vector<GraspPanel>& panels, const GraspFigur
   const int columns = std::clamp(options.columns, 1, static_cast<int>(panels.size()));
   const int rows = (static_cast<int>(panels.size()) + columns - 1) / columns;
   const int plot_h = options.panel_height_px - kTitleHeightPx;
-  cv::Mat figure(rows * options.panel_height_px + kLegendHeightPx, columns * options.panel_width_px, CV_8UC3,
+  cv::Mat figure(rows * options.panel_height_px + legend_height_px(columns * options.panel_width_px),
+                 columns * options.panel_width_px, CV_8UC3,
                  cv::Scalar(255, 255, 255));
 
   GlContext::for_this_thread();

@@ -58,6 +58,25 @@ void write_png(const Image& image, const std::filesystem::path& path) {
   write_file_atomically(path, encoded);
 }
 
+std::pair<int, int> parse_image_size(const std::string& text) {
+  const auto bad = [&] {
+    return std::invalid_argument("image size '" + text + "': expected WIDTHxHEIGHT, e.g. 1280x720, each 16..8192");
+  };
+  const auto x = text.find_first_of("xX");
+  if (x == std::string::npos || x == 0 || x + 1 >= text.size()) throw bad();
+  int width = 0, height = 0;
+  std::size_t used_w = 0, used_h = 0;
+  try {
+    width = std::stoi(text.substr(0, x), &used_w);
+    height = std::stoi(text.substr(x + 1), &used_h);
+  } catch (const std::exception&) {
+    throw bad();
+  }
+  if (used_w != x || used_h != text.size() - x - 1 || width < 16 || height < 16 || width > 8192 || height > 8192)
+    throw bad();
+  return {width, height};
+}
+
 Image read_image(const std::filesystem::path& path) {
   const cv::Mat bgr = cv::imread(path.string(), cv::IMREAD_COLOR);
   if (bgr.empty()) throw std::invalid_argument(path.string() + ": missing or not an image");

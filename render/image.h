@@ -6,6 +6,8 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace fragaria::render {
@@ -40,6 +42,10 @@ void write_png(const Image& image, const std::filesystem::path& path);
 // Reads a PNG (or any format OpenCV reads) into RGB. Throws std::invalid_argument
 // naming the file when it is missing or not an image.
 Image read_image(const std::filesystem::path& path);
+
+// Parses "WIDTHxHEIGHT" (e.g. "1280x720", 16..8192 each). Throws
+// std::invalid_argument naming the value and the expected form.
+std::pair<int, int> parse_image_size(const std::string& text);
 
 // Writes bytes atomically: temporary name beside `path`, flush, rename.
 void write_file_atomically(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes);

@@ -265,21 +265,33 @@ struct SceneRenderer::Impl {
   }
 
   // An orthographic light frustum around everything but the floor (a large
-  // floor would spread the shadow map's texels too thin); the floor outside
-  // it is simply lit.
+  // floor would spread the shadow map's texels too thin) and the shadows those
+  // objects cast on the floor; the floor outside it is simply lit.
   Eigen::Matrix4f light_view_projection(const std::vector<Eigen::AlignedBox3f>& world_bounds,
                                         const std::vector<sim::VisualInstance>& instances) const {
-    Eigen::AlignedBox3f casters;
-    for (std::size_t i = 0; i < instances.size(); ++i)
-      if (instances[i].mesh && instances[i].material != sim::Material::Floor)
-        casters.extend(world_bounds[i]);
-    if (casters.isEmpty())
-      for (const auto& box : world_bounds) casters.extend(box);
+    Eigen::AlignedBox3f casters, floors;
+    for (std::size_t i = 0; i < instances.size(); ++i) {
+      if (!instances[i].mesh || world_bounds[i].isEmpty()) continue;
+      if (instances[i].material == sim::Material::Floor) floors.extend(world_bounds[i]);
+      else casters.extend(world_bounds[i]);
+    }
+    if (casters.isEmpty()) casters = floors;
     if (casters.isEmpty()) casters.extend(Eigen::Vector3f::Zero());
+    const Eigen::Vector3f to_sun = options.sun_direction.normalized();
+    if (!floors.isEmpty() && to_sun.z() > 0.05f) {
+      // Where the casters' corners throw their shadows on the floor's top.
+      const float floor_z = floors.max().z();
+      Eigen::AlignedBox3f shadows = casters;
+      for (int corner = 0; corner < 8; ++corner) {
+        const Eigen::Vector3f c = casters.corner(static_cast<Eigen::AlignedBox3f::CornerType>(corner));
+        const float drop = (c.z() - floor_z) / to_sun.z();
+        if (drop > 0.0f) shadows.extend(c - drop * to_sun);
+      }
+      casters = shadows.intersection(floors.merged(casters));
+    }
     const Eigen::Vector3f centre = casters.center();
     const float radius = std::max(0.5f * casters.diagonal().norm(), 0.05f) * 1.05f;
     Camera light;
-    const Eigen::Vector3f to_sun = options.sun_direction.normalized();
     light.position = centre + to_sun * (radius * 3.0f);
     light.target = centre;
     light.up = std::abs(to_sun.z()) > 0.99f ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitZ();

@@ -1,0 +1,120 @@
+// `fragaria render`: frames of a picking scene through the OSMesa renderer.
+// Until the picking world is merged, the scene is the renderer's built-in
+// stand-in bed (--demo); --scene FILE and --run DIR come with the world and
+// the experiments layer.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#include "render/camera.h"
+#include "render/demo_scene.h"
+#include "render/image.h"
+#include "render/scene_renderer.h"
+#include "render/video.h"
+
+namespace fragaria::app {
+namespace {
+
+struct RenderArgs {
+  bool demo = false;
+  std::uint64_t seed = 1;
+  std::string camera = "three-quarter";
+  std::vector<double> camera_position, camera_target;
+  double fov_deg = 0.0;
+  std::string size = "1280x720";
+  int samples = 4;
+  bool no_shadows = false;
+  int orbit_frames = 0;
+  double fps = 30.0;
+  std::string out;
+};
+
+Eigen::Vector3f vector3(const std::vector<double>& v, const char* option) {
+  if (v.size() != 3)
+    throw std::invalid_argument(std::string(option) + ": expected three numbers x y z (m), got " +
+                                std::to_string(v.size()));
+  return Eigen::Vector3d(v[0], v[1], v[2]).cast<float>();
+}
+
+int run_render(const RenderArgs& args) {
+  if (!args.demo)
+    throw std::invalid_argument(
+        "render: no scene given; --scene FILE needs the picking world (not built in yet), use --demo for "
+        "the renderer's stand-in bed");
+  const auto [width, height] = render::parse_image_size(args.size);
+  if (args.samples < 1 || args.samples > 16)
+    throw std::invalid_argument("--samples " + std::to_string(args.samples) + ": expected 1..16");
+  render::Camera camera = render::camera_preset(render::parse_camera_preset(args.camera));
+  if (!args.camera_position.empty()) camera.position = vector3(args.camera_position, "--camera-position");
+  if (!args.camera_target.empty()) camera.target = vector3(args.camera_target, "--camera-target");
+  if (args.fov_deg != 0.0) {
+    if (!(args.fov_deg > 1.0 && args.fov_deg < 170.0))
+      throw std::invalid_argument("--fov " + std::to_string(args.fov_deg) + ": expected 1..170 degrees");
+    camera.fov_y_deg = static_cast<float>(args.fov_deg);
+  }
+  if ((camera.position - camera.target).norm() < 1e-6f)
+    throw std::invalid_argument("camera position and target coincide");
+
+  render::RenderOptions options;
+  options.width_px = width;
+  options.height_px = height;
+  options.samples = args.samples;
+  options.shadows = !args.no_shadows;
+  render::SceneRenderer renderer(options);
+  render::DemoSceneOptions scene_options;
+  scene_options.seed = args.seed;
+  const auto scene = render::demo_picking_scene(scene_options);
+
+  const bool sequence = args.orbit_frames > 0 || args.out.ends_with('/');
+  if (!sequence) {
+    render::write_png(renderer.render(scene, camera), args.out);
+    std::printf("wrote %s (%dx%d)\n", args.out.c_str(), width, height);
+    return 0;
+  }
+  // An orbit around the camera target at the camera's height and distance.
+  const int frames = std::max(args.orbit_frames, 1);
+  render::VideoSink sink(args.out, width, height, args.fps);
+  const Eigen::Vector3f offset = camera.position - camera.target;
+  const float radius = offset.head<2>().norm();
+  const float start = std::atan2(offset.y(), offset.x());
+  for (int i = 0; i < frames; ++i) {
+    render::Camera frame_camera = camera;
+    const float angle = start + 2.0f * std::numbers::pi_v<float> * static_cast<float>(i) / frames;
+    frame_camera.position = camera.target + Eigen::Vector3f(radius * std::cos(angle), radius * std::sin(angle), offset.z());
+    sink.add(renderer.render(scene, frame_camera));
+  }
+  sink.close();
+  std::printf("wrote %d frames to %s%s\n", sink.frame_count(), sink.output().string().c_str(),
+              sink.png_sequence() ? " (PNG sequence)" : "");
+  return 0;
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& cli, Runner& run) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* command = cli.add_subcommand("render", "Draw the picking scene off-screen (OSMesa) to PNG or video");
+  command->add_flag("--demo", args->demo, "Draw the renderer's built-in stand-in bed and arm");
+  command->add_option("--seed", args->seed, "Seed of the fruit layout")->capture_default_str();
+  command->add_option("--camera", args->camera, "Camera preset: front, side, top, three-quarter")->capture_default_str();
+  command->add_option("--camera-position", args->camera_position, "Camera position x y z (m), overrides the preset")
+      ->expected(3);
+  command->add_option("--camera-target", args->camera_target, "Point the camera looks at, x y z (m)")->expected(3);
+  command->add_option("--fov", args->fov_deg, "Vertical field of view (degrees)");
+  command->add_option("--size", args->size, "Image size WIDTHxHEIGHT")->capture_default_str();
+  command->add_option("--samples", args->samples, "Multisamples per pixel (anti-aliasing)")->capture_default_str();
+  command->add_flag("--no-shadows", args->no_shadows, "Skip the shadow map");
+  command->add_option("--orbit", args->orbit_frames, "Render N frames orbiting the target (video or PNG sequence)");
+  command->add_option("--fps", args->fps, "Frames per second of a video")->capture_default_str();
+  command->add_option("--out", args->out, "Output: frame.png, video.mp4, or DIR/ for numbered PNGs")->required();
+  command->callback([args, &run] { run = [args] { return run_render(*args); }; });
+}
+
+}  // namespace fragaria::app

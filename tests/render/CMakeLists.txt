@@ -1,0 +1,13 @@
+# The renderer's tests: headless (OSMesa), small images, a few seconds in all.
+fragaria_test(render_camera_test SOURCES test_camera.cpp LIBS fragaria_render)
+fragaria_test(render_plot_ticks_test SOURCES test_plot_ticks.cpp LIBS fragaria_render)
+fragaria_test(render_image_test SOURCES test_image.cpp LIBS fragaria_render)
+fragaria_test(render_scene_renderer_test SOURCES test_scene_renderer.cpp LIBS fragaria_render)
+fragaria_test(render_figure_grasp_test SOURCES test_figure_grasp.cpp LIBS fragaria_render)
+fragaria_test(render_figure_curves_test SOURCES test_figure_curves.cpp LIBS fragaria_render)
+fragaria_test(render_figure_confusion_test SOURCES test_figure_confusion.cpp LIBS fragaria_render)
+fragaria_test(render_video_test SOURCES test_video.cpp LIBS fragaria_render)
+fragaria_test(render_cmd_plot_test SOURCES test_cmd_plot.cpp LIBS fragaria_render)
+if(TARGET fragaria)
+  add_dependencies(render_cmd_plot_test fragaria)
+endif()

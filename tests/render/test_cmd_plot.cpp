@@ -1,0 +1,120 @@
+// `fragaria plot ...` end to end on the fixture runs in tests/data/plots
+// (made by make_fixtures.py): images of the requested size, clear errors
+// (exit 2) naming missing or empty run directories and files.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "render/image.h"
+
+namespace fragaria::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code;
+  std::string output;
+};
+
+fs::path scratch() {
+  const fs::path dir = fs::temp_directory_path() / ("fragaria_cmd_plot_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+Result fragaria(const std::string& arguments) {
+  const fs::path log = scratch() / "log.txt";
+  const std::string command = std::string("'") + FRAGARIA_BINARY + "' " + arguments + " > '" + log.string() + "' 2>&1";
+  const int status = std::system(command.c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+// FRAGARIA_TEST_DATA is set per calling folder by fragaria_test() (tests/render/data
+// here), so the fixtures are found from the source root instead.
+const std::string kData = std::string(FRAGARIA_SOURCE_DIR) + "/tests/data/plots";
+
+class CmdPlotTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (std::string(FRAGARIA_BINARY).empty()) GTEST_SKIP() << "the fragaria executable is not built";
+  }
+  void TearDown() override { fs::remove_all(scratch()); }
+};
+
+TEST_F(CmdPlotTest, GraspOfSeveralRunsHasOnePanelEach) {
+  const fs::path out = scratch() / "fig7.png";
+  const Result r = fragaria("plot grasp --runs " + kData + "/sac/seed_1 " + kData + "/tqc/seed_1 " + kData +
+                            "/tqc/seed_2 --titles SAC TQC TQC2 --panel-size 400x380 --columns 2 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Image image = read_image(out);
+  EXPECT_EQ(image.width, 800);
+  EXPECT_GT(image.height, 760);
+}
+
+TEST_F(CmdPlotTest, CurvesOfGroupsHaveTheRequestedSize) {
+  const fs::path out = scratch() / "fig6.png";
+  const Result r = fragaria("plot curves --group TQC=" + kData + "/tqc --group SAC=" + kData + "/sac/seed_1," + kData +
+                            "/sac/seed_2 --metric reward --size 700x450 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Image image = read_image(out);
+  EXPECT_EQ(image.width, 700);
+  EXPECT_EQ(image.height, 450);
+}
+
+TEST_F(CmdPlotTest, ConfusionCountsTheKnownContacts) {
+  // known/contacts.csv: target 0.01 (below), target 0.05 (at: above), non-target 0.02 (below).
+  const fs::path out = scratch() / "fig8.png";
+  Result r = fragaria("plot confusion --run " + kData + "/known --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("target 1 / 1, non-target 1 / 0"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(out));
+  // Only the picks: the target at 0.05 was not picked.
+  r = fragaria("plot confusion --picks-only --run " + kData + "/known --out " + out.string());
+  EXPECT_NE(r.output.find("target 1 / 0, non-target 1 / 0"), std::string::npos) << r.output;
+}
+
+TEST_F(CmdPlotTest, MissingRunDirectoryIsNamed) {
+  const Result r = fragaria("plot grasp --run " + kData + "/no_such_run --out " + (scratch() / "x.png").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("no_such_run"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(scratch() / "x.png"));
+}
+
+TEST_F(CmdPlotTest, EmptyRunFilesAreNamed) {
+  for (const std::string& command :
+       {"plot grasp --run " + kData + "/empty_run", "plot curves --group A=" + kData + "/empty_run",
+        "plot confusion --run " + kData + "/empty_run"}) {
+    const Result r = fragaria(command + " --out " + (scratch() / "x.png").string());
+    EXPECT_EQ(r.exit_code, 2) << command;
+    EXPECT_NE(r.output.find("empty_run/"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("no rows"), std::string::npos) << r.output;
+  }
+}
+
+TEST_F(CmdPlotTest, RunDirectoryWithoutTheFileIsNamed) {
+  fs::create_directories(scratch() / "bare_run");
+  const Result r = fragaria("plot confusion --run " + (scratch() / "bare_run").string() + " --out " +
+                            (scratch() / "x.png").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("bare_run"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("contacts.csv"), std::string::npos) << r.output;
+}
+
+TEST_F(CmdPlotTest, UnknownMetricIsNamed) {
+  const Result r = fragaria("plot curves --group A=" + kData + "/known --metric sucess_rate --out " +
+                            (scratch() / "x.png").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("sucess_rate"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace fragaria::render

@@ -1,0 +1,92 @@
+// Figures 6/9: mean and standard error per epoch (hand-computed), and the
+// plot: requested size, lines at the frame's pixels, legend colours.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "render/figures.h"
+
+namespace fragaria::render {
+namespace {
+
+bool near_colour(Rgb a, Rgb b, int tolerance) {
+  return std::abs(a[0] - b[0]) <= tolerance && std::abs(a[1] - b[1]) <= tolerance && std::abs(a[2] - b[2]) <= tolerance;
+}
+
+TEST(FigureCurvesTest, MeanAndStandardErrorByHand) {
+  // Epoch 0: y = 1, 3 -> mean 2, sd sqrt(2), se sqrt(2)/sqrt(2) = 1.
+  // Epoch 1: y = 2, 4 -> mean 3, se 1. Epoch 2: only run 0 (y = 3) -> se 0.
+  const CurveSeries s = mean_and_standard_error("g", {{10, 20, 30}, {10, 20}}, {{1, 2, 3}, {3, 4}});
+  ASSERT_EQ(s.mean.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.mean[0], 2.0);
+  EXPECT_DOUBLE_EQ(s.mean[1], 3.0);
+  EXPECT_DOUBLE_EQ(s.mean[2], 3.0);
+  EXPECT_NEAR(s.standard_error[0], 1.0, 1e-12);
+  EXPECT_NEAR(s.standard_error[1], 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(s.standard_error[2], 0.0);
+  EXPECT_EQ(s.runs, (std::vector<int>{2, 2, 1}));
+  EXPECT_DOUBLE_EQ(s.x[2], 30.0);
+  // Three runs 0, 3, 6: sd 3, se 3 / sqrt(3) = sqrt(3).
+  const CurveSeries t = mean_and_standard_error("h", {{1}, {1}, {1}}, {{0}, {3}, {6}});
+  EXPECT_NEAR(t.standard_error[0], std::sqrt(3.0), 1e-12);
+}
+
+TEST(FigureCurvesTest, RejectsMismatchedRuns) {
+  EXPECT_THROW(mean_and_standard_error("g", {{1, 2}}, {{1}}), std::invalid_argument);
+  EXPECT_THROW(mean_and_standard_error("g", {}, {}), std::invalid_argument);
+  EXPECT_THROW(plot_curves({}), std::invalid_argument);
+}
+
+TEST(FigureCurvesTest, LinesAtTheirPixelsInTheirColours) {
+  CurveSeries flat{"flat", {0, 5, 10}, {0.5, 0.5, 0.5}, {0, 0, 0}, {1, 1, 1}};
+  CurveSeries rising{"rising", {0, 10}, {0.0, 1.0}, {0.1, 0.1}, {2, 2}};
+  CurveFigureOptions options;
+  options.width_px = 640;
+  options.height_px = 400;
+  options.y_label = "success rate";
+  PlotFrame frame;
+  const Image image = plot_curves({flat, rising}, options, &frame);
+  EXPECT_EQ(image.width, 640);
+  EXPECT_EQ(image.height, 400);
+  // The flat line crosses x = 2.5 at y = 0.5 (away from the rising one).
+  const Eigen::Vector2d p = frame.pixel(2.5, 0.5);
+  bool found = false;
+  for (int dy = -1; dy <= 1; ++dy) found |= near_colour(image.at(int(p.x()), int(p.y()) + dy), series_colour(0), 40);
+  EXPECT_TRUE(found) << p.transpose();
+  // The rising line at x = 7.5 is at y = 0.75.
+  const Eigen::Vector2d q = frame.pixel(7.5, 0.75);
+  found = false;
+  for (int dy = -1; dy <= 1; ++dy) found |= near_colour(image.at(int(q.x()), int(q.y()) + dy), series_colour(1), 40);
+  EXPECT_TRUE(found) << q.transpose();
+  // Its band (mean +- 0.1) is a pale tint of its colour: 0.06 above the line is inside the band.
+  const Rgb band = image.at(int(q.x()), int(frame.pixel(7.5, 0.81).y()));
+  EXPECT_NE(band, (Rgb{255, 255, 255}));
+  EXPECT_GT(band[0] + band[1] + band[2], 3 * 170);
+  // Above the band: white background (or a grid line).
+  const Rgb above = image.at(int(q.x()), int(frame.pixel(7.5, 0.95).y()));
+  EXPECT_GT(above[0], 220);
+  // The frame spans the data range (padded in y).
+  EXPECT_DOUBLE_EQ(frame.x_min, 0.0);
+  EXPECT_DOUBLE_EQ(frame.x_max, 10.0);
+  EXPECT_LT(frame.y_min, -0.1);
+  EXPECT_GT(frame.y_max, 1.1);
+}
+
+TEST(FigureCurvesTest, LegendHasASwatchPerSeries) {
+  // Both series flat at the top: the legend goes to a bottom corner, where
+  // only the legend's swatches carry the colours.
+  CurveSeries a{"a", {0, 10}, {1.0, 1.0}, {0, 0}, {1, 1}};
+  CurveSeries b{"b", {0, 10}, {0.98, 0.98}, {0, 0}, {1, 1}};
+  PlotFrame frame;
+  const Image image = plot_curves({a, b}, {}, &frame);
+  const int lower_half = int(frame.pixel(0, 0.5 * (frame.y_min + frame.y_max)).y());
+  for (std::size_t k = 0; k < 2; ++k) {
+    int count = 0;
+    for (int y = lower_half; y < frame.bottom_px; ++y)
+      for (int x = frame.left_px; x < frame.right_px; ++x) count += near_colour(image.at(x, y), series_colour(k), 20);
+    EXPECT_GT(count, 30) << k;
+  }
+}
+
+}  // namespace
+}  // namespace fragaria::render
