@@ -12,10 +12,11 @@ Camera camera_preset(CameraPreset preset) {
   Camera camera;
   switch (preset) {
     case CameraPreset::Front:
-      // From behind and above the robot, looking along +x at the fruit face of the bed.
-      camera.position = {-0.75f, 0.1f, 0.85f};
-      camera.target = {0.55f, 0.1f, 0.3f};
-      camera.fov_y_deg = 40.0f;
+      // From beyond the bed, looking back along -x over the ridge at the
+      // hanging fruit and the robot facing the camera.
+      camera.position = {1.9f, 0.1f, 1.0f};
+      camera.target = {0.45f, 0.1f, 0.42f};
+      camera.fov_y_deg = 44.0f;
       break;
     case CameraPreset::Side:
       // Across the rows from -y: robot on the left, the bed's end on the right.

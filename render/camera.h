@@ -21,7 +21,7 @@ struct Camera {
 };
 
 // The views of the bed (x = 0.6..0.8, y = -0.3..0.5, z = 0.2..0.35) with the
-// robot base at (0, 0, 0.2): from behind the robot (front), across the rows
+// robot base at (0, 0, 0.2): from beyond the bed facing the robot (front), across the rows
 // from -y (side), from above (top), and an oblique view (three-quarter).
 enum class CameraPreset { Front, Side, Top, ThreeQuarter };
 

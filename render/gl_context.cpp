@@ -116,15 +116,21 @@ Image Framebuffer::read_rgb() {
                     GL_NEAREST);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  Image image(width_px_, height_px_);
-  glReadPixels(0, 0, width_px_, height_px_, GL_RGB, GL_UNSIGNED_BYTE, image.rgb.data());
+  // RGBA is the renderbuffer's own layout (a plain copy for llvmpipe); RGB is
+  // packed here while flipping the rows (GL's rows start at the bottom).
+  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(width_px_) * height_px_ * 4);
+  glReadPixels(0, 0, width_px_, height_px_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  // GL's rows start at the bottom; images start at the top.
-  const std::size_t row_bytes = static_cast<std::size_t>(width_px_) * 3;
-  for (int y = 0; y < height_px_ / 2; ++y)
-    std::swap_ranges(image.rgb.begin() + static_cast<std::ptrdiff_t>(y * row_bytes),
-                     image.rgb.begin() + static_cast<std::ptrdiff_t>((y + 1) * row_bytes),
-                     image.rgb.begin() + static_cast<std::ptrdiff_t>((height_px_ - 1 - y) * row_bytes));
+  Image image(width_px_, height_px_);
+  for (int y = 0; y < height_px_; ++y) {
+    const std::uint8_t* source = rgba.data() + static_cast<std::size_t>(height_px_ - 1 - y) * width_px_ * 4;
+    std::uint8_t* target = image.rgb.data() + static_cast<std::size_t>(y) * width_px_ * 3;
+    for (int x = 0; x < width_px_; ++x) {
+      target[3 * x] = source[4 * x];
+      target[3 * x + 1] = source[4 * x + 1];
+      target[3 * x + 2] = source[4 * x + 2];
+    }
+  }
   return image;
 }
 

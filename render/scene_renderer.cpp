@@ -44,6 +44,7 @@ uniform vec3 camera_position;
 uniform float specular_strength;
 uniform float shininess;
 uniform int use_shadows;
+uniform int soft_shadows;
 uniform sampler2DShadow shadow_map;
 uniform float shadow_texel;
 out vec4 fragment;
@@ -53,8 +54,10 @@ float lit_fraction(float n_dot_l) {
   if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0 || p.z > 1.0) return 1.0;
   // Slope-scaled bias against acne on surfaces grazing the light.
   float bias = mix(0.0025, 0.0006, n_dot_l);
-  // Four bilinear depth-compare taps half a texel apart: a soft 3x3-texel
-  // filter at a third of the cost of nine taps (software rasteriser).
+  // One depth-compare tap, or four bilinear ones half a texel apart (about
+  // 3x3 texels) when soft shadows are asked for: on the software rasteriser
+  // every tap costs milliseconds a frame.
+  if (soft_shadows == 0) return texture(shadow_map, vec3(p.xy, p.z - bias));
   float d = 0.75 * shadow_texel;
   float sum = texture(shadow_map, vec3(p.xy + vec2(-d, -d), p.z - bias)) +
               texture(shadow_map, vec3(p.xy + vec2(d, -d), p.z - bias)) +
@@ -75,7 +78,9 @@ void main() {
   float specular = n_dot_l > 0.0 ? pow(max(dot(n, half_vector), 0.0), shininess) : 0.0;
   vec3 linear = albedo_linear * (ambient + 1.05 * n_dot_l * lit * vec3(1.0, 0.97, 0.92)) +
                 specular_strength * specular * lit;
-  fragment = vec4(pow(clamp(linear, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0);
+  // Display gamma 2 (sqrt) rather than 2.2: indistinguishable here and much
+  // cheaper than pow() per fragment on the software rasteriser.
+  fragment = vec4(sqrt(clamp(linear, 0.0, 1.0)), 1.0);
 }
 )";
 
@@ -114,7 +119,8 @@ MaterialLook material_look(sim::Material material) {
   }
 }
 
-float srgb_to_linear(std::uint8_t value) { return std::pow(value / 255.0f, 2.2f); }
+// The inverse of the shader's display gamma (2).
+float srgb_to_linear(std::uint8_t value) { return (value / 255.0f) * (value / 255.0f); }
 
 }  // namespace
 
@@ -143,6 +149,7 @@ struct SceneRenderer::Impl {
 
   GLint u_model = -1, u_normal_matrix = -1, u_view_projection = -1, u_light_scene = -1;
   GLint u_albedo = -1, u_to_sun = -1, u_camera = -1, u_specular = -1, u_shininess = -1;
+  GLint u_soft_shadows = -1;
   GLint u_use_shadows = -1, u_shadow_map = -1, u_shadow_texel = -1;
   GLint u_depth_model = -1, u_depth_light = -1;
 
@@ -162,6 +169,7 @@ struct SceneRenderer::Impl {
     u_shininess = glGetUniformLocation(scene_program, "shininess");
     u_use_shadows = glGetUniformLocation(scene_program, "use_shadows");
     u_shadow_map = glGetUniformLocation(scene_program, "shadow_map");
+    u_soft_shadows = glGetUniformLocation(scene_program, "soft_shadows");
     u_shadow_texel = glGetUniformLocation(scene_program, "shadow_texel");
     u_depth_model = glGetUniformLocation(depth_program, "model");
     u_depth_light = glGetUniformLocation(depth_program, "light_view_projection");
@@ -182,8 +190,11 @@ struct SceneRenderer::Impl {
     glBindTexture(GL_TEXTURE_2D, shadow_texture);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, side, side, 0, GL_DEPTH_COMPONENT,
                  GL_UNSIGNED_INT, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    // Nearest-texel compares with a fine map by default: bilinear compares cost
+    // a fifth of the frame on llvmpipe; soft shadows filter.
+    const GLint filter = options.soft_shadows ? GL_LINEAR : GL_NEAREST;
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
@@ -381,6 +392,7 @@ Image SceneRenderer::render(const std::vector<sim::VisualInstance>& instances,
   glUniform3fv(r.u_camera, 1, camera.position.data());
   glUniform1i(r.u_use_shadows, r.options.shadows ? 1 : 0);
   glUniform1i(r.u_shadow_map, 0);
+  glUniform1i(r.u_soft_shadows, r.options.soft_shadows ? 1 : 0);
   glUniform1f(r.u_shadow_texel, 1.0f / static_cast<float>(std::max(r.options.shadow_map_px, 1)));
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, r.shadow_texture);

@@ -91,8 +91,8 @@ TEST(SceneRendererTest, MovingTheFruitMovesItsPixels) {
   EXPECT_EQ(a.at(pr.x(), pr.y()), options.background);
   EXPECT_TRUE(green(b.at(pr.x(), pr.y())));
   EXPECT_EQ(b.at(pl.x(), pl.y()), options.background);
-  // +y is to the camera's left in the front view (looking along +x, up +z).
-  EXPECT_LT(pr.x(), pl.x());
+  // +y is to the camera's right in the front view (looking along -x, up +z).
+  EXPECT_GT(pr.x(), pl.x());
 }
 
 TEST(SceneRendererTest, ShadowDarkensTheFloorUnderABox) {
@@ -131,14 +131,16 @@ TEST(SceneRendererTest, EveryPresetSeesTheRidge) {
   options.height_px = 180;
   SceneRenderer renderer(options);
   const auto scene = demo_picking_scene();
-  // The demo ridge's front face at the bed's middle (x = 0.66, y = 0.1, z = 0.1),
-  // and its top for the top view: brown (red > green > blue).
+  // Points on the demo ridge's faces (box x = 0.66..0.82, z = 0..0.2, rounded
+  // top to 0.28): brown (red > green > blue).
   for (const auto preset : {CameraPreset::Front, CameraPreset::Side, CameraPreset::Top, CameraPreset::ThreeQuarter}) {
     const Camera camera = camera_preset(preset);
     const Image image = renderer.render(scene, camera);
-    const Eigen::Vector3f probe = preset == CameraPreset::Top    ? Eigen::Vector3f(0.74f, 0.45f, 0.28f)
-                                  : preset == CameraPreset::Side ? Eigen::Vector3f(0.74f, -0.35f, 0.1f)
-                                                                 : Eigen::Vector3f(0.66f, 0.4f, 0.1f);
+    // The front view looks from +x: it sees the ridge's far face (x = 0.82).
+    const Eigen::Vector3f probe = preset == CameraPreset::Top     ? Eigen::Vector3f(0.74f, 0.45f, 0.28f)
+                                  : preset == CameraPreset::Side  ? Eigen::Vector3f(0.74f, -0.35f, 0.1f)
+                                  : preset == CameraPreset::Front ? Eigen::Vector3f(0.82f, 0.3f, 0.12f)
+                                                                  : Eigen::Vector3f(0.66f, 0.4f, 0.1f);
     const Eigen::Vector2i p = pixel_of(camera, 320, 180, probe);
     ASSERT_GE(p.x(), 0);
     ASSERT_LT(p.x(), 320);
