@@ -14,6 +14,8 @@ namespace fragaria::app {
 
 using Runner = std::function<int()>;
 
+// fragaria scene check FILE (app/cmd_scene.cpp)
+void add_scene_command(CLI::App& cli, Runner& run);
 void add_render_command(CLI::App& cli, Runner& run);  // app/cmd_render.cpp
 void add_plot_command(CLI::App& cli, Runner& run);    // app/cmd_plot.cpp
 
