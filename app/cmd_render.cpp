@@ -1,7 +1,8 @@
 // `fragaria render`: frames of a picking scene through the OSMesa renderer.
-// Until the picking world is merged, the scene is the renderer's built-in
-// stand-in bed (--demo); --scene FILE and --run DIR come with the world and
-// the experiments layer.
+// --scene FILE draws a scene file after a reset (the randomisation of --seed
+// applied, the arm at its home pose); --demo draws the renderer's built-in
+// stand-in bed. Replaying a run (--run DIR --episode N) needs the experiments
+// layer and is not offered yet.
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -18,11 +19,15 @@
 #include "render/image.h"
 #include "render/scene_renderer.h"
 #include "render/video.h"
+#include "sim/scene_file.h"
+#include "sim/scene_random.h"
+#include "sim/world.h"
 
 namespace fragaria::app {
 namespace {
 
 struct RenderArgs {
+  std::string scene_file;
   bool demo = false;
   std::uint64_t seed = 1;
   std::string camera = "three-quarter";
@@ -44,10 +49,8 @@ Eigen::Vector3f vector3(const std::vector<double>& v, const char* option) {
 }
 
 int run_render(const RenderArgs& args) {
-  if (!args.demo)
-    throw std::invalid_argument(
-        "render: no scene given; --scene FILE needs the picking world (not built in yet), use --demo for "
-        "the renderer's stand-in bed");
+  if (args.demo == !args.scene_file.empty())
+    throw std::invalid_argument("render: give exactly one of --scene FILE and --demo");
   const auto [width, height] = render::parse_image_size(args.size);
   if (args.samples < 1 || args.samples > 16)
     throw std::invalid_argument("--samples " + std::to_string(args.samples) + ": expected 1..16");
@@ -68,9 +71,17 @@ int run_render(const RenderArgs& args) {
   options.samples = args.samples;
   options.shadows = !args.no_shadows;
   render::SceneRenderer renderer(options);
-  render::DemoSceneOptions scene_options;
-  scene_options.seed = args.seed;
-  const auto scene = render::demo_picking_scene(scene_options);
+  std::vector<sim::VisualInstance> scene;
+  if (args.demo) {
+    render::DemoSceneOptions scene_options;
+    scene_options.seed = args.seed;
+    scene = render::demo_picking_scene(scene_options);
+  } else {
+    // A reset: the spec randomised with the seed, the world built at the home pose.
+    const sim::SceneSpec spec = sim::randomise(sim::load_scene(args.scene_file), args.seed);
+    const sim::World world(spec);
+    scene = world.visuals();
+  }
 
   const bool sequence = args.orbit_frames > 0 || args.out.ends_with('/');
   if (!sequence) {
@@ -101,8 +112,9 @@ int run_render(const RenderArgs& args) {
 void add_render_command(CLI::App& cli, Runner& run) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* command = cli.add_subcommand("render", "Draw the picking scene off-screen (OSMesa) to PNG or video");
-  command->add_flag("--demo", args->demo, "Draw the renderer's built-in stand-in bed and arm");
-  command->add_option("--seed", args->seed, "Seed of the fruit layout")->capture_default_str();
+  command->add_option("--scene", args->scene_file, "Scene file (TOML) to draw after a reset");
+  command->add_flag("--demo", args->demo, "Draw the renderer's built-in stand-in bed and arm instead");
+  command->add_option("--seed", args->seed, "Seed of the reset's randomisation")->capture_default_str();
   command->add_option("--camera", args->camera, "Camera preset: front, side, top, three-quarter")->capture_default_str();
   command->add_option("--camera-position", args->camera_position, "Camera position x y z (m), overrides the preset")
       ->expected(3);

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -45,7 +46,7 @@ uniform float specular_strength;
 uniform float shininess;
 uniform int use_shadows;
 uniform int soft_shadows;
-uniform sampler2DShadow shadow_map;
+uniform sampler2D shadow_map;
 uniform float shadow_texel;
 out vec4 fragment;
 float lit_fraction(float n_dot_l) {
@@ -54,15 +55,16 @@ float lit_fraction(float n_dot_l) {
   if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0 || p.z > 1.0) return 1.0;
   // Slope-scaled bias against acne on surfaces grazing the light.
   float bias = mix(0.0025, 0.0006, n_dot_l);
-  // One depth-compare tap, or four bilinear ones half a texel apart (about
-  // 3x3 texels) when soft shadows are asked for: on the software rasteriser
-  // every tap costs milliseconds a frame.
-  if (soft_shadows == 0) return texture(shadow_map, vec3(p.xy, p.z - bias));
-  float d = 0.75 * shadow_texel;
-  float sum = texture(shadow_map, vec3(p.xy + vec2(-d, -d), p.z - bias)) +
-              texture(shadow_map, vec3(p.xy + vec2(d, -d), p.z - bias)) +
-              texture(shadow_map, vec3(p.xy + vec2(-d, d), p.z - bias)) +
-              texture(shadow_map, vec3(p.xy + vec2(d, d), p.z - bias));
+  // One depth fetch compared here, or four a texel apart averaged when soft
+  // shadows are asked for. Plain fetches rather than a shadow sampler: its
+  // hardware-style compare is several times slower on the software rasteriser.
+  float reference = p.z - bias;
+  if (soft_shadows == 0) return step(reference, texture(shadow_map, p.xy).r);
+  float d = 0.5 * shadow_texel;
+  float sum = step(reference, texture(shadow_map, p.xy + vec2(-d, -d)).r) +
+              step(reference, texture(shadow_map, p.xy + vec2(d, -d)).r) +
+              step(reference, texture(shadow_map, p.xy + vec2(-d, d)).r) +
+              step(reference, texture(shadow_map, p.xy + vec2(d, d)).r);
   return 0.25 * sum;
 }
 void main() {
@@ -190,15 +192,11 @@ struct SceneRenderer::Impl {
     glBindTexture(GL_TEXTURE_2D, shadow_texture);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, side, side, 0, GL_DEPTH_COMPONENT,
                  GL_UNSIGNED_INT, nullptr);
-    // Nearest-texel compares with a fine map by default: bilinear compares cost
-    // a fifth of the frame on llvmpipe; soft shadows filter.
-    const GLint filter = options.soft_shadows ? GL_LINEAR : GL_NEAREST;
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_NONE);
     glGenFramebuffers(1, &shadow_fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow_texture, 0);
@@ -396,8 +394,19 @@ Image SceneRenderer::render(const std::vector<sim::VisualInstance>& instances,
   glUniform1f(r.u_shadow_texel, 1.0f / static_cast<float>(std::max(r.options.shadow_map_px, 1)));
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, r.shadow_texture);
-  for (std::size_t i = 0; i < instances.size(); ++i) {
-    if (!gpu[i]) continue;
+  // Near to far, the floor last: the depth test then rejects hidden fragments
+  // before they are shaded (the software rasteriser's main cost is shading).
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < instances.size(); ++i)
+    if (gpu[i]) order.push_back(i);
+  const auto distance = [&](std::size_t i) {
+    return instances[i].material == sim::Material::Floor ? std::numeric_limits<float>::infinity()
+                                                         : world_bounds[i].exteriorDistance(camera.position);
+  };
+  std::vector<float> distances(instances.size(), 0.0f);
+  for (const std::size_t i : order) distances[i] = distance(i);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return distances[a] < distances[b]; });
+  for (const std::size_t i : order) {
     const Eigen::Matrix3f normal_matrix = models[i].topLeftCorner<3, 3>().inverse().transpose();
     glUniformMatrix4fv(r.u_model, 1, GL_FALSE, models[i].data());
     glUniformMatrix3fv(r.u_normal_matrix, 1, GL_FALSE, normal_matrix.data());

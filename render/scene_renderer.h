@@ -1,6 +1,6 @@
 // Draws a list of sim::VisualInstance (what the picking world hands over) into
 // an RGB image off-screen: per-material colours, a directional sun light with
-// a shadow map (one compare per pixel, or four filtered ones for soft edges), sky/ground ambient light
+// a shadow map (one depth compare per pixel, or four averaged for softer edges), sky/ground ambient light
 // and multisampled anti-aliasing.
 //
 // Meshes are uploaded once per TriangleMesh object (kept while its shared_ptr
@@ -24,7 +24,7 @@ struct RenderOptions {
   int height_px = 720;
   int samples = 4;          // multisamples per pixel (anti-aliasing); 1 = none
   bool shadows = true;
-  bool soft_shadows = false;  // four bilinear shadow taps instead of one nearest (slower)
+  bool soft_shadows = false;  // four shadow-map taps averaged instead of one (slower)
   int shadow_map_px = 2048;   // side of the square shadow map
   Rgb background{200, 214, 230};  // clear colour (light sky)
   Eigen::Vector3f sun_direction{-0.35f, -0.55f, 1.0f};  // towards the light, world frame

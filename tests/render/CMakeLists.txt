@@ -11,3 +11,10 @@ fragaria_test(render_cmd_plot_test SOURCES test_cmd_plot.cpp LIBS fragaria_rende
 if(TARGET fragaria)
   add_dependencies(render_cmd_plot_test fragaria)
 endif()
+# Drawing the real picking world, when it is built.
+if(TARGET fragaria_sim)
+  fragaria_test(render_world_test SOURCES test_render_world.cpp LIBS fragaria_render fragaria_sim)
+  if(TARGET fragaria)
+    add_dependencies(render_world_test fragaria)
+  endif()
+endif()
