@@ -27,5 +27,7 @@ void add_summary_command(CLI::App& cli, Runner& run);
 
 // fragaria rollout --scene FILE --policy scripted|random ... (app/cmd_rollout.cpp)
 void add_rollout_command(CLI::App& cli, Runner& run);
+void add_render_command(CLI::App& cli, Runner& run);  // app/cmd_render.cpp
+void add_plot_command(CLI::App& cli, Runner& run);    // app/cmd_plot.cpp
 
 }  // namespace fragaria::app

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   fragaria::app::add_report_command(cli, run);
   fragaria::app::add_summary_command(cli, run);
   fragaria::app::add_rollout_command(cli, run);
+  fragaria::app::add_render_command(cli, run);
+  fragaria::app::add_plot_command(cli, run);
 
   try {
     cli.parse(argc, argv);
