@@ -79,10 +79,13 @@ int run_rollout(const RolloutOptions& o) {
     s.failed_grasp = r->failed_grasp;
     episodes.push_back(s);
     if (!o.json)
-      std::printf("episode %d  seed %llu  picks %d/%d  steps %d  return %.2f  mean angle error %s rad%s\n",
-                  e, static_cast<unsigned long long>(o.seed + e), s.picks, s.targets, s.steps,
-                  s.episode_return, number(s.mean_angle_error()).c_str(),
-                  s.success ? "  success" : s.truncated ? "  truncated" : "  failed grasp");
+      std::printf(
+          "episode %d  seed %llu  picks %d/%d  steps %d  return %.2f  mean angle error %s rad%s\n",
+          e, static_cast<unsigned long long>(o.seed + e), s.picks, s.targets, s.steps,
+          s.episode_return, number(s.mean_angle_error()).c_str(),
+          s.success     ? "  success"
+          : s.truncated ? "  truncated"
+                        : "  failed grasp");
   }
   int successes = 0;
   double returns = 0.0;
@@ -91,17 +94,18 @@ int run_rollout(const RolloutOptions& o) {
     returns += s.episode_return;
   }
   if (o.json) {
-    std::printf("{\"scene\": \"%s\", \"policy\": \"%s\", \"seed\": %llu, \"episodes\": [", o.scene.c_str(),
-                o.policy.c_str(), static_cast<unsigned long long>(o.seed));
+    std::printf("{\"scene\": \"%s\", \"policy\": \"%s\", \"seed\": %llu, \"episodes\": [",
+                o.scene.c_str(), o.policy.c_str(), static_cast<unsigned long long>(o.seed));
     for (std::size_t i = 0; i < episodes.size(); ++i) {
       const auto& s = episodes[i];
-      std::printf("%s\n  {\"episode\": %zu, \"seed\": %llu, \"picks\": %d, \"targets\": %d, \"steps\": %d, "
-                  "\"return\": %s, \"mean_angle_error_rad\": %s, \"success\": %s, \"truncated\": %s, "
-                  "\"failed_grasp\": %s}",
-                  i ? "," : "", i, static_cast<unsigned long long>(o.seed + i), s.picks, s.targets,
-                  s.steps, number(s.episode_return).c_str(), number(s.mean_angle_error()).c_str(),
-                  s.success ? "true" : "false", s.truncated ? "true" : "false",
-                  s.failed_grasp ? "true" : "false");
+      std::printf(
+          "%s\n  {\"episode\": %zu, \"seed\": %llu, \"picks\": %d, \"targets\": %d, \"steps\": %d, "
+          "\"return\": %s, \"mean_angle_error_rad\": %s, \"success\": %s, \"truncated\": %s, "
+          "\"failed_grasp\": %s}",
+          i ? "," : "", i, static_cast<unsigned long long>(o.seed + i), s.picks, s.targets, s.steps,
+          number(s.episode_return).c_str(), number(s.mean_angle_error()).c_str(),
+          s.success ? "true" : "false", s.truncated ? "true" : "false",
+          s.failed_grasp ? "true" : "false");
     }
     std::printf("],\n \"successes\": %d, \"mean_return\": %s}\n", successes,
                 number(returns / static_cast<double>(episodes.size())).c_str());

@@ -42,8 +42,8 @@ double DlsIk::step(const std::vector<Eigen::Isometry3d>& link_poses, int link,
   Eigen::Matrix<double, 6, 1> error;
   error.head<3>() = target_position - point;
   if (target_orientation) {
-    error.tail<3>() = orientation_weight *
-                      rotation_error(link_poses[link].linear(), *target_orientation);
+    error.tail<3>() =
+        orientation_weight * rotation_error(link_poses[link].linear(), *target_orientation);
     jacobian_.bottomRows<3>() *= orientation_weight;
   } else {
     error.tail<3>().setZero();

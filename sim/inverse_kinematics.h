@@ -23,8 +23,8 @@ class DlsIk {
   // moving dof into dq_moving. Returns the position error's norm before the step.
   double step(const std::vector<Eigen::Isometry3d>& link_poses, int link,
               const Eigen::Vector3d& point_in_link, const Eigen::Vector3d& target_position,
-              const Eigen::Matrix3d* target_orientation, double orientation_weight,
-              double damping, std::span<double> dq_moving);
+              const Eigen::Matrix3d* target_orientation, double orientation_weight, double damping,
+              std::span<double> dq_moving);
 
   const std::vector<int>& moving_dofs() const { return moving_; }
 

@@ -27,7 +27,9 @@ void require(bool ok, const char* section, const char* key, T value, const char*
   throw ParamError(msg.str());
 }
 
-bool finite_nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
+bool finite_nonneg(double v) {
+  return std::isfinite(v) && v >= 0.0;
+}
 
 // Damping of the reach-in's IK steps (m): keeps the steps bounded near singularities.
 constexpr double kReachInDamping = 0.05;
@@ -74,18 +76,18 @@ void validate(const RewardParams& p) {
 }
 
 void validate(const GraspParams& p) {
-  require(std::isfinite(p.grasp_radius_m) && p.grasp_radius_m > 0, kGraspSection,
-          "grasp_radius_m", p.grasp_radius_m, "> 0");
+  require(std::isfinite(p.grasp_radius_m) && p.grasp_radius_m > 0, kGraspSection, "grasp_radius_m",
+          p.grasp_radius_m, "> 0");
   require(std::isfinite(p.angle_error_limit_rad) && p.angle_error_limit_rad > 0, kGraspSection,
           "angle_error_limit_rad", p.angle_error_limit_rad, "> 0");
-  require(std::isfinite(p.finger_close_speed_mps) && p.finger_close_speed_mps > 0,
-          kGraspSection, "finger_close_speed_mps", p.finger_close_speed_mps, "> 0");
-  require(std::isfinite(p.finger_force_n) && p.finger_force_n > 0, kGraspSection,
-          "finger_force_n", p.finger_force_n, "> 0");
+  require(std::isfinite(p.finger_close_speed_mps) && p.finger_close_speed_mps > 0, kGraspSection,
+          "finger_close_speed_mps", p.finger_close_speed_mps, "> 0");
+  require(std::isfinite(p.finger_force_n) && p.finger_force_n > 0, kGraspSection, "finger_force_n",
+          p.finger_force_n, "> 0");
   require(std::isfinite(p.close_duration_s) && p.close_duration_s > 0, kGraspSection,
           "close_duration_s", p.close_duration_s, "> 0");
-  require(std::isfinite(p.hold_radius_m) && p.hold_radius_m > 0, kGraspSection,
-          "hold_radius_m", p.hold_radius_m, "> 0");
+  require(std::isfinite(p.hold_radius_m) && p.hold_radius_m > 0, kGraspSection, "hold_radius_m",
+          p.hold_radius_m, "> 0");
 }
 
 struct PickingEnv::Impl {
@@ -134,17 +136,20 @@ struct PickingEnv::Impl {
 
   void send_home() {
     world->teleport_arm(episode.robot.home_joints, episode.robot.home_finger_opening_m);
-    world->set_finger_command(episode.robot.home_finger_opening_m, params.grasp.finger_close_speed_mps,
-                              params.grasp.finger_force_n);
+    world->set_finger_command(episode.robot.home_finger_opening_m,
+                              params.grasp.finger_close_speed_mps, params.grasp.finger_force_n);
   }
 
   void merge_contacts() {
     for (const Contact& c : world->contacts()) {
-      auto same = std::find_if(result.contacts.begin(), result.contacts.end(), [&](const Contact& e) {
-        return e.kind == c.kind && e.arm_link == c.arm_link && e.object_index == c.object_index;
-      });
-      if (same == result.contacts.end()) result.contacts.push_back(c);
-      else same->normal_force_n = std::max(same->normal_force_n, c.normal_force_n);
+      auto same =
+          std::find_if(result.contacts.begin(), result.contacts.end(), [&](const Contact& e) {
+            return e.kind == c.kind && e.arm_link == c.arm_link && e.object_index == c.object_index;
+          });
+      if (same == result.contacts.end())
+        result.contacts.push_back(c);
+      else
+        same->normal_force_n = std::max(same->normal_force_n, c.normal_force_n);
     }
   }
 
@@ -201,8 +206,10 @@ struct PickingEnv::Impl {
     const auto q = world->arm_joint_positions();
     std::copy(q.begin(), q.end(), q_target.begin());
     world->set_arm_targets(q_target);
-    world->set_finger_command(0.0, params.grasp.finger_close_speed_mps, params.grasp.finger_force_n);
-    const int close_steps = std::max(1, static_cast<int>(std::lround(params.grasp.close_duration_s / dt)));
+    world->set_finger_command(0.0, params.grasp.finger_close_speed_mps,
+                              params.grasp.finger_force_n);
+    const int close_steps =
+        std::max(1, static_cast<int>(std::lround(params.grasp.close_duration_s / dt)));
     world->step(close_steps - 1);
     merge_contacts();
     world->step(1);  // the hold is judged on the contacts of the final physics step
@@ -232,8 +239,9 @@ PickingEnv::PickingEnv(const SceneSpec& spec, const EnvParams& params)
   e.params = params;
   std::filesystem::path urdf(spec.robot.urdf);
   if (urdf.is_relative()) {
-    const auto dir = spec.source_path.empty() ? std::filesystem::current_path()
-                                              : std::filesystem::path(spec.source_path).parent_path();
+    const auto dir = spec.source_path.empty()
+                         ? std::filesystem::current_path()
+                         : std::filesystem::path(spec.source_path).parent_path();
     urdf = dir / urdf;
   }
   e.robot = std::make_shared<RobotModel>(load_urdf(urdf.string()));
@@ -254,9 +262,15 @@ PickingEnv::PickingEnv(const SceneSpec& spec, const EnvParams& params)
 
 PickingEnv::~PickingEnv() = default;
 
-int PickingEnv::observation_size() const { return static_cast<int>(impl_->observation.size()); }
-int PickingEnv::action_size() const { return impl_->world->arm_joint_count(); }
-int PickingEnv::target_count() const { return impl_->targets; }
+int PickingEnv::observation_size() const {
+  return static_cast<int>(impl_->observation.size());
+}
+int PickingEnv::action_size() const {
+  return impl_->world->arm_joint_count();
+}
+int PickingEnv::target_count() const {
+  return impl_->targets;
+}
 
 const std::vector<float>& PickingEnv::reset(std::uint64_t seed) {
   Impl& e = *impl_;
@@ -365,7 +379,8 @@ const StepResult& PickingEnv::step(std::span<const float> action) {
     e.send_home();
     e.choose_target();
     if (e.target >= 0)
-      r.terms.success += home_distance_reward((e.target_position() - e.home_end_effector).norm(), rp);
+      r.terms.success +=
+          home_distance_reward((e.target_position() - e.home_end_effector).norm(), rp);
   }
 
   r.terms.collision = reward_collision(r.contacts, target_during_step, rp);
@@ -379,10 +394,10 @@ const StepResult& PickingEnv::step(std::span<const float> action) {
   r.reward = r.terms.total();
   e.over = ends;
   if (ends)
-    r.final_grasp_correct = last_grasp_held || r.success ||
-                            (!r.failed_grasp && target_during_step >= 0 &&
-                             r.distance_m < gp.grasp_radius_m &&
-                             r.angle_error_rad < gp.angle_error_limit_rad);
+    r.final_grasp_correct =
+        last_grasp_held || r.success ||
+        (!r.failed_grasp && target_during_step >= 0 && r.distance_m < gp.grasp_radius_m &&
+         r.angle_error_rad < gp.angle_error_limit_rad);
 
   r.target_index = e.target;
   r.target_m = e.target_position();
@@ -401,11 +416,23 @@ void PickingEnv::set_grasp_params(const GraspParams& p) {
   impl_->params.grasp = p;
 }
 
-const EnvParams& PickingEnv::params() const { return impl_->params; }
-const SceneSpec& PickingEnv::scene() const { return impl_->spec; }
-const SceneSpec& PickingEnv::episode_scene() const { return impl_->episode; }
-const World& PickingEnv::world() const { return *impl_->world; }
-const StepResult& PickingEnv::last_step() const { return impl_->result; }
-bool PickingEnv::episode_over() const { return impl_->over; }
+const EnvParams& PickingEnv::params() const {
+  return impl_->params;
+}
+const SceneSpec& PickingEnv::scene() const {
+  return impl_->spec;
+}
+const SceneSpec& PickingEnv::episode_scene() const {
+  return impl_->episode;
+}
+const World& PickingEnv::world() const {
+  return *impl_->world;
+}
+const StepResult& PickingEnv::last_step() const {
+  return impl_->result;
+}
+bool PickingEnv::episode_over() const {
+  return impl_->over;
+}
 
 }  // namespace fragaria::sim

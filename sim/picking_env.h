@@ -73,10 +73,10 @@ void validate(const GraspParams& p);
 
 // Everything one step reports. Vectors keep their capacity between steps.
 struct StepResult {
-  std::vector<float> observation;  // 7 joint angles (rad), current target position (m)
-  RewardTerms terms;               // r_dis, r_tru, r_col, r_suc of this step
-  double reward = 0.0;             // terms.total()
-  int picks = 0;                   // fruit picked in this step
+  std::vector<float> observation;             // 7 joint angles (rad), current target position (m)
+  RewardTerms terms;                          // r_dis, r_tru, r_col, r_suc of this step
+  double reward = 0.0;                        // terms.total()
+  int picks = 0;                              // fruit picked in this step
   std::vector<double> pick_angle_errors_rad;  // angle error (Eq. 1) at each of those picks
   std::vector<int> picked_fruits;             // their SceneSpec::fruits indices
   std::vector<Contact> contacts;              // classified contacts of this step
@@ -84,16 +84,16 @@ struct StepResult {
   // End-effector after the action's physics (before a pick sends the arm home): the
   // grasp point when a grasp was judged.
   Eigen::Vector3d end_effector_m = Eigen::Vector3d::Zero();
-  int target_index = -1;                      // current target (SceneSpec::fruits), -1: none
+  int target_index = -1;  // current target (SceneSpec::fruits), -1: none
   Eigen::Vector3d target_m = Eigen::Vector3d::Zero();  // its position now
-  double distance_m = 0.0;                    // d_t after the action's physics
-  double angle_error_rad = 0.0;               // Eq. 1 after the action's physics
-  int picked_total = 0;                       // picked so far in the episode
-  bool terminated = false;                    // every target picked, or a failed grasp
-  bool truncated = false;                     // max_steps reached
-  bool success = false;                       // every target picked
-  bool failed_grasp = false;                  // the jaws closed on nothing
-  int step_index = 0;                         // 1 for the first step of an episode
+  double distance_m = 0.0;                             // d_t after the action's physics
+  double angle_error_rad = 0.0;                        // Eq. 1 after the action's physics
+  int picked_total = 0;                                // picked so far in the episode
+  bool terminated = false;                             // every target picked, or a failed grasp
+  bool truncated = false;                              // max_steps reached
+  bool success = false;                                // every target picked
+  bool failed_grasp = false;                           // the jaws closed on nothing
+  int step_index = 0;                                  // 1 for the first step of an episode
   // On the episode's last step: the final grasp point was correct (the episode ended with
   // a hold, or the end-effector ended inside the target's grasp judgment area).
   bool final_grasp_correct = false;

@@ -155,8 +155,8 @@ RobotModel parse_urdf(const std::string& xml_in, const std::string& source) {
     parser_messages = handler.messages;
   }
   if (!urdf_model)
-    fail(source, "not a valid URDF (" + (parser_messages.empty() ? "urdfdom parse failed"
-                                                                 : parser_messages) + ")");
+    fail(source, "not a valid URDF (" +
+                     (parser_messages.empty() ? "urdfdom parse failed" : parser_messages) + ")");
   const auto root = urdf_model->getRoot();
   if (!root) fail(source, "URDF has no root link");
 
@@ -173,8 +173,9 @@ RobotModel parse_urdf(const std::string& xml_in, const std::string& source) {
         const std::string where = "link '" + link->name + "'";
         if (link->inertial) {
           const auto& in = *link->inertial;
-          if (!(in.mass >= 0)) fail(source, where + " <inertial><mass>: " +
-                                                std::to_string(in.mass) + " (expected >= 0)");
+          if (!(in.mass >= 0))
+            fail(source,
+                 where + " <inertial><mass>: " + std::to_string(in.mass) + " (expected >= 0)");
           out.mass_kg = in.mass;
           const Eigen::Isometry3d origin = to_isometry(in.origin);
           out.com_m = origin.translation();
@@ -248,13 +249,22 @@ RobotModel parse_urdf(const std::string& xml_in, const std::string& source) {
           joint.name = child_joint->name;
           const std::string jwhere = "joint '" + joint.name + "'";
           switch (child_joint->type) {
-            case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
-            case urdf::Joint::CONTINUOUS: joint.type = JointType::Revolute; break;
-            case urdf::Joint::PRISMATIC: joint.type = JointType::Prismatic; break;
-            case urdf::Joint::FIXED: joint.type = JointType::Fixed; break;
+            case urdf::Joint::REVOLUTE:
+              joint.type = JointType::Revolute;
+              break;
+            case urdf::Joint::CONTINUOUS:
+              joint.type = JointType::Revolute;
+              break;
+            case urdf::Joint::PRISMATIC:
+              joint.type = JointType::Prismatic;
+              break;
+            case urdf::Joint::FIXED:
+              joint.type = JointType::Fixed;
+              break;
             default:
-              fail(source, jwhere + " type: not supported (expected revolute, continuous, "
-                                    "prismatic or fixed)");
+              fail(source, jwhere +
+                               " type: not supported (expected revolute, continuous, "
+                               "prismatic or fixed)");
           }
           joint.parent_link = link_index;
           joint.origin = to_isometry(child_joint->parent_to_joint_origin_transform);
@@ -286,8 +296,9 @@ RobotModel parse_urdf(const std::string& xml_in, const std::string& source) {
             model.dof_joints.push_back(static_cast<int>(model.joints.size()));
           }
           const auto child = urdf_model->getLink(child_joint->child_link_name);
-          if (!child) fail(source, jwhere + " <child link>: '" + child_joint->child_link_name +
-                                       "' is not a link");
+          if (!child)
+            fail(source,
+                 jwhere + " <child link>: '" + child_joint->child_link_name + "' is not a link");
           joint.child_link = static_cast<int>(model.links.size());
           const int joint_index = static_cast<int>(model.joints.size());
           model.joints.push_back(joint);
@@ -305,8 +316,7 @@ void forward_kinematics(const RobotModel& model, std::span<const double> q,
   for (const auto& joint : model.joints) {
     Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
     if (joint.dof_index >= 0) {
-      const double value =
-          joint.dof_index < static_cast<int>(q.size()) ? q[joint.dof_index] : 0.0;
+      const double value = joint.dof_index < static_cast<int>(q.size()) ? q[joint.dof_index] : 0.0;
       if (joint.type == JointType::Revolute)
         motion.linear() = Eigen::AngleAxisd(value, joint.axis).toRotationMatrix();
       else

@@ -32,8 +32,8 @@ struct CollisionShape {
 struct RobotLink {
   std::string name;
   double mass_kg = 0.0;
-  Eigen::Vector3d com_m = Eigen::Vector3d::Zero();        // centre of mass in the link frame
-  Eigen::Matrix3d inertia_kgm2 = Eigen::Matrix3d::Zero(); // about the COM, link-frame axes
+  Eigen::Vector3d com_m = Eigen::Vector3d::Zero();         // centre of mass in the link frame
+  Eigen::Matrix3d inertia_kgm2 = Eigen::Matrix3d::Zero();  // about the COM, link-frame axes
   std::vector<CollisionShape> collisions;
   int parent_joint = -1;  // index into RobotModel::joints; -1 for the root
 };

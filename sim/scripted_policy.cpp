@@ -10,7 +10,8 @@ namespace fragaria::sim {
 
 namespace {
 
-double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                        const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
   const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
   return (p - (a + t * ab)).norm();
@@ -28,15 +29,18 @@ Eigen::Vector3d choose_jaw_direction(const World& world, int target, const Eigen
     for (int f = 0; f < world.fruit_count(); ++f) {
       if (f == target || !world.fruit_present(f)) continue;
       const Eigen::Vector3d p = world.fruit_position(f);
-      const double r = 0.5 * std::max(world.spec().fruits[f].diameter_m, world.spec().fruits[f].length_m);
+      const double r =
+          0.5 * std::max(world.spec().fruits[f].diameter_m, world.spec().fruits[f].length_m);
       // Hand: a bar 0.2 m across the jaws, 7.5 cm above the pad centres, radius 3 cm.
       const Eigen::Vector3d hand_c = at + Eigen::Vector3d(0, 0, 0.075);
-      clearance = std::min(clearance, segment_distance(p, hand_c - 0.07 * jaw, hand_c + 0.07 * jaw) - 0.03 - r);
+      clearance = std::min(
+          clearance, segment_distance(p, hand_c - 0.07 * jaw, hand_c + 0.07 * jaw) - 0.03 - r);
       // Open pads: vertical bars at +-4.7 cm along the jaws.
       for (double side : {-1.0, 1.0}) {
         const Eigen::Vector3d pad = at + side * 0.047 * jaw;
         clearance = std::min(clearance, segment_distance(p, pad - Eigen::Vector3d(0, 0, 0.025),
-                                                         pad + Eigen::Vector3d(0, 0, 0.045)) - 0.012 - r);
+                                                         pad + Eigen::Vector3d(0, 0, 0.045)) -
+                                            0.012 - r);
       }
     }
     if (clearance > best_clearance + 1e-9) {

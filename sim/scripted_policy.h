@@ -20,8 +20,8 @@
 namespace fragaria::sim {
 
 struct ScriptedPolicyParams {
-  double approach_height_m = 0.14;   // above the fruit before the descent (clears stalks)
-  double align_tolerance_m = 0.012;  // horizontal error below which the descent starts
+  double approach_height_m = 0.14;     // above the fruit before the descent (clears stalks)
+  double align_tolerance_m = 0.012;    // horizontal error below which the descent starts
   double max_cartesian_step_m = 0.04;  // end-effector travel asked for per step
   double orientation_weight = 0.5;     // of the rotation error against the position error
   double damping = 0.03;               // DLS damping (m)

@@ -2,7 +2,6 @@
 // descriptions, the joint servo, and the classification of the arm's contacts.
 #include "sim/world.h"
 
-#include <btBulletDynamicsCommon.h>
 #include <BulletCollision/CollisionShapes/btBvhTriangleMeshShape.h>
 #include <BulletCollision/CollisionShapes/btTriangleIndexVertexArray.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -10,6 +9,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
 #include <cmath>
@@ -31,8 +31,12 @@ constexpr btScalar kTouchDistance = 0.001f;
 // 120 Hz, well inside the stability of the implicit velocity motor (gain dt < 2).
 constexpr double kServoGainPerS = 60.0;
 
-btVector3 bt(const Eigen::Vector3d& v) { return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z())); }
-Eigen::Vector3d eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+btVector3 bt(const Eigen::Vector3d& v) {
+  return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z()));
+}
+Eigen::Vector3d eig(const btVector3& v) {
+  return Eigen::Vector3d(v.x(), v.y(), v.z());
+}
 btQuaternion bt(const Eigen::Quaterniond& q) {
   return btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w()));
 }
@@ -53,7 +57,9 @@ Eigen::Isometry3d pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
   return t;
 }
 
-bool contains(const std::string& s, const char* part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const char* part) {
+  return s.find(part) != std::string::npos;
+}
 
 }  // namespace
 
@@ -159,10 +165,9 @@ struct World::Impl {
   btCollisionShape* triangle_mesh(std::shared_ptr<TriangleMesh> mesh) {
     collision_meshes.push_back(mesh);
     auto array = std::make_unique<btTriangleIndexVertexArray>(
-        static_cast<int>(mesh->indices.size() / 3),
-        reinterpret_cast<int*>(mesh->indices.data()), 3 * static_cast<int>(sizeof(std::uint32_t)),
-        static_cast<int>(mesh->vertices.size()), const_cast<btScalar*>(mesh->vertices[0].data()),
-        static_cast<int>(sizeof(Eigen::Vector3f)));
+        static_cast<int>(mesh->indices.size() / 3), reinterpret_cast<int*>(mesh->indices.data()),
+        3 * static_cast<int>(sizeof(std::uint32_t)), static_cast<int>(mesh->vertices.size()),
+        const_cast<btScalar*>(mesh->vertices[0].data()), static_cast<int>(sizeof(Eigen::Vector3f)));
     auto* shape = new btBvhTriangleMeshShape(array.get(), true);
     shape->setMargin(kMargin);
     triangle_arrays.push_back(std::move(array));
@@ -177,25 +182,29 @@ struct World::Impl {
         return keep(box);
       }
       case ShapeType::Cylinder: {
-        auto* cyl = new btCylinderShapeZ(btVector3(btScalar(s.radius_m), btScalar(s.radius_m),
-                                                   btScalar(s.length_m / 2)));
+        auto* cyl = new btCylinderShapeZ(
+            btVector3(btScalar(s.radius_m), btScalar(s.radius_m), btScalar(s.length_m / 2)));
         cyl->setMargin(kMargin);
         return keep(cyl);
       }
-      case ShapeType::Sphere: return keep(new btSphereShape(btScalar(s.radius_m)));
+      case ShapeType::Sphere:
+        return keep(new btSphereShape(btScalar(s.radius_m)));
       case ShapeType::Capsule:
         return keep(new btCapsuleShapeZ(btScalar(s.radius_m), btScalar(s.length_m)));
-      case ShapeType::Mesh: return convex_hull(load_mesh(s.mesh_path, s.mesh_scale));
+      case ShapeType::Mesh:
+        return convex_hull(load_mesh(s.mesh_path, s.mesh_scale));
     }
     return nullptr;
   }
 
   std::shared_ptr<const TriangleMesh> visual_mesh(const CollisionShape& s) {
     switch (s.type) {
-      case ShapeType::Box: return std::make_shared<TriangleMesh>(make_box(s.box_size_m));
+      case ShapeType::Box:
+        return std::make_shared<TriangleMesh>(make_box(s.box_size_m));
       case ShapeType::Cylinder:
         return std::make_shared<TriangleMesh>(make_cylinder(s.radius_m, s.length_m));
-      case ShapeType::Sphere: return std::make_shared<TriangleMesh>(make_sphere(s.radius_m));
+      case ShapeType::Sphere:
+        return std::make_shared<TriangleMesh>(make_sphere(s.radius_m));
       case ShapeType::Capsule:
         return std::make_shared<TriangleMesh>(make_capsule(s.radius_m, s.length_m));
       case ShapeType::Mesh:
@@ -243,7 +252,8 @@ struct World::Impl {
       const int bullet_parent = joint.parent_link - 1;
       const btQuaternion parent_to_this =
           bt(Eigen::Quaterniond(joint.origin.linear().transpose()).normalized());
-      const btVector3 parent_com_to_pivot = bt(Eigen::Vector3d(joint.origin.translation() - parent.com_m));
+      const btVector3 parent_com_to_pivot =
+          bt(Eigen::Vector3d(joint.origin.translation() - parent.com_m));
       const btVector3 pivot_to_com = bt(child.com_m);
       switch (joint.type) {
         case JointType::Revolute:
@@ -274,8 +284,10 @@ struct World::Impl {
       const RobotLink& link = m.links[l];
       const int object = add_object(WorldObject::Kind::ArmLink, l);
       Material material = Material::ArmLink;
-      if (contains(link.name, "finger")) material = Material::Finger;
-      else if (contains(link.name, "hand")) material = Material::Hand;
+      if (contains(link.name, "finger"))
+        material = Material::Finger;
+      else if (contains(link.name, "hand"))
+        material = Material::Hand;
       for (const auto& s : link.collisions) {
         Visual v;
         v.mesh = visual_mesh(s);
@@ -288,16 +300,17 @@ struct World::Impl {
       if (link.collisions.empty()) continue;
       btCollisionShape* link_shape = nullptr;
       const Eigen::Isometry3d first(Eigen::Translation3d(-link.com_m) * link.collisions[0].origin);
-      const bool at_com = first.translation().norm() < 1e-12 &&
-                          (first.linear() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-12;
+      const bool at_com =
+          first.translation().norm() < 1e-12 &&
+          (first.linear() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-12;
       if (link.collisions.size() == 1 && at_com) {
         link_shape = primitive(link.collisions[0]);  // no compound needed
       } else {
         auto* compound = new btCompoundShape(true, static_cast<int>(link.collisions.size()));
         keep(compound);
         for (const auto& s : link.collisions)
-          compound->addChildShape(bt(Eigen::Isometry3d(Eigen::Translation3d(-link.com_m) * s.origin)),
-                                  primitive(s));
+          compound->addChildShape(
+              bt(Eigen::Isometry3d(Eigen::Translation3d(-link.com_m) * s.origin)), primitive(s));
         link_shape = compound;
       }
       auto collider = std::make_unique<btMultiBodyLinkCollider>(arm.get(), l - 1);
@@ -305,12 +318,15 @@ struct World::Impl {
       collider->forceActivationState(DISABLE_DEACTIVATION);
       collider->setUserIndex(object);
       collider->setFriction(1.0f);
-      const int group = l == 0 ? int(btBroadphaseProxy::StaticFilter) : int(btBroadphaseProxy::DefaultFilter);
+      const int group =
+          l == 0 ? int(btBroadphaseProxy::StaticFilter) : int(btBroadphaseProxy::DefaultFilter);
       const int mask = l == 0 ? int(btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter)
                               : int(btBroadphaseProxy::AllFilter);
       world->addCollisionObject(collider.get(), group, mask);
-      if (l == 0) arm->setBaseCollider(collider.get());
-      else arm->getLink(l - 1).m_collider = collider.get();
+      if (l == 0)
+        arm->setBaseCollider(collider.get());
+      else
+        arm->getLink(l - 1).m_collider = collider.get();
       link_colliders.push_back(std::move(collider));
     }
 
@@ -319,13 +335,12 @@ struct World::Impl {
     motors.resize(m.dof_count());
     for (int d = 0; d < m.dof_count(); ++d) {
       const RobotJoint& joint = m.joints[m.dof_joints[d]];
-      const bool finger = joint.type == JointType::Prismatic &&
-                          contains(m.links[joint.child_link].name, "finger");
+      const bool finger =
+          joint.type == JointType::Prismatic && contains(m.links[joint.child_link].name, "finger");
       (finger ? finger_dofs : arm_dofs).push_back(d);
       const double effort = joint.effort_limit > 0 ? joint.effort_limit : 100.0;
       motors[d] = std::make_unique<btMultiBodyJointMotor>(
-          arm.get(), joint.child_link - 1, btScalar(0),
-          btScalar(effort * spec.physics.timestep_s));
+          arm.get(), joint.child_link - 1, btScalar(0), btScalar(effort * spec.physics.timestep_s));
       world->addMultiBodyConstraint(motors[d].get());
     }
     for (int l = 0; l < static_cast<int>(m.links.size()); ++l) {
@@ -356,7 +371,8 @@ struct World::Impl {
 
   void teleport(std::span<const double> arm_values, double opening) {
     for (std::size_t i = 0; i < arm_dofs.size(); ++i) {
-      const double v = std::clamp(i < arm_values.size() ? arm_values[i] : 0.0, arm_lo[i], arm_hi[i]);
+      const double v =
+          std::clamp(i < arm_values.size() ? arm_values[i] : 0.0, arm_lo[i], arm_hi[i]);
       const int link = robot->joints[robot->dof_joints[arm_dofs[i]]].child_link - 1;
       arm->setJointPos(link, btScalar(v));
       arm->setJointVel(link, 0);
@@ -436,12 +452,13 @@ struct World::Impl {
         mesh = std::make_shared<TriangleMesh>(load_mesh(*leaf.mesh, scene_dir));
         shape = triangle_mesh(mesh);
       } else {
-        mesh = std::make_shared<TriangleMesh>(make_leaf(leaf.length_m, leaf.width_m, leaf.thickness_m));
+        mesh = std::make_shared<TriangleMesh>(
+            make_leaf(leaf.length_m, leaf.width_m, leaf.thickness_m));
         // A thin box over the blade's middle (the ovate outline covers about 3/4 of its
         // bounding rectangle); boxes collide robustly with the pads.
-        auto* box = new btBoxShape(btVector3(btScalar(0.5 * leaf.length_m),
-                                             btScalar(0.375 * leaf.width_m),
-                                             btScalar(0.5 * leaf.thickness_m)));
+        auto* box =
+            new btBoxShape(btVector3(btScalar(0.5 * leaf.length_m), btScalar(0.375 * leaf.width_m),
+                                     btScalar(0.5 * leaf.thickness_m)));
         box->setMargin(std::min<btScalar>(kMargin, btScalar(0.25 * leaf.thickness_m)));
         shape = keep(box);
       }
@@ -494,7 +511,8 @@ struct World::Impl {
       const double tip_r = 0.15 * shoulder_r;
       const double shoulder_z = 0.5 * f.length_m - shoulder_r;
       const double tip_z = -0.5 * f.length_m + tip_r;
-      btVector3 centres[2] = {btVector3(0, 0, btScalar(shoulder_z)), btVector3(0, 0, btScalar(tip_z))};
+      btVector3 centres[2] = {btVector3(0, 0, btScalar(shoulder_z)),
+                              btVector3(0, 0, btScalar(tip_z))};
       btScalar radii[2] = {btScalar(shoulder_r), btScalar(tip_r)};
       const int count = shoulder_z > tip_z ? 2 : 1;
       if (count == 1) centres[0] = btVector3(0, 0, 0);
@@ -502,17 +520,19 @@ struct World::Impl {
       fruit_shape->setMargin(kMargin);  // the default 4 cm would exceed the radii
     }
     // The stalk as a capsule of its length (smooth, like the fruit).
-    auto* stalk_shape = new btCapsuleShapeZ(
-        btScalar(f.stalk_radius_m), btScalar(std::max(0.0, f.stalk_length_m - 2 * f.stalk_radius_m)));
+    auto* stalk_shape =
+        new btCapsuleShapeZ(btScalar(f.stalk_radius_m),
+                            btScalar(std::max(0.0, f.stalk_length_m - 2 * f.stalk_radius_m)));
     keep(stalk_shape);
     // Stalk centre in the fruit frame: it leaves the top (z = +length/2) along +z.
     const Eigen::Isometry3d stalk_local(
         Eigen::Translation3d(0, 0, 0.5 * f.length_m + 0.5 * f.stalk_length_m));
     const Eigen::Isometry3d at = pose(f.position_m, f.orientation);
     visuals.push_back({mesh, Eigen::Isometry3d::Identity(), material, fruit.fruit_object, -1, i});
-    visuals.push_back({std::make_shared<TriangleMesh>(make_stalk(f.stalk_radius_m, f.stalk_length_m)),
-                       Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.5 * f.length_m)),
-                       Material::Stalk, fruit.stalk_object, -1, i});
+    visuals.push_back(
+        {std::make_shared<TriangleMesh>(make_stalk(f.stalk_radius_m, f.stalk_length_m)),
+         Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.5 * f.length_m)), Material::Stalk,
+         fruit.stalk_object, -1, i});
 
     if (f.stalk_attachment == StalkAttachment::Fixed) {
       add_static(fruit_shape, at, fruit.fruit_object);
@@ -587,8 +607,12 @@ struct World::Impl {
         c.kind = ContactKind::Leaf;
         c.object_index = o.index;
         return true;
-      case WorldObject::Kind::Ridge: c.kind = ContactKind::Ridge; return true;
-      case WorldObject::Kind::Floor: c.kind = ContactKind::Floor; return true;
+      case WorldObject::Kind::Ridge:
+        c.kind = ContactKind::Ridge;
+        return true;
+      case WorldObject::Kind::Floor:
+        c.kind = ContactKind::Floor;
+        return true;
     }
     return false;
   }
@@ -629,8 +653,10 @@ struct World::Impl {
       auto same = std::find_if(contacts.begin(), contacts.end(), [&](const Contact& e) {
         return e.kind == c.kind && e.arm_link == c.arm_link && e.object_index == c.object_index;
       });
-      if (same == contacts.end()) contacts.push_back(c);
-      else same->normal_force_n = std::max(same->normal_force_n, c.normal_force_n);
+      if (same == contacts.end())
+        contacts.push_back(c);
+      else
+        same->normal_force_n = std::max(same->normal_force_n, c.normal_force_n);
     }
   }
 };
@@ -639,9 +665,8 @@ World::World(const SceneSpec& spec, std::shared_ptr<const RobotModel> robot)
     : impl_(std::make_unique<Impl>()) {
   Impl& w = *impl_;
   w.spec = spec;
-  w.scene_dir = spec.source_path.empty()
-                    ? std::filesystem::current_path()
-                    : std::filesystem::path(spec.source_path).parent_path();
+  w.scene_dir = spec.source_path.empty() ? std::filesystem::current_path()
+                                         : std::filesystem::path(spec.source_path).parent_path();
   if (!robot) {
     std::filesystem::path urdf(spec.robot.urdf);
     if (urdf.is_relative()) urdf = w.scene_dir / urdf;
@@ -672,16 +697,34 @@ World::World(const SceneSpec& spec, std::shared_ptr<const RobotModel> robot)
 
 World::~World() = default;
 
-const SceneSpec& World::spec() const { return impl_->spec; }
-const RobotModel& World::robot() const { return *impl_->robot; }
-const std::shared_ptr<const RobotModel>& World::robot_ptr() const { return impl_->robot; }
+const SceneSpec& World::spec() const {
+  return impl_->spec;
+}
+const RobotModel& World::robot() const {
+  return *impl_->robot;
+}
+const std::shared_ptr<const RobotModel>& World::robot_ptr() const {
+  return impl_->robot;
+}
 
-int World::arm_joint_count() const { return static_cast<int>(impl_->arm_dofs.size()); }
-std::span<const double> World::arm_joint_positions() const { return impl_->arm_q; }
-std::span<const double> World::arm_lower_limits() const { return impl_->arm_lo; }
-std::span<const double> World::arm_upper_limits() const { return impl_->arm_hi; }
-std::span<const double> World::configuration() const { return impl_->q; }
-std::span<const double> World::arm_targets() const { return impl_->arm_target; }
+int World::arm_joint_count() const {
+  return static_cast<int>(impl_->arm_dofs.size());
+}
+std::span<const double> World::arm_joint_positions() const {
+  return impl_->arm_q;
+}
+std::span<const double> World::arm_lower_limits() const {
+  return impl_->arm_lo;
+}
+std::span<const double> World::arm_upper_limits() const {
+  return impl_->arm_hi;
+}
+std::span<const double> World::configuration() const {
+  return impl_->q;
+}
+std::span<const double> World::arm_targets() const {
+  return impl_->arm_target;
+}
 
 void World::set_arm_targets(std::span<const double> targets_rad) {
   Impl& w = *impl_;
@@ -720,11 +763,19 @@ void World::step(int substeps) {
   }
 }
 
-const std::vector<Contact>& World::contacts() const { return impl_->contacts; }
-double World::time_s() const { return impl_->time; }
+const std::vector<Contact>& World::contacts() const {
+  return impl_->contacts;
+}
+double World::time_s() const {
+  return impl_->time;
+}
 
-int World::fruit_count() const { return static_cast<int>(impl_->fruits.size()); }
-bool World::fruit_present(int fruit) const { return impl_->fruits.at(fruit).present; }
+int World::fruit_count() const {
+  return static_cast<int>(impl_->fruits.size());
+}
+bool World::fruit_present(int fruit) const {
+  return impl_->fruits.at(fruit).present;
+}
 
 void World::remove_fruit(int fruit) {
   Impl& w = *impl_;
@@ -732,8 +783,10 @@ void World::remove_fruit(int fruit) {
   if (!f.present) return;
   f.present = false;
   if (f.hinge) w.world->removeConstraint(f.hinge);
-  if (f.rigid) w.world->removeRigidBody(f.rigid);
-  else if (f.body) w.world->removeCollisionObject(f.body);
+  if (f.rigid)
+    w.world->removeRigidBody(f.rigid);
+  else if (f.body)
+    w.world->removeCollisionObject(f.body);
   if (f.stalk) w.world->removeCollisionObject(f.stalk);
   if (w.target == fruit) w.target = -1;
 }
@@ -742,21 +795,33 @@ Eigen::Vector3d World::fruit_position(int fruit) const {
   return impl_->fruit_frame(fruit).translation();
 }
 
-void World::set_target_fruit(int fruit) { impl_->target = fruit; }
-int World::target_fruit() const { return impl_->target; }
+void World::set_target_fruit(int fruit) {
+  impl_->target = fruit;
+}
+int World::target_fruit() const {
+  return impl_->target;
+}
 
-Eigen::Isometry3d World::base_pose() const { return impl_->base; }
-Eigen::Isometry3d World::link_pose(int link) const { return impl_->link_poses.at(link); }
-const std::vector<Eigen::Isometry3d>& World::link_poses() const { return impl_->link_poses; }
+Eigen::Isometry3d World::base_pose() const {
+  return impl_->base;
+}
+Eigen::Isometry3d World::link_pose(int link) const {
+  return impl_->link_poses.at(link);
+}
+const std::vector<Eigen::Isometry3d>& World::link_poses() const {
+  return impl_->link_poses;
+}
 
 Eigen::Isometry3d World::physics_link_pose(int link) const {
   const Impl& w = *impl_;
   // Bullet's link frames sit at the centre of mass, with the URDF link's axes.
-  const btTransform com = link == 0 ? w.arm->getBaseWorldTransform()
-                                    : w.arm->getLink(link - 1).m_cachedWorldTransform;
+  const btTransform com =
+      link == 0 ? w.arm->getBaseWorldTransform() : w.arm->getLink(link - 1).m_cachedWorldTransform;
   return eig(com) * Eigen::Translation3d(-w.robot->links[link].com_m);
 }
-std::span<const int> World::arm_dof_indices() const { return impl_->arm_dofs; }
+std::span<const int> World::arm_dof_indices() const {
+  return impl_->arm_dofs;
+}
 
 int World::end_effector_link() const {
   const Impl& w = *impl_;
@@ -775,14 +840,18 @@ Eigen::Vector3d World::end_effector_point_in_link() const {
   return Eigen::Vector3d::Zero();
 }
 
-int World::left_finger_link() const { return impl_->left_finger; }
-int World::right_finger_link() const { return impl_->right_finger; }
+int World::left_finger_link() const {
+  return impl_->left_finger;
+}
+int World::right_finger_link() const {
+  return impl_->right_finger;
+}
 
 Eigen::Vector3d World::end_effector_position() const {
   const Impl& w = *impl_;
   if (w.left_finger >= 0 && w.right_finger >= 0)
-    return 0.5 * (w.link_poses[w.left_finger].translation() +
-                  w.link_poses[w.right_finger].translation());
+    return 0.5 *
+           (w.link_poses[w.left_finger].translation() + w.link_poses[w.right_finger].translation());
   return w.link_poses.back().translation();
 }
 
@@ -799,7 +868,9 @@ double World::finger_height_difference_m() const {
          w.link_poses[w.right_finger].translation().z();
 }
 
-const std::vector<WorldObject>& World::objects() const { return impl_->objects; }
+const std::vector<WorldObject>& World::objects() const {
+  return impl_->objects;
+}
 
 std::vector<VisualInstance> World::visuals() const {
   const Impl& w = *impl_;

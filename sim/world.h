@@ -79,7 +79,7 @@ class World {
 
   // --- poses ---------------------------------------------------------------------
   Eigen::Isometry3d base_pose() const;
-  Eigen::Isometry3d link_pose(int link) const;  // world frame, URDF link frame
+  Eigen::Isometry3d link_pose(int link) const;               // world frame, URDF link frame
   const std::vector<Eigen::Isometry3d>& link_poses() const;  // every link, world frame
   // The same link's pose as the physics engine has it (its collider), for checking that
   // the multibody and the model's kinematics agree.
@@ -90,7 +90,7 @@ class World {
   // joints), for inverse kinematics: link_pose(link) * point == end_effector_position().
   int end_effector_link() const;
   Eigen::Vector3d end_effector_point_in_link() const;
-  int left_finger_link() const;                 // -1 if the robot has no such link
+  int left_finger_link() const;  // -1 if the robot has no such link
   int right_finger_link() const;
   // Paper: the end-effector is the mean of the two finger positions (the finger frames
   // sit at the pad centres in panda.urdf, so this is the TCP); without fingers, the

@@ -36,9 +36,13 @@ void run(benchmark::State& state, double action_scale) {
 }
 
 // Uniform actions over the whole +-0.5 rad range (what an untrained agent sends).
-void BM_EnvStepRandomFull(benchmark::State& state) { run(state, 0.5); }
+void BM_EnvStepRandomFull(benchmark::State& state) {
+  run(state, 0.5);
+}
 // Small actions: the arm stays near the plants, with more contacts.
-void BM_EnvStepRandomSmall(benchmark::State& state) { run(state, 0.05); }
+void BM_EnvStepRandomSmall(benchmark::State& state) {
+  run(state, 0.05);
+}
 
 }  // namespace
 

@@ -26,8 +26,12 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace fragaria::sim {
 namespace {
@@ -91,8 +95,8 @@ TEST(PickingEnv, ActionsAreClippedAndAddedToTheCurrentAngles) {
   const double q1 = env.world().arm_joint_positions()[0];
   const double q4 = env.world().arm_joint_positions()[3];
   std::vector<float> action(7, 0.0f);
-  action[0] = 5.0f;   // clipped to +0.2
-  action[3] = 1.0f;   // +0.2 would pass joint 4's upper limit 0? no: -2.546 + 0.2 is fine
+  action[0] = 5.0f;  // clipped to +0.2
+  action[3] = 1.0f;  // +0.2 would pass joint 4's upper limit 0? no: -2.546 + 0.2 is fine
   env.step(action);
   EXPECT_NEAR(env.world().arm_targets()[0], q1 + 0.2, 1e-12);
   EXPECT_NEAR(env.world().arm_targets()[3], q4 + 0.2, 1e-12);
@@ -111,8 +115,8 @@ TEST(PickingEnv, DistanceRewardOnAConstructedSituation) {
   EXPECT_NEAR(r.distance_m, 0.2, 2e-3);
   // Eq. 2: -100 (0.2 + 0.3)^2 - 150 * 0 - 20 theta^2, theta ~ 0.008 at home.
   EXPECT_NEAR(r.terms.distance, -25.0, 0.25);
-  const double expected = -100.0 * std::pow(r.distance_m + 0.3, 2) -
-                          20.0 * r.angle_error_rad * r.angle_error_rad;
+  const double expected =
+      -100.0 * std::pow(r.distance_m + 0.3, 2) - 20.0 * r.angle_error_rad * r.angle_error_rad;
   EXPECT_NEAR(r.terms.distance, expected, 1e-9);
   EXPECT_LT(r.angle_error_rad, 0.02);
   EXPECT_DOUBLE_EQ(r.terms.truncation, -2.0);
@@ -123,11 +127,13 @@ TEST(PickingEnv, DistanceRewardOnAConstructedSituation) {
   EXPECT_EQ(r.step_index, 1);
 
   // The fruit above the end-effector: the height term max(z_T - z_P, 0) counts.
-  PickingEnv above(constructed({fruit_at(kHomeTcp + Eigen::Vector3d(0.0, 0.25, 0.1))}), EnvParams{});
+  PickingEnv above(constructed({fruit_at(kHomeTcp + Eigen::Vector3d(0.0, 0.25, 0.1))}),
+                   EnvParams{});
   above.reset(0);
   const StepResult& a = above.step(kZero);
   EXPECT_NEAR(a.terms.distance,
-              -100.0 * std::pow(a.distance_m + 0.3, 2) - 150.0 * (a.target_m.z() - a.end_effector_m.z()) -
+              -100.0 * std::pow(a.distance_m + 0.3, 2) -
+                  150.0 * (a.target_m.z() - a.end_effector_m.z()) -
                   20.0 * a.angle_error_rad * a.angle_error_rad,
               1e-9);
   EXPECT_NEAR(a.target_m.z() - a.end_effector_m.z(), 0.1, 3e-3);

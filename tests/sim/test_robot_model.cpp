@@ -22,14 +22,20 @@ const RobotModel& panda() {
 
 // Modified DH (Craig) product, written independently of the URDF, for random checks.
 Eigen::Isometry3d dh_flange(const std::vector<double>& q) {
-  const double table[8][3] = {{0, 0.333, 0},          {0, 0, -kPi / 2},   {0, 0.316, kPi / 2},
-                              {0.0825, 0, kPi / 2},   {-0.0825, 0.384, -kPi / 2},
-                              {0, 0, kPi / 2},        {0.088, 0, kPi / 2}, {0, 0.107, 0}};
+  const double table[8][3] = {{0, 0.333, 0},
+                              {0, 0, -kPi / 2},
+                              {0, 0.316, kPi / 2},
+                              {0.0825, 0, kPi / 2},
+                              {-0.0825, 0.384, -kPi / 2},
+                              {0, 0, kPi / 2},
+                              {0.088, 0, kPi / 2},
+                              {0, 0.107, 0}};
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   for (int i = 0; i < 8; ++i) {
     const double theta = i < 7 ? q[i] : 0.0;
     t = t * Eigen::AngleAxisd(table[i][2], Eigen::Vector3d::UnitX()) *
-        Eigen::Translation3d(table[i][0], 0, 0) * Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()) *
+        Eigen::Translation3d(table[i][0], 0, 0) *
+        Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()) *
         Eigen::Translation3d(0, 0, table[i][1]);
   }
   return t;
@@ -86,7 +92,8 @@ TEST(RobotModel, ReadyPoseFingersStraightDown) {
       forward_kinematics(m, with_fingers({0, -kPi / 4, 0, -3 * kPi / 4, 0, kPi / 2, kPi / 4}));
   const Eigen::Isometry3d& tcp = poses[m.require_link("panda_tcp")];
   EXPECT_NEAR((tcp.translation() - Eigen::Vector3d(0.3069, 0, 0.4869)).norm(), 0, 1e-3);
-  const Eigen::Matrix3d expected = Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d expected =
+      Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const Eigen::AngleAxisd diff(expected.transpose() * poses[m.require_link("panda_hand")].linear());
   EXPECT_LT(std::abs(diff.angle()), 1e-3);
 }

@@ -227,11 +227,14 @@ TEST(World, MultibodyAgreesWithModelKinematics) {
     for (int l = 0; l < static_cast<int>(w.link_poses().size()); ++l) {
       const Eigen::Isometry3d a = w.link_pose(l), b = w.physics_link_pose(l);
       EXPECT_LT((a.translation() - b.translation()).norm(), 1e-5) << "link " << l;
-      EXPECT_LT(Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle(), 1e-4) << "link " << l;
+      EXPECT_LT(Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle(), 1e-4)
+          << "link " << l;
     }
     // The end-effector is the midpoint of the fingers at any opening.
     EXPECT_LT((w.link_pose(w.end_effector_link()) * w.end_effector_point_in_link() -
-               w.end_effector_position()).norm(), 1e-9);
+               w.end_effector_position())
+                  .norm(),
+              1e-9);
   }
 }
 
