@@ -26,21 +26,26 @@ namespace fs = std::filesystem;
 // A run directory's CSV with at least one data row; errors name the folder and file.
 rl::CsvTable read_run_table(const fs::path& run, const std::string& file, const char* what) {
   if (run.empty()) throw std::invalid_argument("run directory: empty path");
-  if (!fs::exists(run)) throw std::invalid_argument("run directory '" + run.string() + "' does not exist");
-  if (!fs::is_directory(run)) throw std::invalid_argument("run directory '" + run.string() + "' is not a directory");
+  if (!fs::exists(run))
+    throw std::invalid_argument("run directory '" + run.string() + "' does not exist");
+  if (!fs::is_directory(run))
+    throw std::invalid_argument("run directory '" + run.string() + "' is not a directory");
   const fs::path path = run / file;
   if (!fs::exists(path))
-    throw std::invalid_argument("run directory '" + run.string() + "' has no " + file + " (" + what + ")");
+    throw std::invalid_argument("run directory '" + run.string() + "' has no " + file + " (" +
+                                what + ")");
   rl::CsvTable table = rl::read_csv(path);
   if (table.rows.empty())
-    throw std::invalid_argument(path.string() + ": no rows (the run has not logged any " + what + " yet)");
+    throw std::invalid_argument(path.string() + ": no rows (the run has not logged any " + what +
+                                " yet)");
   return table;
 }
 
 void require_png(const std::string& out) {
   fs::path path(out);
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (ext != ".png") throw std::invalid_argument("--out '" + out + "': expected a .png file");
 }
 
@@ -69,9 +74,10 @@ int run_grasp(const GraspArgs& args) {
   if (runs.empty()) throw std::invalid_argument("plot grasp: give --run DIR or --runs DIR...");
   if (runs.size() > 26) throw std::invalid_argument("plot grasp: at most 26 panels");
   if (!args.titles.empty() && args.titles.size() != runs.size())
-    throw std::invalid_argument("plot grasp: " + std::to_string(args.titles.size()) + " titles for " +
-                                std::to_string(runs.size()) + " runs");
-  if (!(args.target_margin_m >= 0.0)) throw std::invalid_argument("--target-margin: expected >= 0 m");
+    throw std::invalid_argument("plot grasp: " + std::to_string(args.titles.size()) +
+                                " titles for " + std::to_string(runs.size()) + " runs");
+  if (!(args.target_margin_m >= 0.0))
+    throw std::invalid_argument("--target-margin: expected >= 0 m");
   std::vector<render::GraspPanel> panels;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const rl::CsvTable table = read_run_table(runs[i], "episodes.csv", "episodes");
@@ -79,14 +85,17 @@ int run_grasp(const GraspArgs& args) {
     const auto correct = table.numbers("grasp_correct");
     render::GraspPanel panel;
     const std::string name = args.titles.empty() ? run_name(runs[i]) : args.titles[i];
-    panel.title = runs.size() > 1 ? "(" + std::string(1, static_cast<char>('a' + i)) + ") " + name : name;
+    panel.title =
+        runs.size() > 1 ? "(" + std::string(1, static_cast<char>('a' + i)) + ") " + name : name;
     for (std::size_t k = 0; k < x.size(); ++k)
       panel.points.push_back({Eigen::Vector3d(x[k], y[k], z[k]), correct[k] >= 0.5});
     // The target region: where the targets were at the ends of the episodes.
     if (table.has("target_x") && table.has("target_y") && table.has("target_z")) {
-      const auto tx = table.numbers("target_x"), ty = table.numbers("target_y"), tz = table.numbers("target_z");
+      const auto tx = table.numbers("target_x"), ty = table.numbers("target_y"),
+                 tz = table.numbers("target_z");
       Eigen::AlignedBox3d region;
-      for (std::size_t k = 0; k < tx.size(); ++k) region.extend(Eigen::Vector3d(tx[k], ty[k], tz[k]));
+      for (std::size_t k = 0; k < tx.size(); ++k)
+        region.extend(Eigen::Vector3d(tx[k], ty[k], tz[k]));
       region.min().array() -= args.target_margin_m;
       region.max().array() += args.target_margin_m;
       panel.target_region = region;
@@ -94,13 +103,15 @@ int run_grasp(const GraspArgs& args) {
     panels.push_back(std::move(panel));
   }
   render::GraspFigureOptions options;
-  std::tie(options.panel_width_px, options.panel_height_px) = render::parse_image_size(args.panel_size);
+  std::tie(options.panel_width_px, options.panel_height_px) =
+      render::parse_image_size(args.panel_size);
   options.columns = args.columns;
-  if (args.columns < 1) throw std::invalid_argument("--columns " + std::to_string(args.columns) + ": expected >= 1");
+  if (args.columns < 1)
+    throw std::invalid_argument("--columns " + std::to_string(args.columns) + ": expected >= 1");
   const render::Image image = render::plot_grasp_scatter(panels, options);
   render::write_png(image, args.out);
-  std::printf("wrote %s (%dx%d, %zu panel%s)\n", args.out.c_str(), image.width, image.height, panels.size(),
-              panels.size() == 1 ? "" : "s");
+  std::printf("wrote %s (%dx%d, %zu panel%s)\n", args.out.c_str(), image.width, image.height,
+              panels.size(), panels.size() == 1 ? "" : "s");
   return 0;
 }
 
@@ -124,16 +135,19 @@ std::pair<std::string, std::vector<fs::path>> parse_group(const std::string& tex
   std::size_t start = 0;
   while (start <= rest.size()) {
     const auto comma = rest.find(',', start);
-    const std::string dir = rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string dir =
+        rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (!dir.empty()) {
       const fs::path path(dir);
       if (fs::is_directory(path) && !fs::exists(path / "epochs.csv")) {
         std::vector<fs::path> inside;
         for (const auto& entry : fs::directory_iterator(path))
-          if (entry.is_directory() && fs::exists(entry.path() / "epochs.csv")) inside.push_back(entry.path());
+          if (entry.is_directory() && fs::exists(entry.path() / "epochs.csv"))
+            inside.push_back(entry.path());
         std::sort(inside.begin(), inside.end());
         if (inside.empty())
-          throw std::invalid_argument("run directory '" + dir + "' has no epochs.csv and no run folders with one");
+          throw std::invalid_argument("run directory '" + dir +
+                                      "' has no epochs.csv and no run folders with one");
         runs.insert(runs.end(), inside.begin(), inside.end());
       } else {
         runs.push_back(path);
@@ -148,7 +162,8 @@ std::pair<std::string, std::vector<fs::path>> parse_group(const std::string& tex
 
 int run_curves(const CurvesArgs& args) {
   require_png(args.out);
-  if (args.groups.empty()) throw std::invalid_argument("plot curves: give at least one --group NAME=DIR");
+  if (args.groups.empty())
+    throw std::invalid_argument("plot curves: give at least one --group NAME=DIR");
   const std::string column = args.metric;
   if (column == "epoch") throw std::invalid_argument("--metric epoch: that is the x axis");
   std::vector<render::CurveSeries> series;
@@ -158,8 +173,9 @@ int run_curves(const CurvesArgs& args) {
     for (const auto& run : runs) {
       const rl::CsvTable table = read_run_table(run, "epochs.csv", "epochs");
       if (!table.has(column))
-        throw std::invalid_argument((run / "epochs.csv").string() + ": no column '" + column +
-                                    "' (--metric: success_rate, reward, or another epochs.csv column)");
+        throw std::invalid_argument(
+            (run / "epochs.csv").string() + ": no column '" + column +
+            "' (--metric: success_rate, reward, or another epochs.csv column)");
       xs.push_back(table.numbers("epoch"));
       ys.push_back(table.numbers(column));
     }
@@ -168,14 +184,14 @@ int run_curves(const CurvesArgs& args) {
   render::CurveFigureOptions options;
   std::tie(options.width_px, options.height_px) = render::parse_image_size(args.size);
   options.title = args.title;
-  options.y_label = column == "success_rate" ? "picking success rate"
-                    : column == "reward"     ? "cumulative reward per epoch"
+  options.y_label = column == "success_rate"  ? "picking success rate"
+                    : column == "reward"      ? "cumulative reward per epoch"
                     : column == "angle_error" ? "mean angle error (rad)"
                                               : column;
   const render::Image image = render::plot_curves(series, options);
   render::write_png(image, args.out);
-  std::printf("wrote %s (%dx%d, %zu group%s)\n", args.out.c_str(), image.width, image.height, series.size(),
-              series.size() == 1 ? "" : "s");
+  std::printf("wrote %s (%dx%d, %zu group%s)\n", args.out.c_str(), image.width, image.height,
+              series.size(), series.size() == 1 ? "" : "s");
   return 0;
 }
 
@@ -192,7 +208,8 @@ struct ConfusionArgs {
 
 int run_confusion(const ConfusionArgs& args) {
   require_png(args.out);
-  if (!(args.threshold_rad > 0.0)) throw std::invalid_argument("--threshold: expected a positive angle (rad)");
+  if (!(args.threshold_rad > 0.0))
+    throw std::invalid_argument("--threshold: expected a positive angle (rad)");
   const rl::CsvTable table = read_run_table(args.run, "contacts.csv", "contacts");
   const auto target = table.numbers("target"), picked = table.numbers("picked");
   const auto error = table.numbers("angle_error");
@@ -203,15 +220,17 @@ int run_confusion(const ConfusionArgs& args) {
     is_target.push_back(target[i] >= 0.5);
     angle_error.push_back(error[i]);
   }
-  const render::ConfusionCounts counts = render::count_confusion(is_target, angle_error, args.threshold_rad);
+  const render::ConfusionCounts counts =
+      render::count_confusion(is_target, angle_error, args.threshold_rad);
   render::ConfusionFigureOptions options;
   std::tie(options.width_px, options.height_px) = render::parse_image_size(args.size);
   options.threshold_rad = args.threshold_rad;
   options.title = args.title;
   const render::Image image = render::plot_confusion(counts, options);
   render::write_png(image, args.out);
-  std::printf("wrote %s: target %lld / %lld, non-target %lld / %lld (below / at or above %g rad)\n", args.out.c_str(),
-              counts.cells[0][0], counts.cells[0][1], counts.cells[1][0], counts.cells[1][1], args.threshold_rad);
+  std::printf("wrote %s: target %lld / %lld, non-target %lld / %lld (below / at or above %g rad)\n",
+              args.out.c_str(), counts.cells[0][0], counts.cells[0][1], counts.cells[1][0],
+              counts.cells[1][1], args.threshold_rad);
   return 0;
 }
 
@@ -222,21 +241,27 @@ void add_plot_command(CLI::App& cli, Runner& run) {
   plot->require_subcommand(1);
 
   auto grasp = std::make_shared<GraspArgs>();
-  CLI::App* g = plot->add_subcommand("grasp", "Figure 7: final grasp points in 3D with projections");
+  CLI::App* g =
+      plot->add_subcommand("grasp", "Figure 7: final grasp points in 3D with projections");
   g->add_option("--run", grasp->run, "One run directory");
   g->add_option("--runs", grasp->runs, "Several run directories, one panel each ((a), (b), ...)");
   g->add_option("--titles", grasp->titles, "Panel titles (default: the run folders' names)");
   g->add_option("--columns", grasp->columns, "Panels per row")->capture_default_str();
-  g->add_option("--panel-size", grasp->panel_size, "Size of one panel WIDTHxHEIGHT")->capture_default_str();
-  g->add_option("--target-margin", grasp->target_margin_m, "Grow the target region by this much (m)");
+  g->add_option("--panel-size", grasp->panel_size, "Size of one panel WIDTHxHEIGHT")
+      ->capture_default_str();
+  g->add_option("--target-margin", grasp->target_margin_m,
+                "Grow the target region by this much (m)");
   g->add_option("--out", grasp->out, "Output PNG")->required();
   g->callback([grasp, &run] { run = [grasp] { return run_grasp(*grasp); }; });
 
   auto curves = std::make_shared<CurvesArgs>();
-  CLI::App* c = plot->add_subcommand("curves", "Figures 6 and 9: mean learning curves with standard-error bands");
-  c->add_option("--group", curves->groups, "NAME=DIR[,DIR...] (a DIR of run folders counts as all of them)")
+  CLI::App* c = plot->add_subcommand(
+      "curves", "Figures 6 and 9: mean learning curves with standard-error bands");
+  c->add_option("--group", curves->groups,
+                "NAME=DIR[,DIR...] (a DIR of run folders counts as all of them)")
       ->required();
-  c->add_option("--metric", curves->metric, "epochs.csv column: success_rate, reward, angle_error, ...")
+  c->add_option("--metric", curves->metric,
+                "epochs.csv column: success_rate, reward, angle_error, ...")
       ->capture_default_str();
   c->add_option("--size", curves->size, "Image size WIDTHxHEIGHT")->capture_default_str();
   c->add_option("--title", curves->title, "Figure title");
@@ -244,9 +269,11 @@ void add_plot_command(CLI::App& cli, Runner& run) {
   c->callback([curves, &run] { run = [curves] { return run_curves(*curves); }; });
 
   auto confusion = std::make_shared<ConfusionArgs>();
-  CLI::App* m = plot->add_subcommand("confusion", "Figure 8: contacts by target fruit and angle error");
+  CLI::App* m =
+      plot->add_subcommand("confusion", "Figure 8: contacts by target fruit and angle error");
   m->add_option("--run", confusion->run, "Run directory (reads contacts.csv)")->required();
-  m->add_option("--threshold", confusion->threshold_rad, "Angle-error threshold (rad)")->capture_default_str();
+  m->add_option("--threshold", confusion->threshold_rad, "Angle-error threshold (rad)")
+      ->capture_default_str();
   m->add_flag("--picks-only", confusion->picks_only, "Count only contacts that ended in a pick");
   m->add_option("--size", confusion->size, "Image size WIDTHxHEIGHT")->capture_default_str();
   m->add_option("--title", confusion->title, "Figure title");

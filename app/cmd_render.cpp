@@ -55,11 +55,13 @@ int run_render(const RenderArgs& args) {
   if (args.samples < 1 || args.samples > 16)
     throw std::invalid_argument("--samples " + std::to_string(args.samples) + ": expected 1..16");
   render::Camera camera = render::camera_preset(render::parse_camera_preset(args.camera));
-  if (!args.camera_position.empty()) camera.position = vector3(args.camera_position, "--camera-position");
+  if (!args.camera_position.empty())
+    camera.position = vector3(args.camera_position, "--camera-position");
   if (!args.camera_target.empty()) camera.target = vector3(args.camera_target, "--camera-target");
   if (args.fov_deg != 0.0) {
     if (!(args.fov_deg > 1.0 && args.fov_deg < 170.0))
-      throw std::invalid_argument("--fov " + std::to_string(args.fov_deg) + ": expected 1..170 degrees");
+      throw std::invalid_argument("--fov " + std::to_string(args.fov_deg) +
+                                  ": expected 1..170 degrees");
     camera.fov_y_deg = static_cast<float>(args.fov_deg);
   }
   if ((camera.position - camera.target).norm() < 1e-6f)
@@ -98,7 +100,8 @@ int run_render(const RenderArgs& args) {
   for (int i = 0; i < frames; ++i) {
     render::Camera frame_camera = camera;
     const float angle = start + 2.0f * std::numbers::pi_v<float> * static_cast<float>(i) / frames;
-    frame_camera.position = camera.target + Eigen::Vector3f(radius * std::cos(angle), radius * std::sin(angle), offset.z());
+    frame_camera.position = camera.target + Eigen::Vector3f(radius * std::cos(angle),
+                                                            radius * std::sin(angle), offset.z());
     sink.add(renderer.render(scene, frame_camera));
   }
   sink.close();
@@ -111,21 +114,32 @@ int run_render(const RenderArgs& args) {
 
 void add_render_command(CLI::App& cli, Runner& run) {
   auto args = std::make_shared<RenderArgs>();
-  CLI::App* command = cli.add_subcommand("render", "Draw the picking scene off-screen (OSMesa) to PNG or video");
+  CLI::App* command =
+      cli.add_subcommand("render", "Draw the picking scene off-screen (OSMesa) to PNG or video");
   command->add_option("--scene", args->scene_file, "Scene file (TOML) to draw after a reset");
-  command->add_flag("--demo", args->demo, "Draw the renderer's built-in stand-in bed and arm instead");
-  command->add_option("--seed", args->seed, "Seed of the reset's randomisation")->capture_default_str();
-  command->add_option("--camera", args->camera, "Camera preset: front, side, top, three-quarter")->capture_default_str();
-  command->add_option("--camera-position", args->camera_position, "Camera position x y z (m), overrides the preset")
+  command->add_flag("--demo", args->demo,
+                    "Draw the renderer's built-in stand-in bed and arm instead");
+  command->add_option("--seed", args->seed, "Seed of the reset's randomisation")
+      ->capture_default_str();
+  command->add_option("--camera", args->camera, "Camera preset: front, side, top, three-quarter")
+      ->capture_default_str();
+  command
+      ->add_option("--camera-position", args->camera_position,
+                   "Camera position x y z (m), overrides the preset")
       ->expected(3);
-  command->add_option("--camera-target", args->camera_target, "Point the camera looks at, x y z (m)")->expected(3);
+  command
+      ->add_option("--camera-target", args->camera_target, "Point the camera looks at, x y z (m)")
+      ->expected(3);
   command->add_option("--fov", args->fov_deg, "Vertical field of view (degrees)");
   command->add_option("--size", args->size, "Image size WIDTHxHEIGHT")->capture_default_str();
-  command->add_option("--samples", args->samples, "Multisamples per pixel (anti-aliasing)")->capture_default_str();
+  command->add_option("--samples", args->samples, "Multisamples per pixel (anti-aliasing)")
+      ->capture_default_str();
   command->add_flag("--no-shadows", args->no_shadows, "Skip the shadow map");
-  command->add_option("--orbit", args->orbit_frames, "Render N frames orbiting the target (video or PNG sequence)");
+  command->add_option("--orbit", args->orbit_frames,
+                      "Render N frames orbiting the target (video or PNG sequence)");
   command->add_option("--fps", args->fps, "Frames per second of a video")->capture_default_str();
-  command->add_option("--out", args->out, "Output: frame.png, video.mp4, or DIR/ for numbered PNGs")->required();
+  command->add_option("--out", args->out, "Output: frame.png, video.mp4, or DIR/ for numbered PNGs")
+      ->required();
   command->callback([args, &run] { run = [args] { return run_render(*args); }; });
 }
 

@@ -52,10 +52,14 @@ CameraPreset parse_camera_preset(std::string_view name) {
 
 std::string to_string(CameraPreset preset) {
   switch (preset) {
-    case CameraPreset::Front: return "front";
-    case CameraPreset::Side: return "side";
-    case CameraPreset::Top: return "top";
-    case CameraPreset::ThreeQuarter: return "three-quarter";
+    case CameraPreset::Front:
+      return "front";
+    case CameraPreset::Side:
+      return "side";
+    case CameraPreset::Top:
+      return "top";
+    case CameraPreset::ThreeQuarter:
+      return "three-quarter";
   }
   return "?";
 }

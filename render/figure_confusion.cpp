@@ -38,14 +38,16 @@ long long ConfusionCounts::total() const {
 
 double ConfusionCounts::percent(int row, int column) const {
   const long long all = total();
-  return all == 0 ? 0.0 : 100.0 * static_cast<double>(cells[row][column]) / static_cast<double>(all);
+  return all == 0 ? 0.0
+                  : 100.0 * static_cast<double>(cells[row][column]) / static_cast<double>(all);
 }
 
-ConfusionCounts count_confusion(const std::vector<bool>& is_target, const std::vector<double>& angle_error_rad,
-                                double threshold_rad) {
+ConfusionCounts count_confusion(const std::vector<bool>& is_target,
+                                const std::vector<double>& angle_error_rad, double threshold_rad) {
   if (is_target.size() != angle_error_rad.size())
-    throw std::invalid_argument("confusion matrix: " + std::to_string(is_target.size()) + " target flags but " +
-                                std::to_string(angle_error_rad.size()) + " angle errors");
+    throw std::invalid_argument("confusion matrix: " + std::to_string(is_target.size()) +
+                                " target flags but " + std::to_string(angle_error_rad.size()) +
+                                " angle errors");
   ConfusionCounts counts;
   for (std::size_t i = 0; i < is_target.size(); ++i)
     ++counts.cells[is_target[i] ? 0 : 1][angle_error_rad[i] < threshold_rad ? 0 : 1];
@@ -62,11 +64,13 @@ Rgb confusion_shade(double share) {
   const double f = t - segment;
   Rgb c;
   for (int k = 0; k < 3; ++k)
-    c[k] = static_cast<std::uint8_t>(std::lround(stops[segment][k] + f * (stops[segment + 1][k] - stops[segment][k])));
+    c[k] = static_cast<std::uint8_t>(
+        std::lround(stops[segment][k] + f * (stops[segment + 1][k] - stops[segment][k])));
   return c;
 }
 
-Image plot_confusion(const ConfusionCounts& counts, const ConfusionFigureOptions& options, ConfusionLayout* layout) {
+Image plot_confusion(const ConfusionCounts& counts, const ConfusionFigureOptions& options,
+                     ConfusionLayout* layout) {
   if (options.width_px < 360 || options.height_px < 300)
     throw std::invalid_argument("confusion matrix: size " + std::to_string(options.width_px) + "x" +
                                 std::to_string(options.height_px) + ": expected at least 360x300");
@@ -74,9 +78,11 @@ Image plot_confusion(const ConfusionCounts& counts, const ConfusionFigureOptions
   const cv::Scalar text(30, 30, 30);
   const int title_h = options.title.empty() ? 20 : 56;
   const int left = 170, right = 24, top = title_h + 40, bottom = 56;
-  const int cell_w = (options.width_px - left - right) / 2, cell_h = (options.height_px - top - bottom) / 2;
+  const int cell_w = (options.width_px - left - right) / 2,
+            cell_h = (options.height_px - top - bottom) / 2;
   const std::string threshold = format_threshold(options.threshold_rad);
-  const std::string column_names[] = {"error < " + threshold + " rad", "error >= " + threshold + " rad"};
+  const std::string column_names[] = {"error < " + threshold + " rad",
+                                      "error >= " + threshold + " rad"};
   const std::string row_names[2][2] = {{"target", "fruit"}, {"non-target", "fruit"}};
   ConfusionLayout cells;
   for (int row = 0; row < 2; ++row)
@@ -89,13 +95,15 @@ Image plot_confusion(const ConfusionCounts& counts, const ConfusionFigureOptions
       cv::rectangle(image, rect, cv::Scalar(120, 120, 120), 1);
       const cv::Scalar ink = share > 0.2 ? cv::Scalar(255, 255, 255) : cv::Scalar(0, 0, 0);
       const cv::Point centre(rect.x + rect.width / 2, rect.y + rect.height / 2);
-      centred(image, std::to_string(counts.cells[row][column]), centre + cv::Point(0, -6), 0.9, 2, ink);
+      centred(image, std::to_string(counts.cells[row][column]), centre + cv::Point(0, -6), 0.9, 2,
+              ink);
       char percent[32];
       std::snprintf(percent, sizeof percent, "%.2f%%", counts.percent(row, column));
       centred(image, percent, centre + cv::Point(0, 28), 0.7, 1, ink);
     }
   for (int column = 0; column < 2; ++column)
-    centred(image, column_names[column], cv::Point(left + column * cell_w + cell_w / 2, top - 14), 0.6, 1, text);
+    centred(image, column_names[column], cv::Point(left + column * cell_w + cell_w / 2, top - 14),
+            0.6, 1, text);
   for (int row = 0; row < 2; ++row) {
     const int y = top + row * cell_h + cell_h / 2;
     centred(image, row_names[row][0], cv::Point(left / 2 + 4, y - 4), 0.6, 1, text);
@@ -104,11 +112,14 @@ Image plot_confusion(const ConfusionCounts& counts, const ConfusionFigureOptions
   char total[64];
   std::snprintf(total, sizeof total, "%lld contacts", counts.total());
   centred(image, total, cv::Point(left + cell_w, options.height_px - 20), 0.55, 1, text);
-  if (!options.title.empty()) centred(image, options.title, cv::Point(options.width_px / 2, 34), 0.75, 2, cv::Scalar(0, 0, 0));
+  if (!options.title.empty())
+    centred(image, options.title, cv::Point(options.width_px / 2, 34), 0.75, 2,
+            cv::Scalar(0, 0, 0));
   if (layout) *layout = cells;
   Image out(image.cols, image.rows);
   for (int y = 0; y < image.rows; ++y)
-    std::copy_n(image.ptr<std::uint8_t>(y), image.cols * 3, out.rgb.begin() + static_cast<std::ptrdiff_t>(y) * image.cols * 3);
+    std::copy_n(image.ptr<std::uint8_t>(y), image.cols * 3,
+                out.rgb.begin() + static_cast<std::ptrdiff_t>(y) * image.cols * 3);
   return out;
 }
 

@@ -13,11 +13,14 @@
 namespace fragaria::render {
 namespace {
 
-cv::Scalar scalar(Rgb c) { return cv::Scalar(c[0], c[1], c[2]); }  // images are RGB
+cv::Scalar scalar(Rgb c) {
+  return cv::Scalar(c[0], c[1], c[2]);
+}  // images are RGB
 
 cv::Point to_point(const Eigen::Vector2d& p) {
   // Sub-pixel precision for anti-aliased drawing: 4 fractional bits (shift = 4).
-  return cv::Point(static_cast<int>(std::lround(p.x() * 16.0)), static_cast<int>(std::lround(p.y() * 16.0)));
+  return cv::Point(static_cast<int>(std::lround(p.x() * 16.0)),
+                   static_cast<int>(std::lround(p.y() * 16.0)));
 }
 
 int text_width(const std::string& text, double scale, int thickness = 1) {
@@ -28,7 +31,8 @@ int text_width(const std::string& text, double scale, int thickness = 1) {
 Image to_image(const cv::Mat& mat) {
   Image image(mat.cols, mat.rows);
   for (int y = 0; y < mat.rows; ++y)
-    std::copy_n(mat.ptr<std::uint8_t>(y), mat.cols * 3, image.rgb.begin() + static_cast<std::ptrdiff_t>(y) * mat.cols * 3);
+    std::copy_n(mat.ptr<std::uint8_t>(y), mat.cols * 3,
+                image.rgb.begin() + static_cast<std::ptrdiff_t>(y) * mat.cols * 3);
   return image;
 }
 
@@ -41,16 +45,18 @@ Eigen::Vector2d PlotFrame::pixel(double x, double y) const {
 
 Rgb series_colour(std::size_t index) {
   // Distinct hues that stay apart for colour-blind readers (Okabe-Ito order).
-  static constexpr Rgb palette[] = {{0, 114, 178},  {213, 94, 0},   {0, 158, 115}, {204, 121, 167},
-                                    {230, 159, 0},  {86, 180, 233}, {120, 120, 120}, {0, 0, 0}};
+  static constexpr Rgb palette[] = {{0, 114, 178}, {213, 94, 0},   {0, 158, 115},   {204, 121, 167},
+                                    {230, 159, 0}, {86, 180, 233}, {120, 120, 120}, {0, 0, 0}};
   return palette[index % std::size(palette)];
 }
 
-CurveSeries mean_and_standard_error(std::string name, const std::vector<std::vector<double>>& x_per_run,
+CurveSeries mean_and_standard_error(std::string name,
+                                    const std::vector<std::vector<double>>& x_per_run,
                                     const std::vector<std::vector<double>>& y_per_run) {
   if (x_per_run.empty() || x_per_run.size() != y_per_run.size())
-    throw std::invalid_argument("curve '" + name + "': " + std::to_string(x_per_run.size()) + " x series and " +
-                                std::to_string(y_per_run.size()) + " y series; expected the same number, at least one");
+    throw std::invalid_argument("curve '" + name + "': " + std::to_string(x_per_run.size()) +
+                                " x series and " + std::to_string(y_per_run.size()) +
+                                " y series; expected the same number, at least one");
   std::size_t longest = 0;
   for (std::size_t r = 0; r < x_per_run.size(); ++r) {
     if (x_per_run[r].size() != y_per_run[r].size())
@@ -73,24 +79,29 @@ CurveSeries mean_and_standard_error(std::string name, const std::vector<std::vec
     const double mean = sum_y / n;
     double squares = 0.0;
     for (std::size_t r = 0; r < y_per_run.size(); ++r)
-      if (epoch < y_per_run[r].size()) squares += (y_per_run[r][epoch] - mean) * (y_per_run[r][epoch] - mean);
+      if (epoch < y_per_run[r].size())
+        squares += (y_per_run[r][epoch] - mean) * (y_per_run[r][epoch] - mean);
     series.x.push_back(sum_x / n);
     series.mean.push_back(mean);
-    series.standard_error.push_back(n > 1 ? std::sqrt(squares / (n - 1)) / std::sqrt(static_cast<double>(n)) : 0.0);
+    series.standard_error.push_back(
+        n > 1 ? std::sqrt(squares / (n - 1)) / std::sqrt(static_cast<double>(n)) : 0.0);
     series.runs.push_back(n);
   }
   return series;
 }
 
-Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptions& options, PlotFrame* frame_out) {
+Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptions& options,
+                  PlotFrame* frame_out) {
   if (series.empty()) throw std::invalid_argument("learning curves: no series to draw");
   if (options.width_px < 200 || options.height_px < 150)
     throw std::invalid_argument("learning curves: size " + std::to_string(options.width_px) + "x" +
                                 std::to_string(options.height_px) + ": expected at least 200x150");
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
   for (const auto& s : series) {
-    if (s.x.size() != s.mean.size() || (!s.standard_error.empty() && s.standard_error.size() != s.mean.size()))
-      throw std::invalid_argument("learning curves: series '" + s.name + "' has x, mean and error of different lengths");
+    if (s.x.size() != s.mean.size() ||
+        (!s.standard_error.empty() && s.standard_error.size() != s.mean.size()))
+      throw std::invalid_argument("learning curves: series '" + s.name +
+                                  "' has x, mean and error of different lengths");
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       const double e = s.standard_error.empty() ? 0.0 : s.standard_error[i];
       x_lo = std::min(x_lo, s.x[i]);
@@ -99,7 +110,8 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
       y_hi = std::max(y_hi, s.mean[i] + e);
     }
   }
-  if (!std::isfinite(x_lo)) throw std::invalid_argument("learning curves: the series hold no points");
+  if (!std::isfinite(x_lo))
+    throw std::invalid_argument("learning curves: the series hold no points");
   if (x_hi == x_lo) x_hi = x_lo + 1.0;
   if (y_hi == y_lo) {
     y_lo -= 0.5;
@@ -118,9 +130,10 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
   const std::vector<double> y_ticks = nice_ticks(y_lo, y_hi, 6);
   const double y_step = nice_tick_step(y_lo, y_hi, 6);
   int widest_y_label = 0;
-  for (const double t : y_ticks) widest_y_label = std::max(widest_y_label, text_width(format_tick(t, y_step), 0.5));
+  for (const double t : y_ticks)
+    widest_y_label = std::max(widest_y_label, text_width(format_tick(t, y_step), 0.5));
   frame.left_px = 40 + widest_y_label + 12;
-  frame.right_px = options.width_px - 24;
+  frame.right_px = options.width_px - 36;  // room for half of the last x label
   frame.top_px = title_h;
   frame.bottom_px = options.height_px - 62;
 
@@ -130,16 +143,21 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
   const double x_step = nice_tick_step(x_lo, x_hi, 6);
   for (const double t : x_ticks) {
     const Eigen::Vector2d p = frame.pixel(t, y_lo);
-    cv::line(image, cv::Point(static_cast<int>(p.x()), frame.top_px), cv::Point(static_cast<int>(p.x()), frame.bottom_px), grid, 1);
+    cv::line(image, cv::Point(static_cast<int>(p.x()), frame.top_px),
+             cv::Point(static_cast<int>(p.x()), frame.bottom_px), grid, 1);
     const std::string label = format_tick(t, x_step);
-    cv::putText(image, label, cv::Point(static_cast<int>(p.x()) - text_width(label, 0.5) / 2, frame.bottom_px + 22),
-                cv::FONT_HERSHEY_SIMPLEX, 0.5, text, 1, cv::LINE_AA);
+    cv::putText(
+        image, label,
+        cv::Point(static_cast<int>(p.x()) - text_width(label, 0.5) / 2, frame.bottom_px + 22),
+        cv::FONT_HERSHEY_SIMPLEX, 0.5, text, 1, cv::LINE_AA);
   }
   for (const double t : y_ticks) {
     const Eigen::Vector2d p = frame.pixel(x_lo, t);
-    cv::line(image, cv::Point(frame.left_px, static_cast<int>(p.y())), cv::Point(frame.right_px, static_cast<int>(p.y())), grid, 1);
+    cv::line(image, cv::Point(frame.left_px, static_cast<int>(p.y())),
+             cv::Point(frame.right_px, static_cast<int>(p.y())), grid, 1);
     const std::string label = format_tick(t, y_step);
-    cv::putText(image, label, cv::Point(frame.left_px - 8 - text_width(label, 0.5), static_cast<int>(p.y()) + 5),
+    cv::putText(image, label,
+                cv::Point(frame.left_px - 8 - text_width(label, 0.5), static_cast<int>(p.y()) + 5),
                 cv::FONT_HERSHEY_SIMPLEX, 0.5, text, 1, cv::LINE_AA);
   }
 
@@ -148,36 +166,48 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
     const auto& s = series[k];
     if (s.standard_error.empty() || s.x.size() < 2) continue;
     std::vector<cv::Point> band;
-    for (std::size_t i = 0; i < s.x.size(); ++i) band.push_back(to_point(frame.pixel(s.x[i], s.mean[i] + s.standard_error[i])));
-    for (std::size_t i = s.x.size(); i-- > 0;) band.push_back(to_point(frame.pixel(s.x[i], s.mean[i] - s.standard_error[i])));
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      band.push_back(to_point(frame.pixel(s.x[i], s.mean[i] + s.standard_error[i])));
+    for (std::size_t i = s.x.size(); i-- > 0;)
+      band.push_back(to_point(frame.pixel(s.x[i], s.mean[i] - s.standard_error[i])));
     cv::Mat layer = image.clone();
-    cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{band}, scalar(series_colour(k)), cv::LINE_AA, 4);
+    cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{band}, scalar(series_colour(k)),
+                 cv::LINE_AA, 4);
     cv::addWeighted(layer, 0.22, image, 0.78, 0.0, image);
   }
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& s = series[k];
     std::vector<cv::Point> line;
-    for (std::size_t i = 0; i < s.x.size(); ++i) line.push_back(to_point(frame.pixel(s.x[i], s.mean[i])));
-    if (line.size() == 1) cv::circle(image, line[0], 3 * 16, scalar(series_colour(k)), cv::FILLED, cv::LINE_AA, 4);
-    cv::polylines(image, std::vector<std::vector<cv::Point>>{line}, false, scalar(series_colour(k)), 2, cv::LINE_AA, 4);
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      line.push_back(to_point(frame.pixel(s.x[i], s.mean[i])));
+    if (line.size() == 1)
+      cv::circle(image, line[0], 3 * 16, scalar(series_colour(k)), cv::FILLED, cv::LINE_AA, 4);
+    cv::polylines(image, std::vector<std::vector<cv::Point>>{line}, false, scalar(series_colour(k)),
+                  2, cv::LINE_AA, 4);
   }
-  cv::rectangle(image, cv::Point(frame.left_px, frame.top_px), cv::Point(frame.right_px, frame.bottom_px), axis, 1);
+  cv::rectangle(image, cv::Point(frame.left_px, frame.top_px),
+                cv::Point(frame.right_px, frame.bottom_px), axis, 1);
 
   // Axis labels and title.
   cv::putText(image, options.x_label,
-              cv::Point((frame.left_px + frame.right_px - text_width(options.x_label, 0.6)) / 2, options.height_px - 16),
+              cv::Point((frame.left_px + frame.right_px - text_width(options.x_label, 0.6)) / 2,
+                        options.height_px - 16),
               cv::FONT_HERSHEY_SIMPLEX, 0.6, text, 1, cv::LINE_AA);
   if (!options.y_label.empty()) {
     const int w = text_width(options.y_label, 0.6);
     cv::Mat label(28, w + 8, CV_8UC3, cv::Scalar(255, 255, 255));
-    cv::putText(label, options.y_label, cv::Point(4, 20), cv::FONT_HERSHEY_SIMPLEX, 0.6, text, 1, cv::LINE_AA);
+    cv::putText(label, options.y_label, cv::Point(4, 20), cv::FONT_HERSHEY_SIMPLEX, 0.6, text, 1,
+                cv::LINE_AA);
     cv::Mat rotated;
     cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
-    const int top = std::clamp((frame.top_px + frame.bottom_px - rotated.rows) / 2, 0, options.height_px - rotated.rows);
-    if (rotated.rows <= options.height_px) rotated.copyTo(image(cv::Rect(6, top, rotated.cols, rotated.rows)));
+    const int top = std::clamp((frame.top_px + frame.bottom_px - rotated.rows) / 2, 0,
+                               options.height_px - rotated.rows);
+    if (rotated.rows <= options.height_px)
+      rotated.copyTo(image(cv::Rect(6, top, rotated.cols, rotated.rows)));
   }
   if (!options.title.empty())
-    cv::putText(image, options.title, cv::Point((options.width_px - text_width(options.title, 0.75, 2)) / 2, 30),
+    cv::putText(image, options.title,
+                cv::Point((options.width_px - text_width(options.title, 0.75, 2)) / 2, 30),
                 cv::FONT_HERSHEY_SIMPLEX, 0.75, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
 
   // Legend in the plot corner that the curves cross least.
@@ -208,8 +238,10 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
   cv::rectangle(image, *best, cv::Scalar(180, 180, 180), 1);
   for (std::size_t k = 0; k < series.size(); ++k) {
     const int y = best->y + 18 + 24 * static_cast<int>(k);
-    cv::line(image, cv::Point(best->x + 10, y), cv::Point(best->x + 40, y), scalar(series_colour(k)), 3, cv::LINE_AA);
-    cv::putText(image, series[k].name, cv::Point(best->x + 48, y + 6), cv::FONT_HERSHEY_SIMPLEX, 0.55, text, 1, cv::LINE_AA);
+    cv::line(image, cv::Point(best->x + 10, y), cv::Point(best->x + 40, y),
+             scalar(series_colour(k)), 3, cv::LINE_AA);
+    cv::putText(image, series[k].name, cv::Point(best->x + 48, y + 6), cv::FONT_HERSHEY_SIMPLEX,
+                0.55, text, 1, cv::LINE_AA);
   }
   if (frame_out) *frame_out = frame;
   return to_image(image);

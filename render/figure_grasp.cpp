@@ -6,7 +6,8 @@
 #include <opencv2/imgproc.hpp>
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
+#include <GL/osmesa.h>  // first: it brings GL/gl.h, which glext.h builds on
+
 #include <GL/glext.h>
 
 #include <cmath>
@@ -52,17 +53,25 @@ struct Vertex {
 };
 
 Vertex vertex(const Eigen::Vector3d& p, Rgb c, float alpha = 1.0f) {
-  return {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()),
-          c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f, alpha};
+  return {static_cast<float>(p.x()),
+          static_cast<float>(p.y()),
+          static_cast<float>(p.z()),
+          c[0] / 255.0f,
+          c[1] / 255.0f,
+          c[2] / 255.0f,
+          alpha};
 }
 
-cv::Scalar scalar(Rgb c) { return cv::Scalar(c[0], c[1], c[2]); }  // images are RGB
+cv::Scalar scalar(Rgb c) {
+  return cv::Scalar(c[0], c[1], c[2]);
+}  // images are RGB
 
 // Draws text centred on `centre` (pixels).
 void centred_text(cv::Mat& image, const std::string& text, cv::Point2d centre, double scale,
                   int thickness = 1, Rgb colour = {30, 30, 30}) {
   int baseline = 0;
-  const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, thickness, &baseline);
+  const cv::Size size =
+      cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, thickness, &baseline);
   cv::putText(image, text,
               cv::Point(static_cast<int>(std::lround(centre.x - size.width / 2.0)),
                         static_cast<int>(std::lround(centre.y + size.height / 2.0))),
@@ -107,7 +116,8 @@ Eigen::AlignedBox3d default_bounds(const std::vector<GraspPanel>& panels) {
     for (const auto& point : panel.points) box.extend(point.position_m);
     if (panel.target_region) box.extend(*panel.target_region);
   }
-  if (box.isEmpty()) box = Eigen::AlignedBox3d(Eigen::Vector3d(0.5, -0.3, 0.2), Eigen::Vector3d(0.8, 0.5, 0.4));
+  if (box.isEmpty())
+    box = Eigen::AlignedBox3d(Eigen::Vector3d(0.5, -0.3, 0.2), Eigen::Vector3d(0.8, 0.5, 0.4));
   const Eigen::Vector3d span = box.sizes().cwiseMax(0.02);
   const Eigen::Vector3d centre = box.center();
   return Eigen::AlignedBox3d(centre - 0.55 * span, centre + 0.55 * span);
@@ -115,8 +125,8 @@ Eigen::AlignedBox3d default_bounds(const std::vector<GraspPanel>& panels) {
 
 // The view of the normalised box [-0.5, 0.5]^3 fitted into the viewport with
 // room for tick labels around it.
-GraspPanelView make_view(const Eigen::AlignedBox3d& bounds, const GraspFigureOptions& options, int width_px,
-                         int height_px) {
+GraspPanelView make_view(const Eigen::AlignedBox3d& bounds, const GraspFigureOptions& options,
+                         int width_px, int height_px) {
   GraspPanelView view;
   view.bounds = bounds;
   view.width_px = width_px;
@@ -141,9 +151,11 @@ GraspPanelView make_view(const Eigen::AlignedBox3d& bounds, const GraspFigureOpt
   const float pixels_per_unit =
       std::min((width_px - 2.0f * margin_side) / extent.sizes().x(),
                (height_px - margin_top - margin_bottom) / extent.sizes().y());
-  const float half_w = 0.5f * width_px / pixels_per_unit, half_h = 0.5f * height_px / pixels_per_unit;
+  const float half_w = 0.5f * width_px / pixels_per_unit,
+              half_h = 0.5f * height_px / pixels_per_unit;
   const float centre_x = extent.center().x();
-  const float centre_y = extent.center().y() - 0.5f * (margin_bottom - margin_top) / pixels_per_unit;
+  const float centre_y =
+      extent.center().y() - 0.5f * (margin_bottom - margin_top) / pixels_per_unit;
   const float near = 1.0f, far = 5.0f;
   Eigen::Matrix4f ortho = Eigen::Matrix4f::Identity();
   ortho(0, 0) = 1.0f / half_w;
@@ -162,8 +174,8 @@ Eigen::Vector3d on_side(Eigen::Vector3d p, int axis, int side) {
   return p;
 }
 
-void draw_panel_gl(const GraspPanel& panel, const GraspPanelView& view, const GraspFigureOptions& options,
-                   GLuint program, GlBatch& batch) {
+void draw_panel_gl(const GraspPanel& panel, const GraspPanelView& view,
+                   const GraspFigureOptions& options, GLuint program, GlBatch& batch) {
   const GLint u_view_projection = glGetUniformLocation(program, "view_projection");
   const GLint u_point_size = glGetUniformLocation(program, "point_size");
   const GLint u_round = glGetUniformLocation(program, "round_points");
@@ -245,8 +257,10 @@ void draw_panel_gl(const GraspPanel& panel, const GraspPanelView& view, const Gr
           target_box.push_back(vertex(b, kTargetRegionColour));
           // The same edge flattened onto the two walls it is parallel to.
           for (const int flat : {u, v}) {
-            target_outline.push_back(vertex(on_side(a, flat, view.wall_side[flat]), kTargetRegionColour, 0.55f));
-            target_outline.push_back(vertex(on_side(b, flat, view.wall_side[flat]), kTargetRegionColour, 0.55f));
+            target_outline.push_back(
+                vertex(on_side(a, flat, view.wall_side[flat]), kTargetRegionColour, 0.55f));
+            target_outline.push_back(
+                vertex(on_side(b, flat, view.wall_side[flat]), kTargetRegionColour, 0.55f));
           }
         }
     }
@@ -263,12 +277,12 @@ void draw_panel_gl(const GraspPanel& panel, const GraspPanelView& view, const Gr
   glUniform1f(u_point_size, options.projection_point_size_px);
   std::vector<Vertex> projections;
   projections.reserve(panel.points.size() * 3);
-  const std::pair<int, Rgb> planes[] = {{2, kProjectionXyColour}, {1, kProjectionXzColour},
-                                        {0, kProjectionYzColour}};
+  const std::pair<int, Rgb> planes[] = {
+      {2, kProjectionXyColour}, {1, kProjectionXzColour}, {0, kProjectionYzColour}};
   for (const auto& [axis, colour] : planes)
     for (const auto& point : panel.points)
-      projections.push_back(vertex(on_side(view.normalised(point.position_m), axis, view.wall_side[axis]),
-                                   colour, 0.55f));
+      projections.push_back(vertex(
+          on_side(view.normalised(point.position_m), axis, view.wall_side[axis]), colour, 0.55f));
   batch.draw(GL_POINTS, projections);
   glDisable(GL_BLEND);
 
@@ -285,7 +299,8 @@ void draw_panel_gl(const GraspPanel& panel, const GraspPanelView& view, const Gr
   for (const bool correct : {false, true})
     for (const auto& point : panel.points)
       if (point.correct == correct)
-        points.push_back(vertex(view.normalised(point.position_m), correct ? kCorrectColour : kIncorrectColour));
+        points.push_back(
+            vertex(view.normalised(point.position_m), correct ? kCorrectColour : kIncorrectColour));
   // Slightly towards the viewer so the points win against the target box lines.
   batch.draw(GL_POINTS, points);
   glDisable(GL_PROGRAM_POINT_SIZE);
@@ -326,10 +341,13 @@ void draw_panel_text(cv::Mat& image, const GraspPanel& panel, const GraspPanelVi
       cv::line(image, p, p + outward * 5.0, cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
       centred_text(image, format_tick(tick, step), p + outward * (axis == 2 ? 26.0 : 20.0), 0.42);
     }
-    centred_text(image, names[axis], middle + outward * (axis == 2 ? 62.0 : 58.0), 0.5, 1, {0, 0, 0});
+    centred_text(image, names[axis], middle + outward * (axis == 2 ? 62.0 : 58.0), 0.5, 1,
+                 {0, 0, 0});
   }
   if (!panel.title.empty())
-    centred_text(image, panel.title, cv::Point2d(view.origin_x_px + view.width_px / 2.0, view.origin_y_px - kTitleHeightPx / 2.0),
+    centred_text(image, panel.title,
+                 cv::Point2d(view.origin_x_px + view.width_px / 2.0,
+                             view.origin_y_px - kTitleHeightPx / 2.0),
                  0.7, 2, {0, 0, 0});
 }
 
@@ -354,24 +372,24 @@ struct LegendEntry {
   bool box;
 };
 
-constexpr LegendEntry kLegend[] = {{kCorrectColour, "correct grasp point", false},
-                                   {kIncorrectColour, "incorrect", false},
-                                   {kProjectionXyColour, "XY projection", false},
-                                   {kProjectionXzColour, "XZ projection", false},
-                                   {kProjectionYzColour, "YZ projection", false},
-                                   {kTargetRegionColour, "target region", true}};
+constexpr LegendEntry kLegend[] = {
+    {kCorrectColour, "correct grasp point", false}, {kIncorrectColour, "incorrect", false},
+    {kProjectionXyColour, "XY projection", false},  {kProjectionXzColour, "XZ projection", false},
+    {kProjectionYzColour, "YZ projection", false},  {kTargetRegionColour, "target region", true}};
 
 std::vector<int> legend_widths() {
   std::vector<int> widths;
   for (const auto& entry : kLegend) {
     int baseline = 0;
-    widths.push_back(cv::getTextSize(entry.label, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline).width + 44);
+    widths.push_back(
+        cv::getTextSize(entry.label, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline).width + 44);
   }
   return widths;
 }
 
 int legend_height_px(int image_width_px) {
-  return kLegendHeightPx + 26 * (static_cast<int>(legend_lines(legend_widths(), image_width_px).size()) - 1);
+  return kLegendHeightPx +
+         26 * (static_cast<int>(legend_lines(legend_widths(), image_width_px).size()) - 1);
 }
 
 void draw_legend(cv::Mat& image, int top_px) {
@@ -385,11 +403,12 @@ void draw_legend(cv::Mat& image, int top_px) {
     for (const int i : lines[line]) {
       const LegendEntry& entry = kLegend[i];
       if (entry.box)
-        cv::rectangle(image, cv::Point(x + 6, y - 7), cv::Point(x + 20, y + 7), scalar(entry.colour), 2, cv::LINE_AA);
+        cv::rectangle(image, cv::Point(x + 6, y - 7), cv::Point(x + 20, y + 7),
+                      scalar(entry.colour), 2, cv::LINE_AA);
       else
         cv::circle(image, cv::Point(x + 13, y), 6, scalar(entry.colour), cv::FILLED, cv::LINE_AA);
-      cv::putText(image, entry.label, cv::Point(x + 26, y + 6), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(30, 30, 30), 1,
-                  cv::LINE_AA);
+      cv::putText(image, entry.label, cv::Point(x + 26, y + 6), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                  cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
       x += widths[i];
     }
   }
@@ -402,7 +421,8 @@ Eigen::Vector3d GraspPanelView::normalised(const Eigen::Vector3d& world_m) const
 }
 
 Eigen::Vector2d GraspPanelView::pixel(const Eigen::Vector3d& world_m) const {
-  const auto p = project_to_pixel(view_projection, width_px, height_px, normalised(world_m).cast<float>());
+  const auto p =
+      project_to_pixel(view_projection, width_px, height_px, normalised(world_m).cast<float>());
   return Eigen::Vector2d(p->x() + origin_x_px, p->y() + origin_y_px);
 }
 
@@ -410,17 +430,18 @@ Image plot_grasp_scatter(const std::vector<GraspPanel>& panels, const GraspFigur
                          std::vector<GraspPanelView>* views) {
   if (panels.empty()) throw std::invalid_argument("grasp scatter: no panels to draw");
   if (options.panel_width_px < 200 || options.panel_height_px < 200)
-    throw std::invalid_argument("grasp scatter: panel size " + std::to_string(options.panel_width_px) + "x" +
-                                std::to_string(options.panel_height_px) + ": expected at least 200x200");
+    throw std::invalid_argument(
+        "grasp scatter: panel size " + std::to_string(options.panel_width_px) + "x" +
+        std::to_string(options.panel_height_px) + ": expected at least 200x200");
   const Eigen::AlignedBox3d bounds = options.bounds ? *options.bounds : default_bounds(panels);
   if ((bounds.sizes().array() <= 0.0).any())
     throw std::invalid_argument("grasp scatter: the axis ranges must have positive extent");
   const int columns = std::clamp(options.columns, 1, static_cast<int>(panels.size()));
   const int rows = (static_cast<int>(panels.size()) + columns - 1) / columns;
   const int plot_h = options.panel_height_px - kTitleHeightPx;
-  cv::Mat figure(rows * options.panel_height_px + legend_height_px(columns * options.panel_width_px),
-                 columns * options.panel_width_px, CV_8UC3,
-                 cv::Scalar(255, 255, 255));
+  cv::Mat figure(
+      rows * options.panel_height_px + legend_height_px(columns * options.panel_width_px),
+      columns * options.panel_width_px, CV_8UC3, cv::Scalar(255, 255, 255));
 
   GlContext::for_this_thread();
   const GLuint program = detail::compile_program(kVertex, kFragment, "grasp scatter");
@@ -436,7 +457,8 @@ Image plot_grasp_scatter(const std::vector<GraspPanel>& panels, const GraspFigur
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     draw_panel_gl(panels[i], view, options, program, batch);
     const Image plot = framebuffer.read_rgb();
-    const cv::Mat plot_mat(plot.height, plot.width, CV_8UC3, const_cast<std::uint8_t*>(plot.rgb.data()));
+    const cv::Mat plot_mat(plot.height, plot.width, CV_8UC3,
+                           const_cast<std::uint8_t*>(plot.rgb.data()));
     plot_mat.copyTo(figure(cv::Rect(view.origin_x_px, view.origin_y_px, plot.width, plot.height)));
     draw_panel_text(figure, panels[i], view);
     if (views) views->push_back(view);

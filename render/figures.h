@@ -43,8 +43,8 @@ struct GraspFigureOptions {
 
 // Where panel i's 3D axes put a world point in the composed image.
 struct GraspPanelView {
-  Eigen::AlignedBox3d bounds;         // the axis ranges (m)
-  Eigen::Matrix4f view_projection;    // of the normalised box [-0.5, 0.5]^3
+  Eigen::AlignedBox3d bounds;            // the axis ranges (m)
+  Eigen::Matrix4f view_projection;       // of the normalised box [-0.5, 0.5]^3
   int origin_x_px = 0, origin_y_px = 0;  // top-left of the 3D viewport in the image
   int width_px = 0, height_px = 0;       // the 3D viewport
   // Which box side (per axis: 0 = min, 1 = max) holds the projection planes.
@@ -57,7 +57,8 @@ struct GraspPanelView {
 // Panels laid out row by row. Red = correct, black = not; projections on the
 // XY (orange), XZ (green) and YZ (blue) walls of the box; axes with ticks and
 // labels in metres. Throws std::invalid_argument when there are no panels.
-Image plot_grasp_scatter(const std::vector<GraspPanel>& panels, const GraspFigureOptions& options = {},
+Image plot_grasp_scatter(const std::vector<GraspPanel>& panels,
+                         const GraspFigureOptions& options = {},
                          std::vector<GraspPanelView>* views = nullptr);
 
 // The colours of the figure (sRGB), for legends and tests.
@@ -81,7 +82,8 @@ struct CurveSeries {
 // Epoch by epoch over the runs that reached it: x is the mean x of those runs,
 // mean and standard error of y. Runs may differ in length. Throws
 // std::invalid_argument when a run's x and y differ in length or there are no runs.
-CurveSeries mean_and_standard_error(std::string name, const std::vector<std::vector<double>>& x_per_run,
+CurveSeries mean_and_standard_error(std::string name,
+                                    const std::vector<std::vector<double>>& x_per_run,
                                     const std::vector<std::vector<double>>& y_per_run);
 
 struct CurveFigureOptions {
@@ -120,7 +122,8 @@ struct ConfusionCounts {
 // Counts contacts by (target?, angle error < threshold?). Throws
 // std::invalid_argument when the vectors differ in length.
 ConfusionCounts count_confusion(const std::vector<bool>& is_target,
-                                const std::vector<double>& angle_error_rad, double threshold_rad = 0.05);
+                                const std::vector<double>& angle_error_rad,
+                                double threshold_rad = 0.05);
 
 struct ConfusionFigureOptions {
   int width_px = 760;

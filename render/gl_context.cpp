@@ -1,7 +1,8 @@
 #include "render/gl_context.h"
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
+#include <GL/osmesa.h>  // first: it brings GL/gl.h, which glext.h builds on
+
 #include <GL/glext.h>
 
 #include <algorithm>
@@ -58,8 +59,10 @@ std::string GlContext::version() const {
 
 GlContext& GlContext::for_this_thread() {
   thread_local std::unique_ptr<GlContext> context;
-  if (!context) context = std::make_unique<GlContext>();
-  else if (OSMesaGetCurrentContext() != context->impl_->context) context->make_current();
+  if (!context)
+    context = std::make_unique<GlContext>();
+  else if (OSMesaGetCurrentContext() != context->impl_->context)
+    context->make_current();
   return *context;
 }
 
@@ -123,7 +126,8 @@ Image Framebuffer::read_rgb() {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   Image image(width_px_, height_px_);
   for (int y = 0; y < height_px_; ++y) {
-    const std::uint8_t* source = rgba.data() + static_cast<std::size_t>(height_px_ - 1 - y) * width_px_ * 4;
+    const std::uint8_t* source =
+        rgba.data() + static_cast<std::size_t>(height_px_ - 1 - y) * width_px_ * 4;
     std::uint8_t* target = image.rgb.data() + static_cast<std::size_t>(y) * width_px_ * 3;
     for (int x = 0; x < width_px_; ++x) {
       target[3 * x] = source[4 * x];

@@ -4,12 +4,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <unistd.h>
 #include <atomic>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
 #include <string>
-#include <unistd.h>
 
 namespace fragaria::render {
 
@@ -22,7 +22,8 @@ Image::Image(int width_px, int height_px, Rgb fill) : width(width_px), height(he
   }
 }
 
-void write_file_atomically(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) {
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::vector<std::uint8_t>& bytes) {
   namespace fs = std::filesystem;
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   static std::atomic<unsigned> counter{0};
@@ -31,7 +32,8 @@ void write_file_atomically(const std::filesystem::path& path, const std::vector<
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error("cannot open " + temporary.string() + " for writing");
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
     out.flush();
     if (!out) {
       std::error_code ignored;
@@ -48,8 +50,10 @@ void write_file_atomically(const std::filesystem::path& path, const std::vector<
 }
 
 void write_png(const Image& image, const std::filesystem::path& path) {
-  if (image.empty()) throw std::runtime_error("refusing to write an empty image to " + path.string());
-  const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
+  if (image.empty())
+    throw std::runtime_error("refusing to write an empty image to " + path.string());
+  const cv::Mat rgb(image.height, image.width, CV_8UC3,
+                    const_cast<std::uint8_t*>(image.rgb.data()));
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   std::vector<std::uint8_t> encoded;
@@ -60,7 +64,8 @@ void write_png(const Image& image, const std::filesystem::path& path) {
 
 std::pair<int, int> parse_image_size(const std::string& text) {
   const auto bad = [&] {
-    return std::invalid_argument("image size '" + text + "': expected WIDTHxHEIGHT, e.g. 1280x720, each 16..8192");
+    return std::invalid_argument("image size '" + text +
+                                 "': expected WIDTHxHEIGHT, e.g. 1280x720, each 16..8192");
   };
   const auto x = text.find_first_of("xX");
   if (x == std::string::npos || x == 0 || x + 1 >= text.size()) throw bad();
@@ -72,7 +77,8 @@ std::pair<int, int> parse_image_size(const std::string& text) {
   } catch (const std::exception&) {
     throw bad();
   }
-  if (used_w != x || used_h != text.size() - x - 1 || width < 16 || height < 16 || width > 8192 || height > 8192)
+  if (used_w != x || used_h != text.size() - x - 1 || width < 16 || height < 16 || width > 8192 ||
+      height > 8192)
     throw bad();
   return {width, height};
 }

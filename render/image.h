@@ -48,6 +48,7 @@ Image read_image(const std::filesystem::path& path);
 std::pair<int, int> parse_image_size(const std::string& text);
 
 // Writes bytes atomically: temporary name beside `path`, flush, rename.
-void write_file_atomically(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes);
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::vector<std::uint8_t>& bytes);
 
 }  // namespace fragaria::render

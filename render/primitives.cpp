@@ -19,12 +19,16 @@ std::shared_ptr<sim::TriangleMesh> lat_long_grid(int rings, int segments, Place 
       mesh->vertices.push_back(position);
       mesh->normals.push_back(normal.normalized());
     }
-  const auto index = [&](int r, int s) { return static_cast<std::uint32_t>(r * (segments + 1) + s); };
+  const auto index = [&](int r, int s) {
+    return static_cast<std::uint32_t>(r * (segments + 1) + s);
+  };
   for (int r = 0; r < rings; ++r)
     for (int s = 0; s < segments; ++s) {
       // Ring 0 is the south pole (z = -1): counter-clockwise seen from outside.
-      mesh->indices.insert(mesh->indices.end(), {index(r, s), index(r, s + 1), index(r + 1, s + 1)});
-      mesh->indices.insert(mesh->indices.end(), {index(r, s), index(r + 1, s + 1), index(r + 1, s)});
+      mesh->indices.insert(mesh->indices.end(),
+                           {index(r, s), index(r, s + 1), index(r + 1, s + 1)});
+      mesh->indices.insert(mesh->indices.end(),
+                           {index(r, s), index(r + 1, s + 1), index(r + 1, s)});
     }
   return mesh;
 }
@@ -43,15 +47,17 @@ MeshPtr make_sphere(int rings, int segments) {
 MeshPtr make_capsule(float radius, float half_length, int rings, int segments) {
   // Two hemispheres of `rings` rings each, joined by the straight part.
   const int total_rings = 2 * rings + 1;
-  return lat_long_grid(total_rings, segments, [&](int r, int s, Eigen::Vector3f& p, Eigen::Vector3f& n) {
-    const bool upper = r > rings;
-    const int hemisphere_ring = upper ? r - 1 : r;  // rings..2*rings map to equator..pole
-    const float polar = kPi * (static_cast<float>(hemisphere_ring) / (2 * rings) - 0.5f);
-    const float azimuth = 2.0f * kPi * static_cast<float>(s) / segments;
-    n = {std::cos(polar) * std::cos(azimuth), std::cos(polar) * std::sin(azimuth), std::sin(polar)};
-    p = radius * n;
-    p.z() += upper ? half_length : -half_length;
-  });
+  return lat_long_grid(
+      total_rings, segments, [&](int r, int s, Eigen::Vector3f& p, Eigen::Vector3f& n) {
+        const bool upper = r > rings;
+        const int hemisphere_ring = upper ? r - 1 : r;  // rings..2*rings map to equator..pole
+        const float polar = kPi * (static_cast<float>(hemisphere_ring) / (2 * rings) - 0.5f);
+        const float azimuth = 2.0f * kPi * static_cast<float>(s) / segments;
+        n = {std::cos(polar) * std::cos(azimuth), std::cos(polar) * std::sin(azimuth),
+             std::sin(polar)};
+        p = radius * n;
+        p.z() += upper ? half_length : -half_length;
+      });
 }
 
 MeshPtr make_box() {
@@ -67,7 +73,8 @@ MeshPtr make_box() {
         mesh->vertices.push_back(0.5f * (normal + a * u + b * v));
         mesh->normals.push_back(normal);
       }
-      mesh->indices.insert(mesh->indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+      mesh->indices.insert(mesh->indices.end(),
+                           {base, base + 1, base + 2, base, base + 2, base + 3});
     }
   return mesh;
 }
@@ -98,8 +105,10 @@ MeshPtr make_cylinder(int segments) {
     }
     for (int s = 0; s < segments; ++s) {
       const auto a = centre + 1 + s, b = centre + 2 + s;
-      if (side > 0) mesh->indices.insert(mesh->indices.end(), {centre, a, b});
-      else mesh->indices.insert(mesh->indices.end(), {centre, b, a});
+      if (side > 0)
+        mesh->indices.insert(mesh->indices.end(), {centre, a, b});
+      else
+        mesh->indices.insert(mesh->indices.end(), {centre, b, a});
     }
   }
   return mesh;

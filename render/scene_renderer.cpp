@@ -1,7 +1,8 @@
 #include "render/scene_renderer.h"
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
+#include <GL/osmesa.h>  // first: it brings GL/gl.h, which glext.h builds on
+
 #include <GL/glext.h>
 
 #include <Eigen/Geometry>
@@ -112,32 +113,49 @@ struct MaterialLook {
 MaterialLook material_look(sim::Material material) {
   switch (material) {
     case sim::Material::RipeFruit:
-    case sim::Material::UnripeFruit: return {0.35f, 40.0f};  // glossy skin
-    case sim::Material::ArmLink: return {0.25f, 24.0f};
+    case sim::Material::UnripeFruit:
+      return {0.35f, 40.0f};  // glossy skin
+    case sim::Material::ArmLink:
+      return {0.25f, 24.0f};
     case sim::Material::Hand:
-    case sim::Material::Finger: return {0.15f, 16.0f};
-    case sim::Material::Leaf: return {0.08f, 12.0f};
-    default: return {0.0f, 8.0f};
+    case sim::Material::Finger:
+      return {0.15f, 16.0f};
+    case sim::Material::Leaf:
+      return {0.08f, 12.0f};
+    default:
+      return {0.0f, 8.0f};
   }
 }
 
 // The inverse of the shader's display gamma (2).
-float srgb_to_linear(std::uint8_t value) { return (value / 255.0f) * (value / 255.0f); }
+float srgb_to_linear(std::uint8_t value) {
+  return (value / 255.0f) * (value / 255.0f);
+}
 
 }  // namespace
 
 Rgb material_colour(sim::Material material) {
   switch (material) {
-    case sim::Material::RipeFruit: return {205, 28, 32};
-    case sim::Material::UnripeFruit: return {120, 190, 60};
-    case sim::Material::Stalk: return {96, 128, 48};
-    case sim::Material::Leaf: return {44, 112, 40};
-    case sim::Material::Soil: return {122, 82, 50};
-    case sim::Material::Floor: return {150, 146, 136};
-    case sim::Material::ArmLink: return {214, 216, 220};
-    case sim::Material::Hand: return {70, 72, 78};
-    case sim::Material::Finger: return {38, 38, 42};
-    case sim::Material::Other: return {128, 130, 138};
+    case sim::Material::RipeFruit:
+      return {205, 28, 32};
+    case sim::Material::UnripeFruit:
+      return {120, 190, 60};
+    case sim::Material::Stalk:
+      return {96, 128, 48};
+    case sim::Material::Leaf:
+      return {44, 112, 40};
+    case sim::Material::Soil:
+      return {122, 82, 50};
+    case sim::Material::Floor:
+      return {150, 146, 136};
+    case sim::Material::ArmLink:
+      return {214, 216, 220};
+    case sim::Material::Hand:
+      return {70, 72, 78};
+    case sim::Material::Finger:
+      return {38, 38, 42};
+    case sim::Material::Other:
+      return {128, 130, 138};
   }
   return {255, 0, 255};
 }
@@ -157,7 +175,8 @@ struct SceneRenderer::Impl {
 
   explicit Impl(const RenderOptions& o) : options(o) {
     GlContext::for_this_thread();
-    framebuffer = std::make_unique<Framebuffer>(options.width_px, options.height_px, options.samples);
+    framebuffer =
+        std::make_unique<Framebuffer>(options.width_px, options.height_px, options.samples);
     scene_program = detail::compile_program(kSceneVertex, kSceneFragment, "scene");
     depth_program = detail::compile_program(kDepthVertex, kDepthFragment, "shadow depth");
     u_model = glGetUniformLocation(scene_program, "model");
@@ -281,8 +300,10 @@ struct SceneRenderer::Impl {
     Eigen::AlignedBox3f casters, floors;
     for (std::size_t i = 0; i < instances.size(); ++i) {
       if (!instances[i].mesh || world_bounds[i].isEmpty()) continue;
-      if (instances[i].material == sim::Material::Floor) floors.extend(world_bounds[i]);
-      else casters.extend(world_bounds[i]);
+      if (instances[i].material == sim::Material::Floor)
+        floors.extend(world_bounds[i]);
+      else
+        casters.extend(world_bounds[i]);
     }
     if (casters.isEmpty()) casters = floors;
     if (casters.isEmpty()) casters.extend(Eigen::Vector3f::Zero());
@@ -292,7 +313,8 @@ struct SceneRenderer::Impl {
       const float floor_z = floors.max().z();
       Eigen::AlignedBox3f shadows = casters;
       for (int corner = 0; corner < 8; ++corner) {
-        const Eigen::Vector3f c = casters.corner(static_cast<Eigen::AlignedBox3f::CornerType>(corner));
+        const Eigen::Vector3f c =
+            casters.corner(static_cast<Eigen::AlignedBox3f::CornerType>(corner));
         const float drop = (c.z() - floor_z) / to_sun.z();
         if (drop > 0.0f) shadows.extend(c - drop * to_sun);
       }
@@ -320,8 +342,12 @@ SceneRenderer::SceneRenderer(const RenderOptions& options)
 
 SceneRenderer::~SceneRenderer() = default;
 
-const RenderOptions& SceneRenderer::options() const { return impl_->options; }
-std::size_t SceneRenderer::cached_mesh_count() const { return impl_->meshes.size(); }
+const RenderOptions& SceneRenderer::options() const {
+  return impl_->options;
+}
+std::size_t SceneRenderer::cached_mesh_count() const {
+  return impl_->meshes.size();
+}
 
 void SceneRenderer::resize(int width_px, int height_px) {
   GlContext::for_this_thread();
@@ -342,15 +368,16 @@ Image SceneRenderer::render(const std::vector<sim::VisualInstance>& instances,
   for (std::size_t i = 0; i < instances.size(); ++i) {
     if (!instances[i].mesh || instances[i].mesh->indices.empty()) continue;
     gpu[i] = &r.upload(instances[i].mesh);
-    models[i] = instances[i].pose.matrix() * Eigen::Vector4f(instances[i].scale.x(),
-                                                             instances[i].scale.y(),
-                                                             instances[i].scale.z(), 1.0f)
-                                                 .asDiagonal();
+    models[i] =
+        instances[i].pose.matrix() * Eigen::Vector4f(instances[i].scale.x(), instances[i].scale.y(),
+                                                     instances[i].scale.z(), 1.0f)
+                                         .asDiagonal();
     const auto& local = gpu[i]->local_bounds;
     for (int corner = 0; corner < 8; ++corner)
-      world_bounds[i].extend((models[i] * local.corner(static_cast<Eigen::AlignedBox3f::CornerType>(corner))
-                                               .homogeneous())
-                                 .head<3>());
+      world_bounds[i].extend(
+          (models[i] *
+           local.corner(static_cast<Eigen::AlignedBox3f::CornerType>(corner)).homogeneous())
+              .head<3>());
   }
 
   const Eigen::Matrix4f light = r.light_view_projection(world_bounds, instances);
@@ -400,12 +427,14 @@ Image SceneRenderer::render(const std::vector<sim::VisualInstance>& instances,
   for (std::size_t i = 0; i < instances.size(); ++i)
     if (gpu[i]) order.push_back(i);
   const auto distance = [&](std::size_t i) {
-    return instances[i].material == sim::Material::Floor ? std::numeric_limits<float>::infinity()
-                                                         : world_bounds[i].exteriorDistance(camera.position);
+    return instances[i].material == sim::Material::Floor
+               ? std::numeric_limits<float>::infinity()
+               : world_bounds[i].exteriorDistance(camera.position);
   };
   std::vector<float> distances(instances.size(), 0.0f);
   for (const std::size_t i : order) distances[i] = distance(i);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return distances[a] < distances[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return distances[a] < distances[b]; });
   for (const std::size_t i : order) {
     const Eigen::Matrix3f normal_matrix = models[i].topLeftCorner<3, 3>().inverse().transpose();
     glUniformMatrix4fv(r.u_model, 1, GL_FALSE, models[i].data());

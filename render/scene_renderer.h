@@ -1,7 +1,7 @@
 // Draws a list of sim::VisualInstance (what the picking world hands over) into
 // an RGB image off-screen: per-material colours, a directional sun light with
-// a shadow map (one depth compare per pixel, or four averaged for softer edges), sky/ground ambient light
-// and multisampled anti-aliasing.
+// a shadow map (one depth compare per pixel, or four averaged for softer edges), sky/ground ambient
+// light and multisampled anti-aliasing.
 //
 // Meshes are uploaded once per TriangleMesh object (kept while its shared_ptr
 // lives), so drawing the same world again only updates poses. A renderer uses
@@ -22,10 +22,10 @@ namespace fragaria::render {
 struct RenderOptions {
   int width_px = 1280;
   int height_px = 720;
-  int samples = 4;          // multisamples per pixel (anti-aliasing); 1 = none
+  int samples = 4;  // multisamples per pixel (anti-aliasing); 1 = none
   bool shadows = true;
-  bool soft_shadows = false;  // four shadow-map taps averaged instead of one (slower)
-  int shadow_map_px = 2048;   // side of the square shadow map
+  bool soft_shadows = false;      // four shadow-map taps averaged instead of one (slower)
+  int shadow_map_px = 2048;       // side of the square shadow map
   Rgb background{200, 214, 230};  // clear colour (light sky)
   Eigen::Vector3f sun_direction{-0.35f, -0.55f, 1.0f};  // towards the light, world frame
 };

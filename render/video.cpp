@@ -28,7 +28,8 @@ namespace {
 
 std::string lower_extension(const fs::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
@@ -37,15 +38,17 @@ std::string lower_extension(const fs::path& path) {
 VideoSink::VideoSink(const fs::path& out, int width_px, int height_px, double frames_per_s)
     : impl_(std::make_unique<Impl>()) {
   if (width_px <= 0 || height_px <= 0)
-    throw std::invalid_argument("video size " + std::to_string(width_px) + "x" + std::to_string(height_px) +
-                                ": expected positive width and height");
+    throw std::invalid_argument("video size " + std::to_string(width_px) + "x" +
+                                std::to_string(height_px) + ": expected positive width and height");
   if (!(frames_per_s > 0.0) || frames_per_s > 1000.0)
-    throw std::invalid_argument("video frame rate " + std::to_string(frames_per_s) + ": expected 0 < fps <= 1000");
+    throw std::invalid_argument("video frame rate " + std::to_string(frames_per_s) +
+                                ": expected 0 < fps <= 1000");
   Impl& s = *impl_;
   s.width_px = width_px;
   s.height_px = height_px;
   const std::string text = out.string();
-  const bool folder = (!text.empty() && text.back() == '/') || fs::is_directory(out) || !out.has_extension();
+  const bool folder =
+      (!text.empty() && text.back() == '/') || fs::is_directory(out) || !out.has_extension();
   if (folder) {
     s.png = true;
     s.frames_folder = out;
@@ -90,14 +93,16 @@ void VideoSink::add(const Image& frame) {
   Impl& s = *impl_;
   if (s.closed) throw std::runtime_error("video sink: frame added after close()");
   if (frame.width != s.width_px || frame.height != s.height_px)
-    throw std::invalid_argument("video frame " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
-                                ": expected " + std::to_string(s.width_px) + "x" + std::to_string(s.height_px));
+    throw std::invalid_argument("video frame " + std::to_string(frame.width) + "x" +
+                                std::to_string(frame.height) + ": expected " +
+                                std::to_string(s.width_px) + "x" + std::to_string(s.height_px));
   if (s.png) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%06d.png", s.frames);
     write_png(frame, s.frames_folder / name);
   } else {
-    const cv::Mat rgb(frame.height, frame.width, CV_8UC3, const_cast<std::uint8_t*>(frame.rgb.data()));
+    const cv::Mat rgb(frame.height, frame.width, CV_8UC3,
+                      const_cast<std::uint8_t*>(frame.rgb.data()));
     cv::Mat bgr;
     cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
     s.writer.write(bgr);
@@ -113,12 +118,22 @@ void VideoSink::close() {
   s.writer.release();
   std::error_code error;
   fs::rename(s.temporary_path, s.final_path, error);
-  if (error) throw std::runtime_error("cannot rename " + s.temporary_path.string() + " to " + s.final_path.string());
+  if (error)
+    throw std::runtime_error("cannot rename " + s.temporary_path.string() + " to " +
+                             s.final_path.string());
 }
 
-bool VideoSink::png_sequence() const { return impl_->png; }
-fs::path VideoSink::output() const { return impl_->png ? impl_->frames_folder : impl_->final_path; }
-const std::string& VideoSink::message() const { return impl_->message; }
-int VideoSink::frame_count() const { return impl_->frames; }
+bool VideoSink::png_sequence() const {
+  return impl_->png;
+}
+fs::path VideoSink::output() const {
+  return impl_->png ? impl_->frames_folder : impl_->final_path;
+}
+const std::string& VideoSink::message() const {
+  return impl_->message;
+}
+int VideoSink::frame_count() const {
+  return impl_->frames;
+}
 
 }  // namespace fragaria::render

@@ -17,7 +17,8 @@ class VideoSink {
  public:
   // .mp4/.m4v/.mov try mp4v then avc1; .avi tries MJPG then XVID; other
   // extensions try mp4v. Throws std::invalid_argument for a bad size or fps.
-  VideoSink(const std::filesystem::path& out, int width_px, int height_px, double frames_per_s = 30.0);
+  VideoSink(const std::filesystem::path& out, int width_px, int height_px,
+            double frames_per_s = 30.0);
   ~VideoSink();  // closes if close() was not called (errors are swallowed)
   VideoSink(const VideoSink&) = delete;
   VideoSink& operator=(const VideoSink&) = delete;

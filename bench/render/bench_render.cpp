@@ -35,7 +35,12 @@ void SceneFrame(benchmark::State& state) {
   state.counters["instances"] = static_cast<double>(scene.size());
   state.counters["triangles"] = static_cast<double>(triangles);
 }
-BENCHMARK(SceneFrame)->Args({4, 1})->Args({1, 1})->Args({4, 0})->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(SceneFrame)
+    ->Args({4, 1})
+    ->Args({1, 1})
+    ->Args({4, 0})
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 
 void GraspScatter(benchmark::State& state) {
   std::mt19937_64 random(7);
@@ -49,7 +54,8 @@ void GraspScatter(benchmark::State& state) {
                                             0.3 + spread * noise(random)),
                             correct});
   }
-  panel.target_region = Eigen::AlignedBox3d(Eigen::Vector3d(0.55, -0.25, 0.25), Eigen::Vector3d(0.65, 0.25, 0.35));
+  panel.target_region =
+      Eigen::AlignedBox3d(Eigen::Vector3d(0.55, -0.25, 0.25), Eigen::Vector3d(0.65, 0.25, 0.35));
   for (auto _ : state) benchmark::DoNotOptimize(plot_grasp_scatter({panel}));
 }
 BENCHMARK(GraspScatter)->Arg(100000)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);

@@ -15,7 +15,8 @@ namespace {
 using namespace fragaria;
 
 void FourTomlFrame(benchmark::State& state) {
-  const sim::SceneSpec spec = sim::randomise(sim::load_scene(FRAGARIA_SOURCE_DIR "/scenes/four.toml"), 3);
+  const sim::SceneSpec spec =
+      sim::randomise(sim::load_scene(FRAGARIA_SOURCE_DIR "/scenes/four.toml"), 3);
   const sim::World world(spec);
   const auto scene = world.visuals();
   std::size_t triangles = 0;
@@ -30,7 +31,11 @@ void FourTomlFrame(benchmark::State& state) {
   state.counters["instances"] = static_cast<double>(scene.size());
   state.counters["triangles"] = static_cast<double>(triangles);
 }
-BENCHMARK(FourTomlFrame)->Args({4, 1})->Args({4, 0})->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(FourTomlFrame)
+    ->Args({4, 1})
+    ->Args({4, 0})
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

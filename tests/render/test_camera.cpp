@@ -64,11 +64,13 @@ TEST(CameraTest, ViewMatrixMapsTheCameraToTheOrigin) {
 TEST(CameraTest, PresetsLookAtTheBed) {
   // The bed is around x = 0.6..0.8, y = -0.3..0.5, z = 0.2..0.35: its corners
   // and the robot base must all be in frame for every preset.
-  for (const auto preset : {CameraPreset::Front, CameraPreset::Side, CameraPreset::Top, CameraPreset::ThreeQuarter}) {
+  for (const auto preset :
+       {CameraPreset::Front, CameraPreset::Side, CameraPreset::Top, CameraPreset::ThreeQuarter}) {
     const Camera camera = camera_preset(preset);
-    for (const Eigen::Vector3f& point : {Eigen::Vector3f(0.6f, -0.3f, 0.2f), Eigen::Vector3f(0.8f, 0.5f, 0.35f),
-                                        Eigen::Vector3f(0.6f, 0.5f, 0.35f), Eigen::Vector3f(0.8f, -0.3f, 0.2f),
-                                        Eigen::Vector3f(0.0f, 0.0f, 0.2f)}) {
+    for (const Eigen::Vector3f& point :
+         {Eigen::Vector3f(0.6f, -0.3f, 0.2f), Eigen::Vector3f(0.8f, 0.5f, 0.35f),
+          Eigen::Vector3f(0.6f, 0.5f, 0.35f), Eigen::Vector3f(0.8f, -0.3f, 0.2f),
+          Eigen::Vector3f(0.0f, 0.0f, 0.2f)}) {
       const auto p = project_to_pixel(camera, 1280, 720, point);
       ASSERT_TRUE(p) << to_string(preset);
       EXPECT_GT(p->x(), 0.0f) << to_string(preset) << " " << point.transpose();

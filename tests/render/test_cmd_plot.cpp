@@ -3,11 +3,11 @@
 // (exit 2) naming missing or empty run directories and files.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 
 #include "render/image.h"
 
@@ -22,14 +22,16 @@ struct Result {
 };
 
 fs::path scratch() {
-  const fs::path dir = fs::temp_directory_path() / ("fragaria_cmd_plot_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("fragaria_cmd_plot_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return dir;
 }
 
 Result fragaria(const std::string& arguments) {
   const fs::path log = scratch() / "log.txt";
-  const std::string command = std::string("'") + FRAGARIA_BINARY + "' " + arguments + " > '" + log.string() + "' 2>&1";
+  const std::string command =
+      std::string("'") + FRAGARIA_BINARY + "' " + arguments + " > '" + log.string() + "' 2>&1";
   const int status = std::system(command.c_str());
   std::ifstream in(log);
   std::stringstream text;
@@ -44,15 +46,17 @@ const std::string kData = std::string(FRAGARIA_SOURCE_DIR) + "/tests/data/plots"
 class CmdPlotTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (std::string(FRAGARIA_BINARY).empty()) GTEST_SKIP() << "the fragaria executable is not built";
+    if (std::string(FRAGARIA_BINARY).empty())
+      GTEST_SKIP() << "the fragaria executable is not built";
   }
   void TearDown() override { fs::remove_all(scratch()); }
 };
 
 TEST_F(CmdPlotTest, GraspOfSeveralRunsHasOnePanelEach) {
   const fs::path out = scratch() / "fig7.png";
-  const Result r = fragaria("plot grasp --runs " + kData + "/sac/seed_1 " + kData + "/tqc/seed_1 " + kData +
-                            "/tqc/seed_2 --titles SAC TQC TQC2 --panel-size 400x380 --columns 2 --out " + out.string());
+  const Result r = fragaria(
+      "plot grasp --runs " + kData + "/sac/seed_1 " + kData + "/tqc/seed_1 " + kData +
+      "/tqc/seed_2 --titles SAC TQC TQC2 --panel-size 400x380 --columns 2 --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Image image = read_image(out);
   EXPECT_EQ(image.width, 800);
@@ -61,8 +65,9 @@ TEST_F(CmdPlotTest, GraspOfSeveralRunsHasOnePanelEach) {
 
 TEST_F(CmdPlotTest, CurvesOfGroupsHaveTheRequestedSize) {
   const fs::path out = scratch() / "fig6.png";
-  const Result r = fragaria("plot curves --group TQC=" + kData + "/tqc --group SAC=" + kData + "/sac/seed_1," + kData +
-                            "/sac/seed_2 --metric reward --size 700x450 --out " + out.string());
+  const Result r =
+      fragaria("plot curves --group TQC=" + kData + "/tqc --group SAC=" + kData + "/sac/seed_1," +
+               kData + "/sac/seed_2 --metric reward --size 700x450 --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Image image = read_image(out);
   EXPECT_EQ(image.width, 700);
@@ -82,7 +87,8 @@ TEST_F(CmdPlotTest, ConfusionCountsTheKnownContacts) {
 }
 
 TEST_F(CmdPlotTest, MissingRunDirectoryIsNamed) {
-  const Result r = fragaria("plot grasp --run " + kData + "/no_such_run --out " + (scratch() / "x.png").string());
+  const Result r = fragaria("plot grasp --run " + kData + "/no_such_run --out " +
+                            (scratch() / "x.png").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("no_such_run"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
@@ -102,16 +108,16 @@ TEST_F(CmdPlotTest, EmptyRunFilesAreNamed) {
 
 TEST_F(CmdPlotTest, RunDirectoryWithoutTheFileIsNamed) {
   fs::create_directories(scratch() / "bare_run");
-  const Result r = fragaria("plot confusion --run " + (scratch() / "bare_run").string() + " --out " +
-                            (scratch() / "x.png").string());
+  const Result r = fragaria("plot confusion --run " + (scratch() / "bare_run").string() +
+                            " --out " + (scratch() / "x.png").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("bare_run"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("contacts.csv"), std::string::npos) << r.output;
 }
 
 TEST_F(CmdPlotTest, UnknownMetricIsNamed) {
-  const Result r = fragaria("plot curves --group A=" + kData + "/known --metric sucess_rate --out " +
-                            (scratch() / "x.png").string());
+  const Result r = fragaria("plot curves --group A=" + kData +
+                            "/known --metric sucess_rate --out " + (scratch() / "x.png").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("sucess_rate"), std::string::npos) << r.output;
 }

@@ -9,7 +9,8 @@ namespace {
 TEST(FigureConfusionTest, CountsByHand) {
   // target 0.01 -> [0][0]; target 0.06 -> [0][1]; non-target 0.02 -> [1][0];
   // non-target exactly 0.05 -> [1][1] (below means strictly below); target 0.049 -> [0][0].
-  const ConfusionCounts c = count_confusion({true, true, false, false, true}, {0.01, 0.06, 0.02, 0.05, 0.049});
+  const ConfusionCounts c =
+      count_confusion({true, true, false, false, true}, {0.01, 0.06, 0.02, 0.05, 0.049});
   EXPECT_EQ(c.cells[0][0], 2);
   EXPECT_EQ(c.cells[0][1], 1);
   EXPECT_EQ(c.cells[1][0], 1);
@@ -35,7 +36,8 @@ TEST(FigureConfusionTest, CellsShadedByShare) {
     for (int column = 0; column < 2; ++column) {
       const auto [x, y, w, h] = layout.cell_rect[row][column];
       // Near the cell's top-left corner, away from the text.
-      EXPECT_EQ(image.at(x + 6, y + 6), confusion_shade(counts.percent(row, column) / 100.0)) << row << column;
+      EXPECT_EQ(image.at(x + 6, y + 6), confusion_shade(counts.percent(row, column) / 100.0))
+          << row << column;
     }
   // The biggest share is the darkest.
   EXPECT_LT(confusion_shade(0.764)[0], confusion_shade(0.227)[0]);

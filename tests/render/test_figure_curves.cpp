@@ -10,7 +10,8 @@ namespace fragaria::render {
 namespace {
 
 bool near_colour(Rgb a, Rgb b, int tolerance) {
-  return std::abs(a[0] - b[0]) <= tolerance && std::abs(a[1] - b[1]) <= tolerance && std::abs(a[2] - b[2]) <= tolerance;
+  return std::abs(a[0] - b[0]) <= tolerance && std::abs(a[1] - b[1]) <= tolerance &&
+         std::abs(a[2] - b[2]) <= tolerance;
 }
 
 TEST(FigureCurvesTest, MeanAndStandardErrorByHand) {
@@ -51,12 +52,14 @@ TEST(FigureCurvesTest, LinesAtTheirPixelsInTheirColours) {
   // The flat line crosses x = 2.5 at y = 0.5 (away from the rising one).
   const Eigen::Vector2d p = frame.pixel(2.5, 0.5);
   bool found = false;
-  for (int dy = -1; dy <= 1; ++dy) found |= near_colour(image.at(int(p.x()), int(p.y()) + dy), series_colour(0), 40);
+  for (int dy = -1; dy <= 1; ++dy)
+    found |= near_colour(image.at(int(p.x()), int(p.y()) + dy), series_colour(0), 40);
   EXPECT_TRUE(found) << p.transpose();
   // The rising line at x = 7.5 is at y = 0.75.
   const Eigen::Vector2d q = frame.pixel(7.5, 0.75);
   found = false;
-  for (int dy = -1; dy <= 1; ++dy) found |= near_colour(image.at(int(q.x()), int(q.y()) + dy), series_colour(1), 40);
+  for (int dy = -1; dy <= 1; ++dy)
+    found |= near_colour(image.at(int(q.x()), int(q.y()) + dy), series_colour(1), 40);
   EXPECT_TRUE(found) << q.transpose();
   // Its band (mean +- 0.1) is a pale tint of its colour: 0.06 above the line is inside the band.
   const Rgb band = image.at(int(q.x()), int(frame.pixel(7.5, 0.81).y()));
@@ -83,7 +86,8 @@ TEST(FigureCurvesTest, LegendHasASwatchPerSeries) {
   for (std::size_t k = 0; k < 2; ++k) {
     int count = 0;
     for (int y = lower_half; y < frame.bottom_px; ++y)
-      for (int x = frame.left_px; x < frame.right_px; ++x) count += near_colour(image.at(x, y), series_colour(k), 20);
+      for (int x = frame.left_px; x < frame.right_px; ++x)
+        count += near_colour(image.at(x, y), series_colour(k), 20);
     EXPECT_GT(count, 30) << k;
   }
 }

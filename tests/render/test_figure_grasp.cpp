@@ -8,15 +8,19 @@ namespace fragaria::render {
 namespace {
 
 bool near_colour(Rgb a, Rgb b, int tolerance) {
-  return std::abs(a[0] - b[0]) <= tolerance && std::abs(a[1] - b[1]) <= tolerance && std::abs(a[2] - b[2]) <= tolerance;
+  return std::abs(a[0] - b[0]) <= tolerance && std::abs(a[1] - b[1]) <= tolerance &&
+         std::abs(a[2] - b[2]) <= tolerance;
 }
 
 // Mean position of the pixels near `colour` within `radius` of `around`.
-std::optional<Eigen::Vector2d> centroid(const Image& image, Rgb colour, Eigen::Vector2d around, int radius, int tolerance) {
+std::optional<Eigen::Vector2d> centroid(const Image& image, Rgb colour, Eigen::Vector2d around,
+                                        int radius, int tolerance) {
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   int n = 0;
-  for (int y = std::max(0, int(around.y()) - radius); y < std::min(image.height, int(around.y()) + radius); ++y)
-    for (int x = std::max(0, int(around.x()) - radius); x < std::min(image.width, int(around.x()) + radius); ++x)
+  for (int y = std::max(0, int(around.y()) - radius);
+       y < std::min(image.height, int(around.y()) + radius); ++y)
+    for (int x = std::max(0, int(around.x()) - radius);
+         x < std::min(image.width, int(around.x()) + radius); ++x)
       if (near_colour(image.at(x, y), colour, tolerance)) {
         sum += Eigen::Vector2d(x + 0.5, y + 0.5);
         ++n;
@@ -29,7 +33,8 @@ GraspFigureOptions small_options() {
   GraspFigureOptions options;
   options.panel_width_px = 400;
   options.panel_height_px = 380;
-  options.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(0.4, -0.3, 0.1), Eigen::Vector3d(0.8, 0.5, 0.5));
+  options.bounds =
+      Eigen::AlignedBox3d(Eigen::Vector3d(0.4, -0.3, 0.1), Eigen::Vector3d(0.8, 0.5, 0.5));
   options.point_size_px = 8.0f;
   options.projection_point_size_px = 6.0f;
   return options;
@@ -63,7 +68,8 @@ TEST(FigureGraspTest, PointsLandWhereTheViewProjectsThem) {
   ASSERT_TRUE(orange) << "no orange pixels near " << orange_at.transpose();
   EXPECT_LT((*orange - orange_at).norm(), 1.5);
   // And nothing red where there is no point.
-  EXPECT_FALSE(centroid(image, kCorrectColour, view.pixel(Eigen::Vector3d(0.75, -0.25, 0.15)), 6, 40));
+  EXPECT_FALSE(
+      centroid(image, kCorrectColour, view.pixel(Eigen::Vector3d(0.75, -0.25, 0.15)), 6, 40));
 }
 
 TEST(FigureGraspTest, ProjectionWallsFaceAwayFromTheViewer) {
@@ -95,8 +101,8 @@ TEST(FigureGraspTest, PanelsLayOutInRowsAndKeepTheirSize) {
 TEST(FigureGraspTest, LegendShowsEveryColour) {
   const Image image = plot_grasp_scatter({GraspPanel{}}, small_options());
   // The legend strip is below the panel; every marker colour appears there.
-  for (const Rgb colour : {kCorrectColour, kIncorrectColour, kProjectionXyColour, kProjectionXzColour,
-                           kProjectionYzColour, kTargetRegionColour}) {
+  for (const Rgb colour : {kCorrectColour, kIncorrectColour, kProjectionXyColour,
+                           kProjectionXzColour, kProjectionYzColour, kTargetRegionColour}) {
     int count = 0;
     for (int y = 380; y < image.height; ++y)
       for (int x = 0; x < image.width; ++x) count += near_colour(image.at(x, y), colour, 10);
@@ -106,15 +112,19 @@ TEST(FigureGraspTest, LegendShowsEveryColour) {
 
 TEST(FigureGraspTest, TargetRegionIsMarked) {
   GraspPanel panel;
-  panel.target_region = Eigen::AlignedBox3d(Eigen::Vector3d(0.55, -0.1, 0.25), Eigen::Vector3d(0.65, 0.3, 0.35));
+  panel.target_region =
+      Eigen::AlignedBox3d(Eigen::Vector3d(0.55, -0.1, 0.25), Eigen::Vector3d(0.65, 0.3, 0.35));
   std::vector<GraspPanelView> views;
   const Image image = plot_grasp_scatter({panel}, small_options(), &views);
   // A corner of the box is drawn in the target colour.
-  const auto corner = centroid(image, kTargetRegionColour, views[0].pixel(panel.target_region->max()), 4, 60);
+  const auto corner =
+      centroid(image, kTargetRegionColour, views[0].pixel(panel.target_region->max()), 4, 60);
   EXPECT_TRUE(corner);
 }
 
-TEST(FigureGraspTest, RejectsNoPanels) { EXPECT_THROW(plot_grasp_scatter({}), std::invalid_argument); }
+TEST(FigureGraspTest, RejectsNoPanels) {
+  EXPECT_THROW(plot_grasp_scatter({}), std::invalid_argument);
+}
 
 }  // namespace
 }  // namespace fragaria::render

@@ -11,7 +11,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("fragaria_render_image_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("fragaria_render_image_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return dir / name;
 }
@@ -47,7 +48,8 @@ TEST(ImageTest, ReadingAMissingFileNamesIt) {
 TEST(ImageTest, ParsesSizes) {
   EXPECT_EQ(parse_image_size("1280x720"), (std::pair<int, int>{1280, 720}));
   EXPECT_EQ(parse_image_size("64X48"), (std::pair<int, int>{64, 48}));
-  for (const char* bad : {"1280", "x720", "1280x", "12a0x720", "1280x720x3", "8x8", "99999x10", "-5x100"})
+  for (const char* bad :
+       {"1280", "x720", "1280x", "12a0x720", "1280x720x3", "8x8", "99999x10", "-5x100"})
     EXPECT_THROW(parse_image_size(bad), std::invalid_argument) << bad;
 }
 

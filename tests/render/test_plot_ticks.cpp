@@ -11,7 +11,9 @@ void expect_ticks(const std::vector<double>& actual, const std::vector<double>& 
   for (std::size_t i = 0; i < actual.size(); ++i) EXPECT_NEAR(actual[i], expected[i], 1e-12) << i;
 }
 
-TEST(PlotTicksTest, UnitRangeInFifths) { expect_ticks(nice_ticks(0.0, 1.0, 5), {0.0, 0.2, 0.4, 0.6, 0.8, 1.0}); }
+TEST(PlotTicksTest, UnitRangeInFifths) {
+  expect_ticks(nice_ticks(0.0, 1.0, 5), {0.0, 0.2, 0.4, 0.6, 0.8, 1.0});
+}
 
 TEST(PlotTicksTest, StepsOfTwoAndAHalf) {
   // span 1 / 4 = 0.25 exactly: ticks every 0.25.

@@ -3,9 +3,9 @@
 // writes a frame of the requested size.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <cstdlib>
 #include <filesystem>
-#include <sys/wait.h>
 
 #include "render/image.h"
 #include "render/scene_renderer.h"
@@ -36,12 +36,14 @@ TEST(RenderWorldTest, RipeFruitIsRedWhereItProjects) {
   int checked = 0;
   for (int i = 0; i < world.fruit_count(); ++i) {
     if (!spec.fruits[i].ripe) continue;
-    const auto p = render::project_to_pixel(camera, 640, 360, world.fruit_position(i).cast<float>());
+    const auto p =
+        render::project_to_pixel(camera, 640, 360, world.fruit_position(i).cast<float>());
     ASSERT_TRUE(p);
     const render::Rgb c = image.at(static_cast<int>(p->x()), static_cast<int>(p->y()));
     // Red, possibly in shadow: red well above green and blue.
     EXPECT_TRUE(c[0] > 60 && c[0] > 2 * c[1] && c[0] > 2 * c[2])
-        << "fruit " << i << " at " << p->transpose() << ": " << int(c[0]) << "," << int(c[1]) << "," << int(c[2]);
+        << "fruit " << i << " at " << p->transpose() << ": " << int(c[0]) << "," << int(c[1]) << ","
+        << int(c[2]);
     ++checked;
   }
   EXPECT_EQ(checked, 4);
@@ -49,9 +51,11 @@ TEST(RenderWorldTest, RipeFruitIsRedWhereItProjects) {
 
 TEST(RenderWorldTest, CommandWritesTheFrame) {
   if (std::string(FRAGARIA_BINARY).empty()) GTEST_SKIP() << "the fragaria executable is not built";
-  const fs::path out = fs::temp_directory_path() / ("fragaria_render_world_" + std::to_string(::getpid()) + ".png");
+  const fs::path out =
+      fs::temp_directory_path() / ("fragaria_render_world_" + std::to_string(::getpid()) + ".png");
   const std::string command = std::string("'") + FRAGARIA_BINARY + "' render --scene '" + kFour +
-                              "' --seed 5 --camera side --size 320x200 --out '" + out.string() + "' > /dev/null 2>&1";
+                              "' --seed 5 --camera side --size 320x200 --out '" + out.string() +
+                              "' > /dev/null 2>&1";
   const int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   ASSERT_EQ(WEXITSTATUS(status), 0);
@@ -60,9 +64,10 @@ TEST(RenderWorldTest, CommandWritesTheFrame) {
   EXPECT_EQ(image.height, 200);
   fs::remove(out);
   // A scene file that does not exist is bad input.
-  const int missing = std::system((std::string("'") + FRAGARIA_BINARY +
-                                   "' render --scene /nonexistent.toml --out /tmp/x.png > /dev/null 2>&1")
-                                      .c_str());
+  const int missing =
+      std::system((std::string("'") + FRAGARIA_BINARY +
+                   "' render --scene /nonexistent.toml --out /tmp/x.png > /dev/null 2>&1")
+                      .c_str());
   EXPECT_EQ(WEXITSTATUS(missing), 2);
 }
 

@@ -30,8 +30,12 @@ Eigen::Vector2i pixel_of(const Camera& camera, int w, int h, const Eigen::Vector
   return px->cast<int>();
 }
 
-bool is_red(Rgb c) { return c[0] > 120 && c[1] < 70 && c[2] < 70; }
-int brightness(Rgb c) { return c[0] + c[1] + c[2]; }
+bool is_red(Rgb c) {
+  return c[0] > 120 && c[1] < 70 && c[2] < 70;
+}
+int brightness(Rgb c) {
+  return c[0] + c[1] + c[2];
+}
 
 TEST(SceneRendererTest, ContextIsCoreProfileLlvmpipe) {
   GlContext& context = GlContext::for_this_thread();
@@ -52,7 +56,8 @@ TEST(SceneRendererTest, RedFruitAtItsProjectedPixelBackgroundElsewhere) {
   ASSERT_EQ(image.height, 240);
   const Eigen::Vector2i centre = pixel_of(camera, 320, 240, fruit);
   EXPECT_TRUE(is_red(image.at(centre.x(), centre.y())))
-      << int(image.at(centre.x(), centre.y())[0]) << "," << int(image.at(centre.x(), centre.y())[1]);
+      << int(image.at(centre.x(), centre.y())[0]) << ","
+      << int(image.at(centre.x(), centre.y())[1]);
   // The sphere's radius in pixels (about 0.03 m at ~1.9 m with a 40 degree field).
   const Eigen::Vector2i edge = pixel_of(camera, 320, 240, fruit + Eigen::Vector3f(0, 0, 0.03f));
   const int radius_px = centre.y() - edge.y();
@@ -65,8 +70,10 @@ TEST(SceneRendererTest, RedFruitAtItsProjectedPixelBackgroundElsewhere) {
       if (d2 < (radius_px - 1) * (radius_px - 1)) {
         red += is_red(c);
       } else if (d2 > (radius_px + 2) * (radius_px + 2)) {
-        if (c == options.background) ++background;
-        else ++other;
+        if (c == options.background)
+          ++background;
+        else
+          ++other;
       }
     }
   EXPECT_GT(red, 0);
@@ -83,9 +90,12 @@ TEST(SceneRendererTest, MovingTheFruitMovesItsPixels) {
   const Camera camera = camera_preset(CameraPreset::Front);
   const MeshPtr mesh = make_sphere();
   const Eigen::Vector3f left(0.6f, -0.2f, 0.3f), right(0.6f, 0.4f, 0.3f);
-  const Image a = renderer.render({sphere_at(mesh, left, 0.03f, sim::Material::UnripeFruit)}, camera);
-  const Image b = renderer.render({sphere_at(mesh, right, 0.03f, sim::Material::UnripeFruit)}, camera);
-  const Eigen::Vector2i pl = pixel_of(camera, 200, 150, left), pr = pixel_of(camera, 200, 150, right);
+  const Image a =
+      renderer.render({sphere_at(mesh, left, 0.03f, sim::Material::UnripeFruit)}, camera);
+  const Image b =
+      renderer.render({sphere_at(mesh, right, 0.03f, sim::Material::UnripeFruit)}, camera);
+  const Eigen::Vector2i pl = pixel_of(camera, 200, 150, left),
+                        pr = pixel_of(camera, 200, 150, right);
   const auto green = [](Rgb c) { return c[1] > c[0] + 30 && c[1] > c[2] + 30; };
   EXPECT_TRUE(green(a.at(pl.x(), pl.y())));
   EXPECT_EQ(a.at(pr.x(), pr.y()), options.background);
@@ -117,12 +127,14 @@ TEST(SceneRendererTest, ShadowDarkensTheFloorUnderABox) {
   {
     SceneRenderer renderer(options);
     const Image image = renderer.render({floor, block}, camera);
-    EXPECT_LT(brightness(image.at(shadowed.x(), shadowed.y())), 0.75 * brightness(image.at(lit.x(), lit.y())));
+    EXPECT_LT(brightness(image.at(shadowed.x(), shadowed.y())),
+              0.75 * brightness(image.at(lit.x(), lit.y())));
   }
   options.shadows = false;
   SceneRenderer renderer(options);
   const Image image = renderer.render({floor, block}, camera);
-  EXPECT_NEAR(brightness(image.at(shadowed.x(), shadowed.y())), brightness(image.at(lit.x(), lit.y())), 12);
+  EXPECT_NEAR(brightness(image.at(shadowed.x(), shadowed.y())),
+              brightness(image.at(lit.x(), lit.y())), 12);
 }
 
 TEST(SceneRendererTest, EveryPresetSeesTheRidge) {
@@ -133,14 +145,16 @@ TEST(SceneRendererTest, EveryPresetSeesTheRidge) {
   const auto scene = demo_picking_scene();
   // Points on the demo ridge's faces (box x = 0.66..0.82, z = 0..0.2, rounded
   // top to 0.28): brown (red > green > blue).
-  for (const auto preset : {CameraPreset::Front, CameraPreset::Side, CameraPreset::Top, CameraPreset::ThreeQuarter}) {
+  for (const auto preset :
+       {CameraPreset::Front, CameraPreset::Side, CameraPreset::Top, CameraPreset::ThreeQuarter}) {
     const Camera camera = camera_preset(preset);
     const Image image = renderer.render(scene, camera);
     // The front view looks from +x: it sees the ridge's far face (x = 0.82).
-    const Eigen::Vector3f probe = preset == CameraPreset::Top     ? Eigen::Vector3f(0.74f, 0.45f, 0.28f)
-                                  : preset == CameraPreset::Side  ? Eigen::Vector3f(0.74f, -0.35f, 0.1f)
-                                  : preset == CameraPreset::Front ? Eigen::Vector3f(0.82f, 0.3f, 0.12f)
-                                                                  : Eigen::Vector3f(0.66f, 0.4f, 0.1f);
+    const Eigen::Vector3f probe =
+        preset == CameraPreset::Top     ? Eigen::Vector3f(0.74f, 0.45f, 0.28f)
+        : preset == CameraPreset::Side  ? Eigen::Vector3f(0.74f, -0.35f, 0.1f)
+        : preset == CameraPreset::Front ? Eigen::Vector3f(0.82f, 0.3f, 0.12f)
+                                        : Eigen::Vector3f(0.66f, 0.4f, 0.1f);
     const Eigen::Vector2i p = pixel_of(camera, 320, 180, probe);
     ASSERT_GE(p.x(), 0);
     ASSERT_LT(p.x(), 320);
@@ -162,7 +176,8 @@ TEST(SceneRendererTest, MeshesAreUploadedOncePerObject) {
     const MeshPtr shared = make_sphere();
     std::vector<sim::VisualInstance> scene;
     for (int i = 0; i < 5; ++i)
-      scene.push_back(sphere_at(shared, {0.6f, -0.2f + 0.1f * i, 0.3f}, 0.02f, sim::Material::RipeFruit));
+      scene.push_back(
+          sphere_at(shared, {0.6f, -0.2f + 0.1f * i, 0.3f}, 0.02f, sim::Material::RipeFruit));
     renderer.render(scene, camera);
     EXPECT_EQ(renderer.cached_mesh_count(), 1u);
     scene.push_back(sphere_at(make_box(), {0.6f, 0, 0.3f}, 0.02f, sim::Material::Leaf));

@@ -12,7 +12,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch() {
-  const fs::path dir = fs::temp_directory_path() / ("fragaria_render_video_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("fragaria_render_video_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return dir;
 }
