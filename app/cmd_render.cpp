@@ -86,6 +86,9 @@ int run_render(const RenderArgs& args) {
   }
 
   const bool sequence = args.orbit_frames > 0 || args.out.ends_with('/');
+  if (!sequence && !args.out.ends_with(".png"))
+    throw std::invalid_argument("--out '" + args.out +
+                                "': one frame is written as .png; give --orbit N for a video or a DIR/ of frames");
   if (!sequence) {
     render::write_png(renderer.render(scene, camera), args.out);
     std::printf("wrote %s (%dx%d)\n", args.out.c_str(), width, height);

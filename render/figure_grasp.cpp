@@ -301,7 +301,6 @@ void draw_panel_gl(const GraspPanel& panel, const GraspPanelView& view,
       if (point.correct == correct)
         points.push_back(
             vertex(view.normalised(point.position_m), correct ? kCorrectColour : kIncorrectColour));
-  // Slightly towards the viewer so the points win against the target box lines.
   batch.draw(GL_POINTS, points);
   glDisable(GL_PROGRAM_POINT_SIZE);
 }
