@@ -17,4 +17,7 @@ using Runner = std::function<int()>;
 // fragaria scene check FILE (app/cmd_scene.cpp)
 void add_scene_command(CLI::App& cli, Runner& run);
 
+// fragaria tui, and fragaria scene edit FILE (app/cmd_tui.cpp; after add_scene_command)
+void add_tui_command(CLI::App& cli, Runner& run);
+
 }  // namespace fragaria::app

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
 
   fragaria::app::Runner run;
   fragaria::app::add_scene_command(cli, run);
+  fragaria::app::add_tui_command(cli, run);
 
   try {
     cli.parse(argc, argv);

@@ -1,0 +1,132 @@
+#include "app/tui/charts.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "app/tui/params_panel.h"
+
+namespace fragaria::app::tui {
+namespace {
+
+// U+2581..U+2588: one to eight eighths of a cell.
+const char* const kEighths[9] = {" ",   "\u2581", "\u2582", "\u2583", "\u2584",
+                                 "\u2585", "\u2586", "\u2587", "\u2588"};
+
+void value_range(const std::vector<double>& values, const ChartOptions& options, double& lo,
+                 double& hi) {
+  lo = options.y_min;
+  hi = options.y_max;
+  if (lo == hi) {
+    lo = 0.0;
+    hi = 0.0;
+    for (double v : values) {
+      if (!std::isfinite(v)) continue;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  if (hi <= lo) hi = lo + 1.0;
+}
+
+}  // namespace
+
+int utf8_length(const std::string& text) {
+  int n = 0;
+  for (unsigned char c : text) n += (c & 0xC0) != 0x80;
+  return n;
+}
+
+std::vector<double> bucket_series(const std::vector<double>& values, int width) {
+  const auto count = static_cast<std::int64_t>(values.size());
+  if (width <= 0) return {};
+  if (count <= width) return values;
+  std::vector<double> sums(width, 0.0);
+  std::vector<int> counts(width, 0);
+  for (std::int64_t i = 0; i < count; ++i) {
+    const int c = bucket_column(i, count, width);
+    sums[c] += values[i];
+    ++counts[c];
+  }
+  for (int c = 0; c < width; ++c) sums[c] = counts[c] ? sums[c] / counts[c] : 0.0;
+  return sums;
+}
+
+int bucket_column(std::int64_t index, std::int64_t count, int width) {
+  if (count <= width) return static_cast<int>(index);
+  return static_cast<int>(std::min<std::int64_t>(width - 1, index * width / count));
+}
+
+std::vector<std::string> column_chart(const std::vector<double>& values,
+                                      const std::vector<int>& mark_columns,
+                                      const ChartOptions& options) {
+  const int width = std::max(1, options.width);
+  const int height = std::max(1, options.height);
+  const auto columns = bucket_series(values, width);
+  double lo = 0, hi = 0;
+  value_range(columns, options, lo, hi);
+  std::vector<bool> marked(width, false);
+  for (int c : mark_columns) {
+    if (c >= 0 && c < width) marked[c] = true;
+  }
+  // Height of each column in eighths of a cell.
+  std::vector<int> eighths(width, -1);  // -1: no data
+  for (int c = 0; c < static_cast<int>(columns.size()); ++c) {
+    const double v = std::isfinite(columns[c]) ? columns[c] : lo;
+    const double fraction = std::clamp((v - lo) / (hi - lo), 0.0, 1.0);
+    eighths[c] = static_cast<int>(std::lround(fraction * height * 8));
+  }
+  std::vector<std::string> lines;
+  for (int row = height - 1; row >= 0; --row) {  // top row first
+    std::string line;
+    for (int c = 0; c < width; ++c) {
+      const int in_cell = eighths[c] < 0 ? 0 : std::clamp(eighths[c] - row * 8, 0, 8);
+      if (in_cell == 0) {
+        line += marked[c] ? (options.unicode ? "\u2506" : "|") : " ";
+      } else if (options.unicode) {
+        line += kEighths[in_cell];
+      } else {
+        line += in_cell >= 4 ? "#" : (row == 0 ? "_" : " ");
+      }
+    }
+    lines.push_back(line);
+  }
+  std::string axis;
+  for (int c = 0; c < width; ++c) {
+    axis += marked[c] ? (options.unicode ? "\u25b2" : "^") : (options.unicode ? "\u2500" : "-");
+  }
+  lines.push_back(axis);
+  return lines;
+}
+
+std::vector<std::string> schedule_plot(double lambda0, double horizon_steps,
+                                       double total_steps, double current_step,
+                                       const ChartOptions& options) {
+  const int width = std::max(2, options.width);
+  const int height = std::max(1, options.height);
+  const double span = total_steps > 0 ? total_steps : std::max(1.0, horizon_steps);
+  std::vector<int> row_of(width);
+  for (int c = 0; c < width; ++c) {
+    const double t = span * c / (width - 1);
+    const double fraction = lambda0 > 0 ? dl2_lambda(lambda0, horizon_steps, t) / lambda0 : 0.0;
+    row_of[c] = static_cast<int>(std::lround(fraction * (height - 1)));
+  }
+  const int now = std::clamp(static_cast<int>(std::lround(current_step / span * (width - 1))), 0,
+                             width - 1);
+  std::vector<std::string> lines;
+  for (int row = height - 1; row >= 0; --row) {
+    std::string line;
+    for (int c = 0; c < width; ++c) {
+      if (row_of[c] == row) {
+        line += options.unicode ? "\u2022" : "*";
+      } else if (c == now) {
+        line += options.unicode ? "\u2502" : "|";
+      } else {
+        line += " ";
+      }
+    }
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+}  // namespace fragaria::app::tui

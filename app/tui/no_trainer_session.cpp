@@ -1,0 +1,17 @@
+// The session factory of a build without the trainer (the picking world or the learners
+// are not linked in yet): the TUI still runs its scene editor.
+#include <stdexcept>
+
+#include "app/tui/session.h"
+
+namespace fragaria::app::tui {
+
+bool training_available() { return false; }
+
+std::unique_ptr<TrainingSession> start_session(const SessionRequest&) {
+  throw std::runtime_error(
+      "this fragaria was built without the trainer (the picking environment and the learners "
+      "are not linked in), so the TUI cannot train; the scene editor works");
+}
+
+}  // namespace fragaria::app::tui

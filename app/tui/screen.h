@@ -1,0 +1,29 @@
+// The ncurses front end of the TUI: draws a TuiModel and a trainer snapshot ten times a
+// second, turns keys into tui_key() calls and carries out the commands (the training
+// session, `fragaria render` / `fragaria plot grasp` subprocesses). ncurses is included
+// only in screen.cpp.
+#pragma once
+
+#include <string>
+
+#include "app/tui/session.h"
+
+namespace fragaria::app::tui {
+
+struct ScreenOptions {
+  SessionRequest request;      // the run to start (or resume)
+  bool start_training = true;  // false: `fragaria scene edit` (no run until asked)
+  std::string scene_file;      // the scene for the editor tab ("" = none)
+  bool open_editor = false;    // start on the editor tab
+  bool ascii = false;          // no Unicode charts
+};
+
+// Runs until the user quits. Returns the process exit code. Throws std::invalid_argument
+// for a bad scene or configuration before the terminal is taken over.
+int run_screen(const ScreenOptions& options);
+
+// The smallest terminal the TUI draws in.
+inline constexpr int kMinColumns = 80;
+inline constexpr int kMinRows = 24;
+
+}  // namespace fragaria::app::tui

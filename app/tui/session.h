@@ -1,0 +1,51 @@
+// What the TUI needs from a training run, behind an interface so that the front end
+// does not depend on how the run is driven: the real one runs rl::Trainer on its own
+// thread (app/tui/trainer_session.cpp); tests use a fake. Every call returns at once:
+// the TUI never waits on training.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "rl/experiment/trainer.h"
+
+namespace fragaria::app::tui {
+
+class TrainingSession {
+ public:
+  virtual ~TrainingSession() = default;
+  // A copy of the trainer's latest published state.
+  virtual rl::TrainerSnapshot snapshot() const = 0;
+  // Live changes (key, value), applied by the trainer at its next step.
+  virtual void apply(const std::vector<std::pair<std::string, std::string>>& changes) = 0;
+  virtual void set_paused(bool paused) = 0;
+  virtual void single_step() = 0;
+  virtual void checkpoint_now() = 0;
+  // Ends the run and joins its thread (the trainer checkpoints when it stops).
+  virtual void stop() = 0;
+  virtual std::filesystem::path run_dir() const = 0;
+  virtual std::string scene_file() const = 0;
+  // The run's values of the parameter panel's keys ("reward.delta1", ...), and the
+  // layer width (agent.hidden_units) that K must divide.
+  virtual std::vector<std::pair<std::string, std::string>> param_values() const = 0;
+  virtual int hidden_units() const = 0;
+};
+
+// How to start a run from the TUI's command line.
+struct SessionRequest {
+  std::string scene_file;   // --scene, "" = the config's (or scenes/four.toml)
+  std::string config_file;  // --config, "" = defaults
+  std::string run_dir;      // --run: resume it if it holds a run, else create it there
+  std::string algo;         // "" = the config's
+};
+
+// Whether this build can train (the trainer and the picking world are linked in).
+bool training_available();
+// Starts (or resumes) a run on its own thread. Throws std::invalid_argument on bad input,
+// std::runtime_error when the build cannot train.
+std::unique_ptr<TrainingSession> start_session(const SessionRequest& request);
+
+}  // namespace fragaria::app::tui

@@ -1,0 +1,249 @@
+#include "app/tui/tui_model.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "app/tui/keys.h"
+
+namespace fragaria::app::tui {
+namespace {
+
+using Kind = Command::Kind;
+
+void next_tab(TuiModel& m, int direction) {
+  const int count = m.editor ? 3 : 2;
+  int index = static_cast<int>(m.tab);
+  index = ((index + direction) % count + count) % count;
+  m.tab = static_cast<Tab>(index);
+}
+
+std::vector<Command> need_session(TuiModel& m, Command command) {
+  if (!m.has_session) {
+    m.status = "no training run: start one with n (new run) or t in the scene editor";
+    return {};
+  }
+  return {std::move(command)};
+}
+
+std::vector<Command> params_key(TuiModel& m, int key) {
+  ParamPanel& p = m.params;
+  const int n = static_cast<int>(p.fields.size());
+  if (p.editing) {
+    if (key == key::kEnter) {
+      p.editing = false;
+    } else if (key == key::kEscape) {
+      p.editing = false;
+      p.fields[p.focused].text = p.fields[p.focused].applied;
+      p.fields[p.focused].error.clear();
+    } else {
+      panel_type(p, key);
+    }
+    return {};
+  }
+  const bool has_choices = !p.fields[p.focused].choices.empty();
+  switch (key) {
+    case key::kUp: case 'k': p.focused = std::max(0, p.focused - 1); return {};
+    case key::kDown: case 'j': p.focused = std::min(n - 1, p.focused + 1); return {};
+    case key::kLeft: case 'h': if (has_choices) panel_cycle_choice(p, -1); return {};
+    case key::kRight: case 'l': if (has_choices) panel_cycle_choice(p, 1); return {};
+    case key::kEnter:
+      if (has_choices) {
+        m.status = "K takes only divisors of the layer width: use left/right";
+      } else {
+        p.editing = true;
+      }
+      return {};
+    case 'a': {
+      std::string error;
+      auto changes = panel_pending_changes(p, &error);
+      if (!error.empty()) {
+        m.status = "not applied: " + error;
+        return {};
+      }
+      if (changes.empty()) {
+        m.status = "nothing to apply";
+        return {};
+      }
+      if (!m.has_session) {
+        m.status = "no training run to apply to";
+        return {};
+      }
+      Command apply(Kind::ApplyParams);
+      apply.changes = std::move(changes);
+      return {apply};
+    }
+    case 'u':
+      panel_revert(p);
+      m.status = "reverted to the applied values";
+      return {};
+    default:
+      // Typing a number starts editing the focused field afresh.
+      if (!has_choices && ((key >= '0' && key <= '9') || key == '.' || key == '-')) {
+        p.editing = true;
+        p.fields[p.focused].text.clear();
+        panel_type(p, key);
+      }
+      return {};
+  }
+}
+
+}  // namespace
+
+const char* tab_name(Tab tab) {
+  switch (tab) {
+    case Tab::Dashboard: return "Dashboard";
+    case Tab::Params: return "Parameters";
+    case Tab::Scene: return "Scene editor";
+  }
+  return "";
+}
+
+const std::vector<std::string>& help_lines() {
+  static const std::vector<std::string> lines = {
+      "Everywhere (except while typing into a field)",
+      "  q          quit (asks whether to checkpoint the run)",
+      "  ?          this help (Esc, q or ? closes it; up/down scroll)",
+      "  Tab        next panel        Shift-Tab  previous panel",
+      "  e          scene editor      p  pause / resume training",
+      "  s          single step (while paused)   c  checkpoint now",
+      "  r          render a frame of the run's scene to a PNG",
+      "  g          render the grasp plot of the run to a PNG",
+      "  n          new run with another algorithm (same scene)",
+      "",
+      "Dashboard",
+      "  up/down, k/j   scroll the event log    Home  back to the newest events",
+      "",
+      "Parameters",
+      "  up/down, k/j   choose a field          Enter  edit it / finish editing",
+      "  0-9 . -        start typing a new value  Esc  cancel the edit",
+      "  left/right, h/l  K: previous / next divisor of the layer width",
+      "  a          apply the changed fields to the running trainer (next step)",
+      "  u          revert to the last applied values",
+      "",
+      "Scene editor",
+      "  [ ]        select previous / next fruit or leaf",
+      "  arrows, hjkl  move in the top view (up/down: x, left/right: y)",
+      "  PgUp/PgDn, + -  move up / down (z)",
+      "  f          fine (1 mm, 1 deg) / coarse (1 cm, 15 deg) steps",
+      "  < >        rotate about the vertical",
+      "  a  u  L    add a ripe fruit / an unripe fruit / a leaf",
+      "  x, Delete  delete the selected item       z  undo",
+      "  m          randomisation ranges (up/down, Enter edits or toggles, Esc back)",
+      "  w          save (TOML)    v  preview PNG    t  train on this scene",
+  };
+  return lines;
+}
+
+bool typing(const TuiModel& m) {
+  if (m.overlay != Overlay::None) return false;
+  if (m.tab == Tab::Params) return m.params.editing;
+  if (m.tab == Tab::Scene && m.editor) return m.editor->ranges_mode && m.editor->range_editing;
+  return false;
+}
+
+std::vector<Command> tui_key(TuiModel& m, int key) {
+  switch (m.overlay) {
+    case Overlay::Help:
+      if (key == key::kDown || key == 'j') {
+        m.help_scroll = std::min(m.help_scroll + 1, static_cast<int>(help_lines().size()) - 1);
+      } else if (key == key::kUp || key == 'k') {
+        m.help_scroll = std::max(0, m.help_scroll - 1);
+      } else if (key == key::kEscape || key == 'q' || key == '?') {
+        m.overlay = Overlay::None;
+      }
+      return {};
+    case Overlay::QuitConfirm:
+      if (key == 'y' || key == 'Y') return {{Kind::Quit, m.has_session}};
+      if (key == 'n' || key == 'N') return {{Kind::Quit, false}};
+      if (key == key::kEscape || key == 'c') m.overlay = Overlay::None;
+      return {};
+    case Overlay::NewRun: {
+      const int n = static_cast<int>(m.algorithms.size());
+      if (key == key::kUp || key == 'k') m.new_run_choice = std::max(0, m.new_run_choice - 1);
+      if (key == key::kDown || key == 'j') m.new_run_choice = std::min(n - 1, m.new_run_choice + 1);
+      if (key == key::kEscape || key == 'q') {
+        m.overlay = Overlay::None;
+        m.new_run_scene.clear();
+      }
+      if (key == key::kEnter) {
+        m.overlay = Overlay::None;
+        Command c{Kind::NewRun, m.has_session, m.algorithms[m.new_run_choice]};
+        c.scene = std::exchange(m.new_run_scene, "");
+        return {c};
+      }
+      return {};
+    }
+    case Overlay::None: break;
+  }
+
+  if (typing(m)) {
+    if (m.tab == Tab::Params) return params_key(m, key);
+    editor_key(*m.editor, key);
+    return {};
+  }
+
+  switch (key) {
+    case 'q': m.overlay = Overlay::QuitConfirm; return {};
+    case '?': m.overlay = Overlay::Help; m.help_scroll = 0; return {};
+    case key::kTab: next_tab(m, 1); return {};
+    case key::kBackTab: next_tab(m, -1); return {};
+    case 'e':
+      if (m.editor) {
+        m.tab = Tab::Scene;
+      } else {
+        m.status = "no scene loaded in the editor";
+      }
+      return {};
+    case 'p': return need_session(m, {Kind::TogglePause});
+    case 's': return need_session(m, {Kind::SingleStep});
+    case 'c': return need_session(m, {Kind::Checkpoint});
+    case 'r': return need_session(m, {Kind::RenderFrame});
+    case 'g': return need_session(m, {Kind::GraspPlot});
+    case 'n':
+      m.overlay = Overlay::NewRun;
+      m.new_run_scene.clear();
+      return {};
+    default: break;
+  }
+
+  switch (m.tab) {
+    case Tab::Dashboard:
+      if (key == key::kUp || key == 'k') ++m.event_scroll;
+      if (key == key::kDown || key == 'j') m.event_scroll = std::max(0, m.event_scroll - 1);
+      if (key == key::kHome) m.event_scroll = 0;
+      return {};
+    case Tab::Params: return params_key(m, key);
+    case Tab::Scene: {
+      if (!m.editor) return {};
+      switch (editor_key(*m.editor, key)) {
+        case EditorAction::None: return {};
+        case EditorAction::Save:
+          editor_save(*m.editor);
+          m.status = m.editor->status;
+          return {{Kind::SaveScene}};
+        case EditorAction::Preview:
+          if (m.editor->dirty && !editor_save(*m.editor)) {
+            m.status = m.editor->status;
+            return {};
+          }
+          return {{Kind::PreviewScene}};
+        case EditorAction::TrainOnScene:
+          if (m.editor->dirty && !editor_save(*m.editor)) {
+            m.status = m.editor->status;
+            return {};
+          }
+          if (!m.editor->problems.empty()) {
+            m.status = "the scene has problems; fix them before training on it";
+            return {};
+          }
+          m.overlay = Overlay::NewRun;  // choose the algorithm, then start
+          m.new_run_scene = m.editor->file;
+          m.status = "train on " + m.editor->file + ": choose the algorithm";
+          return {};
+      }
+    }
+  }
+  return {};
+}
+
+}  // namespace fragaria::app::tui

@@ -1,0 +1,72 @@
+// The whole TUI as a plain model: which tab is shown (dashboard, parameters, scene
+// editor), the overlays (help, the quit question, the new-run chooser), the parameter
+// panel and the scene editor. tui_key() is the one update function: a key in, the new
+// state and the commands for the host (the trainer session, the renderer) out. The
+// ncurses front end only draws this state and carries out the commands.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "app/tui/params_panel.h"
+#include "app/tui/scene_editor.h"
+
+namespace fragaria::app::tui {
+
+enum class Tab { Dashboard, Params, Scene };
+enum class Overlay { None, Help, QuitConfirm, NewRun };
+
+// What the host must do after a key.
+struct Command {
+  enum class Kind {
+    Quit,          // end the TUI; `checkpoint`: checkpoint the run first
+    TogglePause,
+    SingleStep,
+    Checkpoint,
+    RenderFrame,   // `fragaria render` of the run's scene to a PNG
+    GraspPlot,     // `fragaria plot grasp` of the run to a PNG
+    NewRun,        // stop this run (with a checkpoint), start `algo` on the same scene
+    ApplyParams,   // send `changes` to the running trainer
+    SaveScene,     // the editor saved (done in the model); nothing else to do
+    PreviewScene,  // render the editor's scene file to a PNG
+    TrainOnScene,  // start a run on the editor's (saved) scene file
+  };
+  Command(Kind k, bool checkpoint_first = false, std::string algorithm = {})
+      : kind(k), checkpoint(checkpoint_first), algo(std::move(algorithm)) {}
+  Kind kind;
+  bool checkpoint = false;
+  std::string algo;
+  std::string scene;  // NewRun: the scene file to train on ("" = the current run's scene)
+  std::vector<std::pair<std::string, std::string>> changes;
+};
+
+struct TuiModel {
+  Tab tab = Tab::Dashboard;
+  Overlay overlay = Overlay::None;
+  bool has_session = false;  // a training run is attached
+  bool paused = false;       // as last requested
+  ParamPanel params = make_param_panel(256);
+  std::optional<SceneEditor> editor;
+  std::vector<std::string> algorithms{"drfw-tqc", "tqc", "tqc+dl2", "tqc+gfwn", "sac", "ddpg"};
+  int new_run_choice = 0;
+  std::string new_run_scene;  // set by "train on this scene", else "" (the current scene)
+  int event_scroll = 0;      // lines scrolled back in the event log
+  int help_scroll = 0;
+  std::string status;        // the last message of the status line
+};
+
+// The key help: one line per key, grouped by where it works ("" lines separate groups).
+// Every key tui_key handles is in it.
+const std::vector<std::string>& help_lines();
+
+// One key press. Commands come back in the order the host must run them.
+std::vector<Command> tui_key(TuiModel& model, int key);
+
+// True when a text field takes the keys (global letters are typed, not commands).
+bool typing(const TuiModel& model);
+
+const char* tab_name(Tab tab);
+
+}  // namespace fragaria::app::tui
