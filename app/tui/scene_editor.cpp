@@ -182,7 +182,12 @@ CellGrid draw_view(const SceneEditor& e, ViewKind kind, int width, int height) {
         r = std::hypot(p.x() - shoulder.x(), p.z() - shoulder.z()) - sim::kPandaReachM;
       }
       if (s.ridge.enabled && inside_ridge(s.ridge, p)) {
-        put({col, row}, '#', Ink::Ridge);
+        // From above, the top face is '#' and the sloping flanks ':'.
+        const bool top_face =
+            kind == ViewKind::Side ||
+            inside_ridge(s.ridge, Eigen::Vector3d(p.x(), p.y(),
+                                                  s.ridge.center_m.z() + 0.5 * s.ridge.height_m - 1e-6));
+        put({col, row}, top_face ? '#' : ':', Ink::Ridge);
       } else if (std::abs(r) < 0.5 * f.m * (kind == ViewKind::Top ? 1.5 : 2.0)) {
         put({col, row}, '.', Ink::Reach);
       } else if (kind == ViewKind::Side && s.floor.enabled &&

@@ -68,7 +68,7 @@ std::string range_set(sim::RandomisationSpec& r, int index, const std::string& t
 // One key: movement, selection, add/delete, undo, ranges; returns what the host must do.
 EditorAction editor_key(SceneEditor& editor, int key);
 
-// Character views of the layout. Glyphs: '#' ridge, '.' reach of the arm, 'B' arm base,
+// Character views of the layout. Glyphs: '#' ridge (':' its flanks seen from above), '.' reach of the arm, 'B' arm base,
 // 'R' ripe fruit, 'u' unripe fruit, '~' leaf, '+' axis origin. Each cell also carries an
 // ink for colouring.
 enum class Ink : unsigned char { None, Ridge, Reach, Base, Ripe, Unripe, Leaf, Selected, Problem };

@@ -1,0 +1,80 @@
+// Text charts: bucketing of epochs into columns, bar heights in eighths, change marks,
+// the ASCII fallback and the DL2 schedule plot. Expected lines worked out by hand.
+#include <gtest/gtest.h>
+
+#include "app/tui/charts.h"
+
+namespace fragaria::app::tui {
+namespace {
+
+TEST(Charts, BucketsAverageConsecutiveValues) {
+  EXPECT_EQ(bucket_series({1, 2, 3, 4}, 2), (std::vector<double>{1.5, 3.5}));
+  EXPECT_EQ(bucket_series({1, 2, 3}, 5), (std::vector<double>{1, 2, 3}));
+  EXPECT_EQ(bucket_column(3, 4, 2), 1);
+  EXPECT_EQ(bucket_column(1, 4, 2), 0);
+  EXPECT_EQ(bucket_column(2, 3, 5), 2);
+  // 111 epochs in 40 columns: the last epoch lands in the last column.
+  EXPECT_EQ(bucket_column(110, 111, 40), 39);
+}
+
+TEST(Charts, AsciiColumnsWithMarks) {
+  ChartOptions o;
+  o.width = 3;
+  o.height = 2;
+  o.unicode = false;
+  o.y_min = 0;
+  o.y_max = 1;
+  // 0 -> empty; 0.5 -> 8 eighths = the bottom cell full; 1 -> both cells full.
+  const auto lines = column_chart({0.0, 0.5, 1.0}, {1}, o);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], " |#");
+  EXPECT_EQ(lines[1], " ##");
+  EXPECT_EQ(lines[2], "-^-");
+}
+
+TEST(Charts, UnicodeEighths) {
+  ChartOptions o;
+  o.width = 4;
+  o.height = 2;
+  o.y_min = 0;
+  o.y_max = 1;
+  // 0.25 of two cells = 4 eighths (half block), 0.1 = 1.6 -> 2 eighths, 0.75 = 12 eighths.
+  const auto lines = column_chart({0.25, 0.1, 0.75}, {3}, o);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], "  \u2584\u2506");
+  EXPECT_EQ(lines[1], "\u2584\u2582\u2588\u2506");  // no data, marked: the thin line
+  EXPECT_EQ(lines[2], "\u2500\u2500\u2500\u25b2");
+  for (const auto& l : lines) EXPECT_EQ(utf8_length(l), 4);
+}
+
+TEST(Charts, RangeFromDataIncludesZero) {
+  ChartOptions o;
+  o.width = 3;
+  o.height = 1;
+  o.unicode = false;
+  // Negative rewards: the axis runs from -10 to 0 and bars rise from the lowest value,
+  // so 0 is a full cell, -10 empty and -5 half (4 eighths: '#' in ASCII).
+  EXPECT_EQ(column_chart({0.0, -10.0, -5.0}, {}, o)[0], "# #");
+}
+
+TEST(Charts, SchedulePlot) {
+  ChartOptions o;
+  o.width = 5;
+  o.height = 3;
+  o.unicode = false;
+  // lambda0 = 1e-3, T = 100 over t = 0..200: columns at t = 0, 50, 100, 150, 200 have
+  // lambda/lambda0 = 1, 0.5, 0, 0, 0 -> rows 2, 1, 0, 0, 0; "now" (t = 50) is column 1.
+  const auto lines = schedule_plot(1e-3, 100, 200, 50, o);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], "*|   ");
+  EXPECT_EQ(lines[1], " *   ");
+  EXPECT_EQ(lines[2], " |***");
+}
+
+TEST(Charts, Utf8Length) {
+  EXPECT_EQ(utf8_length("\u2588\u25b2a"), 3);
+  EXPECT_EQ(utf8_length(""), 0);
+}
+
+}  // namespace
+}  // namespace fragaria::app::tui

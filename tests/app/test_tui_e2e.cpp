@@ -1,0 +1,225 @@
+// End-to-end: the real `fragaria` executable inside tmux (its own server socket), driven
+// with send-keys and read with capture-pane.
+//  - SceneEditor: `fragaria scene edit` on a copy of scenes/four.toml; a too-small window
+//    gets the size message, a resize brings the editor; select a fruit, move it, save;
+//    `fragaria scene check` accepts the saved file and it loads back to the edited scene.
+//  - Training: `fragaria tui` trains DRFW-TQC on four.toml with short epochs; delta1 and
+//    K are changed in the parameter panel; the changes appear in events.jsonl and on the
+//    screen; the scene editor tab moves a fruit and saves. Skipped (with the reason) when
+//    the binary was built without the trainer.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "sim/scene_file.h"
+
+namespace fs = std::filesystem;
+namespace sim = fragaria::sim;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out;
+};
+
+Result shell(const std::string& command) {
+  Result r;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A tmux server of our own: nothing else on the machine is touched.
+class Tmux {
+ public:
+  Tmux() : socket_("fragaria_e2e_" + std::to_string(::getpid())) {}
+  ~Tmux() { shell(tmux() + " kill-server"); }
+  std::string tmux() const { return "tmux -L " + socket_; }
+  bool start(const std::string& command, int width, int height) {
+    return shell(tmux() + " new-session -d -s e2e -x " + std::to_string(width) + " -y " +
+                 std::to_string(height) + " " + quote(command))
+               .code == 0;
+  }
+  void keys(const std::string& keys) { shell(tmux() + " send-keys -t e2e " + keys); }
+  std::string screen() { return shell(tmux() + " capture-pane -p -t e2e").out; }
+  void resize(int width, int height) {
+    shell(tmux() + " resize-window -t e2e -x " + std::to_string(width) + " -y " +
+          std::to_string(height));
+  }
+  // Polls the screen until it contains `text`.
+  bool wait_for(const std::string& text, double seconds) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end) {
+      if (screen().find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return false;
+  }
+  bool alive() { return shell(tmux() + " has-session -t e2e").code == 0; }
+  bool wait_exit(double seconds) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end) {
+      if (!alive()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return false;
+  }
+
+ private:
+  std::string socket_;
+};
+
+// A scratch copy of scenes/four.toml with the robot file beside it.
+fs::path scratch_scene(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("fragaria_e2e_" + name + "_" +
+                                                    std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "robots");
+  const fs::path source = fs::path(FRAGARIA_SOURCE_DIR) / "scenes";
+  fs::copy_file(source / "four.toml", dir / "four.toml");
+  if (fs::exists(source / "robots" / "panda.urdf")) {
+    fs::copy_file(source / "robots" / "panda.urdf", dir / "robots" / "panda.urdf");
+  } else {
+    // The editor never reads the robot; the scene parser only checks that the file exists.
+    std::ofstream(dir / "robots" / "panda.urdf") << "<robot name=\"panda\"/>\n";
+  }
+  return dir;
+}
+
+std::string skip_reason(const std::string& subcommand) {
+  const std::string binary = FRAGARIA_BINARY;
+  if (binary.empty() || !fs::exists(binary)) return "FRAGARIA_BINARY is not built";
+  if (shell("tmux -V").code != 0) return "tmux is not installed";
+  if (shell(quote(binary) + " " + subcommand + " --help").code != 0) {
+    return "FRAGARIA_BINARY has no `" + subcommand + "` command";
+  }
+  return "";
+}
+
+TEST(TuiEndToEnd, SceneEditorMovesAFruitAndSaves) {
+  if (const auto why = skip_reason("scene edit"); !why.empty()) GTEST_SKIP() << why;
+  const fs::path dir = scratch_scene("editor");
+  const fs::path file = dir / "four.toml";
+  const sim::SceneSpec before = sim::load_scene(file);
+
+  Tmux t;
+  ASSERT_TRUE(t.start(quote(FRAGARIA_BINARY) + " scene edit " + quote(file.string()), 60, 20));
+  ASSERT_TRUE(t.wait_for("needs at least 80x24", 10)) << t.screen();
+  EXPECT_NE(t.screen().find("60x20"), std::string::npos) << t.screen();
+  t.resize(120, 40);
+  ASSERT_TRUE(t.wait_for("Top view", 10)) << t.screen();
+  EXPECT_NE(t.screen().find("Side view"), std::string::npos);
+  EXPECT_NE(t.screen().find("Problems (0)"), std::string::npos) << t.screen();
+
+  t.keys("]");   // fruits[1]
+  t.keys("Up");  // +1 cm in x
+  ASSERT_TRUE(t.wait_for("fruits[1] ripe fruit at (0.610", 10)) << t.screen();
+  EXPECT_TRUE(t.wait_for("[modified]", 5));
+  t.keys("w");
+  ASSERT_TRUE(t.wait_for("saved", 10)) << t.screen();
+  t.keys("?");
+  ASSERT_TRUE(t.wait_for("Keys (Esc closes", 5)) << t.screen();
+  t.keys("Escape");
+  t.keys("q");
+  ASSERT_TRUE(t.wait_for("Quit fragaria?", 5)) << t.screen();
+  t.keys("y");
+  EXPECT_TRUE(t.wait_exit(10));
+
+  const Result check = shell(quote(FRAGARIA_BINARY) + " scene check " + quote(file.string()));
+  EXPECT_EQ(check.code, 0) << check.out;
+  const sim::SceneSpec after = sim::load_scene(file);
+  EXPECT_NEAR(after.fruits[1].position_m.x(), before.fruits[1].position_m.x() + 0.01, 1e-12);
+  sim::SceneSpec expected = before;
+  expected.fruits[1].position_m.x() += 0.01;
+  EXPECT_TRUE(sim::scene_specs_equal(after, expected));
+  fs::remove_all(dir);
+}
+
+TEST(TuiEndToEnd, TrainingLiveChangesAndSceneEditor) {
+  if (const auto why = skip_reason("tui"); !why.empty()) GTEST_SKIP() << why;
+  const Result help = shell(quote(FRAGARIA_BINARY) + " tui --help");
+  if (help.out.find("training: available") == std::string::npos) {
+    GTEST_SKIP() << "FRAGARIA_BINARY was built without the trainer (`fragaria tui --help` says "
+                    "training is not built in): the picking environment and learners are not "
+                    "merged yet";
+  }
+  const fs::path dir = scratch_scene("train");
+  const fs::path run = dir / "run";
+  const fs::path config = dir / "short.toml";
+  std::ofstream(config) << "[train]\nscene = \"" << (dir / "four.toml").string()
+                        << "\"\nalgo = \"drfw-tqc\"\nsteps_per_epoch = 200\nepochs = 50\n";
+
+  Tmux t;
+  ASSERT_TRUE(t.start("cd " + quote(dir.string()) + " && " + quote(FRAGARIA_BINARY) +
+                          " tui --config " + quote(config.string()) + " --run " +
+                          quote(run.string()),
+                      140, 45));
+  ASSERT_TRUE(t.wait_for("drfw-tqc on four.toml", 60)) << t.screen();
+  ASSERT_TRUE(t.wait_for("steps/s", 10));
+  t.keys("Tab");
+  ASSERT_TRUE(t.wait_for("Live parameters", 5)) << t.screen();
+  t.keys("2 5 0 Enter");         // delta1 = 250
+  t.keys("Down Down Down Down");  // K
+  t.keys("Right");                // 4 -> 8
+  t.keys("a");
+  ASSERT_TRUE(t.wait_for("sent 2 change(s)", 5)) << t.screen();
+
+  // The trainer logs both changes once it reaches its next step.
+  bool logged = false;
+  for (int i = 0; i < 300 && !logged; ++i) {
+    const std::string events = read_file(run / "events.jsonl");
+    logged = events.find("\"reward.delta1\"") != std::string::npos &&
+             events.find("\"gfwn.groups\"") != std::string::npos;
+    if (!logged) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(logged) << read_file(run / "events.jsonl");
+  const std::string events = read_file(run / "events.jsonl");
+  EXPECT_NE(events.find("250"), std::string::npos) << events;
+  EXPECT_NE(events.find("\"value\":8"), std::string::npos) << events;
+  t.keys("Tab");  // the dashboard's event log shows them
+  EXPECT_TRUE(t.wait_for("reward.delta1", 10)) << t.screen();
+  EXPECT_TRUE(t.wait_for("gfwn.groups", 10)) << t.screen();
+
+  t.keys("e");
+  ASSERT_TRUE(t.wait_for("Top view", 5)) << t.screen();
+  const sim::SceneSpec before = sim::load_scene(dir / "four.toml");
+  t.keys("] Up w");
+  ASSERT_TRUE(t.wait_for("saved", 10)) << t.screen();
+  t.keys("q");
+  ASSERT_TRUE(t.wait_for("Checkpoint the run", 5)) << t.screen();
+  t.keys("y");
+  EXPECT_TRUE(t.wait_exit(60)) << t.screen();
+  const sim::SceneSpec after = sim::load_scene(dir / "four.toml");
+  EXPECT_NEAR(after.fruits[1].position_m.x(), before.fruits[1].position_m.x() + 0.01, 1e-12);
+  EXPECT_EQ(shell(quote(FRAGARIA_BINARY) + " scene check " + quote((dir / "four.toml").string())).code, 0);
+  EXPECT_TRUE(fs::exists(run / "checkpoint"));
+  fs::remove_all(dir);
+}
+
+}  // namespace

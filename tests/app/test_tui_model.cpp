@@ -1,0 +1,189 @@
+// The TUI model: tabs, overlays, the quit question, typing versus global keys, apply,
+// new runs and "train on this scene"; and that the help lists every key.
+#include <gtest/gtest.h>
+
+#include "app/tui/keys.h"
+#include "app/tui/tui_model.h"
+
+namespace fragaria::app::tui {
+namespace {
+
+using Kind = Command::Kind;
+
+TuiModel with_session() {
+  TuiModel m;
+  m.has_session = true;
+  return m;
+}
+
+std::vector<Command> keys(TuiModel& m, const std::vector<int>& ks) {
+  std::vector<Command> out;
+  for (int k : ks) {
+    for (auto& c : tui_key(m, k)) out.push_back(c);
+  }
+  return out;
+}
+
+TEST(TuiModel, TabCyclesThroughThePanels) {
+  TuiModel m;
+  EXPECT_EQ(m.tab, Tab::Dashboard);
+  tui_key(m, key::kTab);
+  EXPECT_EQ(m.tab, Tab::Params);
+  tui_key(m, key::kTab);
+  EXPECT_EQ(m.tab, Tab::Dashboard);  // no editor: two panels
+  m.editor = make_scene_editor(sim::SceneSpec{}, "x.toml");
+  tui_key(m, key::kBackTab);
+  EXPECT_EQ(m.tab, Tab::Scene);
+  tui_key(m, key::kTab);
+  EXPECT_EQ(m.tab, Tab::Dashboard);
+  tui_key(m, 'e');
+  EXPECT_EQ(m.tab, Tab::Scene);
+}
+
+TEST(TuiModel, QuitAsksWhetherToCheckpoint) {
+  TuiModel m = with_session();
+  EXPECT_TRUE(tui_key(m, 'q').empty());
+  EXPECT_EQ(m.overlay, Overlay::QuitConfirm);
+  EXPECT_TRUE(tui_key(m, key::kEscape).empty());
+  EXPECT_EQ(m.overlay, Overlay::None);
+  tui_key(m, 'q');
+  auto c = tui_key(m, 'y');
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].kind, Kind::Quit);
+  EXPECT_TRUE(c[0].checkpoint);
+  m.overlay = Overlay::None;
+  tui_key(m, 'q');
+  c = tui_key(m, 'n');
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_FALSE(c[0].checkpoint);
+}
+
+TEST(TuiModel, ControlKeysNeedARun) {
+  TuiModel none;
+  EXPECT_TRUE(tui_key(none, 'p').empty());
+  EXPECT_NE(none.status.find("no training run"), std::string::npos);
+  TuiModel m = with_session();
+  const auto c = keys(m, {'p', 's', 'c', 'r', 'g'});
+  ASSERT_EQ(c.size(), 5u);
+  EXPECT_EQ(c[0].kind, Kind::TogglePause);
+  EXPECT_EQ(c[1].kind, Kind::SingleStep);
+  EXPECT_EQ(c[2].kind, Kind::Checkpoint);
+  EXPECT_EQ(c[3].kind, Kind::RenderFrame);
+  EXPECT_EQ(c[4].kind, Kind::GraspPlot);
+}
+
+TEST(TuiModel, TypedDelta1AndKAreAppliedTogether) {
+  TuiModel m = with_session();
+  tui_key(m, key::kTab);  // parameters, delta1 focused
+  // Digits start a fresh value; q while typing is text, not quit.
+  auto c = keys(m, {'2', '5', 'q'});
+  EXPECT_TRUE(c.empty());
+  EXPECT_EQ(m.overlay, Overlay::None);
+  EXPECT_NE(m.params.fields[0].error, "");
+  keys(m, {key::kBackspace, '0', key::kEnter});
+  EXPECT_EQ(m.params.fields[0].text, "250");
+  EXPECT_EQ(m.params.fields[0].error, "");
+  EXPECT_FALSE(m.params.editing);
+  keys(m, {key::kDown, key::kDown, key::kDown, 'j'});  // to K
+  EXPECT_EQ(m.params.fields[m.params.focused].key, "gfwn.groups");
+  keys(m, {key::kRight});
+  EXPECT_EQ(m.params.fields[m.params.focused].text, "8");
+  c = tui_key(m, 'a');
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].kind, Kind::ApplyParams);
+  ASSERT_EQ(c[0].changes.size(), 2u);
+  EXPECT_EQ(c[0].changes[0], (std::pair<std::string, std::string>{"reward.delta1", "250"}));
+  EXPECT_EQ(c[0].changes[1], (std::pair<std::string, std::string>{"gfwn.groups", "8"}));
+}
+
+TEST(TuiModel, InvalidValueIsNotApplied) {
+  TuiModel m = with_session();
+  tui_key(m, key::kTab);
+  keys(m, {key::kDown, '-', '3', key::kEnter});  // delta2 = -3
+  EXPECT_TRUE(tui_key(m, 'a').empty());
+  EXPECT_NE(m.status.find("not applied"), std::string::npos);
+  tui_key(m, 'u');  // revert
+  EXPECT_EQ(m.params.fields[1].text, "150");
+  EXPECT_TRUE(tui_key(m, 'a').empty());
+  EXPECT_EQ(m.status, "nothing to apply");
+}
+
+TEST(TuiModel, EscapeCancelsAnEdit) {
+  TuiModel m = with_session();
+  tui_key(m, key::kTab);
+  keys(m, {key::kEnter, '7', key::kEscape});
+  EXPECT_EQ(m.params.fields[0].text, "100");
+  EXPECT_FALSE(m.params.editing);
+}
+
+TEST(TuiModel, NewRunWithAnotherAlgorithm) {
+  TuiModel m = with_session();
+  tui_key(m, 'n');
+  EXPECT_EQ(m.overlay, Overlay::NewRun);
+  auto c = keys(m, {key::kDown, key::kEnter});
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].kind, Kind::NewRun);
+  EXPECT_EQ(c[0].algo, "tqc");
+  EXPECT_TRUE(c[0].checkpoint);
+  EXPECT_EQ(c[0].scene, "");
+  EXPECT_EQ(m.overlay, Overlay::None);
+}
+
+TEST(TuiModel, TrainOnThisScene) {
+  TuiModel m;
+  sim::SceneSpec s;
+  sim::FruitSpec f;
+  f.position_m = {0.6, 0.0, 0.3};
+  s.fruits = {f};
+  m.editor = make_scene_editor(s, "my.toml");
+  ASSERT_TRUE(m.editor->problems.empty());
+  m.tab = Tab::Scene;
+  EXPECT_TRUE(tui_key(m, 't').empty());
+  EXPECT_EQ(m.overlay, Overlay::NewRun);
+  const auto c = tui_key(m, key::kEnter);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].kind, Kind::NewRun);
+  EXPECT_EQ(c[0].algo, "drfw-tqc");
+  EXPECT_EQ(c[0].scene, "my.toml");
+  // A scene with problems is not trained on.
+  m.editor->spec.fruits[0].position_m.x() = 3.0;
+  editor_recheck(*m.editor);
+  EXPECT_TRUE(tui_key(m, 't').empty());
+  EXPECT_EQ(m.overlay, Overlay::None);
+  EXPECT_NE(m.status.find("problems"), std::string::npos);
+}
+
+TEST(TuiModel, EditorKeysReachTheEditor) {
+  TuiModel m;
+  sim::SceneSpec s;
+  s.fruits = {sim::FruitSpec{}};
+  m.editor = make_scene_editor(s, "my.toml");
+  m.tab = Tab::Scene;
+  tui_key(m, key::kUp);
+  EXPECT_NEAR(m.editor->spec.fruits[0].position_m.x(), 0.61, 1e-12);
+  // Typing a range value does not trigger global keys.
+  keys(m, {'m', key::kEnter, 'q'});
+  EXPECT_EQ(m.overlay, Overlay::None);
+  EXPECT_EQ(m.editor->range_text, "0.05q");
+}
+
+TEST(TuiModel, HelpListsEveryKey) {
+  std::string help;
+  for (const auto& l : help_lines()) help += l + "\n";
+  for (const char* k : {"  q ", "  ? ", "Tab", "Shift-Tab", "  e ", "  p ", "  s ", "  c ",
+                        "  r ", "  g ", "  n ", "Home", "Enter", "Esc", "left/right", "  a ",
+                        "  u ", "[ ]", "arrows, hjkl", "PgUp/PgDn", "  f ", "< >", "a  u  L",
+                        "x, Delete", "z  undo", "  m ", "  w ", "v  preview", "t  train"}) {
+    EXPECT_NE(help.find(k), std::string::npos) << "help lacks " << k;
+  }
+  TuiModel m;
+  tui_key(m, '?');
+  EXPECT_EQ(m.overlay, Overlay::Help);
+  tui_key(m, 'j');
+  EXPECT_EQ(m.help_scroll, 1);
+  tui_key(m, key::kEscape);
+  EXPECT_EQ(m.overlay, Overlay::None);
+}
+
+}  // namespace
+}  // namespace fragaria::app::tui
