@@ -1,9 +1,10 @@
 // `fragaria tui [--scene FILE] [--config FILE] [--run DIR]`: the workbench's terminal UI
-// (live dashboard, live tuning, scene editor) on a training run; and
+// (live dashboard, live tuning, scene editor) on a training run; `fragaria tui --watch DIR`
+// shows a run that another process writes; and
 // `fragaria scene edit FILE`: the same UI opened on the scene editor, with no run until
 // "train on this scene" starts one. Registered after add_scene_command, which owns `scene`.
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <filesystem>
 #include <memory>
@@ -17,7 +18,7 @@ namespace fragaria::app {
 namespace {
 
 struct TuiArgs {
-  std::string scene, config, run, algo;
+  std::string scene, config, run, algo, watch;
   bool ascii = false;
 };
 
@@ -33,10 +34,13 @@ void add_tui_command(CLI::App& cli, Runner& run) {
   auto args = std::make_shared<TuiArgs>();
   CLI::App* tui = cli.add_subcommand(
       "tui", "Terminal UI: live training dashboard, live tuning and the scene editor");
-  tui->add_option("--scene", args->scene, "Scene file to train on (default: the config's, scenes/four.toml)");
+  tui->add_option("--scene", args->scene,
+                  "Scene file to train on (default: the config's, scenes/four.toml)");
   tui->add_option("--config", args->config, "TOML file with any of the training settings");
   tui->add_option("--run", args->run, "Run directory: resumed if it holds a run, else created");
   tui->add_option("--algo", args->algo, "tqc, tqc+dl2, tqc+gfwn, drfw-tqc, sac or ddpg");
+  tui->add_option("--watch", args->watch,
+                  "Watch a run directory written elsewhere (read-only; no trainer needed)");
   tui->add_flag("--ascii", args->ascii, "ASCII charts instead of Unicode blocks");
   tui->footer(std::string("Keys: ? in the TUI lists them all. Terminal of at least ") +
               std::to_string(tui::kMinColumns) + "x" + std::to_string(tui::kMinRows) +
@@ -46,11 +50,16 @@ void add_tui_command(CLI::App& cli, Runner& run) {
       require_terminal();
       tui::ScreenOptions o;
       o.request = {args->scene, args->config, args->run, args->algo};
-      o.start_training = true;
+      o.start_training = args->watch.empty();
+      o.watch_dir = args->watch;
       o.ascii = args->ascii;
       // The editor tab shows the scene being trained on.
-      o.scene_file = args->scene.empty() ? "scenes/four.toml" : args->scene;
-      if (!std::filesystem::exists(o.scene_file)) o.scene_file.clear();
+      // (a watched run's own scene when none is given).
+      o.scene_file = args->scene;
+      if (o.scene_file.empty() && args->watch.empty() && args->config.empty() &&
+          std::filesystem::exists("scenes/four.toml")) {
+        o.scene_file = "scenes/four.toml";
+      }
       return tui::run_screen(o);
     };
   });

@@ -7,7 +7,7 @@ target_link_libraries(fragaria_tui_model PUBLIC fragaria_sim fragaria_options)
 
 set(CURSES_NEED_WIDE TRUE)
 find_package(Curses REQUIRED)
-add_library(fragaria_tui STATIC screen.cpp)
+add_library(fragaria_tui STATIC screen.cpp watch_session.cpp)
 target_include_directories(fragaria_tui PRIVATE ${CURSES_INCLUDE_DIRS})
 target_link_libraries(fragaria_tui PUBLIC fragaria_tui_model PRIVATE ${CURSES_LIBRARIES})
 # The trainer needs the picking environment (sim/picking_env.h) and the learners.

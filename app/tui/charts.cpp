@@ -9,7 +9,7 @@ namespace fragaria::app::tui {
 namespace {
 
 // U+2581..U+2588: one to eight eighths of a cell.
-const char* const kEighths[9] = {" ",   "\u2581", "\u2582", "\u2583", "\u2584",
+const char* const kEighths[9] = {" ",      "\u2581", "\u2582", "\u2583", "\u2584",
                                  "\u2585", "\u2586", "\u2587", "\u2588"};
 
 void value_range(const std::vector<double>& values, const ChartOptions& options, double& lo,
@@ -98,9 +98,8 @@ std::vector<std::string> column_chart(const std::vector<double>& values,
   return lines;
 }
 
-std::vector<std::string> schedule_plot(double lambda0, double horizon_steps,
-                                       double total_steps, double current_step,
-                                       const ChartOptions& options) {
+std::vector<std::string> schedule_plot(double lambda0, double horizon_steps, double total_steps,
+                                       double current_step, const ChartOptions& options) {
   const int width = std::max(2, options.width);
   const int height = std::max(1, options.height);
   const double span = total_steps > 0 ? total_steps : std::max(1.0, horizon_steps);
@@ -110,8 +109,8 @@ std::vector<std::string> schedule_plot(double lambda0, double horizon_steps,
     const double fraction = lambda0 > 0 ? dl2_lambda(lambda0, horizon_steps, t) / lambda0 : 0.0;
     row_of[c] = static_cast<int>(std::lround(fraction * (height - 1)));
   }
-  const int now = std::clamp(static_cast<int>(std::lround(current_step / span * (width - 1))), 0,
-                             width - 1);
+  const int now =
+      std::clamp(static_cast<int>(std::lround(current_step / span * (width - 1))), 0, width - 1);
   std::vector<std::string> lines;
   for (int row = height - 1; row >= 0; --row) {
     std::string line;

@@ -11,8 +11,8 @@
 namespace fragaria::app::tui {
 
 struct ChartOptions {
-  int width = 40;   // glyph columns
-  int height = 6;   // rows of bars (plus one axis/mark row)
+  int width = 40;  // glyph columns
+  int height = 6;  // rows of bars (plus one axis/mark row)
   bool unicode = true;
   // Lower and upper ends of the value axis; when equal, taken from the data (lower end
   // min(0, min value)).
@@ -33,9 +33,8 @@ std::vector<std::string> column_chart(const std::vector<double>& values,
 
 // lambda(t) over t in [0, total_steps], `height` rows, with the current step as a column
 // of '│' (or '|'). Used for the DL2 schedule preview in the parameter panel.
-std::vector<std::string> schedule_plot(double lambda0, double horizon_steps,
-                                       double total_steps, double current_step,
-                                       const ChartOptions& options);
+std::vector<std::string> schedule_plot(double lambda0, double horizon_steps, double total_steps,
+                                       double current_step, const ChartOptions& options);
 
 // Glyphs in a UTF-8 string (continuation bytes not counted).
 int utf8_length(const std::string& text);

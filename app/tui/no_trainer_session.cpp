@@ -6,7 +6,9 @@
 
 namespace fragaria::app::tui {
 
-bool training_available() { return false; }
+bool training_available() {
+  return false;
+}
 
 std::unique_ptr<TrainingSession> start_session(const SessionRequest&) {
   throw std::runtime_error(

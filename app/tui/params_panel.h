@@ -13,11 +13,11 @@
 namespace fragaria::app::tui {
 
 struct ParamField {
-  std::string key;      // "reward.delta1": the trainer's Settings name
-  std::string label;    // what the panel shows
-  std::string text;     // what is typed now
-  std::string applied;  // the value the trainer runs with (last applied)
-  std::string error;    // why `text` is not valid; empty when it is
+  std::string key;                   // "reward.delta1": the trainer's Settings name
+  std::string label;                 // what the panel shows
+  std::string text;                  // what is typed now
+  std::string applied;               // the value the trainer runs with (last applied)
+  std::string error;                 // why `text` is not valid; empty when it is
   std::vector<std::string> choices;  // when not empty, the only values offered (K)
   bool pending() const { return text != applied; }
 };

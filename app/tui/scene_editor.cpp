@@ -35,8 +35,7 @@ Eigen::Vector3d& item_position(SceneEditor& e, int item) {
 
 Eigen::Quaterniond& item_orientation(SceneEditor& e, int item) {
   const int fruits = static_cast<int>(e.spec.fruits.size());
-  return item < fruits ? e.spec.fruits[item].orientation
-                       : e.spec.leaves[item - fruits].orientation;
+  return item < fruits ? e.spec.fruits[item].orientation : e.spec.leaves[item - fruits].orientation;
 }
 
 std::string format_m(double v) {
@@ -102,9 +101,9 @@ bool inside_ridge(const sim::RidgeSpec& r, const Eigen::Vector3d& p) {
 
 // Everything the views must show: base, ridge, fruit, leaves.
 std::vector<Eigen::Vector3d> scene_points(const sim::SceneSpec& s) {
-  std::vector<Eigen::Vector3d> pts{s.robot.base_position_m,
-                                   s.robot.base_position_m +
-                                       Eigen::Vector3d(0, 0, sim::kPandaShoulderHeightM)};
+  std::vector<Eigen::Vector3d> pts{
+      s.robot.base_position_m,
+      s.robot.base_position_m + Eigen::Vector3d(0, 0, sim::kPandaShoulderHeightM)};
   if (s.ridge.enabled) {
     for (const auto& c : ridge_corners(s.ridge)) pts.push_back(c);
   }
@@ -185,8 +184,9 @@ CellGrid draw_view(const SceneEditor& e, ViewKind kind, int width, int height) {
         // From above, the top face is '#' and the sloping flanks ':'.
         const bool top_face =
             kind == ViewKind::Side ||
-            inside_ridge(s.ridge, Eigen::Vector3d(p.x(), p.y(),
-                                                  s.ridge.center_m.z() + 0.5 * s.ridge.height_m - 1e-6));
+            inside_ridge(s.ridge,
+                         Eigen::Vector3d(p.x(), p.y(),
+                                         s.ridge.center_m.z() + 0.5 * s.ridge.height_m - 1e-6));
         put({col, row}, top_face ? '#' : ':', Ink::Ridge);
       } else if (std::abs(r) < 0.5 * f.m * (kind == ViewKind::Top ? 1.5 : 2.0)) {
         put({col, row}, '.', Ink::Reach);
@@ -208,13 +208,13 @@ CellGrid draw_view(const SceneEditor& e, ViewKind kind, int width, int height) {
                     : item_problems(e, fruits + i).empty() ? Ink::Leaf
                                                            : Ink::Problem;
     for (int k = -4; k <= 4; ++k) {
-      put(cell_of(l.position_m + l.orientation * Eigen::Vector3d(k * l.length_m / 8.0, 0, 0)),
-          '~', ink);
+      put(cell_of(l.position_m + l.orientation * Eigen::Vector3d(k * l.length_m / 8.0, 0, 0)), '~',
+          ink);
     }
   }
   for (int i = 0; i < fruits; ++i) {
     const auto& fr = s.fruits[i];
-    const Ink ink = i == e.selected                 ? Ink::Selected
+    const Ink ink = i == e.selected                ? Ink::Selected
                     : !item_problems(e, i).empty() ? Ink::Problem
                     : fr.ripe                      ? Ink::Ripe
                                                    : Ink::Unripe;
@@ -257,8 +257,8 @@ std::string item_summary(const SceneEditor& e, int item) {
   const Eigen::Quaterniond q = item_orientation(self, item);
   const Eigen::Vector3d x_axis = q * Eigen::Vector3d::UnitX();
   const double yaw_deg = std::atan2(x_axis.y(), x_axis.x()) * 180.0 / std::numbers::pi;
-  std::string kind = item_is_fruit(e, item) ? (e.spec.fruits[item].ripe ? "ripe fruit" : "unripe fruit")
-                                            : "leaf";
+  std::string kind =
+      item_is_fruit(e, item) ? (e.spec.fruits[item].ripe ? "ripe fruit" : "unripe fruit") : "leaf";
   char buf[160];
   std::snprintf(buf, sizeof buf, "%s %s at (%s, %s, %s) m, yaw %.0f deg", item_key(e, item).c_str(),
                 kind.c_str(), format_m(p.x()).c_str(), format_m(p.y()).c_str(),
@@ -279,7 +279,9 @@ std::vector<sim::SceneProblem> item_problems(const SceneEditor& e, int item) {
   return out;
 }
 
-void editor_recheck(SceneEditor& e) { e.problems = sim::check_scene(e.spec); }
+void editor_recheck(SceneEditor& e) {
+  e.problems = sim::check_scene(e.spec);
+}
 
 void editor_select(SceneEditor& e, int direction) {
   const int n = item_count(e);
@@ -368,13 +370,14 @@ bool editor_save(SceneEditor& e) {
     return false;
   }
   e.dirty = false;
-  e.status = "saved " + e.file + (e.problems.empty()
-                                      ? ""
-                                      : " (" + std::to_string(e.problems.size()) + " problems)");
+  e.status = "saved " + e.file +
+             (e.problems.empty() ? "" : " (" + std::to_string(e.problems.size()) + " problems)");
   return true;
 }
 
-int range_count() { return 9; }
+int range_count() {
+  return 9;
+}
 
 std::string range_label(int i) {
   static const char* const labels[] = {
@@ -387,16 +390,26 @@ std::string range_label(int i) {
 namespace {
 double* range_slot(sim::RandomisationSpec& r, int i) {
   switch (i) {
-    case 0: return &r.fruit_offset_m.x();
-    case 1: return &r.fruit_offset_m.y();
-    case 2: return &r.fruit_offset_m.z();
-    case 3: return &r.fruit_tilt_rad;
-    case 4: return &r.leaf_offset_m.x();
-    case 5: return &r.leaf_offset_m.y();
-    case 6: return &r.leaf_offset_m.z();
-    case 7: return &r.layout_y_min_m;
-    case 8: return &r.layout_y_max_m;
-    default: return nullptr;
+    case 0:
+      return &r.fruit_offset_m.x();
+    case 1:
+      return &r.fruit_offset_m.y();
+    case 2:
+      return &r.fruit_offset_m.z();
+    case 3:
+      return &r.fruit_tilt_rad;
+    case 4:
+      return &r.leaf_offset_m.x();
+    case 5:
+      return &r.leaf_offset_m.y();
+    case 6:
+      return &r.leaf_offset_m.z();
+    case 7:
+      return &r.layout_y_min_m;
+    case 8:
+      return &r.layout_y_max_m;
+    default:
+      return nullptr;
   }
 }
 }  // namespace
@@ -452,8 +465,14 @@ EditorAction editor_key(SceneEditor& e, int key) {
       return EditorAction::None;
     }
     switch (key) {
-      case key::kUp: case 'k': e.range_focused = std::max(0, e.range_focused - 1); break;
-      case key::kDown: case 'j': e.range_focused = std::min(range_count(), e.range_focused + 1); break;
+      case key::kUp:
+      case 'k':
+        e.range_focused = std::max(0, e.range_focused - 1);
+        break;
+      case key::kDown:
+      case 'j':
+        e.range_focused = std::min(range_count(), e.range_focused + 1);
+        break;
       case key::kEnter:
         if (e.range_focused == range_count()) {  // the redraw toggle
           push_undo(e);
@@ -465,10 +484,17 @@ EditorAction editor_key(SceneEditor& e, int key) {
           e.range_error.clear();
         }
         break;
-      case 'm': case key::kEscape: e.ranges_mode = false; break;
-      case 'z': editor_undo(e); break;
-      case 'w': return EditorAction::Save;
-      default: break;
+      case 'm':
+      case key::kEscape:
+        e.ranges_mode = false;
+        break;
+      case 'z':
+        editor_undo(e);
+        break;
+      case 'w':
+        return EditorAction::Save;
+      default:
+        break;
     }
     return EditorAction::None;
   }
@@ -476,24 +502,59 @@ EditorAction editor_key(SceneEditor& e, int key) {
   const double turn = e.fine ? kFineTurnRad : kCoarseTurnRad;
   switch (key) {
     // The top view has +x up and +y to the left.
-    case key::kUp: case 'k': editor_move(e, step, 0, 0); break;
-    case key::kDown: case 'j': editor_move(e, -step, 0, 0); break;
-    case key::kLeft: case 'h': editor_move(e, 0, step, 0); break;
-    case key::kRight: case 'l': editor_move(e, 0, -step, 0); break;
-    case key::kPageUp: case '+': editor_move(e, 0, 0, step); break;
-    case key::kPageDown: case '-': editor_move(e, 0, 0, -step); break;
-    case '[': editor_select(e, -1); break;
-    case ']': editor_select(e, 1); break;
-    case '<': editor_rotate(e, turn); break;
-    case '>': editor_rotate(e, -turn); break;
+    case key::kUp:
+    case 'k':
+      editor_move(e, step, 0, 0);
+      break;
+    case key::kDown:
+    case 'j':
+      editor_move(e, -step, 0, 0);
+      break;
+    case key::kLeft:
+    case 'h':
+      editor_move(e, 0, step, 0);
+      break;
+    case key::kRight:
+    case 'l':
+      editor_move(e, 0, -step, 0);
+      break;
+    case key::kPageUp:
+    case '+':
+      editor_move(e, 0, 0, step);
+      break;
+    case key::kPageDown:
+    case '-':
+      editor_move(e, 0, 0, -step);
+      break;
+    case '[':
+      editor_select(e, -1);
+      break;
+    case ']':
+      editor_select(e, 1);
+      break;
+    case '<':
+      editor_rotate(e, turn);
+      break;
+    case '>':
+      editor_rotate(e, -turn);
+      break;
     case 'f':
       e.fine = !e.fine;
       e.status = e.fine ? "fine steps: 1 mm, 1 deg" : "coarse steps: 1 cm, 15 deg";
       break;
-    case 'a': editor_add_fruit(e, true); break;
-    case 'u': editor_add_fruit(e, false); break;
-    case 'L': editor_add_leaf(e); break;
-    case 'x': case key::kDelete: editor_delete(e); break;
+    case 'a':
+      editor_add_fruit(e, true);
+      break;
+    case 'u':
+      editor_add_fruit(e, false);
+      break;
+    case 'L':
+      editor_add_leaf(e);
+      break;
+    case 'x':
+    case key::kDelete:
+      editor_delete(e);
+      break;
     case 'z':
       e.status = editor_undo(e) ? "undone" : "nothing to undo";
       break;
@@ -501,10 +562,14 @@ EditorAction editor_key(SceneEditor& e, int key) {
       e.ranges_mode = true;
       e.range_focused = 0;
       break;
-    case 'w': return EditorAction::Save;
-    case 'v': return EditorAction::Preview;
-    case 't': return EditorAction::TrainOnScene;
-    default: break;
+    case 'w':
+      return EditorAction::Save;
+    case 'v':
+      return EditorAction::Preview;
+    case 't':
+      return EditorAction::TrainOnScene;
+    default:
+      break;
   }
   return EditorAction::None;
 }

@@ -15,18 +15,18 @@ namespace fragaria::app::tui {
 
 struct SceneEditor {
   sim::SceneSpec spec;
-  std::string file;        // where w saves
-  int selected = 0;        // item index: fruits[0..F), then leaves[0..L); -1 when empty
-  bool fine = false;       // 1 mm and 1 degree steps instead of 1 cm and 15 degrees
+  std::string file;          // where w saves
+  int selected = 0;          // item index: fruits[0..F), then leaves[0..L); -1 when empty
+  bool fine = false;         // 1 mm and 1 degree steps instead of 1 cm and 15 degrees
   bool ranges_mode = false;  // editing the randomisation ranges
   int range_focused = 0;
   bool range_editing = false;
-  std::string range_text;   // typed value of the focused range while editing
-  std::string range_error;  // why range_text is not valid
-  std::vector<sim::SceneSpec> undo_stack;  // newest last, at most kUndoDepth
+  std::string range_text;                   // typed value of the focused range while editing
+  std::string range_error;                  // why range_text is not valid
+  std::vector<sim::SceneSpec> undo_stack;   // newest last, at most kUndoDepth
   std::vector<sim::SceneProblem> problems;  // check_scene of spec
-  bool dirty = false;       // changed since the last load or save
-  std::string status;       // the last message for the status line
+  bool dirty = false;                       // changed since the last load or save
+  std::string status;                       // the last message for the status line
 
   static constexpr std::size_t kUndoDepth = 200;
 };
@@ -68,9 +68,9 @@ std::string range_set(sim::RandomisationSpec& r, int index, const std::string& t
 // One key: movement, selection, add/delete, undo, ranges; returns what the host must do.
 EditorAction editor_key(SceneEditor& editor, int key);
 
-// Character views of the layout. Glyphs: '#' ridge (':' its flanks seen from above), '.' reach of the arm, 'B' arm base,
-// 'R' ripe fruit, 'u' unripe fruit, '~' leaf, '+' axis origin. Each cell also carries an
-// ink for colouring.
+// Character views of the layout. Glyphs: '#' ridge (':' its flanks seen from above), '.' reach of
+// the arm, 'B' arm base, 'R' ripe fruit, 'u' unripe fruit, '~' leaf, '+' axis origin. Each cell
+// also carries an ink for colouring.
 enum class Ink : unsigned char { None, Ridge, Reach, Base, Ripe, Unripe, Leaf, Selected, Problem };
 struct CellGrid {
   int width = 0, height = 0;

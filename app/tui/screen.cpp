@@ -28,9 +28,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-enum Pair : short {
-  kRipe = 1, kUnripe, kLeaf, kRidge, kReach, kProblem, kError, kGood, kAccent
-};
+enum Pair : short { kRipe = 1, kUnripe, kLeaf, kRidge, kReach, kProblem, kError, kGood, kAccent };
 
 std::string fmt(const char* format, double v) {
   char buf[64];
@@ -52,11 +50,16 @@ std::string duration_text(double seconds) {
 
 const char* state_name(rl::RunState s) {
   switch (s) {
-    case rl::RunState::Running: return "running";
-    case rl::RunState::Paused: return "paused";
-    case rl::RunState::Finished: return "finished";
-    case rl::RunState::Stopped: return "stopped";
-    case rl::RunState::Failed: return "FAILED";
+    case rl::RunState::Running:
+      return "running";
+    case rl::RunState::Paused:
+      return "paused";
+    case rl::RunState::Finished:
+      return "finished";
+    case rl::RunState::Stopped:
+      return "stopped";
+    case rl::RunState::Failed:
+      return "FAILED";
   }
   return "";
 }
@@ -86,19 +89,36 @@ void box_title(int row, int col, int width, const std::string& title) {
 
 int translate_key(int ch) {
   switch (ch) {
-    case KEY_UP: return key::kUp;
-    case KEY_DOWN: return key::kDown;
-    case KEY_LEFT: return key::kLeft;
-    case KEY_RIGHT: return key::kRight;
-    case KEY_PPAGE: return key::kPageUp;
-    case KEY_NPAGE: return key::kPageDown;
-    case KEY_DC: return key::kDelete;
-    case KEY_BTAB: return key::kBackTab;
-    case KEY_HOME: return key::kHome;
-    case KEY_END: return key::kEnd;
-    case KEY_BACKSPACE: case 127: case 8: return key::kBackspace;
-    case KEY_ENTER: case '\r': case '\n': return key::kEnter;
-    default: return ch;
+    case KEY_UP:
+      return key::kUp;
+    case KEY_DOWN:
+      return key::kDown;
+    case KEY_LEFT:
+      return key::kLeft;
+    case KEY_RIGHT:
+      return key::kRight;
+    case KEY_PPAGE:
+      return key::kPageUp;
+    case KEY_NPAGE:
+      return key::kPageDown;
+    case KEY_DC:
+      return key::kDelete;
+    case KEY_BTAB:
+      return key::kBackTab;
+    case KEY_HOME:
+      return key::kHome;
+    case KEY_END:
+      return key::kEnd;
+    case KEY_BACKSPACE:
+    case 127:
+    case 8:
+      return key::kBackspace;
+    case KEY_ENTER:
+    case '\r':
+    case '\n':
+      return key::kEnter;
+    default:
+      return ch;
   }
 }
 
@@ -210,6 +230,12 @@ struct Screen {
   // Carries out one command of the model; returns false when the TUI must end.
   bool execute(const Command& c) {
     using Kind = Command::Kind;
+    const bool control = c.kind == Kind::TogglePause || c.kind == Kind::SingleStep ||
+                         c.kind == Kind::Checkpoint || c.kind == Kind::ApplyParams;
+    if (control && session && !session->controllable()) {
+      model.status = "watching " + session->run_dir().string() + ": read-only";
+      return true;
+    }
     switch (c.kind) {
       case Kind::Quit:
         if (session) {
@@ -249,8 +275,10 @@ struct Screen {
         SessionRequest request = options.request;
         request.run_dir.clear();
         request.algo = c.algo;
-        if (!c.scene.empty()) request.scene_file = c.scene;
-        else if (session) request.scene_file = session->scene_file();
+        if (!c.scene.empty())
+          request.scene_file = c.scene;
+        else if (session)
+          request.scene_file = session->scene_file();
         if (session) {
           session->stop();
           session.reset();
@@ -266,7 +294,8 @@ struct Screen {
         model.status = "sent " + std::to_string(c.changes.size()) +
                        " change(s); the trainer applies them at its next step";
         break;
-      case Kind::SaveScene: break;
+      case Kind::SaveScene:
+        break;
       case Kind::PreviewScene: {
         const std::filesystem::path file = model.editor->file;
         const std::string png =
@@ -274,7 +303,8 @@ struct Screen {
         launch({"render", "--scene", file.string(), "--out", png}, "preview", png);
         break;
       }
-      case Kind::TrainOnScene: break;
+      case Kind::TrainOnScene:
+        break;
     }
     return true;
   }
@@ -306,12 +336,12 @@ struct Screen {
     } else {
       const auto& p = snap.progress;
       std::ostringstream s;
-      s << snap.algo << " on " << std::filesystem::path(snap.scene).filename().string()
-        << "  seed " << snap.seed << "  " << state_name(snap.state)
-        << (model.paused && snap.state == rl::RunState::Running ? " (pausing)" : "")
-        << "  step " << p.step << "/" << p.total_steps << "  epoch " << p.epoch << "/"
-        << p.epochs << "  " << fmt("%.0f", p.steps_per_s) << " steps/s  "
-        << fmt("%.1f", p.updates_per_s) << " updates/s  ETA ";
+      s << snap.algo << " on " << std::filesystem::path(snap.scene).filename().string() << "  seed "
+        << snap.seed << "  " << (session->controllable() ? state_name(snap.state) : "watching")
+        << (model.paused && snap.state == rl::RunState::Running ? " (pausing)" : "") << "  step "
+        << p.step << "/" << p.total_steps << "  epoch " << p.epoch << "/" << p.epochs << "  "
+        << fmt("%.0f", p.steps_per_s) << " steps/s  " << fmt("%.1f", p.updates_per_s)
+        << " updates/s  ETA ";
       const double eta = p.steps_per_s > 0 && p.total_steps > p.step
                              ? (p.total_steps - p.step) / p.steps_per_s
                              : -1.0;
@@ -350,11 +380,13 @@ struct Screen {
     for (auto step : snap.change_steps) {
       // A change at step t applies within epoch t / steps_per_epoch (0-based).
       const std::int64_t epoch_index = step / per_epoch;
-      if (count > 0 && epoch_index < count) marks.push_back(bucket_column(epoch_index, count, o.width));
+      if (count > 0 && epoch_index < count)
+        marks.push_back(bucket_column(epoch_index, count, o.width));
     }
     const auto lines = column_chart(values, marks, o);
     for (int i = 0; i < static_cast<int>(lines.size()); ++i) {
-      glyphs(row + 1 + i, col + 1, lines[i], i + 1 == static_cast<int>(lines.size()) ? A_DIM : color(kGood));
+      glyphs(row + 1 + i, col + 1, lines[i],
+             i + 1 == static_cast<int>(lines.size()) ? A_DIM : color(kGood));
     }
   }
 
@@ -378,18 +410,18 @@ struct Screen {
              fmt("%.3f", cur.success_rate) + " | " + fmt("%.3f", last.success_rate),
          left_w - 2);
     text(row++, 1,
-         "AE " + fmt("%.4f", cur.angle_error) + " rad   FS step " +
-             std::to_string(cur.first_success) + "   TO " + std::to_string(cur.timeout) +
-             "   collisions " + std::to_string(cur.collision),
+         "AE " + fmt("%.4f", cur.angle_error) + " rad  FS " + std::to_string(cur.first_success) +
+             "  TO " + std::to_string(cur.timeout) + "  collisions " +
+             std::to_string(cur.collision),
          left_w - 2);
     std::vector<double> success, reward;
     for (const auto& e : snap.epochs) {
       success.push_back(e.success_rate);
       reward.push_back(e.reward);
     }
-    const int chart_rows = std::max(4, (bottom - top - 14) / 2);
-    draw_chart(row, 0, left_w, chart_rows,
-               "Success rate per epoch (0..1; marks: live changes)", success, 0.0, 1.0);
+    const int chart_rows = std::clamp((bottom - top - 14) / 2, 4, 9);
+    draw_chart(row, 0, left_w, chart_rows, "Success rate per epoch (0..1; marks: live changes)",
+               success, 0.0, 1.0);
     row += chart_rows;
     draw_chart(row, 0, left_w, chart_rows, "Reward per epoch", reward, 0.0, 0.0);
     row += chart_rows;
@@ -404,23 +436,31 @@ struct Screen {
                std::to_string(e.targets) + (e.success ? "  success" : "") +
                (e.truncated ? "  truncated" : ""),
            right_w - 2);
-      text(r++, right_c + 1,
-           "r_dis " + fmt("%.1f", e.r_dis) + "  r_tru " + fmt("%.1f", e.r_tru) + "  r_col " +
-               fmt("%.1f", e.r_col) + "  r_suc " + fmt("%.1f", e.r_suc),
-           right_w - 2);
+      if (!session->controllable()) {
+        text(r++, right_c + 1, "(the run directory does not log reward terms)", right_w - 2, A_DIM);
+      } else
+        text(r++, right_c + 1,
+             "r_dis " + fmt("%.1f", e.r_dis) + "  r_tru " + fmt("%.1f", e.r_tru) + "  r_col " +
+                 fmt("%.1f", e.r_col) + "  r_suc " + fmt("%.1f", e.r_suc),
+             right_w - 2);
     } else {
       text(r++, right_c + 1, "no episode has ended yet", right_w - 2, A_DIM);
       ++r;
     }
     box_title(r++, right_c, right_w, "Learner");
-    text(r++, right_c + 1,
-         "critic loss " + fmt("%.4g", snap.critic_loss) + "  actor loss " +
-             fmt("%.4g", snap.actor_loss) + "  updates " + std::to_string(snap.updates),
-         right_w - 2);
-    text(r++, right_c + 1,
-         "alpha " + fmt("%.4g", snap.alpha) + "  lambda " + fmt("%.3g", snap.lambda) +
-             "  DL2 term " + fmt("%.3g", snap.dl2_term),
-         right_w - 2);
+    if (!session->controllable()) {
+      text(r++, right_c + 1, "(losses, alpha and lambda are shown only", right_w - 2, A_DIM);
+      text(r++, right_c + 1, " while training in this TUI)", right_w - 2, A_DIM);
+    } else {
+      text(r++, right_c + 1,
+           "critic loss " + fmt("%.4g", snap.critic_loss) + "  actor loss " +
+               fmt("%.4g", snap.actor_loss) + "  updates " + std::to_string(snap.updates),
+           right_w - 2);
+      text(r++, right_c + 1,
+           "alpha " + fmt("%.4g", snap.alpha) + "  lambda " + fmt("%.3g", snap.lambda) +
+               "  DL2 term " + fmt("%.3g", snap.dl2_term),
+           right_w - 2);
+    }
     box_title(r++, right_c, right_w, "Recent episodes");
     text(r++, right_c + 1, "   #  steps   return picks ok", right_w - 2, A_DIM);
     const int episode_rows = std::max(0, row - r);
@@ -428,8 +468,9 @@ struct Screen {
     for (int i = std::max(0, n - episode_rows); i < n; ++i) {
       const auto& e = snap.recent_episodes[i];
       char buf[96];
-      std::snprintf(buf, sizeof buf, "%4lld %6d %8.1f %2d/%-2d %s", static_cast<long long>(e.episode),
-                    e.steps, e.episode_return, e.picks, e.targets, e.success ? "yes" : "");
+      std::snprintf(buf, sizeof buf, "%4lld %6d %8.1f %2d/%-2d %s",
+                    static_cast<long long>(e.episode), e.steps, e.episode_return, e.picks,
+                    e.targets, e.success ? "yes" : "");
       text(r++, right_c + 1, buf, right_w - 2, e.success ? color(kGood) : A_NORMAL);
     }
 
@@ -468,7 +509,9 @@ struct Screen {
       } else if (f.pending()) {
         note = "changed (a applies)";
       }
-      if (!f.choices.empty() && focused) note += (note.empty() ? "" : "; ") + std::string("left/right: divisors of ") + std::to_string(p.hidden_units);
+      if (!f.choices.empty() && focused)
+        note += (note.empty() ? "" : "; ") + std::string("left/right: divisors of ") +
+                std::to_string(p.hidden_units);
       text(row, 56, note, COLS - 57, f.error.empty() ? A_DIM : color(kError) | A_BOLD);
       ++row;
     }
@@ -497,15 +540,24 @@ struct Screen {
 
   attr_t ink_attr(Ink ink) const {
     switch (ink) {
-      case Ink::Ridge: return color(kRidge);
-      case Ink::Reach: return color(kReach) | A_DIM;
-      case Ink::Base: return A_BOLD;
-      case Ink::Ripe: return color(kRipe) | A_BOLD;
-      case Ink::Unripe: return color(kUnripe);
-      case Ink::Leaf: return color(kLeaf);
-      case Ink::Selected: return A_REVERSE | A_BOLD;
-      case Ink::Problem: return color(kProblem) | A_BOLD | A_UNDERLINE;
-      case Ink::None: return A_NORMAL;
+      case Ink::Ridge:
+        return color(kRidge);
+      case Ink::Reach:
+        return color(kReach) | A_DIM;
+      case Ink::Base:
+        return A_BOLD;
+      case Ink::Ripe:
+        return color(kRipe) | A_BOLD;
+      case Ink::Unripe:
+        return color(kUnripe);
+      case Ink::Leaf:
+        return color(kLeaf);
+      case Ink::Selected:
+        return A_REVERSE | A_BOLD;
+      case Ink::Problem:
+        return color(kProblem) | A_BOLD | A_UNDERLINE;
+      case Ink::None:
+        return A_NORMAL;
     }
     return A_NORMAL;
   }
@@ -545,19 +597,23 @@ struct Screen {
         if (focused && e.range_editing) value = e.range_text + "_";
         char buf[80];
         std::snprintf(buf, sizeof buf, "%-20s %s",
-                      i == range_count() ? "redraw layout y" : range_label(i).c_str(), value.c_str());
+                      i == range_count() ? "redraw layout y" : range_label(i).c_str(),
+                      value.c_str());
         text(row++, c, buf, side_w, focused ? A_REVERSE : A_NORMAL);
       }
-      if (!e.range_error.empty() && row < bottom) text(row++, c, e.range_error, side_w, color(kError));
+      if (!e.range_error.empty() && row < bottom)
+        text(row++, c, e.range_error, side_w, color(kError));
     } else {
-      box_title(row++, c, side_w, std::string("Items ([ ] select, ") + (e.fine ? "fine" : "coarse") + ")");
+      box_title(row++, c, side_w,
+                std::string("Items ([ ] select, ") + (e.fine ? "fine" : "coarse") + ")");
       const int n = item_count(e);
       const int list_rows = std::max(1, bottom - top - 12);
       const int first = std::clamp(e.selected - list_rows / 2, 0, std::max(0, n - list_rows));
       for (int i = first; i < n && i < first + list_rows; ++i) {
         const bool bad = !item_problems(e, i).empty();
-        std::string label = (bad ? "! " : "  ") + item_key(e, i) + " " +
-                            (item_is_fruit(e, i) ? (e.spec.fruits[i].ripe ? "ripe" : "unripe") : "leaf");
+        std::string label =
+            (bad ? "! " : "  ") + item_key(e, i) + " " +
+            (item_is_fruit(e, i) ? (e.spec.fruits[i].ripe ? "ripe" : "unripe") : "leaf");
         text(row++, c, label, side_w,
              i == e.selected ? A_REVERSE : (bad ? color(kProblem) | A_BOLD : A_NORMAL));
       }
@@ -565,7 +621,8 @@ struct Screen {
       box_title(row++, c, side_w, "Selected");
       const std::string summary = item_summary(e, e.selected);
       text(row++, c, summary.substr(0, side_w), side_w);
-      if (summary.size() > static_cast<std::size_t>(side_w)) text(row++, c, summary.substr(side_w), side_w);
+      if (summary.size() > static_cast<std::size_t>(side_w))
+        text(row++, c, summary.substr(side_w), side_w);
     }
     box_title(bottom - 7, c, side_w, "Problems (" + std::to_string(e.problems.size()) + ")");
     int prow = bottom - 6;
@@ -606,7 +663,8 @@ struct Screen {
   void draw_overlay() {
     int row = 0, col = 0;
     switch (model.overlay) {
-      case Overlay::None: return;
+      case Overlay::None:
+        return;
       case Overlay::Help: {
         const auto& lines = help_lines();
         draw_overlay_box(78, LINES - 2, "Keys (Esc closes, up/down scroll)", row, col);
@@ -640,7 +698,8 @@ struct Screen {
           text(row + 2 + i, col + 4, model.algorithms[i], 40,
                i == model.new_run_choice ? A_REVERSE : A_NORMAL);
         }
-        if (session) text(row + 3 + n, col + 2, "the current run stops with a checkpoint", 46, A_DIM);
+        if (session)
+          text(row + 3 + n, col + 2, "the current run stops with a checkpoint", 46, A_DIM);
         return;
       }
     }
@@ -662,8 +721,12 @@ struct Screen {
     draw_header();
     const int top = 2, bottom = LINES - 1;
     switch (model.tab) {
-      case Tab::Dashboard: draw_dashboard(top, bottom); break;
-      case Tab::Params: draw_params(top, bottom); break;
+      case Tab::Dashboard:
+        draw_dashboard(top, bottom);
+        break;
+      case Tab::Params:
+        draw_params(top, bottom);
+        break;
       case Tab::Scene:
         if (model.editor) draw_editor(top, bottom);
         break;
@@ -698,25 +761,36 @@ struct Screen {
 int run_screen(const ScreenOptions& options) {
   Screen screen(options);
   screen.unicode = !options.ascii;
-  if (!options.scene_file.empty()) {
-    std::ifstream in(options.scene_file, std::ios::binary);
-    if (!in) throw std::invalid_argument(options.scene_file + ": cannot open the scene file");
-    std::ostringstream body;
-    body << in.rdbuf();
-    // A scene with semantic problems still opens: the editor shows them in place.
-    screen.model.editor = make_scene_editor(sim::parse_scene(body.str(), options.scene_file),
-                                            options.scene_file);
-    if (options.open_editor) screen.model.tab = Tab::Scene;
-  }
-  if (options.start_training) {
+  if (!options.watch_dir.empty()) {
+    screen.attach(watch_run(options.watch_dir));
+    screen.model.status = "watching " + options.watch_dir + " (read-only)   (? lists every key)";
+  } else if (options.start_training) {
     // Bad input surfaces here, before the terminal is taken over.
     screen.attach(start_session(options.request));
-    screen.model.status = "training " + screen.snap.algo + " in " + screen.session->run_dir().string() +
-                          "   (? lists every key)";
+    screen.model.status = "training " + screen.snap.algo + " in " +
+                          screen.session->run_dir().string() + "   (? lists every key)";
   } else {
     screen.model.status = "? lists every key";
   }
 
+  // The editor tab shows the given scene, else the run's.
+  const std::string scene_file = !options.scene_file.empty() ? options.scene_file
+                                 : screen.session            ? screen.session->scene_file()
+                                                             : "";
+  if (!scene_file.empty() && (options.open_editor || std::filesystem::exists(scene_file))) {
+    std::ifstream in(scene_file, std::ios::binary);
+    if (!in) throw std::invalid_argument(scene_file + ": cannot open the scene file");
+    std::ostringstream body;
+    body << in.rdbuf();
+    // A scene with semantic problems still opens: the editor shows them in place. One that
+    // does not parse is an error for `scene edit`; the dashboard opens without the editor.
+    try {
+      screen.model.editor = make_scene_editor(sim::parse_scene(body.str(), scene_file), scene_file);
+    } catch (const std::invalid_argument&) {
+      if (options.open_editor) throw;
+    }
+    if (options.open_editor) screen.model.tab = Tab::Scene;
+  }
   std::setlocale(LC_ALL, "");
   if (const char* lang = std::setlocale(LC_CTYPE, nullptr);
       !lang || (std::string(lang).find("UTF-8") == std::string::npos &&

@@ -16,6 +16,7 @@ struct ScreenOptions {
   std::string scene_file;      // the scene for the editor tab ("" = none)
   bool open_editor = false;    // start on the editor tab
   bool ascii = false;          // no Unicode charts
+  std::string watch_dir;       // watch this run directory (read-only) instead of training
 };
 
 // Runs until the user quits. Returns the process exit code. Throws std::invalid_argument

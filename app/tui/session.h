@@ -32,6 +32,8 @@ class TrainingSession {
   // layer width (agent.hidden_units) that K must divide.
   virtual std::vector<std::pair<std::string, std::string>> param_values() const = 0;
   virtual int hidden_units() const = 0;
+  // False for a session that only watches a run directory: no pause, steps, changes.
+  virtual bool controllable() const { return true; }
 };
 
 // How to start a run from the TUI's command line.
@@ -47,5 +49,9 @@ bool training_available();
 // Starts (or resumes) a run on its own thread. Throws std::invalid_argument on bad input,
 // std::runtime_error when the build cannot train.
 std::unique_ptr<TrainingSession> start_session(const SessionRequest& request);
+// Watches a run directory that another process writes (or a finished run): epochs.csv,
+// episodes.csv, events.jsonl and config.toml, re-read at most once a second. Read-only.
+// Throws std::invalid_argument when `run_dir` holds no run (no config.toml or epochs.csv).
+std::unique_ptr<TrainingSession> watch_run(const std::filesystem::path& run_dir);
 
 }  // namespace fragaria::app::tui

@@ -16,8 +16,8 @@
 namespace fragaria::app::tui {
 namespace {
 
-const char* const kPanelKeys[] = {"reward.delta1", "reward.delta2",   "reward.delta3",
-                                  "reward.d_phi_m", "gfwn.groups",    "dl2.lambda0",
+const char* const kPanelKeys[] = {"reward.delta1",     "reward.delta2",      "reward.delta3",
+                                  "reward.d_phi_m",    "gfwn.groups",        "dl2.lambda0",
                                   "dl2.horizon_steps", "agent.learning_rate"};
 
 std::string default_run_dir(const std::string& algo) {
@@ -64,9 +64,7 @@ class TrainerSession final : public TrainingSession {
   }
   std::filesystem::path run_dir() const override { return trainer_->run_dir(); }
   std::string scene_file() const override { return scene_; }
-  std::vector<std::pair<std::string, std::string>> param_values() const override {
-    return values_;
-  }
+  std::vector<std::pair<std::string, std::string>> param_values() const override { return values_; }
   int hidden_units() const override { return hidden_units_; }
 
  private:
@@ -80,19 +78,23 @@ class TrainerSession final : public TrainingSession {
 
 }  // namespace
 
-bool training_available() { return true; }
+bool training_available() {
+  return true;
+}
 
 std::unique_ptr<TrainingSession> start_session(const SessionRequest& request) {
   rl::BoundConfig bound;
   std::unique_ptr<rl::Trainer> trainer;
-  const bool resume = !request.run_dir.empty() &&
-                      std::filesystem::exists(std::filesystem::path(request.run_dir) / "config.toml");
+  const bool resume =
+      !request.run_dir.empty() &&
+      std::filesystem::exists(std::filesystem::path(request.run_dir) / "config.toml");
   if (resume) {
     bound.settings.load_toml_file(std::filesystem::path(request.run_dir) / "config.toml");
     trainer = rl::Trainer::resume(request.run_dir);
   } else {
     if (!request.config_file.empty()) bound.settings.load_toml_file(request.config_file);
-    if (!request.scene_file.empty()) bound.settings.set("train.scene", request.scene_file, "--scene");
+    if (!request.scene_file.empty())
+      bound.settings.set("train.scene", request.scene_file, "--scene");
     if (!request.algo.empty()) bound.settings.set("train.algo", request.algo, "the TUI");
     rl::agents::config_for_variant(bound.config.train.algo);  // names the valid variants
     const std::string dir =
@@ -104,7 +106,8 @@ std::unique_ptr<TrainingSession> start_session(const SessionRequest& request) {
     if (bound.settings.has(key)) values.emplace_back(key, bound.settings.get(key));
   }
   return std::make_unique<TrainerSession>(std::move(trainer), bound.config.train.scene,
-                                          std::move(values), bound.config.agent.common.hidden_units);
+                                          std::move(values),
+                                          bound.config.agent.common.hidden_units);
 }
 
 }  // namespace fragaria::app::tui

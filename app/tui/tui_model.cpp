@@ -42,10 +42,22 @@ std::vector<Command> params_key(TuiModel& m, int key) {
   }
   const bool has_choices = !p.fields[p.focused].choices.empty();
   switch (key) {
-    case key::kUp: case 'k': p.focused = std::max(0, p.focused - 1); return {};
-    case key::kDown: case 'j': p.focused = std::min(n - 1, p.focused + 1); return {};
-    case key::kLeft: case 'h': if (has_choices) panel_cycle_choice(p, -1); return {};
-    case key::kRight: case 'l': if (has_choices) panel_cycle_choice(p, 1); return {};
+    case key::kUp:
+    case 'k':
+      p.focused = std::max(0, p.focused - 1);
+      return {};
+    case key::kDown:
+    case 'j':
+      p.focused = std::min(n - 1, p.focused + 1);
+      return {};
+    case key::kLeft:
+    case 'h':
+      if (has_choices) panel_cycle_choice(p, -1);
+      return {};
+    case key::kRight:
+    case 'l':
+      if (has_choices) panel_cycle_choice(p, 1);
+      return {};
     case key::kEnter:
       if (has_choices) {
         m.status = "K takes only divisors of the layer width: use left/right";
@@ -91,9 +103,12 @@ std::vector<Command> params_key(TuiModel& m, int key) {
 
 const char* tab_name(Tab tab) {
   switch (tab) {
-    case Tab::Dashboard: return "Dashboard";
-    case Tab::Params: return "Parameters";
-    case Tab::Scene: return "Scene editor";
+    case Tab::Dashboard:
+      return "Dashboard";
+    case Tab::Params:
+      return "Parameters";
+    case Tab::Scene:
+      return "Scene editor";
   }
   return "";
 }
@@ -173,7 +188,8 @@ std::vector<Command> tui_key(TuiModel& m, int key) {
       }
       return {};
     }
-    case Overlay::None: break;
+    case Overlay::None:
+      break;
   }
 
   if (typing(m)) {
@@ -183,10 +199,19 @@ std::vector<Command> tui_key(TuiModel& m, int key) {
   }
 
   switch (key) {
-    case 'q': m.overlay = Overlay::QuitConfirm; return {};
-    case '?': m.overlay = Overlay::Help; m.help_scroll = 0; return {};
-    case key::kTab: next_tab(m, 1); return {};
-    case key::kBackTab: next_tab(m, -1); return {};
+    case 'q':
+      m.overlay = Overlay::QuitConfirm;
+      return {};
+    case '?':
+      m.overlay = Overlay::Help;
+      m.help_scroll = 0;
+      return {};
+    case key::kTab:
+      next_tab(m, 1);
+      return {};
+    case key::kBackTab:
+      next_tab(m, -1);
+      return {};
     case 'e':
       if (m.editor) {
         m.tab = Tab::Scene;
@@ -194,16 +219,22 @@ std::vector<Command> tui_key(TuiModel& m, int key) {
         m.status = "no scene loaded in the editor";
       }
       return {};
-    case 'p': return need_session(m, {Kind::TogglePause});
-    case 's': return need_session(m, {Kind::SingleStep});
-    case 'c': return need_session(m, {Kind::Checkpoint});
-    case 'r': return need_session(m, {Kind::RenderFrame});
-    case 'g': return need_session(m, {Kind::GraspPlot});
+    case 'p':
+      return need_session(m, {Kind::TogglePause});
+    case 's':
+      return need_session(m, {Kind::SingleStep});
+    case 'c':
+      return need_session(m, {Kind::Checkpoint});
+    case 'r':
+      return need_session(m, {Kind::RenderFrame});
+    case 'g':
+      return need_session(m, {Kind::GraspPlot});
     case 'n':
       m.overlay = Overlay::NewRun;
       m.new_run_scene.clear();
       return {};
-    default: break;
+    default:
+      break;
   }
 
   switch (m.tab) {
@@ -212,11 +243,13 @@ std::vector<Command> tui_key(TuiModel& m, int key) {
       if (key == key::kDown || key == 'j') m.event_scroll = std::max(0, m.event_scroll - 1);
       if (key == key::kHome) m.event_scroll = 0;
       return {};
-    case Tab::Params: return params_key(m, key);
+    case Tab::Params:
+      return params_key(m, key);
     case Tab::Scene: {
       if (!m.editor) return {};
       switch (editor_key(*m.editor, key)) {
-        case EditorAction::None: return {};
+        case EditorAction::None:
+          return {};
         case EditorAction::Save:
           editor_save(*m.editor);
           m.status = m.editor->status;

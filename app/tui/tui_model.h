@@ -21,7 +21,7 @@ enum class Overlay { None, Help, QuitConfirm, NewRun };
 // What the host must do after a key.
 struct Command {
   enum class Kind {
-    Quit,          // end the TUI; `checkpoint`: checkpoint the run first
+    Quit,  // end the TUI; `checkpoint`: checkpoint the run first
     TogglePause,
     SingleStep,
     Checkpoint,
@@ -52,9 +52,9 @@ struct TuiModel {
   std::vector<std::string> algorithms{"drfw-tqc", "tqc", "tqc+dl2", "tqc+gfwn", "sac", "ddpg"};
   int new_run_choice = 0;
   std::string new_run_scene;  // set by "train on this scene", else "" (the current scene)
-  int event_scroll = 0;      // lines scrolled back in the event log
+  int event_scroll = 0;       // lines scrolled back in the event log
   int help_scroll = 0;
-  std::string status;        // the last message of the status line
+  std::string status;  // the last message of the status line
 };
 
 // The key help: one line per key, grouped by where it works ("" lines separate groups).

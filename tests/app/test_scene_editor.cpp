@@ -169,11 +169,12 @@ TEST(SceneEditor, ViewsPlaceItemsWhereTheyAre) {
   EXPECT_EQ(top.ink(a.col, a.row), Ink::Selected);
   EXPECT_EQ(top.glyph(b.col, b.row), 'R');
   EXPECT_EQ(top.ink(b.col, b.row), Ink::Ripe);
-  EXPECT_LT(b.col, a.col);  // +y is to the left
-  EXPECT_EQ(a.row, b.row);  // same x
+  EXPECT_LT(b.col, a.col);     // +y is to the left
+  EXPECT_EQ(a.row, b.row);     // same x
   EXPECT_LT(a.row, base.row);  // farther from the robot is higher up
   // The ridge's top face, seen from above and from the side.
-  const Eigen::Vector3d ridge_top = e.spec.ridge.center_m + Eigen::Vector3d(0, -0.45, 0.1);  // clear of the leaf
+  const Eigen::Vector3d ridge_top =
+      e.spec.ridge.center_m + Eigen::Vector3d(0, -0.45, 0.1);  // clear of the leaf
   const Cell rt = top_view_cell(e, w, h, ridge_top);
   EXPECT_EQ(top.glyph(rt.col, rt.row), '#');
   const CellGrid side = side_view(e, w, h);
@@ -195,7 +196,8 @@ TEST(SceneEditor, SavesTomlThatLoadsBackToTheSameScene) {
   const auto dir = std::filesystem::temp_directory_path() / "fragaria_test_scene_editor";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  std::ofstream(dir / "robot.urdf") << "<robot name=\"stand-in\"/>\n";  // only its existence is checked
+  std::ofstream(dir / "robot.urdf")
+      << "<robot name=\"stand-in\"/>\n";  // only its existence is checked
   sim::SceneSpec spec = small_scene();
   spec.robot.urdf = "robot.urdf";
   SceneEditor e = make_scene_editor(spec, (dir / "edited.toml").string());

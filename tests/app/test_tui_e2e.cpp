@@ -3,6 +3,8 @@
 //  - SceneEditor: `fragaria scene edit` on a copy of scenes/four.toml; a too-small window
 //    gets the size message, a resize brings the editor; select a fruit, move it, save;
 //    `fragaria scene check` accepts the saved file and it loads back to the edited scene.
+//  - Watch: `fragaria tui --watch DIR` on a run directory the test writes: header, charts
+//    with the live-change marks in the right columns, episodes and events; read-only.
 //  - Training: `fragaria tui` trains DRFW-TQC on four.toml with short epochs; delta1 and
 //    K are changed in the parameter panel; the changes appear in events.jsonl and on the
 //    screen; the scene editor tab moves a fruit and saves. Skipped (with the reason) when
@@ -97,8 +99,8 @@ class Tmux {
 
 // A scratch copy of scenes/four.toml with the robot file beside it.
 fs::path scratch_scene(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("fragaria_e2e_" + name + "_" +
-                                                    std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("fragaria_e2e_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "robots");
   const fs::path source = fs::path(FRAGARIA_SOURCE_DIR) / "scenes";
@@ -161,6 +163,76 @@ TEST(TuiEndToEnd, SceneEditorMovesAFruitAndSaves) {
   fs::remove_all(dir);
 }
 
+// A run directory as the trainer writes it (docs/run-directory.md): 30 epochs of 100
+// steps, live changes at steps 1000 and 2000 (epochs 10 and 20, 0-based).
+fs::path synthetic_run(const fs::path& scene_dir) {
+  const fs::path run = scene_dir / "run";
+  fs::create_directories(run);
+  std::ofstream(run / "config.toml")
+      << "[train]\nscene = \"" << (scene_dir / "four.toml").string()
+      << "\"\nalgo = \"drfw-tqc\"\nseed = 7\nsteps_per_epoch = 100\nepochs = 40\n\n"
+         "[reward]\ndelta1 = 100.0\n";
+  std::ofstream epochs(run / "epochs.csv");
+  epochs << "epoch,success_count,reset_count,success_rate,reward,collision,timeout,first_success,"
+            "angle_error\n";
+  for (int i = 1; i <= 30; ++i) {
+    epochs << i * 100 << ",1,4," << std::min(1.0, i / 25.0) << "," << -2000 + 60 * i << "," << i
+           << "," << i << ",300,0.05\n";
+  }
+  std::ofstream episodes(run / "episodes.csv");
+  episodes << "episode,seed,start_step,steps,return,picks,targets,success,terminated,truncated,"
+              "ee_x,ee_y,ee_z,target_x,target_y,target_z,grasp_correct,angle_error\n";
+  for (int i = 0; i < 40; ++i) {
+    episodes << i << "," << i << "," << i * 75 << ",75," << -300 + 10 * i << ",2,4,0,1,0,"
+             << "0.6,0,0.3,0.6,0,0.3,1,0.05\n";
+  }
+  episodes << "40,40,3000,61,123.5,4,4,1,1,0,0.6,0,0.3,0.6,0,0.3,1,0.04\n";
+  std::ofstream(run / "events.jsonl")
+      << "{\"step\":0,\"type\":\"start\"}\n"
+         "{\"step\":1000,\"type\":\"param\",\"key\":\"reward.delta1\",\"value\":250,\"previous\":"
+         "100}\n"
+         "{\"step\":2000,\"type\":\"param\",\"key\":\"gfwn.groups\",\"value\":8,\"previous\":4}\n";
+  return run;
+}
+
+TEST(TuiEndToEnd, WatchShowsARunDirectory) {
+  if (const auto why = skip_reason("tui"); !why.empty()) GTEST_SKIP() << why;
+  const fs::path dir = scratch_scene("watch");
+  const fs::path run = synthetic_run(dir);
+  Tmux t;
+  ASSERT_TRUE(
+      t.start(quote(FRAGARIA_BINARY) + " tui --ascii --watch " + quote(run.string()), 100, 30));
+  ASSERT_TRUE(t.wait_for("epoch 30/40", 10)) << t.screen();
+  const std::string screen = t.screen();
+  EXPECT_NE(screen.find("drfw-tqc on four.toml  seed 7  watching  step 3000/4000"),
+            std::string::npos)
+      << screen;
+  EXPECT_NE(screen.find("#40  61 steps  return 123.5  picks 4/4"), std::string::npos) << screen;
+  EXPECT_NE(screen.find("\"key\":\"gfwn.groups\""), std::string::npos) << screen;
+  // The success chart's axis: one column per epoch from screen column 1, so the changes in
+  // epochs 10 and 20 are marked at columns 11 and 21.
+  std::istringstream lines(screen);
+  std::string line;
+  int axes = 0;
+  while (std::getline(lines, line)) {
+    if (line.rfind(" ---", 0) != 0) continue;
+    ++axes;
+    EXPECT_EQ(line.find('^'), 11u) << line;
+    EXPECT_EQ(line.find('^', 12), 21u) << line;
+  }
+  EXPECT_EQ(axes, 2);  // success rate and reward
+  t.keys("p");
+  EXPECT_TRUE(t.wait_for("read-only", 5)) << t.screen();
+  t.keys("Tab");  // the panel starts from the run's configuration
+  EXPECT_TRUE(t.wait_for("delta1 (distance)    100.0", 5)) << t.screen();
+  t.keys("Tab");  // the run's scene in the editor
+  EXPECT_TRUE(t.wait_for("Top view", 5)) << t.screen();
+  t.keys("q");
+  t.keys("n");
+  EXPECT_TRUE(t.wait_exit(10));
+  fs::remove_all(dir);
+}
+
 TEST(TuiEndToEnd, TrainingLiveChangesAndSceneEditor) {
   if (const auto why = skip_reason("tui"); !why.empty()) GTEST_SKIP() << why;
   const Result help = shell(quote(FRAGARIA_BINARY) + " tui --help");
@@ -184,7 +256,7 @@ TEST(TuiEndToEnd, TrainingLiveChangesAndSceneEditor) {
   ASSERT_TRUE(t.wait_for("steps/s", 10));
   t.keys("Tab");
   ASSERT_TRUE(t.wait_for("Live parameters", 5)) << t.screen();
-  t.keys("2 5 0 Enter");         // delta1 = 250
+  t.keys("2 5 0 Enter");          // delta1 = 250
   t.keys("Down Down Down Down");  // K
   t.keys("Right");                // 4 -> 8
   t.keys("a");
@@ -217,7 +289,9 @@ TEST(TuiEndToEnd, TrainingLiveChangesAndSceneEditor) {
   EXPECT_TRUE(t.wait_exit(60)) << t.screen();
   const sim::SceneSpec after = sim::load_scene(dir / "four.toml");
   EXPECT_NEAR(after.fruits[1].position_m.x(), before.fruits[1].position_m.x() + 0.01, 1e-12);
-  EXPECT_EQ(shell(quote(FRAGARIA_BINARY) + " scene check " + quote((dir / "four.toml").string())).code, 0);
+  EXPECT_EQ(
+      shell(quote(FRAGARIA_BINARY) + " scene check " + quote((dir / "four.toml").string())).code,
+      0);
   EXPECT_TRUE(fs::exists(run / "checkpoint"));
   fs::remove_all(dir);
 }

@@ -170,10 +170,12 @@ TEST(TuiModel, EditorKeysReachTheEditor) {
 TEST(TuiModel, HelpListsEveryKey) {
   std::string help;
   for (const auto& l : help_lines()) help += l + "\n";
-  for (const char* k : {"  q ", "  ? ", "Tab", "Shift-Tab", "  e ", "  p ", "  s ", "  c ",
-                        "  r ", "  g ", "  n ", "Home", "Enter", "Esc", "left/right", "  a ",
-                        "  u ", "[ ]", "arrows, hjkl", "PgUp/PgDn", "  f ", "< >", "a  u  L",
-                        "x, Delete", "z  undo", "  m ", "  w ", "v  preview", "t  train"}) {
+  for (const char* k :
+       {"  q ",         "  ? ",      "Tab",        "Shift-Tab",  "  e ",    "  p ",
+        "  s ",         "  c ",      "  r ",       "  g ",       "  n ",    "Home",
+        "Enter",        "Esc",       "left/right", "  a ",       "  u ",    "[ ]",
+        "arrows, hjkl", "PgUp/PgDn", "  f ",       "< >",        "a  u  L", "x, Delete",
+        "z  undo",      "  m ",      "  w ",       "v  preview", "t  train"}) {
     EXPECT_NE(help.find(k), std::string::npos) << "help lacks " << k;
   }
   TuiModel m;
