@@ -1,0 +1,3 @@
+if(TARGET fragaria_tui_model)
+  fragaria_bench(bench_tui SOURCES bench_tui.cpp LIBS fragaria_tui_model)
+endif()
