@@ -676,10 +676,12 @@ struct Screen {
         return;
       }
       case Overlay::QuitConfirm: {
-        draw_overlay_box(60, 6, "Quit", row, col);
+        draw_overlay_box(60, 7, "Quit", row, col);
         if (session) {
           text(row + 2, col + 2, "Checkpoint the run before quitting?", 56);
           text(row + 3, col + 2, "y checkpoint and quit   n quit   Esc cancel", 56, A_BOLD);
+          // rl::Trainer::run checkpoints on every stop request; there is no way to skip it.
+          text(row + 4, col + 2, "(the trainer also checkpoints whenever it stops)", 56, A_DIM);
         } else {
           text(row + 2, col + 2,
                model.editor && model.editor->dirty ? "The scene has unsaved changes (w saves)."
@@ -698,7 +700,7 @@ struct Screen {
           text(row + 2 + i, col + 4, model.algorithms[i], 40,
                i == model.new_run_choice ? A_REVERSE : A_NORMAL);
         }
-        if (session)
+        if (session && session->controllable())
           text(row + 3 + n, col + 2, "the current run stops with a checkpoint", 46, A_DIM);
         return;
       }

@@ -143,7 +143,7 @@ const std::vector<std::string>& help_lines() {
       "  < >        rotate about the vertical",
       "  a  u  L    add a ripe fruit / an unripe fruit / a leaf",
       "  x, Delete  delete the selected item       z  undo",
-      "  m          randomisation ranges (up/down, Enter edits or toggles, Esc back)",
+      "  m          randomisation ranges (Enter edits or toggles, Esc back)",
       "  w          save (TOML)    v  preview PNG    t  train on this scene",
   };
   return lines;

@@ -25,7 +25,8 @@ rl::TrainerSnapshot full_snapshot() {
   for (int i = 0; i < 20; ++i) s.recent_episodes.push_back(rl::EpisodeRecord{});
   for (int i = 0; i < 50; ++i) {
     s.recent_events.push_back(
-        "{\"step\":4000,\"type\":\"param\",\"key\":\"reward.delta1\",\"value\":80,\"previous\":100}");
+        "{\"step\":4000,\"type\":\"param\",\"key\":\"reward.delta1\",\"value\":80,\"previous\":"
+        "100}");
   }
   s.change_steps = {4000, 8000, 12000};
   return s;
