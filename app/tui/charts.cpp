@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "app/tui/params_panel.h"
 
@@ -126,6 +127,82 @@ std::vector<std::string> schedule_plot(double lambda0, double horizon_steps, dou
     lines.push_back(line);
   }
   return lines;
+}
+
+}  // namespace fragaria::app::tui
+
+namespace fragaria::app::tui {
+
+std::string format_event(const std::string& line) {
+  // Flat objects only: "key": number | string | true/false/null; strings may hold \" escapes.
+  std::vector<std::pair<std::string, std::string>> fields;
+  std::size_t i = line.find('{');
+  if (i == std::string::npos) return line;
+  ++i;
+  auto skip_space = [&] {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+  };
+  auto read_string = [&](std::string& out) {
+    if (i >= line.size() || line[i] != '"') return false;
+    for (++i; i < line.size() && line[i] != '"'; ++i) {
+      if (line[i] == '\\' && i + 1 < line.size()) ++i;
+      out += line[i];
+    }
+    if (i >= line.size()) return false;
+    ++i;
+    return true;
+  };
+  for (;;) {
+    skip_space();
+    if (i < line.size() && line[i] == '}') break;
+    std::string key, value;
+    if (!read_string(key)) return line;
+    skip_space();
+    if (i >= line.size() || line[i] != ':') return line;
+    ++i;
+    skip_space();
+    if (i < line.size() && line[i] == '"') {
+      if (!read_string(value)) return line;
+    } else {
+      while (i < line.size() && line[i] != ',' && line[i] != '}') value += line[i++];
+      while (!value.empty() && value.back() == ' ') value.pop_back();
+      if (value.empty()) return line;
+    }
+    fields.emplace_back(std::move(key), std::move(value));
+    skip_space();
+    if (i < line.size() && line[i] == ',') {
+      ++i;
+      continue;
+    }
+    if (i < line.size() && line[i] == '}') break;
+    return line;
+  }
+  auto take = [&](const std::string& k) -> std::optional<std::string> {
+    for (auto it = fields.begin(); it != fields.end(); ++it) {
+      if (it->first == k) {
+        std::string v = it->second;
+        fields.erase(it);
+        return v;
+      }
+    }
+    return std::nullopt;
+  };
+  std::string out;
+  if (auto step = take("step")) out += "step " + *step + "  ";
+  const auto type = take("type");
+  if (type) out += *type + "  ";
+  if (type && *type == "param" && !fields.empty()) {
+    const auto key = take("key");
+    const auto value = take("value");
+    const auto previous = take("previous");
+    if (key && value) {
+      out += *key + " = " + *value;
+      if (previous) out += " (was " + *previous + ")";
+    }
+  }
+  for (const auto& [k, v] : fields) out += k + "=" + v + " ";
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
 }
 
 }  // namespace fragaria::app::tui

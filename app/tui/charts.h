@@ -40,3 +40,13 @@ std::vector<std::string> schedule_plot(double lambda0, double horizon_steps, dou
 int utf8_length(const std::string& text);
 
 }  // namespace fragaria::app::tui
+
+namespace fragaria::app::tui {
+
+// One events.jsonl line (a flat JSON object) as the event log shows it:
+// `{"step":4000,"type":"param","key":"reward.delta1","value":80,"previous":100}` becomes
+// "step 4000  param  reward.delta1 = 80 (was 100)"; other types list their fields as
+// key=value. A line that is not such an object is returned as it is.
+std::string format_event(const std::string& json_line);
+
+}  // namespace fragaria::app::tui

@@ -13,7 +13,8 @@ bool training_available() {
 std::unique_ptr<TrainingSession> start_session(const SessionRequest&) {
   throw std::runtime_error(
       "this fragaria was built without the trainer (the picking environment and the learners "
-      "are not linked in), so the TUI cannot train; the scene editor works");
+      "are not linked in), so the TUI cannot train here; `fragaria scene edit FILE` and "
+      "`fragaria tui --watch RUN_DIR` work");
 }
 
 }  // namespace fragaria::app::tui

@@ -346,6 +346,7 @@ struct Screen {
                              ? (p.total_steps - p.step) / p.steps_per_s
                              : -1.0;
       s << duration_text(eta);
+      if (snap.state == rl::RunState::Failed && !snap.message.empty()) s << "  " << snap.message;
       line = s.str();
     }
     move(1, 0);
@@ -483,7 +484,7 @@ struct Screen {
     for (int i = std::max(0, end - lines); i < end; ++i) {
       const auto& line = snap.recent_events[i];
       const bool error = line.find("\"error\"") != std::string::npos;
-      text(row++, 1, line, COLS - 2, error ? color(kError) : A_NORMAL);
+      text(row++, 1, format_event(line), COLS - 2, error ? color(kError) | A_BOLD : A_NORMAL);
     }
   }
 

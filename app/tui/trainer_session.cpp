@@ -5,6 +5,7 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -43,11 +44,27 @@ class TrainerSession final : public TrainingSession {
         scene_(std::move(scene)),
         values_(std::move(values)),
         hidden_units_(hidden_units) {
-    thread_ = std::thread([this] { trainer_->run(control_); });
+    thread_ = std::thread([this] {
+      // An exception must not leave the thread (std::terminate); the TUI shows it instead.
+      try {
+        trainer_->run(control_);
+      } catch (const std::exception& e) {
+        std::lock_guard lock(failure_mutex_);
+        failure_ = e.what();
+      }
+    });
   }
   ~TrainerSession() override { stop(); }
 
-  rl::TrainerSnapshot snapshot() const override { return trainer_->snapshot(); }
+  rl::TrainerSnapshot snapshot() const override {
+    rl::TrainerSnapshot s = trainer_->snapshot();
+    std::lock_guard lock(failure_mutex_);
+    if (!failure_.empty()) {
+      s.state = rl::RunState::Failed;
+      s.message = failure_;
+    }
+    return s;
+  }
   void apply(const std::vector<std::pair<std::string, std::string>>& changes) override {
     for (const auto& [key, value] : changes) trainer_->param_queue().push({key, value, 0});
   }
@@ -74,6 +91,8 @@ class TrainerSession final : public TrainingSession {
   std::string scene_;
   std::vector<std::pair<std::string, std::string>> values_;
   int hidden_units_;
+  mutable std::mutex failure_mutex_;
+  std::string failure_;  // what run() threw, if it did
 };
 
 }  // namespace

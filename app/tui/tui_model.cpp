@@ -253,6 +253,9 @@ std::vector<Command> tui_key(TuiModel& m, int key) {
         case EditorAction::Save:
           editor_save(*m.editor);
           m.status = m.editor->status;
+          if (m.has_session && !m.editor->dirty) {
+            m.status += "; the running trainer keeps the scene it loaded (t trains on this one)";
+          }
           return {{Kind::SaveScene}};
         case EditorAction::Preview:
           if (m.editor->dirty && !editor_save(*m.editor)) {

@@ -76,5 +76,17 @@ TEST(Charts, Utf8Length) {
   EXPECT_EQ(utf8_length(""), 0);
 }
 
+TEST(EventLog, FormatsEventLines) {
+  EXPECT_EQ(format_event(
+                R"({"step":4000,"type":"param","key":"reward.delta1","value":80,"previous":100})"),
+            "step 4000  param  reward.delta1 = 80 (was 100)");
+  EXPECT_EQ(format_event(R"({"step":12,"type":"error","message":"refused \"x.y\": unknown key"})"),
+            "step 12  error  message=refused \"x.y\": unknown key");
+  EXPECT_EQ(format_event(R"({"step":0, "type":"checkpoint", "path":"checkpoint", "ok":true})"),
+            "step 0  checkpoint  path=checkpoint ok=true");
+  EXPECT_EQ(format_event("not json"), "not json");
+  EXPECT_EQ(format_event(R"({"step":1,"type")"), R"({"step":1,"type")");  // cut short
+}
+
 }  // namespace
 }  // namespace fragaria::app::tui

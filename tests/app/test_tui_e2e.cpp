@@ -208,7 +208,7 @@ TEST(TuiEndToEnd, WatchShowsARunDirectory) {
             std::string::npos)
       << screen;
   EXPECT_NE(screen.find("#40  61 steps  return 123.5  picks 4/4"), std::string::npos) << screen;
-  EXPECT_NE(screen.find("\"key\":\"gfwn.groups\""), std::string::npos) << screen;
+  EXPECT_NE(screen.find("step 2000  param  gfwn.groups = 8 (was 4)"), std::string::npos) << screen;
   // The success chart's axis: one column per epoch from screen column 1, so the changes in
   // epochs 10 and 20 are marked at columns 11 and 21.
   std::istringstream lines(screen);
