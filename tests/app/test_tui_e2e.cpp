@@ -227,6 +227,8 @@ TEST(TuiEndToEnd, WatchShowsARunDirectory) {
   EXPECT_TRUE(t.wait_for("delta1 (distance)    100.0", 5)) << t.screen();
   t.keys("Tab");  // the run's scene in the editor
   EXPECT_TRUE(t.wait_for("Top view", 5)) << t.screen();
+  t.keys("BTab");  // shift-Tab goes back
+  EXPECT_TRUE(t.wait_for("Live parameters", 5)) << t.screen();
   t.keys("q");
   t.keys("n");
   EXPECT_TRUE(t.wait_exit(10));
@@ -274,7 +276,7 @@ TEST(TuiEndToEnd, TrainingLiveChangesAndSceneEditor) {
   const std::string events = read_file(run / "events.jsonl");
   EXPECT_NE(events.find("250"), std::string::npos) << events;
   EXPECT_NE(events.find("\"value\":8"), std::string::npos) << events;
-  t.keys("Tab");  // the dashboard's event log shows them
+  t.keys("BTab");  // back to the dashboard, whose event log shows them
   EXPECT_TRUE(t.wait_for("reward.delta1", 10)) << t.screen();
   EXPECT_TRUE(t.wait_for("gfwn.groups", 10)) << t.screen();
 
