@@ -335,17 +335,26 @@ struct Screen {
                                   : "no training run (this build has no trainer)";
     } else {
       const auto& p = snap.progress;
-      std::ostringstream s;
-      s << snap.algo << " on " << std::filesystem::path(snap.scene).filename().string() << "  seed "
-        << snap.seed << "  " << (session->controllable() ? state_name(snap.state) : "watching")
-        << (model.paused && snap.state == rl::RunState::Running ? " (pausing)" : "") << "  step "
-        << p.step << "/" << p.total_steps << "  epoch " << p.epoch << "/" << p.epochs << "  "
-        << fmt("%.0f", p.steps_per_s) << " steps/s  " << fmt("%.1f", p.updates_per_s)
-        << " updates/s  ETA ";
       const double eta = p.steps_per_s > 0 && p.total_steps > p.step
                              ? (p.total_steps - p.step) / p.steps_per_s
                              : -1.0;
-      s << duration_text(eta);
+      const std::string scene = std::filesystem::path(snap.scene).filename().string();
+      const std::string state = !session->controllable() ? "watching"
+                                : model.paused && snap.state == rl::RunState::Running
+                                    ? "pausing"
+                                    : state_name(snap.state);
+      std::ostringstream s;
+      s << snap.algo << " on " << scene << "  seed " << snap.seed << "  " << state << "  step "
+        << p.step << "/" << p.total_steps << "  epoch " << p.epoch << "/" << p.epochs << "  "
+        << fmt("%.0f", p.steps_per_s) << " steps/s  " << fmt("%.1f", p.updates_per_s)
+        << " updates/s  ETA " << duration_text(eta);
+      if (static_cast<int>(s.str().size()) > COLS - 2) {  // the short form for narrow terminals
+        s.str("");
+        s << snap.algo << " " << scene << " s" << snap.seed << " " << state << " " << p.step << "/"
+          << p.total_steps << " ep " << p.epoch << "/" << p.epochs << " "
+          << fmt("%.0f", p.steps_per_s) << "/s " << fmt("%.1f", p.updates_per_s) << "u/s ETA "
+          << duration_text(eta);
+      }
       if (snap.state == rl::RunState::Failed && !snap.message.empty()) s << "  " << snap.message;
       line = s.str();
     }
@@ -406,21 +415,21 @@ struct Screen {
     const rl::EpochRow& last = snap.epochs.empty() ? cur : snap.epochs.back();
     int row = top;
     box_title(row++, 0, left_w, "Metrics (this epoch | last finished)");
+    text(row++, 1, "AR reward  " + fmt("%.1f", cur.reward) + " | " + fmt("%.1f", last.reward),
+         left_w - 2);
     text(row++, 1,
-         "AR reward " + fmt("%.1f", cur.reward) + " | " + fmt("%.1f", last.reward) + "   PS " +
-             fmt("%.3f", cur.success_rate) + " | " + fmt("%.3f", last.success_rate),
+         "PS success " + fmt("%.3f", cur.success_rate) + " | " + fmt("%.3f", last.success_rate),
          left_w - 2);
     text(row++, 1,
          "AE " + fmt("%.4f", cur.angle_error) + " rad  FS " + std::to_string(cur.first_success) +
-             "  TO " + std::to_string(cur.timeout) + "  collisions " +
-             std::to_string(cur.collision),
+             "  TO " + std::to_string(cur.timeout) + "  col " + std::to_string(cur.collision),
          left_w - 2);
     std::vector<double> success, reward;
     for (const auto& e : snap.epochs) {
       success.push_back(e.success_rate);
       reward.push_back(e.reward);
     }
-    const int chart_rows = std::clamp((bottom - top - 14) / 2, 4, 9);
+    const int chart_rows = std::clamp((bottom - top - 15) / 2, 4, 9);
     draw_chart(row, 0, left_w, chart_rows, "Success rate per epoch (0..1; marks: live changes)",
                success, 0.0, 1.0);
     row += chart_rows;
@@ -438,7 +447,7 @@ struct Screen {
                (e.truncated ? "  truncated" : ""),
            right_w - 2);
       if (!session->controllable()) {
-        text(r++, right_c + 1, "(the run directory does not log reward terms)", right_w - 2, A_DIM);
+        text(r++, right_c + 1, "(not logged in the run directory)", right_w - 2, A_DIM);
       } else
         text(r++, right_c + 1,
              "r_dis " + fmt("%.1f", e.r_dis) + "  r_tru " + fmt("%.1f", e.r_tru) + "  r_col " +
@@ -450,8 +459,8 @@ struct Screen {
     }
     box_title(r++, right_c, right_w, "Learner");
     if (!session->controllable()) {
-      text(r++, right_c + 1, "(losses, alpha and lambda are shown only", right_w - 2, A_DIM);
-      text(r++, right_c + 1, " while training in this TUI)", right_w - 2, A_DIM);
+      text(r++, right_c + 1, "(shown only while training here)", right_w - 2, A_DIM);
+      ++r;
     } else {
       text(r++, right_c + 1,
            "critic loss " + fmt("%.4g", snap.critic_loss) + "  actor loss " +

@@ -201,7 +201,7 @@ TEST(TuiEndToEnd, WatchShowsARunDirectory) {
   const fs::path run = synthetic_run(dir);
   Tmux t;
   ASSERT_TRUE(
-      t.start(quote(FRAGARIA_BINARY) + " tui --ascii --watch " + quote(run.string()), 100, 30));
+      t.start(quote(FRAGARIA_BINARY) + " tui --ascii --watch " + quote(run.string()), 120, 30));
   ASSERT_TRUE(t.wait_for("epoch 30/40", 10)) << t.screen();
   const std::string screen = t.screen();
   EXPECT_NE(screen.find("drfw-tqc on four.toml  seed 7  watching  step 3000/4000"),
