@@ -133,11 +133,11 @@ std::vector<std::string> schedule_plot(double lambda0, double horizon_steps, dou
 
 namespace fragaria::app::tui {
 
-std::string format_event(const std::string& line) {
+std::vector<std::pair<std::string, std::string>> event_fields(const std::string& line) {
   // Flat objects only: "key": number | string | true/false/null; strings may hold \" escapes.
   std::vector<std::pair<std::string, std::string>> fields;
   std::size_t i = line.find('{');
-  if (i == std::string::npos) return line;
+  if (i == std::string::npos) return {};
   ++i;
   auto skip_space = [&] {
     while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
@@ -156,17 +156,17 @@ std::string format_event(const std::string& line) {
     skip_space();
     if (i < line.size() && line[i] == '}') break;
     std::string key, value;
-    if (!read_string(key)) return line;
+    if (!read_string(key)) return {};
     skip_space();
-    if (i >= line.size() || line[i] != ':') return line;
+    if (i >= line.size() || line[i] != ':') return {};
     ++i;
     skip_space();
     if (i < line.size() && line[i] == '"') {
-      if (!read_string(value)) return line;
+      if (!read_string(value)) return {};
     } else {
       while (i < line.size() && line[i] != ',' && line[i] != '}') value += line[i++];
       while (!value.empty() && value.back() == ' ') value.pop_back();
-      if (value.empty()) return line;
+      if (value.empty()) return {};
     }
     fields.emplace_back(std::move(key), std::move(value));
     skip_space();
@@ -175,8 +175,14 @@ std::string format_event(const std::string& line) {
       continue;
     }
     if (i < line.size() && line[i] == '}') break;
-    return line;
+    return {};
   }
+  return fields;
+}
+
+std::string format_event(const std::string& line) {
+  auto fields = event_fields(line);
+  if (fields.empty()) return line;
   auto take = [&](const std::string& k) -> std::optional<std::string> {
     for (auto it = fields.begin(); it != fields.end(); ++it) {
       if (it->first == k) {

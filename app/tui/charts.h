@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fragaria::app::tui {
@@ -48,5 +49,7 @@ namespace fragaria::app::tui {
 // "step 4000  param  reward.delta1 = 80 (was 100)"; other types list their fields as
 // key=value. A line that is not such an object is returned as it is.
 std::string format_event(const std::string& json_line);
+// The fields of such a line in order (string values unquoted); empty if it is not one.
+std::vector<std::pair<std::string, std::string>> event_fields(const std::string& json_line);
 
 }  // namespace fragaria::app::tui

@@ -149,6 +149,21 @@ void panel_mark_applied(ParamPanel& panel,
   }
 }
 
+void panel_sync_applied(ParamPanel& panel, const std::string& key, const std::string& value) {
+  for (auto& f : panel.fields) {
+    if (f.key != key) continue;
+    const auto typed = parse_number(f.text);
+    const auto reported = parse_number(value);
+    const bool same_number = typed && reported && *typed == *reported;
+    const bool clean = !f.pending();
+    f.applied = value;
+    if (clean || same_number) {
+      f.text = value;
+      f.error = validate_param(f.key, f.text, panel.hidden_units);
+    }
+  }
+}
+
 void panel_revert(ParamPanel& panel) {
   for (auto& f : panel.fields) {
     f.text = f.applied;

@@ -52,6 +52,10 @@ std::vector<std::pair<std::string, std::string>> panel_pending_changes(const Par
 // The trainer took the changes: they become the applied values.
 void panel_mark_applied(ParamPanel& panel,
                         const std::vector<std::pair<std::string, std::string>>& changes);
+// The trainer reports (events.jsonl, type "param") that `key` now runs with `value`: it
+// becomes the applied value, and the typed text too unless the user has typed another value
+// (the same number written differently, "250" for "250.0", counts as the same).
+void panel_sync_applied(ParamPanel& panel, const std::string& key, const std::string& value);
 // Back to the last applied values.
 void panel_revert(ParamPanel& panel);
 // The applied (or, with `typed`, the typed if valid) value of a key as a number.

@@ -165,6 +165,7 @@ struct Screen {
   rl::TrainerSnapshot snap;
   std::string config_file;
   std::vector<Job> jobs;
+  std::string last_event;  // the newest event line already followed
   bool unicode = true;
   bool colors = false;
 
@@ -307,6 +308,34 @@ struct Screen {
         break;
     }
     return true;
+  }
+
+  // The panel's applied values follow what the trainer reports it applied (the TUI's own
+  // changes, a schedule's); a refused change is shown on the status line.
+  void follow_events() {
+    const auto& events = snap.recent_events;
+    std::size_t first = 0;
+    if (!last_event.empty()) {
+      for (std::size_t i = events.size(); i-- > 0;) {
+        if (events[i] == last_event) {
+          first = i + 1;
+          break;
+        }
+      }
+    }
+    for (std::size_t i = first; i < events.size(); ++i) {
+      const auto fields = event_fields(events[i]);
+      std::string type, key, value, message;
+      for (const auto& [k, v] : fields) {
+        if (k == "type") type = v;
+        if (k == "key") key = v;
+        if (k == "value") value = v;
+        if (k == "message") message = v;
+      }
+      if (type == "param" && !key.empty()) panel_sync_applied(model.params, key, value);
+      if (type == "error" && i + 1 == events.size()) model.status = "trainer: " + message;
+    }
+    if (!events.empty()) last_event = events.back();
   }
 
   // --- drawing -------------------------------------------------------------------
@@ -761,6 +790,7 @@ struct Screen {
       if (session && Clock::now() - last_snapshot >= std::chrono::milliseconds(100)) {
         snap = session->snapshot();
         last_snapshot = Clock::now();
+        follow_events();
       }
       poll_jobs();
       draw();

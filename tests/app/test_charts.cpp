@@ -85,6 +85,10 @@ TEST(EventLog, FormatsEventLines) {
   EXPECT_EQ(format_event(R"({"step":0, "type":"checkpoint", "path":"checkpoint", "ok":true})"),
             "step 0  checkpoint  path=checkpoint ok=true");
   EXPECT_EQ(format_event("not json"), "not json");
+  EXPECT_EQ(event_fields(R"({"step":5,"type":"param","key":"gfwn.groups","value":8})"),
+            (std::vector<std::pair<std::string, std::string>>{
+                {"step", "5"}, {"type", "param"}, {"key", "gfwn.groups"}, {"value", "8"}}));
+  EXPECT_TRUE(event_fields("{\"step\":").empty());
   EXPECT_EQ(format_event(R"({"step":1,"type")"), R"({"step":1,"type")");  // cut short
 }
 

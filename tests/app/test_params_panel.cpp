@@ -119,6 +119,28 @@ TEST(ParamsPanel, ApplyIsAllOrNothingAndRevertRestores) {
   EXPECT_EQ(*panel_value(p, "reward.delta1", false), 80.0);
 }
 
+TEST(ParamsPanel, FollowsWhatTheTrainerApplied) {
+  ParamPanel p = make_param_panel(256);
+  const int d1 = field_index(p, "reward.delta1");
+  const int d2 = field_index(p, "reward.delta2");
+  const int k = field_index(p, "gfwn.groups");
+  // Sent as "250"; the trainer logs 250.0: the same number, so nothing looks pending.
+  p.fields[d1].text = "250";
+  panel_sync_applied(p, "reward.delta1", "250.0");
+  EXPECT_EQ(p.fields[d1].applied, "250.0");
+  EXPECT_FALSE(p.fields[d1].pending());
+  // A schedule changed delta2 while the field was untouched: the field shows it.
+  panel_sync_applied(p, "reward.delta2", "90");
+  EXPECT_EQ(p.fields[d2].text, "90");
+  // K is being edited to 16 when the trainer reports 8: the typed value stays pending.
+  p.fields[k].text = "16";
+  panel_sync_applied(p, "gfwn.groups", "8");
+  EXPECT_EQ(p.fields[k].applied, "8");
+  EXPECT_EQ(p.fields[k].text, "16");
+  EXPECT_TRUE(p.fields[k].pending());
+  panel_sync_applied(p, "no.such_key", "1");  // ignored
+}
+
 TEST(ParamsPanel, Dl2ScheduleEquation18) {
   // Hand values: lambda0 = 1e-3, T = 1e5.
   EXPECT_DOUBLE_EQ(dl2_lambda(1e-3, 1e5, 0), 1e-3);

@@ -223,8 +223,11 @@ TEST(TuiEndToEnd, WatchShowsARunDirectory) {
   EXPECT_EQ(axes, 2);  // success rate and reward
   t.keys("p");
   EXPECT_TRUE(t.wait_for("read-only", 5)) << t.screen();
-  t.keys("Tab");  // the panel starts from the run's configuration
-  EXPECT_TRUE(t.wait_for("delta1 (distance)    100.0", 5)) << t.screen();
+  // The panel starts from the run's configuration (delta1 = 100.0, K = 4) and follows the
+  // changes the run logged (delta1 = 250 at step 1000, K = 8 at step 2000).
+  t.keys("Tab");
+  EXPECT_TRUE(t.wait_for("delta1 (distance)    250             250", 5)) << t.screen();
+  EXPECT_TRUE(t.wait_for("K (GFWN groups)      8               8", 5)) << t.screen();
   t.keys("Tab");  // the run's scene in the editor
   EXPECT_TRUE(t.wait_for("Top view", 5)) << t.screen();
   t.keys("BTab");  // shift-Tab goes back
