@@ -157,10 +157,26 @@ void panel_sync_applied(ParamPanel& panel, const std::string& key, const std::st
     const bool same_number = typed && reported && *typed == *reported;
     const bool clean = !f.pending();
     f.applied = value;
+    f.sent.clear();
     if (clean || same_number) {
       f.text = value;
       f.error = validate_param(f.key, f.text, panel.hidden_units);
     }
+  }
+}
+
+void panel_mark_sent(ParamPanel& panel,
+                     const std::vector<std::pair<std::string, std::string>>& changes) {
+  for (const auto& [key, value] : changes) {
+    for (auto& f : panel.fields) {
+      if (f.key == key) f.sent = value;
+    }
+  }
+}
+
+void panel_refused(ParamPanel& panel, const std::string& key) {
+  for (auto& f : panel.fields) {
+    if (f.key == key) f.sent.clear();
   }
 }
 

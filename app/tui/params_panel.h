@@ -13,11 +13,12 @@
 namespace fragaria::app::tui {
 
 struct ParamField {
-  std::string key;                   // "reward.delta1": the trainer's Settings name
-  std::string label;                 // what the panel shows
-  std::string text;                  // what is typed now
-  std::string applied;               // the value the trainer runs with (last applied)
-  std::string error;                 // why `text` is not valid; empty when it is
+  std::string key;      // "reward.delta1": the trainer's Settings name
+  std::string label;    // what the panel shows
+  std::string text;     // what is typed now
+  std::string applied;  // the value the trainer runs with (last applied)
+  std::string error;    // why `text` is not valid; empty when it is
+  std::string sent;     // sent to the trainer, not yet confirmed by its log; empty otherwise
   std::vector<std::string> choices;  // when not empty, the only values offered (K)
   bool pending() const { return text != applied; }
 };
@@ -52,6 +53,12 @@ std::vector<std::pair<std::string, std::string>> panel_pending_changes(const Par
 // The trainer took the changes: they become the applied values.
 void panel_mark_applied(ParamPanel& panel,
                         const std::vector<std::pair<std::string, std::string>>& changes);
+// The changes went to the trainer; they stay "sent" until its log confirms or refuses them.
+void panel_mark_sent(ParamPanel& panel,
+                     const std::vector<std::pair<std::string, std::string>>& changes);
+// The trainer refused the change of `key` (an "error" event): the applied value stays and
+// the typed one remains pending.
+void panel_refused(ParamPanel& panel, const std::string& key);
 // The trainer reports (events.jsonl, type "param") that `key` now runs with `value`: it
 // becomes the applied value, and the typed text too unless the user has typed another value
 // (the same number written differently, "250" for "250.0", counts as the same).

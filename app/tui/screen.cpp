@@ -291,7 +291,7 @@ struct Screen {
       }
       case Kind::ApplyParams:
         session->apply(c.changes);
-        panel_mark_applied(model.params, c.changes);
+        panel_mark_sent(model.params, c.changes);
         model.status = "sent " + std::to_string(c.changes.size()) +
                        " change(s); the trainer applies them at its next step";
         break;
@@ -333,6 +333,7 @@ struct Screen {
         if (k == "message") message = v;
       }
       if (type == "param" && !key.empty()) panel_sync_applied(model.params, key, value);
+      if (type == "error" && !key.empty()) panel_refused(model.params, key);
       if (type == "error" && i + 1 == events.size()) model.status = "trainer: " + message;
     }
     if (!events.empty()) last_event = events.back();
@@ -545,6 +546,8 @@ struct Screen {
       std::string note;
       if (!f.error.empty()) {
         note = f.error;
+      } else if (!f.sent.empty() && f.sent == f.text) {
+        note = "sent; applies at the trainer's next step";
       } else if (f.pending()) {
         note = "changed (a applies)";
       }

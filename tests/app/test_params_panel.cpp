@@ -141,6 +141,24 @@ TEST(ParamsPanel, FollowsWhatTheTrainerApplied) {
   panel_sync_applied(p, "no.such_key", "1");  // ignored
 }
 
+TEST(ParamsPanel, SentUntilConfirmedOrRefused) {
+  ParamPanel p = make_param_panel(256);
+  const int lr = field_index(p, "agent.learning_rate");
+  const int k = field_index(p, "gfwn.groups");
+  p.fields[lr].text = "0.001";
+  p.fields[k].text = "8";
+  panel_mark_sent(p, {{"agent.learning_rate", "0.001"}, {"gfwn.groups", "8"}});
+  EXPECT_EQ(p.fields[lr].sent, "0.001");
+  EXPECT_EQ(p.fields[lr].applied, "0.0003");  // not applied until the log says so
+  panel_sync_applied(p, "agent.learning_rate", "0.001");
+  EXPECT_EQ(p.fields[lr].sent, "");
+  EXPECT_EQ(p.fields[lr].applied, "0.001");
+  panel_refused(p, "gfwn.groups");
+  EXPECT_EQ(p.fields[k].sent, "");
+  EXPECT_EQ(p.fields[k].applied, "4");
+  EXPECT_TRUE(p.fields[k].pending());
+}
+
 TEST(ParamsPanel, Dl2ScheduleEquation18) {
   // Hand values: lambda0 = 1e-3, T = 1e5.
   EXPECT_DOUBLE_EQ(dl2_lambda(1e-3, 1e5, 0), 1e-3);
