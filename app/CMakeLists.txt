@@ -1,10 +1,14 @@
-add_executable(fragaria main.cpp)
-target_sources(fragaria PRIVATE cmd_scene.cpp)
+# The fragaria executable: one cmd_*.cpp per subcommand, registered in main.cpp.
+file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+add_executable(fragaria main.cpp ${command_sources})
 target_include_directories(fragaria PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(fragaria PRIVATE CLI11::CLI11 fragaria_options)
-target_link_libraries(fragaria PRIVATE fragaria_sim)
+target_link_libraries(fragaria PRIVATE CLI11::CLI11 fragaria_sim fragaria_rl fragaria_options)
+if(TARGET fragaria_render)
+  target_link_libraries(fragaria PRIVATE fragaria_render)
+endif()
 # The TUI: its model (no ncurses) is a library the tests link; the ncurses screen and the
 # commands are in the executable.
-add_subdirectory(tui)
-target_sources(fragaria PRIVATE cmd_tui.cpp)
-target_link_libraries(fragaria PRIVATE fragaria_tui)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tui/CMakeLists.txt)
+  add_subdirectory(tui)
+  target_link_libraries(fragaria PRIVATE fragaria_tui)
+endif()

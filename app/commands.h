@@ -16,6 +16,14 @@ using Runner = std::function<int()>;
 
 // fragaria scene check FILE (app/cmd_scene.cpp)
 void add_scene_command(CLI::App& cli, Runner& run);
+// fragaria train (app/cmd_train.cpp)
+void add_train_command(CLI::App& cli, Runner& run);
+// fragaria eval (app/cmd_eval.cpp)
+void add_eval_command(CLI::App& cli, Runner& run);
+// fragaria report: Tables 1 to 3 from groups of run directories (app/cmd_report.cpp).
+void add_report_command(CLI::App& cli, Runner& run);
+// fragaria summary (app/cmd_summary.cpp)
+void add_summary_command(CLI::App& cli, Runner& run);
 
 // fragaria tui, and fragaria scene edit FILE (app/cmd_tui.cpp; after add_scene_command)
 void add_tui_command(CLI::App& cli, Runner& run);

@@ -15,6 +15,10 @@ int main(int argc, char** argv) {
 
   fragaria::app::Runner run;
   fragaria::app::add_scene_command(cli, run);
+  fragaria::app::add_train_command(cli, run);
+  fragaria::app::add_eval_command(cli, run);
+  fragaria::app::add_report_command(cli, run);
+  fragaria::app::add_summary_command(cli, run);
   fragaria::app::add_tui_command(cli, run);
 
   try {
