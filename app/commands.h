@@ -29,5 +29,7 @@ void add_summary_command(CLI::App& cli, Runner& run);
 void add_rollout_command(CLI::App& cli, Runner& run);
 void add_render_command(CLI::App& cli, Runner& run);  // app/cmd_render.cpp
 void add_plot_command(CLI::App& cli, Runner& run);    // app/cmd_plot.cpp
+// fragaria tui, and fragaria scene edit FILE (app/cmd_tui.cpp; after add_scene_command)
+void add_tui_command(CLI::App& cli, Runner& run);
 
 }  // namespace fragaria::app

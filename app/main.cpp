@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   fragaria::app::add_rollout_command(cli, run);
   fragaria::app::add_render_command(cli, run);
   fragaria::app::add_plot_command(cli, run);
+  fragaria::app::add_tui_command(cli, run);
 
   try {
     cli.parse(argc, argv);
