@@ -14,4 +14,6 @@ namespace fragaria::app {
 
 using Runner = std::function<int()>;
 
+void add_sweep_command(CLI::App& cli, Runner& run);
+
 }  // namespace fragaria::app

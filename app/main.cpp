@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   cli.set_version_flag("--version", "fragaria 0.1.0");
 
   fragaria::app::Runner run;
+  fragaria::app::add_sweep_command(cli, run);
 
   try {
     cli.parse(argc, argv);
