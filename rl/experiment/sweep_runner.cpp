@@ -310,7 +310,8 @@ std::vector<std::string> prepare_train_arguments(const fs::path& sweep_dir, cons
     for (const auto& e : fs::directory_iterator(run_dir, ec)) {
       const std::string n = e.path().filename().string();
       if (n != "config.toml" && n != "epochs.csv" && n != "episodes.csv" && n != "contacts.csv" &&
-          n != "events.jsonl" && n != "checkpoint" && n.rfind(".", 0) != 0) {
+          n != "events.jsonl" && n != "checkpoint" && n.rfind(".", 0) != 0 &&
+          !(n.size() > 4 && n.compare(n.size() - 4, 4, ".tmp") == 0)) {
         is_run = false;
       }
     }
@@ -686,10 +687,16 @@ std::string format_status(const SweepStatus& st, bool all) {
   if (!st.slurm_note.empty()) out << "note: " << st.slurm_note << "\n";
   std::size_t width = 0;
   for (const auto& r : st.rows) width = std::max(width, r.run->name.size());
+  int not_started = 0;
   for (const RunStatus s : {RunStatus::Failed, RunStatus::Running, RunStatus::Pending, RunStatus::Done}) {
     for (const auto& r : st.rows) {
       if (r.status.status != s) continue;
       if (!all && s == RunStatus::Done) continue;
+      // Runs not started yet say nothing one by one (180 lines at first).
+      if (!all && s == RunStatus::Pending && r.status.detail == "not started" && r.slurm_job.empty()) {
+        ++not_started;
+        continue;
+      }
       char name[512];
       std::snprintf(name, sizeof name, "%-8s %-*s  ", status_name(s), static_cast<int>(width),
                     r.run->name.c_str());
@@ -697,6 +704,10 @@ std::string format_status(const SweepStatus& st, bool all) {
       if (!r.slurm_job.empty()) out << " [job " << r.slurm_job << "]";
       out << "\n";
     }
+  }
+  if (not_started > 0) {
+    out << "pending  " << not_started << (not_started == 1 ? " run" : " runs")
+        << " not started (--all lists them)\n";
   }
   return out.str();
 }
