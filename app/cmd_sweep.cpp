@@ -51,6 +51,8 @@ rl::ResolvedConfig resolve_overrides(const std::vector<rl::Override>& overrides)
   rl::BoundConfig b;
   for (const auto& o : overrides) b.settings.set(o.key, o.value, o.origin);
   rl::agents::config_for_variant(b.config.train.algo);  // names the valid variants
+  // What the trainer will run: the variant's flags (gfwn/dl2) on, as it sets them.
+  rl::agents::apply_variant_flags(b.config.train.algo, b.config.agent);
   b.settings.validate_all();
   return {b.settings.to_toml(), b.config.train.epochs, b.config.train.steps_per_epoch};
 #else
@@ -63,7 +65,14 @@ int plan(const SweepOptions& o) {
   rl::SweepPlanRequest req;
   req.methods = rl::parse_name_list(o.methods, "--methods");
   req.seeds = rl::parse_seed_list(o.seeds, "--seeds");
-  req.scene = o.scene;
+  if (!o.scene.empty()) {
+    std::error_code ec;
+    if (!fs::is_regular_file(o.scene, ec)) {
+      throw std::invalid_argument("--scene " + o.scene + ": no such file");
+    }
+    req.scene = fs::absolute(o.scene).lexically_normal().string();  // runs may start elsewhere
+  }
+  req.workdir = fs::current_path().string();
   req.sets = o.sets;
   for (const auto& g : o.grids) req.grid.push_back(rl::parse_grid_axis(g, "--grid"));
   std::optional<rl::SweepManifest> source;

@@ -355,6 +355,7 @@ SweepManifest plan_sweep(const SweepPlanRequest& request, const ConfigResolver& 
   m.seeds = request.seeds;
   m.sets = request.sets;
   m.grid = request.grid;
+  m.workdir = request.workdir;
   if (source) m.transfer_from = fs::absolute(source_dir).lexically_normal().string();
 
   // Every point of the grid, the first axis outermost.
@@ -450,6 +451,7 @@ std::string manifest_to_toml(const SweepManifest& m) {
   for (const auto& a : m.grid) grid.push_back(a.key + "=" + join(a.values, ","));
   out << "grid = " << string_array(grid) << "\n";
   out << "transfer_from = " << toml_quote(m.transfer_from) << "\n";
+  out << "workdir = " << toml_quote(m.workdir) << "\n";
   out << "configs_resolved = " << (m.configs_resolved ? "true" : "false") << "\n";
   out << "runs = " << m.runs.size() << "\n";
   for (const auto& r : m.runs) {
@@ -506,6 +508,7 @@ SweepManifest manifest_from_toml(std::string_view text, std::string_view origin)
     m.grid.push_back(parse_grid_axis(g, std::string(origin) + ": sweep.grid"));
   }
   m.transfer_from = sweep["transfer_from"].value_or<std::string>("");
+  m.workdir = sweep["workdir"].value_or<std::string>("");
   m.configs_resolved = sweep["configs_resolved"].value_or(true);
   const toml::array* runs = doc["run"].as_array();
   if (!runs) throw std::invalid_argument(std::string(origin) + ": no [[run]] entries");

@@ -71,6 +71,7 @@ struct SweepManifest {
   std::vector<std::string> sets;         // "key=value" as given
   std::vector<GridAxis> grid;
   std::string transfer_from;             // absolute source sweep directory, or empty
+  std::string workdir;                   // where relative paths (the scene) are read from
   bool configs_resolved = true;          // false: only the overrides (no trainer in the build)
   std::vector<SweepRun> runs;
 };
@@ -82,6 +83,7 @@ struct SweepPlanRequest {
   std::string scene;                     // empty: the default scene
   std::vector<std::string> sets;         // "key=value", applied in order after method/seed
   std::vector<GridAxis> grid;            // crossed; applied after the sets
+  std::string workdir;                   // absolute; the trainers run there
 };
 
 // Turns a run's overrides into its resolved configuration and reads back what

@@ -99,7 +99,7 @@ std::string hostname() {
 // the child if this process dies (so killing a runner stops its trainers
 // cleanly: they checkpoint on SIGTERM).
 pid_t launch(const fs::path& exe, const std::vector<std::string>& args, const fs::path& log,
-             int lock_fd) {
+             int lock_fd, const std::string& workdir) {
   std::error_code ec;
   fs::create_directories(log.parent_path(), ec);
   {
@@ -133,6 +133,11 @@ pid_t launch(const fs::path& exe, const std::vector<std::string>& args, const fs
       ::dup2(out, 2);
     }
     if (lock_fd >= 0) ::fcntl(lock_fd, F_SETFD, 0);
+    if (!workdir.empty() && ::chdir(workdir.c_str()) != 0) {
+      const std::string msg = "fragaria sweep: cannot enter the sweep's working directory " + workdir + "\n";
+      [[maybe_unused]] auto n = ::write(2, msg.data(), msg.size());
+      ::_exit(127);
+    }
     ::execv(argv[0], argv.data());
     const std::string msg = "fragaria sweep: cannot run " + argv_text[0] + ": " + std::strerror(errno) + "\n";
     [[maybe_unused]] auto n = ::write(2, msg.data(), msg.size());
@@ -520,7 +525,7 @@ int run_sweep_local(const fs::path& sweep_dir, const LocalRunOptions& opt) {
       }
       try {
         const std::vector<std::string> args = prepare_train_arguments(sweep_dir, run);
-        const pid_t pid = launch(exe, args, sweep_dir / run.log_file(), fd);
+        const pid_t pid = launch(exe, args, sweep_dir / run.log_file(), fd, m.workdir);
         children.push_back({run.index, pid, fd});
         ++attempts[i];
         say((args[1] == "--resume" ? "resumed  " : "started  ") + run.name +
@@ -603,7 +608,7 @@ int run_sweep_task(const fs::path& sweep_dir, int index, const std::string& back
   sigemptyset(&sa.sa_mask);
   ::sigaction(SIGTERM, &sa, nullptr);
   ::sigaction(SIGINT, &sa, nullptr);
-  const pid_t pid = launch(train_executable(), args, sweep_dir / run.log_file(), fd);
+  const pid_t pid = launch(train_executable(), args, sweep_dir / run.log_file(), fd, m.workdir);
   g_task_child.store(pid);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {

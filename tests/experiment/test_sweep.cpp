@@ -188,6 +188,7 @@ TEST(Manifest, RoundTripsEveryField) {
   // Configuration texts must survive byte for byte, including quotes and '''.
   m.runs[0].config_toml = "[train]\nscene = \"a 'b' \\\"c\\\"\"\nx = 1.5e-07\n";
   m.runs[1].config_toml = "[t]\ns = \"'''\"\n";
+  m.workdir = "/home/me/fragaria";
   const SweepManifest back = manifest_from_toml(manifest_to_toml(m), "test");
   EXPECT_EQ(back.scene, m.scene);
   EXPECT_EQ(back.methods, m.methods);
@@ -196,6 +197,7 @@ TEST(Manifest, RoundTripsEveryField) {
   ASSERT_EQ(back.grid.size(), 1u);
   EXPECT_EQ(back.grid[0].values, (std::vector<std::string>{"0.5", "1"}));
   EXPECT_EQ(back.transfer_from, "/abs/src");
+  EXPECT_EQ(back.workdir, "/home/me/fragaria");
   ASSERT_EQ(back.runs.size(), m.runs.size());
   for (std::size_t i = 0; i < m.runs.size(); ++i) {
     EXPECT_EQ(back.runs[i].name, m.runs[i].name);
