@@ -1,9 +1,9 @@
 // fragaria sweep plan|run|submit|status (and task, what a Slurm array task
 // runs): many training runs of one protocol, locally or on a Slurm cluster.
 // See docs/sweeps.md.
-#include <CLI/CLI.hpp>
 #include <signal.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <cstdio>
@@ -42,7 +42,9 @@ struct SweepOptions {
 };
 
 std::atomic<int> g_stop_requests{0};
-void on_stop_signal(int) { g_stop_requests.fetch_add(1); }
+void on_stop_signal(int) {
+  g_stop_requests.fetch_add(1);
+}
 
 // The configuration of one run, resolved the way `fragaria train --config`
 // would: defaults, then each override, every value checked.
@@ -89,9 +91,10 @@ int plan(const SweepOptions& o) {
   std::int64_t steps = 0;
   for (const auto& r : m.runs) steps += r.total_steps();
   std::printf("planned %zu runs (%zu methods x %zu seeds%s), %lld environment steps, in %s\n",
-              m.runs.size(), m.methods.size(), m.seeds.size(),
-              m.grid.empty() ? "" : " x grid", static_cast<long long>(steps), o.out.c_str());
-  if (source) std::printf("each run starts from its same-seed run of %s\n", o.transfer_from.c_str());
+              m.runs.size(), m.methods.size(), m.seeds.size(), m.grid.empty() ? "" : " x grid",
+              static_cast<long long>(steps), o.out.c_str());
+  if (source)
+    std::printf("each run starts from its same-seed run of %s\n", o.transfer_from.c_str());
   std::printf("run it with: fragaria sweep run %s   (or: fragaria sweep submit %s)\n",
               o.out.c_str(), o.out.c_str());
   return 0;
@@ -99,7 +102,8 @@ int plan(const SweepOptions& o) {
 
 int run_local(const SweepOptions& o) {
   rl::read_manifest(o.dir);  // bad directory: exit 2 before anything starts
-  if (o.jobs < 0) throw std::invalid_argument("--jobs " + std::to_string(o.jobs) + ": expected 1 or more");
+  if (o.jobs < 0)
+    throw std::invalid_argument("--jobs " + std::to_string(o.jobs) + ": expected 1 or more");
   struct sigaction sa {};
   sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);
@@ -163,7 +167,8 @@ void add_sweep_command(CLI::App& cli, Runner& run) {
   s->add_flag("--dry-run", o->dry_run, "Write the script, do not submit it");
   s->callback([o, &run] {
     run = [o] {
-      if (o->sbatch.cpus_per_task < 1) throw std::invalid_argument("--cpus-per-task: expected 1 or more");
+      if (o->sbatch.cpus_per_task < 1)
+        throw std::invalid_argument("--cpus-per-task: expected 1 or more");
       const rl::SubmitResult res = rl::submit_sweep(o->dir, o->sbatch, o->dry_run);
       if (res.indices.empty()) {
         std::printf("nothing to submit: every run is done, queued or running\n");

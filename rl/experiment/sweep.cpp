@@ -17,8 +17,8 @@ namespace {
 
 [[noreturn]] void bad_list(std::string_view origin, std::string_view text,
                            std::string_view expected) {
-  throw std::invalid_argument(std::string(origin) + " '" + std::string(text) + "': " +
-                              std::string(expected));
+  throw std::invalid_argument(std::string(origin) + " '" + std::string(text) +
+                              "': " + std::string(expected));
 }
 
 std::vector<std::string_view> split(std::string_view text, char sep) {
@@ -60,12 +60,23 @@ std::string toml_quote(std::string_view s) {
   std::string out = "\"";
   for (char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default: out += c;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      default:
+        out += c;
     }
   }
   return out + "\"";
@@ -99,11 +110,21 @@ bool parse_flat_json(std::string_view line, std::map<std::string, std::string>& 
         if (i >= line.size()) return false;
         const char e = line[i++];
         switch (e) {
-          case 'n': c = '\n'; break;
-          case 't': c = '\t'; break;
-          case 'r': c = '\r'; break;
-          case 'b': c = '\b'; break;
-          case 'f': c = '\f'; break;
+          case 'n':
+            c = '\n';
+            break;
+          case 't':
+            c = '\t';
+            break;
+          case 'r':
+            c = '\r';
+            break;
+          case 'b':
+            c = '\b';
+            break;
+          case 'f':
+            c = '\f';
+            break;
           case 'u': {
             if (i + 4 > line.size()) return false;
             unsigned code = 0;
@@ -112,7 +133,8 @@ bool parse_flat_json(std::string_view line, std::map<std::string, std::string>& 
             c = code < 0x80 ? static_cast<char>(code) : '?';
             break;
           }
-          default: c = e;
+          default:
+            c = e;
         }
       }
       s += c;
@@ -168,7 +190,9 @@ std::vector<std::string> read_lines(const fs::path& path) {
 
 const toml::table& table_at(const toml::node* v, std::string_view origin, std::string_view what) {
   const toml::table* t = v ? v->as_table() : nullptr;
-  if (!t) throw std::invalid_argument(std::string(origin) + ": missing table [" + std::string(what) + "]");
+  if (!t)
+    throw std::invalid_argument(std::string(origin) + ": missing table [" + std::string(what) +
+                                "]");
   return *t;
 }
 
@@ -236,7 +260,8 @@ std::vector<std::int64_t> parse_seed_list(std::string_view text, std::string_vie
           !parse_int64(trim(part.substr(dash + 1)), last)) {
         bad_list(origin, text, expected);
       }
-      if (last < first) bad_list(origin, text, "a range must go upwards (" + std::string(part) + ")");
+      if (last < first)
+        bad_list(origin, text, "a range must go upwards (" + std::string(part) + ")");
     }
     if (first < 0) bad_list(origin, text, expected);
     if (last - first > 1'000'000) bad_list(origin, text, "a range of more than a million seeds");
@@ -267,11 +292,13 @@ std::vector<std::string> parse_name_list(std::string_view text, std::string_view
 
 GridAxis parse_grid_axis(std::string_view text, std::string_view origin) {
   const std::size_t eq = text.find('=');
-  const std::string_view expected = "expected section.key=v1,v2,... (at least one value, each once)";
+  const std::string_view expected =
+      "expected section.key=v1,v2,... (at least one value, each once)";
   if (eq == std::string_view::npos) bad_list(origin, text, expected);
   GridAxis axis;
   axis.key = std::string(trim(text.substr(0, eq)));
-  if (axis.key.find('.') == std::string::npos || axis.key.find_first_of(" \t") != std::string::npos) {
+  if (axis.key.find('.') == std::string::npos ||
+      axis.key.find_first_of(" \t") != std::string::npos) {
     bad_list(origin, text, expected);
   }
   if (axis.key == "train.algo" || axis.key == "train.seed") {
@@ -301,7 +328,7 @@ ResolvedConfig overrides_only_config(const std::vector<Override>& overrides) {
   std::vector<std::string> sections;
   std::map<std::string, std::vector<std::pair<std::string, std::string>>> by_section;
   ResolvedConfig r;
-  r.epochs = 111;             // the paper's protocol (TrainParams' defaults)
+  r.epochs = 111;  // the paper's protocol (TrainParams' defaults)
   r.steps_per_epoch = 1980;
   for (const auto& o : overrides) {
     const std::size_t dot = o.key.find('.');
@@ -311,7 +338,8 @@ ResolvedConfig overrides_only_config(const std::vector<Override>& overrides) {
     const std::string section = o.key.substr(0, dot), name = o.key.substr(dot + 1);
     auto& entries = by_section[section];
     if (entries.empty()) sections.push_back(section);
-    auto it = std::find_if(entries.begin(), entries.end(), [&](auto& e) { return e.first == name; });
+    auto it =
+        std::find_if(entries.begin(), entries.end(), [&](auto& e) { return e.first == name; });
     if (it != entries.end()) {
       it->second = o.value;
     } else {
@@ -323,8 +351,10 @@ ResolvedConfig overrides_only_config(const std::vector<Override>& overrides) {
         throw std::invalid_argument(o.origin + ": " + o.key + " = '" + o.value +
                                     "': expected a whole number of at least 1");
       }
-      if (o.key == "train.epochs") r.epochs = static_cast<int>(n);
-      else r.steps_per_epoch = n;
+      if (o.key == "train.epochs")
+        r.epochs = static_cast<int>(n);
+      else
+        r.steps_per_epoch = n;
     }
   }
   std::ostringstream out;
@@ -383,7 +413,8 @@ SweepManifest plan_sweep(const SweepPlanRequest& request, const ConfigResolver& 
         run.name = folder_safe(method);
         for (const auto& [k, v] : point) run.name += "/" + folder_safe(k + "=" + v);
         run.name += "/seed-" + std::to_string(seed);
-        if (!request.scene.empty()) run.overrides.push_back({"train.scene", request.scene, "--scene"});
+        if (!request.scene.empty())
+          run.overrides.push_back({"train.scene", request.scene, "--scene"});
         run.overrides.push_back({"train.algo", method, "--methods"});
         run.overrides.push_back({"train.seed", std::to_string(seed), "--seeds"});
         for (const auto& s : request.sets) {
@@ -406,7 +437,8 @@ SweepManifest plan_sweep(const SweepPlanRequest& request, const ConfigResolver& 
             if (s.method != method || s.seed != seed) continue;
             bool same = true;
             for (const auto& [k, v] : s.grid) {
-              auto it = std::find_if(point.begin(), point.end(), [&](auto& p) { return p.first == k; });
+              auto it =
+                  std::find_if(point.begin(), point.end(), [&](auto& p) { return p.first == k; });
               if (it != point.end() && it->second != v) same = false;
             }
             if (same) {
@@ -537,7 +569,8 @@ SweepManifest manifest_from_toml(std::string_view text, std::string_view origin)
     const auto origins = strings_at(*t, "override_origins", origin, where);
     for (std::size_t k = 0; k < ov.size(); ++k) {
       const std::size_t eq = ov[k].find('=');
-      r.overrides.push_back({ov[k].substr(0, eq), eq == std::string::npos ? "" : ov[k].substr(eq + 1),
+      r.overrides.push_back({ov[k].substr(0, eq),
+                             eq == std::string::npos ? "" : ov[k].substr(eq + 1),
                              k < origins.size() ? origins[k] : "manifest"});
     }
     r.epochs = static_cast<int>(value_at<std::int64_t>(*t, "epochs", origin, where));
@@ -550,7 +583,9 @@ SweepManifest manifest_from_toml(std::string_view text, std::string_view origin)
   return m;
 }
 
-fs::path manifest_path(const fs::path& sweep_dir) { return sweep_dir / "sweep.toml"; }
+fs::path manifest_path(const fs::path& sweep_dir) {
+  return sweep_dir / "sweep.toml";
+}
 
 SweepManifest read_manifest(const fs::path& sweep_dir) {
   const fs::path path = manifest_path(sweep_dir);
@@ -573,8 +608,8 @@ void write_sweep_directory(const fs::path& sweep_dir, const SweepManifest& manif
   }
   fs::create_directories(sweep_dir, ec);
   if (ec) {
-    throw std::invalid_argument(sweep_dir.string() + ": cannot create the directory: " +
-                                ec.message());
+    throw std::invalid_argument(sweep_dir.string() +
+                                ": cannot create the directory: " + ec.message());
   }
   for (const auto& r : manifest.runs) {
     const fs::path cfg = sweep_dir / r.config_file();
@@ -644,17 +679,22 @@ std::map<int, AttemptRecord> read_last_attempts(const fs::path& sweep_dir) {
 
 const char* status_name(RunStatus s) {
   switch (s) {
-    case RunStatus::Done: return "done";
-    case RunStatus::Running: return "running";
-    case RunStatus::Pending: return "pending";
-    case RunStatus::Failed: return "failed";
+    case RunStatus::Done:
+      return "done";
+    case RunStatus::Running:
+      return "running";
+    case RunStatus::Pending:
+      return "pending";
+    case RunStatus::Failed:
+      return "failed";
   }
   return "?";
 }
 
 Classified classify_run(const StatusInputs& in, int epochs) {
   const RunFacts& f = in.facts;
-  const std::string progress = "epoch " + std::to_string(f.epochs_done) + "/" + std::to_string(epochs);
+  const std::string progress =
+      "epoch " + std::to_string(f.epochs_done) + "/" + std::to_string(epochs);
   if (f.finished) return {RunStatus::Done, std::to_string(f.epochs_done) + " epochs"};
   const std::string& s = in.slurm_state;
   if (in.locked || s == "RUNNING" || s == "COMPLETING" || s == "CONFIGURING") {
@@ -739,8 +779,10 @@ namespace {
 std::string sh_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
   }
   return out + "'";
 }

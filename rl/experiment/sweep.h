@@ -44,9 +44,9 @@ struct Override {
 // One run of a sweep. Paths are relative to the sweep directory except
 // `transfer_from`, which is absolute (it lies in another sweep).
 struct SweepRun {
-  int index = 0;         // position in the manifest; the Slurm array task id
-  std::string name;      // "drfw-tqc/gfwn.k=4/seed-3": also the run's folder under runs/
-  std::string method;    // the train.algo variant
+  int index = 0;       // position in the manifest; the Slurm array task id
+  std::string name;    // "drfw-tqc/gfwn.k=4/seed-3": also the run's folder under runs/
+  std::string method;  // the train.algo variant
   std::int64_t seed = 0;
   std::vector<std::pair<std::string, std::string>> grid;  // (key, value) per axis
   std::vector<Override> overrides;  // what the run sets over the defaults, in order
@@ -68,11 +68,11 @@ struct SweepManifest {
   std::string scene;
   std::vector<std::string> methods;
   std::vector<std::int64_t> seeds;
-  std::vector<std::string> sets;         // "key=value" as given
+  std::vector<std::string> sets;  // "key=value" as given
   std::vector<GridAxis> grid;
-  std::string transfer_from;             // absolute source sweep directory, or empty
-  std::string workdir;                   // where relative paths (the scene) are read from
-  bool configs_resolved = true;          // false: only the overrides (no trainer in the build)
+  std::string transfer_from;     // absolute source sweep directory, or empty
+  std::string workdir;           // where relative paths (the scene) are read from
+  bool configs_resolved = true;  // false: only the overrides (no trainer in the build)
   std::vector<SweepRun> runs;
 };
 
@@ -80,10 +80,10 @@ struct SweepManifest {
 struct SweepPlanRequest {
   std::vector<std::string> methods;
   std::vector<std::int64_t> seeds;
-  std::string scene;                     // empty: the default scene
-  std::vector<std::string> sets;         // "key=value", applied in order after method/seed
-  std::vector<GridAxis> grid;            // crossed; applied after the sets
-  std::string workdir;                   // absolute; the trainers run there
+  std::string scene;              // empty: the default scene
+  std::vector<std::string> sets;  // "key=value", applied in order after method/seed
+  std::vector<GridAxis> grid;     // crossed; applied after the sets
+  std::string workdir;            // absolute; the trainers run there
 };
 
 // Turns a run's overrides into its resolved configuration and reads back what
@@ -137,10 +137,10 @@ RunFacts read_run_facts(const std::filesystem::path& run_dir, int epochs);
 // How one attempt at a run ended (appended by the runner to DIR/attempts.jsonl).
 struct AttemptRecord {
   int index = -1;
-  int exit_code = 0;     // the trainer's exit code; -1 when it died of a signal
-  int signal = 0;        // the signal that ended it, or 0
-  std::string reason;    // why it failed (the trainer's message), if it did
-  std::string backend;   // "local" or "slurm JOBID_TASK"
+  int exit_code = 0;    // the trainer's exit code; -1 when it died of a signal
+  int signal = 0;       // the signal that ended it, or 0
+  std::string reason;   // why it failed (the trainer's message), if it did
+  std::string backend;  // "local" or "slurm JOBID_TASK"
 };
 std::string attempt_to_json(const AttemptRecord& a);
 // The last attempt of each run index (lines that do not parse are skipped: a
@@ -152,10 +152,10 @@ const char* status_name(RunStatus s);
 
 struct StatusInputs {
   RunFacts facts;
-  bool locked = false;                 // a process holds the run's lock
-  std::optional<AttemptRecord> last;   // the last recorded attempt
-  std::string slurm_state;             // squeue/sacct state of its task ("" if unknown)
-  std::string slurm_reason;            // squeue's reason (Dependency, Resources...)
+  bool locked = false;                // a process holds the run's lock
+  std::optional<AttemptRecord> last;  // the last recorded attempt
+  std::string slurm_state;            // squeue/sacct state of its task ("" if unknown)
+  std::string slurm_reason;           // squeue's reason (Dependency, Resources...)
   // The transfer source's status, when the run has one.
   std::optional<RunStatus> source_status;
   std::string source_name;
@@ -185,12 +185,12 @@ std::string array_spec(const std::vector<int>& sorted_indices);
 
 struct SbatchOptions {
   std::string job_name = "fragaria-sweep";
-  std::string partition;      // empty: the cluster's default
-  std::string time_limit;     // HH:MM:SS or empty
+  std::string partition;   // empty: the cluster's default
+  std::string time_limit;  // HH:MM:SS or empty
   int cpus_per_task = 1;
-  std::string mem;            // e.g. 4G, or empty
-  int max_parallel = 0;       // array throttle (%N); 0: none
-  std::string dependency;     // e.g. aftercorr:123 or afterok:123:124, or empty
+  std::string mem;                 // e.g. 4G, or empty
+  int max_parallel = 0;            // array throttle (%N); 0: none
+  std::string dependency;          // e.g. aftercorr:123 or afterok:123:124, or empty
   std::vector<std::string> extra;  // further #SBATCH lines, verbatim options
 };
 // The job-array script: one task per index; each task runs

@@ -38,8 +38,8 @@ int try_lock_run(const fs::path& sweep_dir, int index) {
   fs::create_directories(sweep_dir / "locks", ec);
   const int fd = ::open(lock_path(sweep_dir, index).c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) {
-    throw std::runtime_error(lock_path(sweep_dir, index).string() + ": cannot open: " +
-                             std::strerror(errno));
+    throw std::runtime_error(lock_path(sweep_dir, index).string() +
+                             ": cannot open: " + std::strerror(errno));
   }
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd);
@@ -134,12 +134,14 @@ pid_t launch(const fs::path& exe, const std::vector<std::string>& args, const fs
     }
     if (lock_fd >= 0) ::fcntl(lock_fd, F_SETFD, 0);
     if (!workdir.empty() && ::chdir(workdir.c_str()) != 0) {
-      const std::string msg = "fragaria sweep: cannot enter the sweep's working directory " + workdir + "\n";
+      const std::string msg =
+          "fragaria sweep: cannot enter the sweep's working directory " + workdir + "\n";
       [[maybe_unused]] auto n = ::write(2, msg.data(), msg.size());
       ::_exit(127);
     }
     ::execv(argv[0], argv.data());
-    const std::string msg = "fragaria sweep: cannot run " + argv_text[0] + ": " + std::strerror(errno) + "\n";
+    const std::string msg =
+        "fragaria sweep: cannot run " + argv_text[0] + ": " + std::strerror(errno) + "\n";
     [[maybe_unused]] auto n = ::write(2, msg.data(), msg.size());
     ::_exit(127);
   }
@@ -206,8 +208,10 @@ std::pair<int, std::string> capture(const std::string& command) {
 std::string sh_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -348,8 +352,8 @@ int run_sweep_local(const fs::path& sweep_dir, const LocalRunOptions& opt) {
   const SweepManifest m = read_manifest(sweep_dir);
   const std::optional<SourceSweep> source = read_source(m);
   const fs::path exe = train_executable();
-  const int jobs = opt.jobs > 0 ? opt.jobs
-                                : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int jobs =
+      opt.jobs > 0 ? opt.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   std::FILE* out = opt.out ? opt.out : stdout;
   const std::size_t n = m.runs.size();
   std::error_code ec;
@@ -361,8 +365,8 @@ int run_sweep_local(const fs::path& sweep_dir, const LocalRunOptions& opt) {
     int lock_fd;
   };
   std::vector<Child> children;
-  std::vector<int> attempts(n, 0);        // started in this session
-  std::vector<bool> failed(n, false);     // failed (this session or before)
+  std::vector<int> attempts(n, 0);     // started in this session
+  std::vector<bool> failed(n, false);  // failed (this session or before)
   std::vector<bool> done(n, false);
   std::vector<int> epochs_done(n, 0);
   std::map<int, AttemptRecord> last = read_last_attempts(sweep_dir);
@@ -410,13 +414,14 @@ int run_sweep_local(const fs::path& sweep_dir, const LocalRunOptions& opt) {
     const double rate = elapsed > 0 ? static_cast<double>(s - start_steps) / elapsed : 0.0;
     const double eta = rate > 0 ? static_cast<double>(total_steps - s) / rate : NAN;
     char buf[256];
-    std::snprintf(buf, sizeof buf,
-                  "sweep: %d/%zu done, %zu running, %d failed | %.1f%% of %lld steps | %s "
-                  "elapsed | ETA %s",
-                  n_done, n, children.size(), n_failed,
-                  total_steps > 0 ? 100.0 * static_cast<double>(s) / static_cast<double>(total_steps) : 0.0,
-                  static_cast<long long>(total_steps), format_duration(elapsed).c_str(),
-                  format_duration(eta).c_str());
+    std::snprintf(
+        buf, sizeof buf,
+        "sweep: %d/%zu done, %zu running, %d failed | %.1f%% of %lld steps | %s "
+        "elapsed | ETA %s",
+        n_done, n, children.size(), n_failed,
+        total_steps > 0 ? 100.0 * static_cast<double>(s) / static_cast<double>(total_steps) : 0.0,
+        static_cast<long long>(total_steps), format_duration(elapsed).c_str(),
+        format_duration(eta).c_str());
     if (opt.tty) {
       std::fprintf(out, "\r%s\x1b[K", buf);
       line_open = true;
@@ -469,7 +474,8 @@ int run_sweep_local(const fs::path& sweep_dir, const LocalRunOptions& opt) {
         say("failed   " + run.name + ": " + a.reason);
       } else if (!stopping) {
         say("stopped  " + run.name + " at epoch " + std::to_string(f.epochs_done) + " (" +
-            (a.signal ? "signal " + std::to_string(a.signal) : "exit " + std::to_string(a.exit_code)) +
+            (a.signal ? "signal " + std::to_string(a.signal)
+                      : "exit " + std::to_string(a.exit_code)) +
             "); it resumes");
       }
       it = children.erase(it);
@@ -490,7 +496,8 @@ int run_sweep_local(const fs::path& sweep_dir, const LocalRunOptions& opt) {
     std::vector<std::string> blocked;
     for (std::size_t i = 0; i < n && static_cast<int>(children.size()) <= jobs; ++i) {
       if (done[i] || failed[i]) continue;
-      if (std::any_of(children.begin(), children.end(), [&](auto& c) { return c.index == static_cast<int>(i); })) {
+      if (std::any_of(children.begin(), children.end(),
+                      [&](auto& c) { return c.index == static_cast<int>(i); })) {
         continue;
       }
       const SweepRun& run = m.runs[i];
@@ -585,7 +592,8 @@ int run_sweep_task(const fs::path& sweep_dir, int index, const std::string& back
     fd = try_lock_run(sweep_dir, index);
     if (fd < 0) std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
-  if (fd < 0) throw std::runtime_error(run.name + ": another process has held its lock for 2 minutes");
+  if (fd < 0)
+    throw std::runtime_error(run.name + ": another process has held its lock for 2 minutes");
   if (read_run_facts(sweep_dir / run.run_dir(), run.epochs).finished) {
     std::printf("%s: already finished\n", run.name.c_str());
     ::close(fd);
@@ -624,8 +632,8 @@ int run_sweep_task(const fs::path& sweep_dir, int index, const std::string& back
 // ---- status --------------------------------------------------------------------------
 
 int SweepStatus::count(RunStatus s) const {
-  return static_cast<int>(std::count_if(rows.begin(), rows.end(),
-                                        [&](const RunStatusRow& r) { return r.status.status == s; }));
+  return static_cast<int>(std::count_if(
+      rows.begin(), rows.end(), [&](const RunStatusRow& r) { return r.status.status == s; }));
 }
 
 std::string submitted_job_of(const fs::path& sweep_dir, int index) {
@@ -674,7 +682,7 @@ SweepStatus sweep_status(const fs::path& sweep_dir, bool query) {
       const auto& f = source_facts.at(static_cast<std::size_t>(run.depends_on));
       in.source_name = source->manifest.runs.at(static_cast<std::size_t>(run.depends_on)).name +
                        " of " + source->dir.string();
-      in.source_status = f.finished ? RunStatus::Done
+      in.source_status = f.finished         ? RunStatus::Done
                          : !f.error.empty() ? RunStatus::Failed
                                             : RunStatus::Pending;
     }
@@ -693,12 +701,14 @@ std::string format_status(const SweepStatus& st, bool all) {
   std::size_t width = 0;
   for (const auto& r : st.rows) width = std::max(width, r.run->name.size());
   int not_started = 0;
-  for (const RunStatus s : {RunStatus::Failed, RunStatus::Running, RunStatus::Pending, RunStatus::Done}) {
+  for (const RunStatus s :
+       {RunStatus::Failed, RunStatus::Running, RunStatus::Pending, RunStatus::Done}) {
     for (const auto& r : st.rows) {
       if (r.status.status != s) continue;
       if (!all && s == RunStatus::Done) continue;
       // Runs not started yet say nothing one by one (180 lines at first).
-      if (!all && s == RunStatus::Pending && r.status.detail == "not started" && r.slurm_job.empty()) {
+      if (!all && s == RunStatus::Pending && r.status.detail == "not started" &&
+          r.slurm_job.empty()) {
         ++not_started;
         continue;
       }
@@ -771,20 +781,20 @@ SubmitResult submit_sweep(const fs::path& sweep_dir, SbatchOptions options, bool
     throw std::runtime_error("sbatch " + result.script.string() + " failed: " + text);
   }
   // --parsable prints "JOBID" or "JOBID;CLUSTER" (after any warnings).
-  std::string job = text.substr(text.find_last_of('\n') == std::string::npos ? 0 : text.find_last_of('\n') + 1);
+  std::string job =
+      text.substr(text.find_last_of('\n') == std::string::npos ? 0 : text.find_last_of('\n') + 1);
   job = job.substr(0, job.find(';'));
   if (job.empty() || job.find_first_not_of("0123456789") != std::string::npos) {
     throw std::runtime_error("sbatch printed no job id: " + text);
   }
   result.job_id = job;
-  append_line(dir / "slurm" / "submissions.jsonl",
-              JsonLine(0, "submission")
-                  .add("job_id", job)
-                  .add("array", array_spec(result.indices))
-                  .add("script", result.script.string())
-                  .add("dependency", result.dependency)
-                  .add("time", now_utc())
-                  .str());
+  append_line(dir / "slurm" / "submissions.jsonl", JsonLine(0, "submission")
+                                                       .add("job_id", job)
+                                                       .add("array", array_spec(result.indices))
+                                                       .add("script", result.script.string())
+                                                       .add("dependency", result.dependency)
+                                                       .add("time", now_utc())
+                                                       .str());
   return result;
 }
 

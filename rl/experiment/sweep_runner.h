@@ -51,8 +51,7 @@ int run_sweep_local(const std::filesystem::path& sweep_dir, const LocalRunOption
 // One Slurm array task: starts or resumes run `index` and waits for it,
 // forwarding SIGTERM/SIGINT to the trainer. A finished run exits 0 at once.
 // Returns the trainer's exit code (128 + signal if it died of one).
-int run_sweep_task(const std::filesystem::path& sweep_dir, int index,
-                   const std::string& backend);
+int run_sweep_task(const std::filesystem::path& sweep_dir, int index, const std::string& backend);
 
 // The status of every run of the sweep.
 struct RunStatusRow {

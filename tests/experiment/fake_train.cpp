@@ -11,8 +11,8 @@
 //   FAKE_TRAIN_CALLS      a file to which each call appends "start DIR" / "resume DIR"
 #include <fcntl.h>
 #include <signal.h>
-#include <unistd.h>
 #include <toml++/toml.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -29,7 +29,9 @@ namespace fs = std::filesystem;
 
 namespace {
 std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop.store(true); }
+void on_signal(int) {
+  g_stop.store(true);
+}
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -69,9 +71,9 @@ struct Run {
 
 void checkpoint(const Run& r) {
   fs::create_directories(r.dir / "checkpoint");
-  append(r.dir / "events.jsonl", "{\"step\":" + std::to_string(r.epochs_done * r.steps_per_epoch) +
-                                     ",\"type\":\"checkpoint\",\"epoch\":" +
-                                     std::to_string(r.epochs_done) + "}");
+  append(r.dir / "events.jsonl",
+         "{\"step\":" + std::to_string(r.epochs_done * r.steps_per_epoch) +
+             ",\"type\":\"checkpoint\",\"epoch\":" + std::to_string(r.epochs_done) + "}");
   const auto size = [&](const char* f) { return std::to_string(fs::file_size(r.dir / f)); };
   write_atomic(r.dir / "checkpoint" / "checkpoint.bin",
                "seed " + std::to_string(r.seed) + "\nepochs " + std::to_string(r.epochs) +
@@ -91,11 +93,16 @@ int main(int argc, char** argv) {
   if (argc < 2 || std::string(argv[1]) != "train") return usage("expected: train ...");
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--config") config = v;
-    else if (k == "--out") out = v;
-    else if (k == "--resume") resume = v;
-    else if (k == "--transfer-from") transfer = v;
-    else return usage(("unknown option " + k).c_str());
+    if (k == "--config")
+      config = v;
+    else if (k == "--out")
+      out = v;
+    else if (k == "--resume")
+      resume = v;
+    else if (k == "--transfer-from")
+      transfer = v;
+    else
+      return usage(("unknown option " + k).c_str());
   }
   struct sigaction sa {};
   sa.sa_handler = on_signal;
@@ -112,18 +119,24 @@ int main(int argc, char** argv) {
     std::uintmax_t epochs_bytes = 0, events_bytes = 0;
     if (!ck) return usage("no checkpoint");
     while (ck >> key) {
-      if (key == "seed") ck >> r.seed;
-      else if (key == "epochs") ck >> r.epochs;
-      else if (key == "steps_per_epoch") ck >> r.steps_per_epoch;
-      else if (key == "epochs_done") ck >> r.epochs_done;
-      else if (key == "epochs_bytes") ck >> epochs_bytes;
-      else if (key == "events_bytes") ck >> events_bytes;
+      if (key == "seed")
+        ck >> r.seed;
+      else if (key == "epochs")
+        ck >> r.epochs;
+      else if (key == "steps_per_epoch")
+        ck >> r.steps_per_epoch;
+      else if (key == "epochs_done")
+        ck >> r.epochs_done;
+      else if (key == "epochs_bytes")
+        ck >> epochs_bytes;
+      else if (key == "events_bytes")
+        ck >> events_bytes;
     }
     fs::resize_file(r.dir / "epochs.csv", epochs_bytes);
     fs::resize_file(r.dir / "events.jsonl", events_bytes);
-    append(r.dir / "events.jsonl", "{\"step\":" + std::to_string(r.epochs_done * r.steps_per_epoch) +
-                                       ",\"type\":\"resume\",\"epoch\":" +
-                                       std::to_string(r.epochs_done) + "}");
+    append(r.dir / "events.jsonl",
+           "{\"step\":" + std::to_string(r.epochs_done * r.steps_per_epoch) +
+               ",\"type\":\"resume\",\"epoch\":" + std::to_string(r.epochs_done) + "}");
     if (calls) append(calls, "resume " + fs::absolute(r.dir).string());
   } else {
     if (config.empty() || out.empty()) return usage("--config and --out are required");
@@ -138,7 +151,8 @@ int main(int argc, char** argv) {
     r.steps_per_epoch = t["train"]["steps_per_epoch"].value_or<std::int64_t>(1980);
     if (fs::exists(out)) return usage(("--out " + out + ": exists").c_str());
     if (!transfer.empty() &&
-        read_text(fs::path(transfer) / "events.jsonl").find("\"type\":\"finish\"") == std::string::npos) {
+        read_text(fs::path(transfer) / "events.jsonl").find("\"type\":\"finish\"") ==
+            std::string::npos) {
       return usage(("--transfer-from " + transfer + ": not a finished run").c_str());
     }
     r.dir = out;
@@ -147,9 +161,11 @@ int main(int argc, char** argv) {
     write_atomic(r.dir / "epochs.csv",
                  "epoch,success_count,reset_count,success_rate,reward,collision,timeout,"
                  "first_success,angle_error\n");
-    append(r.dir / "events.jsonl", "{\"step\":0,\"type\":\"start\",\"seed\":" + std::to_string(r.seed) + "}");
+    append(r.dir / "events.jsonl",
+           "{\"step\":0,\"type\":\"start\",\"seed\":" + std::to_string(r.seed) + "}");
     if (!transfer.empty()) {
-      append(r.dir / "events.jsonl", "{\"step\":0,\"type\":\"transfer\",\"from\":\"" + transfer + "\"}");
+      append(r.dir / "events.jsonl",
+             "{\"step\":0,\"type\":\"transfer\",\"from\":\"" + transfer + "\"}");
     }
     if (calls) append(calls, "start " + fs::absolute(r.dir).string());
   }
@@ -162,8 +178,9 @@ int main(int argc, char** argv) {
     for (int t = 0; t < epoch_ms; t += 5) {
       if (g_stop.load()) {
         checkpoint(r);
-        append(r.dir / "events.jsonl", "{\"step\":" + std::to_string(r.epochs_done * r.steps_per_epoch) +
-                                           ",\"type\":\"stop\",\"message\":\"stopped on request\"}");
+        append(r.dir / "events.jsonl",
+               "{\"step\":" + std::to_string(r.epochs_done * r.steps_per_epoch) +
+                   ",\"type\":\"stop\",\"message\":\"stopped on request\"}");
         std::printf("stopped; continue with: fragaria train --resume %s\n", r.dir.c_str());
         return 130;
       }
@@ -181,7 +198,8 @@ int main(int argc, char** argv) {
       return 1;
     }
     const std::uint64_t h = mix(static_cast<std::uint64_t>(r.seed) * 1000003u + r.epochs_done);
-    const int resets = 1 + static_cast<int>(h % 20), successes = static_cast<int>((h >> 8) % (resets + 1));
+    const int resets = 1 + static_cast<int>(h % 20),
+              successes = static_cast<int>((h >> 8) % (resets + 1));
     char row[256];
     std::snprintf(row, sizeof row, "%lld,%d,%d,%.6f,%.3f,%d,%d,0,%.6f",
                   static_cast<long long>(step), successes, resets,
@@ -191,8 +209,9 @@ int main(int argc, char** argv) {
     append(r.dir / "epochs.csv", row);
     checkpoint(r);
   }
-  append(r.dir / "events.jsonl", "{\"step\":" + std::to_string(r.epochs_done * r.steps_per_epoch) +
-                                     ",\"type\":\"finish\",\"epochs\":" + std::to_string(r.epochs_done) + "}");
+  append(r.dir / "events.jsonl",
+         "{\"step\":" + std::to_string(r.epochs_done * r.steps_per_epoch) +
+             ",\"type\":\"finish\",\"epochs\":" + std::to_string(r.epochs_done) + "}");
   std::printf("finished: run directory %s\n", r.dir.c_str());
   return 0;
 }

@@ -23,8 +23,8 @@ namespace sweep_test {
 namespace fs = std::filesystem;
 
 inline fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() /
-                     ("fragaria_" + name + "_" + std::to_string(::getpid()));
+  const fs::path p =
+      fs::temp_directory_path() / ("fragaria_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
@@ -50,8 +50,8 @@ inline int epoch_rows(const fs::path& run_dir) {
 
 // Starts `exe args...` with `env` added to this process's environment; its
 // stdout and stderr go to `log` (appended).
-inline pid_t spawn(const std::vector<std::string>& args, const std::map<std::string, std::string>& env,
-                   const fs::path& log) {
+inline pid_t spawn(const std::vector<std::string>& args,
+                   const std::map<std::string, std::string>& env, const fs::path& log) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
@@ -101,7 +101,8 @@ struct TrainerChoice {
 
 // Whether this build's fragaria has a working `train` (it needs branches sim and rl).
 inline bool binary_trains(const std::string& binary, std::string& settings) {
-  const fs::path out = fs::temp_directory_path() / ("fragaria_settings_" + std::to_string(::getpid()));
+  const fs::path out =
+      fs::temp_directory_path() / ("fragaria_settings_" + std::to_string(::getpid()));
   fs::remove(out);
   const int code = run({binary, "train", "--list-settings"}, {}, out, 60);
   settings = read_file(out);

@@ -93,7 +93,8 @@ TEST(Plan, CrossesMethodsGridAndSeedsInOrder) {
   req.seeds = {0, 5};
   req.scene = "scenes/eight.toml";
   req.sets = {"train.epochs=3", "gfwn.k=99"};
-  req.grid = {parse_grid_axis("gfwn.k=2,4", "--grid"), parse_grid_axis("dl2.delta=0.1,0.2,0.3", "--grid")};
+  req.grid = {parse_grid_axis("gfwn.k=2,4", "--grid"),
+              parse_grid_axis("dl2.delta=0.1,0.2,0.3", "--grid")};
   const SweepManifest m = plan_sweep(req, fake_resolve);
   ASSERT_EQ(m.runs.size(), 2u * 2u * 3u * 2u);
   // Seeds innermost, then the last grid axis, then the first, then the method.
@@ -229,7 +230,9 @@ TEST(Manifest, RejectsBadFiles) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("run[0].index"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(manifest_from_toml(head + "[[run]]\nindex = 0\nname = \"../x\"\n" + run.substr(run.find('\n') + 1), "m.toml"),
+  EXPECT_THROW(manifest_from_toml(
+                   head + "[[run]]\nindex = 0\nname = \"../x\"\n" + run.substr(run.find('\n') + 1),
+                   "m.toml"),
                std::invalid_argument);
 }
 
@@ -284,30 +287,35 @@ TEST(RunFacts, FromFabricatedRunDirectories) {
   EXPECT_EQ(f.epochs_done, 0);
   EXPECT_FALSE(f.finished);
 
-  write(dir / "two/epochs.csv", std::string(kEpochsHeader) + "100,1,2,0.5,3,0,0,0,0\n200,1,2,0.5,3,0,0,0,0\n");
+  write(dir / "two/epochs.csv",
+        std::string(kEpochsHeader) + "100,1,2,0.5,3,0,0,0,0\n200,1,2,0.5,3,0,0,0,0\n");
   write(dir / "two/checkpoint/checkpoint.bin", "x");
   write(dir / "two/events.jsonl",
         "{\"step\":0,\"type\":\"start\"}\n"
-        "{\"step\":50,\"type\":\"error\",\"key\":\"reward.delta1\",\"value\":\"x\",\"message\":\"refused\"}\n"
+        "{\"step\":50,\"type\":\"error\",\"key\":\"reward.delta1\",\"value\":\"x\",\"message\":"
+        "\"refused\"}\n"
         "{\"step\":200,\"type\":\"checkpoint\",\"epoch\":2}\n");
   f = read_run_facts(dir / "two", 5);
   EXPECT_TRUE(f.has_checkpoint);
   EXPECT_EQ(f.epochs_done, 2);
   EXPECT_FALSE(f.finished);
-  EXPECT_EQ(f.error, "");  // a refused live change is no failure
+  EXPECT_EQ(f.error, "");                                // a refused live change is no failure
   EXPECT_TRUE(read_run_facts(dir / "two", 2).finished);  // every epoch is in epochs.csv
 
-  write(dir / "nan/events.jsonl",
-        "{\"step\":0,\"type\":\"start\"}\n"
-        "{\"step\":300,\"type\":\"error\",\"message\":\"step 300: the critic loss is \\\"nan\\\"\"}\n"
-        "{\"step\":300,\"type\":\"chec");  // cut short by a crash
+  write(
+      dir / "nan/events.jsonl",
+      "{\"step\":0,\"type\":\"start\"}\n"
+      "{\"step\":300,\"type\":\"error\",\"message\":\"step 300: the critic loss is \\\"nan\\\"\"}\n"
+      "{\"step\":300,\"type\":\"chec");  // cut short by a crash
   f = read_run_facts(dir / "nan", 5);
   EXPECT_EQ(f.error, "step 300: the critic loss is \"nan\"");
   write(dir / "nan/events.jsonl",
-        "{\"step\":300,\"type\":\"error\",\"message\":\"boom\"}\n{\"step\":200,\"type\":\"resume\",\"epoch\":2}\n");
+        "{\"step\":300,\"type\":\"error\",\"message\":\"boom\"}\n{\"step\":200,\"type\":\"resume\","
+        "\"epoch\":2}\n");
   EXPECT_EQ(read_run_facts(dir / "nan", 5).error, "");
 
-  write(dir / "done/events.jsonl", "{\"step\":0,\"type\":\"start\"}\n{\"step\":500,\"type\":\"finish\",\"epochs\":5}\n");
+  write(dir / "done/events.jsonl",
+        "{\"step\":0,\"type\":\"start\"}\n{\"step\":500,\"type\":\"finish\",\"epochs\":5}\n");
   EXPECT_TRUE(read_run_facts(dir / "done", 5).finished);
   fs::remove_all(dir);
 }
@@ -326,8 +334,8 @@ TEST(Attempts, LastRecordOfEachRun) {
   c.index = 0;
   c.exit_code = -1;
   c.signal = 9;
-  write(dir / "attempts.jsonl", attempt_to_json(a) + "\n" + attempt_to_json(c) + "\n{\"step\":0,\"type\":\"att\n" +
-                                    attempt_to_json(b) + "\n");
+  write(dir / "attempts.jsonl", attempt_to_json(a) + "\n" + attempt_to_json(c) +
+                                    "\n{\"step\":0,\"type\":\"att\n" + attempt_to_json(b) + "\n");
   const auto last = read_last_attempts(dir);
   ASSERT_EQ(last.size(), 2u);
   EXPECT_EQ(last.at(3).exit_code, 1);
@@ -437,7 +445,8 @@ TEST(Slurm, ScriptText) {
   EXPECT_NE(s.find("\n#SBATCH --requeue\n"), std::string::npos);
   EXPECT_NE(s.find("\n#SBATCH --output=/data/sw/logs/slurm-%A_%a.out\n"), std::string::npos);
   EXPECT_NE(s.find("\nexport FOO='a b'\n"), std::string::npos);
-  EXPECT_NE(s.find("\nexec '/opt/fragaria it'\\''s' sweep task '/data/sw' --index \"$SLURM_ARRAY_TASK_ID\"\n"),
+  EXPECT_NE(s.find("\nexec '/opt/fragaria it'\\''s' sweep task '/data/sw' --index "
+                   "\"$SLURM_ARRAY_TASK_ID\"\n"),
             std::string::npos)
       << s;
   // #SBATCH lines must all come before the first command.
@@ -469,8 +478,11 @@ TEST(Slurm, Dependencies) {
   runs[2].depends_on = 2;
   auto two_jobs = [](int i) { return std::string(i < 2 ? "42" : "43"); };
   EXPECT_EQ(slurm_dependency(runs, {0, 1, 2, 3}, two_jobs, done_none), "afterok:42:43");
-  EXPECT_THROW(slurm_dependency(runs, {0}, [](int) { return std::string(); }, done_none),
+  EXPECT_THROW(slurm_dependency(
+                   runs, {0}, [](int) { return std::string(); }, done_none),
                std::invalid_argument);
   runs[0].depends_on = -1;
-  EXPECT_EQ(slurm_dependency(runs, {0}, [](int) { return std::string(); }, done_none), "");
+  EXPECT_EQ(slurm_dependency(
+                runs, {0}, [](int) { return std::string(); }, done_none),
+            "");
 }

@@ -23,8 +23,8 @@ struct Sweep {
 
 Sweep plan(const fs::path& dir, const TrainerChoice& t, const std::string& methods,
            const std::string& seeds, const fs::path& log, std::vector<std::string> extra = {}) {
-  std::vector<std::string> args{kBinary, "sweep", "plan", "--methods", methods, "--seeds", seeds,
-                                "--out", dir.string()};
+  std::vector<std::string> args{kBinary,   "sweep", "plan",  "--methods", methods,
+                                "--seeds", seeds,   "--out", dir.string()};
   for (const auto& s : t.sets) {
     args.push_back("--set");
     args.push_back(s);
@@ -51,7 +51,8 @@ void interrupted_equals_uninterrupted(const TrainerChoice& t, const std::string&
   const Sweep ref = plan(root / "ref", t, methods, seeds, log);
   const Sweep sw = plan(root / "sweep", t, methods, seeds, log);
   ASSERT_FALSE(sw.runs.empty());
-  ASSERT_EQ(run({kBinary, "sweep", "run", ref.dir.string(), "--jobs", "2"}, t.env, log, timeout_s), 0)
+  ASSERT_EQ(run({kBinary, "sweep", "run", ref.dir.string(), "--jobs", "2"}, t.env, log, timeout_s),
+            0)
       << read_file(log);
 
   // 1. SIGKILL the runner once a run has progress and not every run is done:
@@ -70,7 +71,8 @@ void interrupted_equals_uninterrupted(const TrainerChoice& t, const std::string&
   while (progress().first < 1 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  ASSERT_LT(progress().second, static_cast<int>(sw.runs.size())) << "the sweep ended before the kill";
+  ASSERT_LT(progress().second, static_cast<int>(sw.runs.size()))
+      << "the sweep ended before the kill";
   ::kill(p, SIGKILL);
   EXPECT_EQ(wait_exit(p, 30), 128 + SIGKILL);
 
@@ -110,8 +112,9 @@ void interrupted_equals_uninterrupted(const TrainerChoice& t, const std::string&
   EXPECT_EQ(run({kBinary, "sweep", "run", sw.dir.string()}, env, log), 0);
   const fs::path st = root / "status.txt";
   EXPECT_EQ(run({kBinary, "sweep", "status", sw.dir.string()}, env, st), 0);
-  EXPECT_NE(read_file(st).find(std::to_string(sw.runs.size()) + " runs: " +
-                               std::to_string(sw.runs.size()) + " done, 0 running, 0 pending, 0 failed"),
+  EXPECT_NE(read_file(st).find(std::to_string(sw.runs.size()) +
+                               " runs: " + std::to_string(sw.runs.size()) +
+                               " done, 0 running, 0 pending, 0 failed"),
             std::string::npos)
       << read_file(st);
   fs::remove_all(root);
@@ -144,7 +147,8 @@ TEST(SweepLocalE2E, FailedRunHasItsReasonAndIsNotRetriedUnlessAsked) {
   const fs::path st = root / "status.txt";
   EXPECT_EQ(run({kBinary, "sweep", "status", sw.dir.string()}, t.env, st), 0);
   const std::string status = read_file(st);
-  EXPECT_NE(status.find("3 runs: 2 done, 0 running, 0 pending, 1 failed"), std::string::npos) << status;
+  EXPECT_NE(status.find("3 runs: 2 done, 0 running, 0 pending, 1 failed"), std::string::npos)
+      << status;
   EXPECT_NE(status.find("failed   tqc/seed-1  step 10: the critic loss is nan"), std::string::npos)
       << status;
   EXPECT_EQ(run({kBinary, "sweep", "run", sw.dir.string()}, t.env, log), 1);
@@ -152,7 +156,9 @@ TEST(SweepLocalE2E, FailedRunHasItsReasonAndIsNotRetriedUnlessAsked) {
   EXPECT_EQ(run({kBinary, "sweep", "run", sw.dir.string(), "--retry-failed"}, t.env, log), 1);
   EXPECT_EQ(count_of(read_file(root / "calls.txt"), "start "), 4);
   // Bad input: exit 2 and nothing written.
-  EXPECT_EQ(run({kBinary, "sweep", "plan", "--seeds", "3-1", "--out", (root / "bad").string()}, {}, log), 2);
+  EXPECT_EQ(
+      run({kBinary, "sweep", "plan", "--seeds", "3-1", "--out", (root / "bad").string()}, {}, log),
+      2);
   EXPECT_FALSE(fs::exists(root / "bad"));
   EXPECT_EQ(run({kBinary, "sweep", "run", (root / "nothing").string()}, {}, log), 2);
   fs::remove_all(root);
@@ -176,9 +182,10 @@ TEST(SweepLocalE2E, TransferSweepWaitsForItsSource) {
   ASSERT_EQ(run({kBinary, "sweep", "run", four.dir.string()}, t.env, log), 0);
   ASSERT_EQ(run({kBinary, "sweep", "run", eight.dir.string()}, t.env, log), 0) << read_file(log);
   // Seed 1 of eight starts from seed 1 of four.
-  EXPECT_NE(read_file(eight.runs[0] / "events.jsonl")
-                .find("\"type\":\"transfer\",\"from\":\"" + fs::absolute(four.runs[1]).string() + "\""),
-            std::string::npos)
+  EXPECT_NE(
+      read_file(eight.runs[0] / "events.jsonl")
+          .find("\"type\":\"transfer\",\"from\":\"" + fs::absolute(four.runs[1]).string() + "\""),
+      std::string::npos)
       << read_file(eight.runs[0] / "events.jsonl");
   fs::remove_all(root);
 }

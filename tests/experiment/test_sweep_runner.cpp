@@ -51,9 +51,10 @@ TEST(PrepareTrainArguments, StartResumeAndCleanUp) {
   const SweepRun& r = m.runs[1];
   const fs::path run_dir = dir / "runs/tqc/seed-1";
 
-  EXPECT_EQ(prepare_train_arguments(dir, r),
-            (std::vector<std::string>{"train", "--config", (dir / "configs/tqc/seed-1.toml").string(),
-                                      "--out", run_dir.string()}));
+  EXPECT_EQ(
+      prepare_train_arguments(dir, r),
+      (std::vector<std::string>{"train", "--config", (dir / "configs/tqc/seed-1.toml").string(),
+                                "--out", run_dir.string()}));
   EXPECT_TRUE(fs::is_directory(run_dir.parent_path()));
 
   // Killed in its first epoch: the folder goes, the run starts again.
@@ -87,7 +88,8 @@ TEST(SweepStatus, FromRunDirectoriesAttemptsAndLocks) {
   const fs::path dir = scratch("status");
   three_runs(dir);
   // seed-0 finished, seed-1 in progress (its lock held here), seed-2 failed.
-  write(dir / "runs/tqc/seed-0/events.jsonl", "{\"step\":0,\"type\":\"start\"}\n{\"step\":9,\"type\":\"finish\"}\n");
+  write(dir / "runs/tqc/seed-0/events.jsonl",
+        "{\"step\":0,\"type\":\"start\"}\n{\"step\":9,\"type\":\"finish\"}\n");
   write(dir / "runs/tqc/seed-1/epochs.csv", kHeader + "1,0,1,0,0,0,0,0,0\n");
   write(dir / "runs/tqc/seed-1/checkpoint/checkpoint.bin", "x");
   write(dir / "runs/tqc/seed-2/epochs.csv", kHeader);

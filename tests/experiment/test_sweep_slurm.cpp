@@ -22,7 +22,8 @@ const std::string kBinary = FRAGARIA_BINARY;
 const std::string kFake = FAKE_TRAIN;
 
 std::string find_program(const std::string& name) {
-  for (const char* dir : {"/usr/sbin", "/usr/bin", "/sbin", "/bin", "/usr/local/sbin", "/usr/local/bin"}) {
+  for (const char* dir :
+       {"/usr/sbin", "/usr/bin", "/sbin", "/bin", "/usr/local/sbin", "/usr/local/bin"}) {
     const fs::path p = fs::path(dir) / name;
     if (::access(p.c_str(), X_OK) == 0) return p.string();
   }
@@ -63,8 +64,10 @@ class Cluster {
   // Returns "" when the cluster is up, else why it could not start.
   std::string start() {
     if (::geteuid() != 0) return "the test runs Slurm's daemons as root (SlurmUser=root); not root";
-    for (const char* p : {"munged", "slurmctld", "slurmd", "sbatch", "squeue", "scontrol", "scancel", "sinfo"}) {
-      if (find_program(p).empty()) return std::string(p) + " is not installed (packages munge, slurm-wlm)";
+    for (const char* p :
+         {"munged", "slurmctld", "slurmd", "sbatch", "squeue", "scontrol", "scancel", "sinfo"}) {
+      if (find_program(p).empty())
+        return std::string(p) + " is not installed (packages munge, slurm-wlm)";
     }
     char host[256] = {0};
     ::gethostname(host, sizeof host - 1);
@@ -85,11 +88,12 @@ class Cluster {
     }
     socket_ = (munge / "socket").string();
     munged_pid_ = munge / "munged.pid";
-    auto [mcode, mout] = sh({find_program("munged"), "--force", "--key-file=" + (munge / "munge.key").string(),
-                             "--socket=" + socket_, "--pid-file=" + munged_pid_.string(),
-                             "--log-file=" + (munge / "munged.log").string(),
-                             "--seed-file=" + (munge / "seed").string()},
-                            dir_);
+    auto [mcode, mout] =
+        sh({find_program("munged"), "--force", "--key-file=" + (munge / "munge.key").string(),
+            "--socket=" + socket_, "--pid-file=" + munged_pid_.string(),
+            "--log-file=" + (munge / "munged.log").string(),
+            "--seed-file=" + (munge / "seed").string()},
+           dir_);
     if (mcode != 0) return "munged did not start: " + mout;
 
     for (const char* d : {"state", "spool", "log"}) fs::create_directories(dir_ / d);
@@ -115,7 +119,8 @@ class Cluster {
       << "AccountingStorageType=accounting_storage/none\nJobCompType=jobcomp/none\n"
       << "JobAcctGatherType=jobacct_gather/none\nMinJobAge=600\nKillWait=5\nInactiveLimit=0\n"
       << "SlurmctldTimeout=30\nSlurmdTimeout=30\n"
-      << "NodeName=" << node << " NodeAddr=127.0.0.1 CPUs=" << std::max(1u, std::thread::hardware_concurrency())
+      << "NodeName=" << node
+      << " NodeAddr=127.0.0.1 CPUs=" << std::max(1u, std::thread::hardware_concurrency())
       << " RealMemory=1000 State=UNKNOWN\n"
       << "PartitionName=test Nodes=" << node << " Default=YES MaxTime=INFINITE State=UP\n";
     c.close();
@@ -204,8 +209,8 @@ void submit_kill_requeue(const TrainerChoice& t, double timeout_s) {
   for (const auto& [k, v] : t.env) ::setenv(k.c_str(), v.c_str(), 1);  // sbatch passes them on
 
   auto plan = [&](const fs::path& dir) {
-    std::vector<std::string> args{kBinary, "sweep", "plan", "--methods", "tqc", "--seeds", "0-2",
-                                  "--out", dir.string()};
+    std::vector<std::string> args{kBinary,   "sweep", "plan",  "--methods", "tqc",
+                                  "--seeds", "0-2",   "--out", dir.string()};
     for (const auto& s : t.sets) {
       args.push_back("--set");
       args.push_back(s);
@@ -214,11 +219,14 @@ void submit_kill_requeue(const TrainerChoice& t, double timeout_s) {
   };
   plan(root / "ref");
   plan(root / "sweep");
-  ASSERT_EQ(run({kBinary, "sweep", "run", (root / "ref").string(), "--jobs", "2"}, {}, log, timeout_s), 0)
+  ASSERT_EQ(
+      run({kBinary, "sweep", "run", (root / "ref").string(), "--jobs", "2"}, {}, log, timeout_s), 0)
       << read_file(log);
 
   const fs::path out = root / "submit.txt";
-  ASSERT_EQ(run({kBinary, "sweep", "submit", (root / "sweep").string(), "--time", "00:10:00"}, {}, out), 0)
+  ASSERT_EQ(
+      run({kBinary, "sweep", "submit", (root / "sweep").string(), "--time", "00:10:00"}, {}, out),
+      0)
       << read_file(out);
   std::smatch m;
   const std::string submitted = read_file(out);
@@ -231,14 +239,16 @@ void submit_kill_requeue(const TrainerChoice& t, double timeout_s) {
   const fs::path run0 = root / "sweep/runs/tqc/seed-0";
   const std::string task0 = job + "_0";
   // SIGKILL task 0 once it has checkpointed an epoch and is still running.
-  ASSERT_TRUE(wait_until([&] { return epoch_rows(run0) >= 2 && cluster.task_state(task0) == "RUNNING"; },
-                         timeout_s))
-      << cluster.task_state(task0) << "\n" << read_file(root / "sweep/logs/tqc/seed-0.log");
+  ASSERT_TRUE(wait_until(
+      [&] { return epoch_rows(run0) >= 2 && cluster.task_state(task0) == "RUNNING"; }, timeout_s))
+      << cluster.task_state(task0) << "\n"
+      << read_file(root / "sweep/logs/tqc/seed-0.log");
   ASSERT_FALSE(finished(run0)) << "task 0 ended before the kill";
   const fs::path st = root / "status.txt";
   EXPECT_EQ(run({kBinary, "sweep", "status", (root / "sweep").string()}, {}, st), 0);
   EXPECT_NE(read_file(st).find("running  tqc/seed-0"), std::string::npos) << read_file(st);
-  auto [kcode, kout] = sh({find_program("scancel"), "--signal=KILL", "--full", task0}, cluster.dir());
+  auto [kcode, kout] =
+      sh({find_program("scancel"), "--signal=KILL", "--full", task0}, cluster.dir());
   ASSERT_EQ(kcode, 0) << kout;
   ASSERT_TRUE(wait_until([&] { return cluster.task_state(task0) != "RUNNING"; }, 30));
   const int epochs_at_kill = epoch_rows(run0);
@@ -271,7 +281,8 @@ void submit_kill_requeue(const TrainerChoice& t, double timeout_s) {
   // The killed run resumed from its checkpoint: nothing before it was redone.
   const std::string events = read_file(run0 / "events.jsonl");
   std::smatch r;
-  ASSERT_TRUE(std::regex_search(events, r, std::regex("\"type\":\"resume\",\"epoch\":([0-9]+)"))) << events;
+  ASSERT_TRUE(std::regex_search(events, r, std::regex("\"type\":\"resume\",\"epoch\":([0-9]+)")))
+      << events;
   const int resumed_at = std::stoi(r[1]);
   EXPECT_GE(resumed_at, 1);
   EXPECT_GE(resumed_at, epochs_at_kill - 1);  // a kill between the row and its checkpoint loses one
