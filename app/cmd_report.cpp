@@ -16,12 +16,14 @@
 
 #include "app/commands.h"
 #include "rl/analysis/report.h"
+#include "rl/experiment/sweep.h"
 
 namespace fragaria::app {
 namespace {
 
 struct ReportArgs {
   std::vector<std::string> groups;  // NAME=GLOB
+  std::string sweep;                // a sweep directory: its groups (docs/sweeps.md)
   std::string baseline;
   bool all_pairs = false;
   bool transfer = false;
@@ -73,6 +75,36 @@ void write_atomically(const std::filesystem::path& path, const std::string& text
   }
 }
 
+// The groups of a sweep (method and grid value), finished runs only; the
+// baseline defaults to the first drfw-tqc group, else the first group.
+std::vector<rl::RunGroup> sweep_report_groups(const std::string& dir, std::string& baseline) {
+  std::vector<rl::RunGroup> groups;
+  for (const auto& g : rl::sweep_groups(dir)) {
+    rl::RunGroup group;
+    group.name = g.name;
+    int unfinished = 0;
+    for (const auto& run_dir : g.run_dirs) {
+      std::ifstream events(run_dir / "events.jsonl");
+      const std::string text((std::istreambuf_iterator<char>(events)), {});
+      if (text.find("\"type\":\"finish\"") == std::string::npos) {
+        ++unfinished;
+        continue;
+      }
+      group.runs.push_back(rl::read_run(run_dir));
+    }
+    if (unfinished > 0) {
+      std::fprintf(stderr, "fragaria report: %s: %d of %zu runs not finished, left out\n",
+                   g.name.c_str(), unfinished, g.run_dirs.size());
+    }
+    if (group.runs.empty()) continue;
+    if (baseline.empty() && g.method == "drfw-tqc") baseline = g.name;
+    groups.push_back(std::move(group));
+  }
+  if (groups.empty()) throw std::invalid_argument("--sweep " + dir + ": no finished runs yet");
+  if (baseline.empty()) baseline = groups.front().name;
+  return groups;
+}
+
 int run_report(const ReportArgs& args) {
   const auto format = rl::parse_report_format(args.format);
   // Groups in command-line order; the same name given twice adds patterns.
@@ -88,6 +120,12 @@ int run_report(const ReportArgs& args) {
     for (auto& p : expand(name, spec.substr(eq + 1))) paths[name].push_back(std::move(p));
   }
   std::vector<rl::RunGroup> groups;
+  std::string baseline = args.baseline;
+  if (!args.sweep.empty()) groups = sweep_report_groups(args.sweep, baseline);
+  if (groups.empty() && order.empty()) {
+    throw std::invalid_argument("give --group NAME=GLOB (repeatable) or --sweep DIR");
+  }
+  if (baseline.empty()) throw std::invalid_argument("--baseline: which group the others are compared with");
   for (const auto& name : order) {
     rl::RunGroup g;
     g.name = name;
@@ -99,7 +137,7 @@ int run_report(const ReportArgs& args) {
     groups.push_back(std::move(g));
   }
   rl::ReportOptions options;
-  options.baseline = args.baseline;
+  options.baseline = baseline;
   options.all_pairs = args.all_pairs;
   options.transfer = args.transfer;
   const std::string text = rl::format_report(rl::make_report(groups, options), format);
@@ -123,10 +161,12 @@ void add_report_command(CLI::App& cli, Runner& run) {
       "epochs.csv or the authors' epoch_stats.csv. See docs/statistics.md.");
   cmd->add_option("--group", args->groups,
                   "NAME=GLOB: a group of run directories (quote the glob; repeatable, the same "
-                  "NAME again adds more runs)")
-      ->required();
-  cmd->add_option("--baseline", args->baseline, "the group every other group is compared with")
-      ->required();
+                  "NAME again adds more runs)");
+  cmd->add_option("--sweep", args->sweep,
+                  "a sweep directory: its finished runs grouped by method and grid value");
+  cmd->add_option("--baseline", args->baseline,
+                  "the group every other group is compared with (with --sweep: the drfw-tqc "
+                  "group by default)");
   cmd->add_flag("--all-pairs", args->all_pairs, "also compare every pair of the other groups");
   cmd->add_flag("--transfer", args->transfer,
                 "title the output as the paper's Table 3 (a transfer comparison)");

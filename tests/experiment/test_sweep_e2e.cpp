@@ -189,3 +189,31 @@ TEST(SweepLocalE2E, TransferSweepWaitsForItsSource) {
       << read_file(eight.runs[0] / "events.jsonl");
   fs::remove_all(root);
 }
+
+TEST(SweepLocalE2E, ReportGroupsASweepByMethodAndGridValue) {
+  const fs::path root = scratch("sweep_e2e_report");
+  const fs::path log = root / "log.txt";
+  const TrainerChoice t = fake_trainer(kFake, 12, 5);  // the metrics use the last 10 epochs
+  const Sweep sw = plan(root / "sweep", t, "tqc,drfw-tqc", "0-2", log, {"--grid", "gfwn.k=2,4"});
+  ASSERT_EQ(sw.runs.size(), 12u);
+  ASSERT_EQ(run({kBinary, "sweep", "run", sw.dir.string(), "--jobs", "2"}, t.env, log), 0)
+      << read_file(log);
+  fs::remove_all(sw.runs[0]);  // one run not finished: left out, said so
+  const fs::path out = root / "report.json";
+  const fs::path err = root / "report.err";
+  ASSERT_EQ(run({kBinary, "report", "--sweep", sw.dir.string(), "--format", "json", "--out",
+                 out.string()},
+                {}, err),
+            0)
+      << read_file(err);
+  const std::string report = read_file(out);
+  for (const char* g : {"tqc gfwn.k=2", "tqc gfwn.k=4", "drfw-tqc gfwn.k=2", "drfw-tqc gfwn.k=4"}) {
+    EXPECT_NE(report.find(std::string("\"") + g + "\""), std::string::npos) << g << "\n" << report;
+  }
+  EXPECT_NE(read_file(err).find("tqc gfwn.k=2: 1 of 3 runs not finished, left out"),
+            std::string::npos)
+      << read_file(err);
+  EXPECT_EQ(run({kBinary, "report", "--format", "json"}, {}, err),
+            2);  // neither --group nor --sweep
+  fs::remove_all(root);
+}
