@@ -165,13 +165,16 @@ void add_sweep_command(CLI::App& cli, Runner& run) {
   s->add_option("--job-name", o->sbatch.job_name, "Slurm job name")->capture_default_str();
   s->add_option("--sbatch-option", o->sbatch.extra, "A further #SBATCH option (repeatable)");
   s->add_flag("--dry-run", o->dry_run, "Write the script, do not submit it");
+  s->add_flag("--retry-failed", o->retry_failed, "Submit runs whose trainer failed too");
   s->callback([o, &run] {
     run = [o] {
       if (o->sbatch.cpus_per_task < 1)
         throw std::invalid_argument("--cpus-per-task: expected 1 or more");
-      const rl::SubmitResult res = rl::submit_sweep(o->dir, o->sbatch, o->dry_run);
+      const rl::SubmitResult res = rl::submit_sweep(o->dir, o->sbatch, o->dry_run, o->retry_failed);
       if (res.indices.empty()) {
-        std::printf("nothing to submit: every run is done, queued or running\n");
+        std::printf(
+            "nothing to submit: every run is done, queued, running or failed "
+            "(--retry-failed submits those)\n");
         return 0;
       }
       std::printf("%s %zu runs (array %s)%s%s: %s\n", o->dry_run ? "wrote" : "submitted",

@@ -729,14 +729,23 @@ std::string format_status(const SweepStatus& st, bool all) {
 
 // ---- submission -------------------------------------------------------------------------
 
-SubmitResult submit_sweep(const fs::path& sweep_dir, SbatchOptions options, bool dry_run) {
+SubmitResult submit_sweep(const fs::path& sweep_dir, SbatchOptions options, bool dry_run,
+                          bool retry_failed) {
   const fs::path dir = fs::absolute(sweep_dir).lexically_normal();
   const SweepStatus st = sweep_status(dir, true);
+  const auto last = read_last_attempts(dir);
   SubmitResult result;
   for (const auto& row : st.rows) {
     const auto& s = row.status;
     if (s.status == RunStatus::Done || s.status == RunStatus::Running) continue;
     if (s.status == RunStatus::Pending && s.detail.rfind("slurm ", 0) == 0) continue;  // queued
+    if (s.status == RunStatus::Failed) {
+      if (s.detail.rfind("its transfer source ", 0) == 0) continue;  // cannot run
+      const auto it = last.find(row.run->index);
+      const bool trainer_failed =
+          it != last.end() && (it->second.exit_code == 1 || it->second.exit_code == 2);
+      if (trainer_failed && !retry_failed) continue;
+    }
     result.indices.push_back(row.run->index);
   }
   if (result.indices.empty()) return result;

@@ -75,7 +75,10 @@ SweepStatus sweep_status(const std::filesystem::path& sweep_dir, bool query_slur
 std::string format_status(const SweepStatus& status, bool all);
 
 // Writes DIR/slurm/array-K.sbatch for the runs that are neither done nor
-// queued or running, and submits it with sbatch (unless `dry_run`). Returns
+// queued or running, and submits it with sbatch (unless `dry_run`). Runs whose
+// trainer failed (exit 1 or 2: a NaN, bad input) are left out unless
+// `retry_failed`, and so are runs whose transfer source failed; runs Slurm
+// ended (TIMEOUT, CANCELLED, NODE_FAIL...) are submitted again. Returns
 // the script's path; `job_id` is set when submitted. Throws
 // std::invalid_argument when a transfer source was not submitted or finished,
 // std::runtime_error when sbatch fails (with its message).
@@ -86,7 +89,7 @@ struct SubmitResult {
   std::string dependency;
 };
 SubmitResult submit_sweep(const std::filesystem::path& sweep_dir, SbatchOptions options,
-                          bool dry_run);
+                          bool dry_run, bool retry_failed = false);
 
 // The job id of the latest submission that holds run `index` ("" if none).
 std::string submitted_job_of(const std::filesystem::path& sweep_dir, int index);

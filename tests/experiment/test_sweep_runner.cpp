@@ -145,3 +145,36 @@ TEST(SweepTask, RejectsAnIndexOutsideTheSweep) {
       << last.at(1).reason;
   fs::remove_all(dir);
 }
+
+TEST(SubmitSweep, DryRunSelectsWhatIsLeft) {
+  const fs::path dir = fs::absolute(scratch("submit"));
+  SweepPlanRequest req;
+  req.methods = {"tqc"};
+  req.seeds = {0, 1, 2, 3};
+  write_sweep_directory(dir, plan_sweep(req, overrides_only_config));
+  write(dir / "runs/tqc/seed-0/events.jsonl", "{\"step\":9,\"type\":\"finish\"}\n");
+  write(dir / "runs/tqc/seed-1/epochs.csv", kHeader);
+  AttemptRecord a;
+  a.index = 1;
+  a.exit_code = 1;
+  a.reason = "nan";
+  write(dir / "attempts.jsonl", attempt_to_json(a) + "\n");
+  write(dir / "runs/tqc/seed-3/checkpoint/checkpoint.bin", "x");
+
+  SbatchOptions o;
+  o.time_limit = "01:00:00";
+  SubmitResult r = submit_sweep(dir, o, true);
+  EXPECT_EQ(r.indices, (std::vector<int>{2, 3}));
+  EXPECT_EQ(r.script, dir / "slurm/array-0.sbatch");
+  EXPECT_TRUE(r.job_id.empty());
+  std::ifstream in(r.script);
+  const std::string script((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(script.find("#SBATCH --array=2-3\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("#SBATCH --time=01:00:00\n"), std::string::npos);
+  EXPECT_NE(script.find(" sweep task '" + dir.string() + "' --index"), std::string::npos) << script;
+
+  r = submit_sweep(dir, o, true, true);
+  EXPECT_EQ(r.indices, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(r.script, dir / "slurm/array-1.sbatch");  // earlier scripts are kept
+  fs::remove_all(dir);
+}

@@ -197,7 +197,9 @@ bool finished(const fs::path& run_dir) {
   return read_file(run_dir / "events.jsonl").find("\"type\":\"finish\"") != std::string::npos;
 }
 
-void submit_kill_requeue(const TrainerChoice& t, double timeout_s) {
+void submit_kill_requeue(const TrainerChoice& t, int runs, double timeout_s) {
+  std::vector<std::string> seeds;
+  for (int i = 0; i < runs; ++i) seeds.push_back("seed-" + std::to_string(i));
   const fs::path root = scratch(t.real ? "sweep_slurm_real" : "sweep_slurm_fake");
   Cluster cluster(root / "slurm");
   fs::create_directories(cluster.dir());
@@ -209,8 +211,15 @@ void submit_kill_requeue(const TrainerChoice& t, double timeout_s) {
   for (const auto& [k, v] : t.env) ::setenv(k.c_str(), v.c_str(), 1);  // sbatch passes them on
 
   auto plan = [&](const fs::path& dir) {
-    std::vector<std::string> args{kBinary,   "sweep", "plan",  "--methods", "tqc",
-                                  "--seeds", "0-2",   "--out", dir.string()};
+    std::vector<std::string> args{kBinary,
+                                  "sweep",
+                                  "plan",
+                                  "--methods",
+                                  "tqc",
+                                  "--seeds",
+                                  "0-" + std::to_string(runs - 1),
+                                  "--out",
+                                  dir.string()};
     for (const auto& s : t.sets) {
       args.push_back("--set");
       args.push_back(s);
@@ -233,7 +242,8 @@ void submit_kill_requeue(const TrainerChoice& t, double timeout_s) {
   ASSERT_TRUE(std::regex_search(submitted, m, std::regex("\njob ([0-9]+)\n"))) << submitted;
   const std::string job = m[1];
   const std::string script = read_file(root / "sweep/slurm/array-0.sbatch");
-  EXPECT_NE(script.find("#SBATCH --array=0-2\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("#SBATCH --array=0-" + std::to_string(runs - 1) + "\n"), std::string::npos)
+      << script;
   EXPECT_NE(script.find("#SBATCH --requeue\n"), std::string::npos);
 
   const fs::path run0 = root / "sweep/runs/tqc/seed-0";
@@ -270,7 +280,7 @@ void submit_kill_requeue(const TrainerChoice& t, double timeout_s) {
 
   ASSERT_TRUE(wait_until(
       [&] {
-        for (const char* s : {"seed-0", "seed-1", "seed-2"}) {
+        for (const auto& s : seeds) {
           if (!finished(root / "sweep/runs/tqc" / s)) return false;
         }
         return true;
@@ -287,7 +297,7 @@ void submit_kill_requeue(const TrainerChoice& t, double timeout_s) {
   EXPECT_GE(resumed_at, 1);
   EXPECT_GE(resumed_at, epochs_at_kill - 1);  // a kill between the row and its checkpoint loses one
   EXPECT_EQ(count_of(events, "\"type\":\"start\""), 1);
-  for (const char* s : {"seed-0", "seed-1", "seed-2"}) {
+  for (const auto& s : seeds) {
     SCOPED_TRACE(s);
     const std::string ev = read_file(root / "sweep/runs/tqc" / s / "events.jsonl");
     EXPECT_EQ(count_of(ev, "\"type\":\"finish\""), 1);
@@ -295,7 +305,9 @@ void submit_kill_requeue(const TrainerChoice& t, double timeout_s) {
               read_file(root / "ref/runs/tqc" / s / "epochs.csv"));
   }
   EXPECT_EQ(run({kBinary, "sweep", "status", (root / "sweep").string()}, {}, st), 0);
-  EXPECT_NE(read_file(st).find("3 runs: 3 done, 0 running, 0 pending, 0 failed"), std::string::npos)
+  const std::string n = std::to_string(runs);
+  EXPECT_NE(read_file(st).find(n + " runs: " + n + " done, 0 running, 0 pending, 0 failed"),
+            std::string::npos)
       << read_file(st);
   EXPECT_EQ(run({kBinary, "sweep", "submit", (root / "sweep").string()}, {}, out), 0);
   EXPECT_NE(read_file(out).find("nothing to submit"), std::string::npos) << read_file(out);
@@ -307,7 +319,7 @@ void submit_kill_requeue(const TrainerChoice& t, double timeout_s) {
 }  // namespace
 
 TEST(SweepSlurmE2E, FakeTrainerTaskKilledAndRequeuedResumes) {
-  submit_kill_requeue(fake_trainer(kFake, 8, 400), 60);
+  submit_kill_requeue(fake_trainer(kFake, 8, 400), 3, 60);
 }
 
 TEST(SweepSlurmE2E, RealTrainerTaskKilledAndRequeuedResumes) {
@@ -317,5 +329,6 @@ TEST(SweepSlurmE2E, RealTrainerTaskKilledAndRequeuedResumes) {
                     "failed: the trainer needs branches sim and rl); the fake_train test covers "
                     "the Slurm backend";
   }
-  submit_kill_requeue(real_trainer(settings, 6, 40), 150);
+  // Enough epochs that task 0 is still running when it is killed.
+  submit_kill_requeue(real_trainer(settings, 12, 50), 2, 150);
 }
