@@ -14,8 +14,17 @@ namespace fragaria::app {
 
 using Runner = std::function<int()>;
 
+// fragaria scene check FILE (app/cmd_scene.cpp)
+void add_scene_command(CLI::App& cli, Runner& run);
+// fragaria train (app/cmd_train.cpp)
+void add_train_command(CLI::App& cli, Runner& run);
+// fragaria eval (app/cmd_eval.cpp)
+void add_eval_command(CLI::App& cli, Runner& run);
 // fragaria report: Tables 1 to 3 from groups of run directories (app/cmd_report.cpp).
 void add_report_command(CLI::App& cli, Runner& run);
+// fragaria summary (app/cmd_summary.cpp)
+void add_summary_command(CLI::App& cli, Runner& run);
+// fragaria sweep plan|run|submit|status|task (app/cmd_sweep.cpp)
 void add_sweep_command(CLI::App& cli, Runner& run);
 
 }  // namespace fragaria::app

@@ -14,7 +14,11 @@ int main(int argc, char** argv) {
   cli.set_version_flag("--version", "fragaria 0.1.0");
 
   fragaria::app::Runner run;
+  fragaria::app::add_scene_command(cli, run);
+  fragaria::app::add_train_command(cli, run);
+  fragaria::app::add_eval_command(cli, run);
   fragaria::app::add_report_command(cli, run);
+  fragaria::app::add_summary_command(cli, run);
   fragaria::app::add_sweep_command(cli, run);
 
   try {

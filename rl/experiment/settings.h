@@ -30,6 +30,13 @@ class Settings {
     }
   }
 
+  // The same with an outside validator: validate(params) throws std::invalid_argument.
+  template <class Params, class Validate>
+  void add_section(const std::string& section, Params& params, Validate validate) {
+    params.for_each_field([&](const char* key, auto& field) { add(section, key, &field); });
+    validators_.push_back({section, [&params, validate] { validate(params); }});
+  }
+
   bool has(std::string_view key) const { return find(key) >= 0; }
   std::vector<std::string> keys() const;
   std::vector<std::string> sections() const;
@@ -40,6 +47,8 @@ class Settings {
   void set(std::string_view key, std::string_view value, std::string_view origin);
   // The value as text, the way set() reads it and to_toml() writes it.
   std::string get(std::string_view key) const;
+  // The value as a JSON value: a number or boolean bare, a string quoted.
+  std::string get_json(std::string_view key) const;
 
   // Reads a TOML document: [section] tables of key = value. Unknown sections
   // or keys, wrong types and invalid values are errors naming origin, key, value.

@@ -26,7 +26,7 @@ std::vector<std::int64_t> parse_seed_list(std::string_view text, std::string_vie
 // "tqc,tqc+dl2,drfw-tqc": names without spaces or '/', each once, in order.
 std::vector<std::string> parse_name_list(std::string_view text, std::string_view origin);
 
-// One crossed setting: `--grid gfwn.k=2,4,8,16`.
+// One crossed setting: `--grid gfwn.groups=2,4,8,16`.
 struct GridAxis {
   std::string key;                  // section.key
   std::vector<std::string> values;  // as --set would take them, each once
@@ -45,7 +45,7 @@ struct Override {
 // `transfer_from`, which is absolute (it lies in another sweep).
 struct SweepRun {
   int index = 0;       // position in the manifest; the Slurm array task id
-  std::string name;    // "drfw-tqc/gfwn.k=4/seed-3": also the run's folder under runs/
+  std::string name;    // "drfw-tqc/gfwn.groups=4/seed-3": also the run's folder under runs/
   std::string method;  // the train.algo variant
   std::int64_t seed = 0;
   std::vector<std::pair<std::string, std::string>> grid;  // (key, value) per axis
@@ -60,7 +60,7 @@ struct SweepRun {
   std::string config_file() const { return "configs/" + name + ".toml"; }
   std::string log_file() const { return "logs/" + name + ".log"; }
   std::int64_t total_steps() const { return steps_per_epoch * epochs; }
-  // "drfw-tqc gfwn.k=4": the method and grid values (what a report groups by).
+  // "drfw-tqc gfwn.groups=4": the method and grid values (what a report groups by).
   std::string group() const;
 };
 

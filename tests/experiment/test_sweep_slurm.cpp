@@ -260,7 +260,13 @@ void submit_kill_requeue(const TrainerChoice& t, int runs, double timeout_s) {
   auto [kcode, kout] =
       sh({find_program("scancel"), "--signal=KILL", "--full", task0}, cluster.dir());
   ASSERT_EQ(kcode, 0) << kout;
-  ASSERT_TRUE(wait_until([&] { return cluster.task_state(task0) != "RUNNING"; }, 30));
+  // Until Slurm has ended the task (COMPLETING still cleans up).
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const std::string state = cluster.task_state(task0);
+        return state != "RUNNING" && state != "COMPLETING" && state != "CONFIGURING";
+      },
+      30));
   const int epochs_at_kill = epoch_rows(run0);
   EXPECT_FALSE(finished(run0));
   EXPECT_EQ(run({kBinary, "sweep", "status", (root / "sweep").string()}, {}, st), 0);
