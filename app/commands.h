@@ -24,6 +24,8 @@ void add_eval_command(CLI::App& cli, Runner& run);
 void add_report_command(CLI::App& cli, Runner& run);
 // fragaria summary (app/cmd_summary.cpp)
 void add_summary_command(CLI::App& cli, Runner& run);
+// fragaria sweep plan|run|submit|status|task (app/cmd_sweep.cpp)
+void add_sweep_command(CLI::App& cli, Runner& run);
 
 // fragaria rollout --scene FILE --policy scripted|random ... (app/cmd_rollout.cpp)
 void add_rollout_command(CLI::App& cli, Runner& run);

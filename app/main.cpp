@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   fragaria::app::add_render_command(cli, run);
   fragaria::app::add_plot_command(cli, run);
   fragaria::app::add_tui_command(cli, run);
+  fragaria::app::add_sweep_command(cli, run);
 
   try {
     cli.parse(argc, argv);
