@@ -38,11 +38,16 @@ int main(int argc, char** argv) {
     if (i + 1 >= argc) usage(("missing value after " + arg).c_str());
     const std::string value = argv[++i];
     try {
-      if (arg == "--algo") algo = value;
-      else if (arg == "--seed") seed = std::stoll(value);
-      else if (arg == "--steps") steps = std::stoll(value);
-      else if (arg == "--threads") threads = std::stoi(value);
-      else usage(("unknown option " + arg).c_str());
+      if (arg == "--algo")
+        algo = value;
+      else if (arg == "--seed")
+        seed = std::stoll(value);
+      else if (arg == "--steps")
+        steps = std::stoll(value);
+      else if (arg == "--threads")
+        threads = std::stoi(value);
+      else
+        usage(("unknown option " + arg).c_str());
     } catch (const std::logic_error&) {
       usage(("bad number for " + arg + ": " + value).c_str());
     }

@@ -4,8 +4,8 @@
 // 256 x 256 x 256 float GEMM that bounds it. Results: docs/performance.md, "Learners".
 #include "rl/agents/agent.h"
 
-#include <Eigen/Core>
 #include <benchmark/benchmark.h>
+#include <Eigen/Core>
 
 #include <random>
 #include <string>
@@ -64,19 +64,43 @@ void BM_LinearShapes(benchmark::State& state) {
     if (which == 2) out.noalias() = dy * w;
     benchmark::DoNotOptimize(out.data());
   }
-  state.counters["GFLOP_per_s"] = benchmark::Counter(
-      2.0 * 256 * 256 * 256 * static_cast<double>(state.iterations()) / 1e9,
-      benchmark::Counter::kIsRate);
+  state.counters["GFLOP_per_s"] =
+      benchmark::Counter(2.0 * 256 * 256 * 256 * static_cast<double>(state.iterations()) / 1e9,
+                         benchmark::Counter::kIsRate);
 }
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_Update, tqc, std::string("tqc"))->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Update, tqc_dl2, std::string("tqc+dl2"))->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Update, tqc_gfwn, std::string("tqc+gfwn"))->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Update, drfw_tqc, std::string("drfw-tqc"))->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Update, sac, std::string("sac"))->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Update, ddpg, std::string("ddpg"))->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Update, tqc, std::string("tqc"))
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Update, tqc_dl2, std::string("tqc+dl2"))
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Update, tqc_gfwn, std::string("tqc+gfwn"))
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Update, drfw_tqc, std::string("drfw-tqc"))
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Update, sac, std::string("sac"))
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Update, ddpg, std::string("ddpg"))
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_Gemm)->Args({1, 256})->Args({2, 256})->Args({1, 512})->UseRealTime();
 BENCHMARK(BM_LinearShapes)->Args({1, 0})->Args({1, 1})->Args({1, 2})->UseRealTime();
 

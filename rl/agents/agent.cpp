@@ -34,8 +34,8 @@ std::string str(double v) {
 }  // namespace
 
 const std::vector<std::string>& variant_names() {
-  static const std::vector<std::string> names{"tqc", "tqc+dl2", "tqc+gfwn", "drfw-tqc", "sac",
-                                              "ddpg"};
+  static const std::vector<std::string> names{"tqc",      "tqc+dl2", "tqc+gfwn",
+                                              "drfw-tqc", "sac",     "ddpg"};
   return names;
 }
 
@@ -57,15 +57,21 @@ AgentConfig config_for_variant(std::string_view variant) {
 
 void validate(const AgentConfig& c, int act_dim) {
   const auto& a = c.common;
-  if (a.batch_size <= 0) bad("agent.batch_size", std::to_string(a.batch_size), "a positive integer");
+  if (a.batch_size <= 0)
+    bad("agent.batch_size", std::to_string(a.batch_size), "a positive integer");
   if (!(a.gamma > 0 && a.gamma <= 1)) bad("agent.gamma", str(a.gamma), "a number in (0, 1]");
   if (!(a.learning_rate > 0)) bad("agent.learning_rate", str(a.learning_rate), "a positive number");
-  if (a.buffer_size <= 0) bad("agent.buffer_size", std::to_string(a.buffer_size), "a positive integer");
-  if (a.learning_starts < 0) bad("agent.learning_starts", std::to_string(a.learning_starts), "0 or more");
+  if (a.buffer_size <= 0)
+    bad("agent.buffer_size", std::to_string(a.buffer_size), "a positive integer");
+  if (a.learning_starts < 0)
+    bad("agent.learning_starts", std::to_string(a.learning_starts), "0 or more");
   if (!(a.tau > 0 && a.tau <= 1)) bad("agent.tau", str(a.tau), "a number in (0, 1]");
-  if (a.train_freq <= 0) bad("agent.train_freq", std::to_string(a.train_freq), "a positive integer");
-  if (a.gradient_steps < 0) bad("agent.gradient_steps", std::to_string(a.gradient_steps), "0 or more");
-  if (a.hidden_layers < 1) bad("agent.hidden_layers", std::to_string(a.hidden_layers), "at least 1");
+  if (a.train_freq <= 0)
+    bad("agent.train_freq", std::to_string(a.train_freq), "a positive integer");
+  if (a.gradient_steps < 0)
+    bad("agent.gradient_steps", std::to_string(a.gradient_steps), "0 or more");
+  if (a.hidden_layers < 1)
+    bad("agent.hidden_layers", std::to_string(a.hidden_layers), "at least 1");
   if (a.hidden_units < 1) bad("agent.hidden_units", std::to_string(a.hidden_units), "at least 1");
   const auto& t = c.tqc;
   if (t.n_critics < 1) bad("tqc.n_critics", std::to_string(t.n_critics), "at least 1");
@@ -87,10 +93,13 @@ void validate(const AgentConfig& c, int act_dim) {
     bad("gfwn.groups", std::to_string(g.groups),
         "K with K^2 dividing agent.hidden_units when norm_groups = 0");
   if (!(c.dl2.lambda0 >= 0)) bad("dl2.lambda0", str(c.dl2.lambda0), "0 or more");
-  if (!(c.dl2.horizon_steps > 0)) bad("dl2.horizon_steps", str(c.dl2.horizon_steps), "a positive number");
+  if (!(c.dl2.horizon_steps > 0))
+    bad("dl2.horizon_steps", str(c.dl2.horizon_steps), "a positive number");
   if (c.sac.n_critics < 1) bad("sac.n_critics", std::to_string(c.sac.n_critics), "at least 1");
-  if (!(c.sac.initial_alpha > 0)) bad("sac.initial_alpha", str(c.sac.initial_alpha), "a positive number");
-  if (!(c.ddpg.learning_rate > 0)) bad("ddpg.learning_rate", str(c.ddpg.learning_rate), "a positive number");
+  if (!(c.sac.initial_alpha > 0))
+    bad("sac.initial_alpha", str(c.sac.initial_alpha), "a positive number");
+  if (!(c.ddpg.learning_rate > 0))
+    bad("ddpg.learning_rate", str(c.ddpg.learning_rate), "a positive number");
   if (c.ddpg.noise != "none" && c.ddpg.noise != "gaussian" && c.ddpg.noise != "ou")
     bad("ddpg.noise", "\"" + c.ddpg.noise + "\"", "none, gaussian or ou");
   if (!(c.ddpg.noise_sigma >= 0)) bad("ddpg.noise_sigma", str(c.ddpg.noise_sigma), "0 or more");
@@ -112,8 +121,8 @@ std::unique_ptr<Agent> make_agent(std::string_view variant, int obs_dim, int act
   for (int j = 0; j < act_dim; ++j)
     if (!(action_high(j) > action_low(j)) || !std::isfinite(action_low(j)) ||
         !std::isfinite(action_high(j)))
-      throw std::invalid_argument("action bound " + std::to_string(j) + ": [" +
-                                  str(action_low(j)) + ", " + str(action_high(j)) +
+      throw std::invalid_argument("action bound " + std::to_string(j) + ": [" + str(action_low(j)) +
+                                  ", " + str(action_high(j)) +
                                   "] is not a finite interval with low < high");
   const ActionBox box(action_low, action_high);
   const std::string name(variant);
@@ -128,6 +137,8 @@ void set_num_threads(int threads) {
   Eigen::setNbThreads(threads);
 }
 
-int num_threads() { return Eigen::nbThreads(); }
+int num_threads() {
+  return Eigen::nbThreads();
+}
 
 }  // namespace fragaria::rl::agents

@@ -30,10 +30,10 @@ namespace fragaria::rl::agents {
 struct UpdateStats {
   double critic_loss = 0;  // quantile Huber (TQC) or MSE (SAC, DDPG), without the DL2 term
   double actor_loss = 0;
-  double alpha = 0;       // entropy coefficient used in this update
+  double alpha = 0;  // entropy coefficient used in this update
   double alpha_loss = 0;
-  double dl2_term = 0;    // pairwise quantile spread (Eq. 16) before weighting
-  double lambda = 0;      // DL2 weight at this step (Eq. 17)
+  double dl2_term = 0;  // pairwise quantile spread (Eq. 16) before weighting
+  double lambda = 0;    // DL2 weight at this step (Eq. 17)
   bool finite = true;
 };
 

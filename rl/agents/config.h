@@ -28,20 +28,28 @@ struct OffPolicyParams {
 
   template <class V>
   void for_each_field(V&& v) {
-    v("batch_size", batch_size); v("gamma", gamma); v("learning_rate", learning_rate);
-    v("buffer_size", buffer_size); v("learning_starts", learning_starts); v("tau", tau);
-    v("train_freq", train_freq); v("gradient_steps", gradient_steps);
-    v("hidden_layers", hidden_layers); v("hidden_units", hidden_units);
+    v("batch_size", batch_size);
+    v("gamma", gamma);
+    v("learning_rate", learning_rate);
+    v("buffer_size", buffer_size);
+    v("learning_starts", learning_starts);
+    v("tau", tau);
+    v("train_freq", train_freq);
+    v("gradient_steps", gradient_steps);
+    v("hidden_layers", hidden_layers);
+    v("hidden_units", hidden_units);
   }
   template <class V>
-  void for_each_field(V&& v) const { const_cast<OffPolicyParams*>(this)->for_each_field(v); }
+  void for_each_field(V&& v) const {
+    const_cast<OffPolicyParams*>(this)->for_each_field(v);
+  }
 };
 
 /// Truncated Quantile Critics (Eqs. 7 to 15).
 struct TqcParams {
   int n_critics = 2;
-  int n_quantiles = 25;      // M per critic
-  int drop_per_critic = 2;   // d: top quantiles dropped per critic from the pooled target
+  int n_quantiles = 25;             // M per critic
+  int drop_per_critic = 2;          // d: top quantiles dropped per critic from the pooled target
   bool auto_target_entropy = true;  // target entropy -|A| when true
   double target_entropy = -7.0;     // used when auto_target_entropy is false
   double initial_alpha = 1.0;       // entropy coefficient, learned (Eq. 7)
@@ -49,13 +57,18 @@ struct TqcParams {
 
   template <class V>
   void for_each_field(V&& v) {
-    v("n_critics", n_critics); v("n_quantiles", n_quantiles);
-    v("drop_per_critic", drop_per_critic); v("auto_target_entropy", auto_target_entropy);
-    v("target_entropy", target_entropy); v("initial_alpha", initial_alpha);
+    v("n_critics", n_critics);
+    v("n_quantiles", n_quantiles);
+    v("drop_per_critic", drop_per_critic);
+    v("auto_target_entropy", auto_target_entropy);
+    v("target_entropy", target_entropy);
+    v("initial_alpha", initial_alpha);
     v("huber_kappa", huber_kappa);
   }
   template <class V>
-  void for_each_field(V&& v) const { const_cast<TqcParams*>(this)->for_each_field(v); }
+  void for_each_field(V&& v) const {
+    const_cast<TqcParams*>(this)->for_each_field(v);
+  }
 };
 
 /// Group-wise feature weighting in the actor (Section 2.4.2), after the second hidden layer.
@@ -69,10 +82,14 @@ struct GfwnParams {
 
   template <class V>
   void for_each_field(V&& v) {
-    v("enabled", enabled); v("groups", groups); v("norm_groups", norm_groups);
+    v("enabled", enabled);
+    v("groups", groups);
+    v("norm_groups", norm_groups);
   }
   template <class V>
-  void for_each_field(V&& v) const { const_cast<GfwnParams*>(this)->for_each_field(v); }
+  void for_each_field(V&& v) const {
+    const_cast<GfwnParams*>(this)->for_each_field(v);
+  }
 };
 
 /// Dynamic L2 regularisation of the quantile spread (Eqs. 16 to 18):
@@ -84,10 +101,14 @@ struct Dl2Params {
 
   template <class V>
   void for_each_field(V&& v) {
-    v("enabled", enabled); v("lambda0", lambda0); v("horizon_steps", horizon_steps);
+    v("enabled", enabled);
+    v("lambda0", lambda0);
+    v("horizon_steps", horizon_steps);
   }
   template <class V>
-  void for_each_field(V&& v) const { const_cast<Dl2Params*>(this)->for_each_field(v); }
+  void for_each_field(V&& v) const {
+    const_cast<Dl2Params*>(this)->for_each_field(v);
+  }
 };
 
 /// Soft Actor-Critic with clipped double-Q targets and a learned entropy coefficient.
@@ -99,11 +120,15 @@ struct SacParams {
 
   template <class V>
   void for_each_field(V&& v) {
-    v("n_critics", n_critics); v("auto_target_entropy", auto_target_entropy);
-    v("target_entropy", target_entropy); v("initial_alpha", initial_alpha);
+    v("n_critics", n_critics);
+    v("auto_target_entropy", auto_target_entropy);
+    v("target_entropy", target_entropy);
+    v("initial_alpha", initial_alpha);
   }
   template <class V>
-  void for_each_field(V&& v) const { const_cast<SacParams*>(this)->for_each_field(v); }
+  void for_each_field(V&& v) const {
+    const_cast<SacParams*>(this)->for_each_field(v);
+  }
 };
 
 /// DDPG (stable-baselines3's: TD3 with one critic, no policy delay, no target smoothing).
@@ -116,11 +141,16 @@ struct DdpgParams {
 
   template <class V>
   void for_each_field(V&& v) {
-    v("learning_rate", learning_rate); v("noise", noise); v("noise_sigma", noise_sigma);
-    v("ou_theta", ou_theta); v("ou_dt", ou_dt);
+    v("learning_rate", learning_rate);
+    v("noise", noise);
+    v("noise_sigma", noise_sigma);
+    v("ou_theta", ou_theta);
+    v("ou_dt", ou_dt);
   }
   template <class V>
-  void for_each_field(V&& v) const { const_cast<DdpgParams*>(this)->for_each_field(v); }
+  void for_each_field(V&& v) const {
+    const_cast<DdpgParams*>(this)->for_each_field(v);
+  }
 };
 
 /// Everything an agent is built from.
@@ -134,11 +164,17 @@ struct AgentConfig {
 
   template <class V>
   void for_each_section(V&& v) {
-    v("agent", common); v("tqc", tqc); v("gfwn", gfwn); v("dl2", dl2); v("sac", sac);
+    v("agent", common);
+    v("tqc", tqc);
+    v("gfwn", gfwn);
+    v("dl2", dl2);
+    v("sac", sac);
     v("ddpg", ddpg);
   }
   template <class V>
-  void for_each_section(V&& v) const { const_cast<AgentConfig*>(this)->for_each_section(v); }
+  void for_each_section(V&& v) const {
+    const_cast<AgentConfig*>(this)->for_each_section(v);
+  }
 };
 
 /// The variant names: tqc, tqc+dl2, tqc+gfwn, drfw-tqc, sac, ddpg.

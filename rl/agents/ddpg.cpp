@@ -99,7 +99,8 @@ void DdpgAgent::act(std::span<const float> obs, std::span<float> action, bool de
 
 void DdpgAgent::random_action(std::span<float> action) {
   std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
-  for (int j = 0; j < act_dim_; ++j) action[j] = box_.center(j) + uniform(explore_rng_) * box_.half_range(j);
+  for (int j = 0; j < act_dim_; ++j)
+    action[j] = box_.center(j) + uniform(explore_rng_) * box_.half_range(j);
 }
 
 UpdateStats DdpgAgent::update(const ReplayBuffer& buffer, std::int64_t) {

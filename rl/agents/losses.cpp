@@ -151,23 +151,23 @@ void squashed_gaussian_backward(const MatrixT<Scalar>& mean, const MatrixT<Scala
       const Scalar glp = grad_log_prob(b, 0);
       // The Gaussian term's dependence on u cancels along the reparameterised path, leaving
       // -log std; the squash correction gives d/du[-log(1 - t^2 + eps)] = 2t(1-t^2)/(1-t^2+eps).
-      const Scalar grad_u = grad_a(b, j) * one_minus_t2 +
-                            glp * Scalar(2) * t * one_minus_t2 / (one_minus_t2 + Scalar(kSquashEps));
+      const Scalar grad_u = grad_a(b, j) * one_minus_t2 + glp * Scalar(2) * t * one_minus_t2 /
+                                                              (one_minus_t2 + Scalar(kSquashEps));
       grad_mean(b, j) = grad_u;
       const bool clamped = raw < Scalar(kLogStdMin) || raw > Scalar(kLogStdMax);
       grad_raw_log_std(b, j) = clamped ? Scalar(0) : grad_u * std_dev * e - glp;
     }
 }
 
-#define FRAGARIA_INSTANTIATE(S)                                                                  \
-  template double quantile_huber_loss<S>(const MatrixT<S>&, const MatrixT<S>&, double,           \
-                                         MatrixT<S>*, double);                                   \
-  template double dl2_spread<S>(const MatrixT<S>&, MatrixT<S>*, double);                         \
-  template double dl2_spread_pairwise<S>(const MatrixT<S>&, MatrixT<S>*, double);                \
-  template void squashed_gaussian_forward<S>(const MatrixT<S>&, const MatrixT<S>&,               \
-                                             const MatrixT<S>&, MatrixT<S>&, MatrixT<S>&);       \
-  template void squashed_gaussian_backward<S>(const MatrixT<S>&, const MatrixT<S>&,              \
-                                              const MatrixT<S>&, const MatrixT<S>&,              \
+#define FRAGARIA_INSTANTIATE(S)                                                            \
+  template double quantile_huber_loss<S>(const MatrixT<S>&, const MatrixT<S>&, double,     \
+                                         MatrixT<S>*, double);                             \
+  template double dl2_spread<S>(const MatrixT<S>&, MatrixT<S>*, double);                   \
+  template double dl2_spread_pairwise<S>(const MatrixT<S>&, MatrixT<S>*, double);          \
+  template void squashed_gaussian_forward<S>(const MatrixT<S>&, const MatrixT<S>&,         \
+                                             const MatrixT<S>&, MatrixT<S>&, MatrixT<S>&); \
+  template void squashed_gaussian_backward<S>(const MatrixT<S>&, const MatrixT<S>&,        \
+                                              const MatrixT<S>&, const MatrixT<S>&,        \
                                               const MatrixT<S>&, MatrixT<S>&, MatrixT<S>&);
 FRAGARIA_INSTANTIATE(float)
 FRAGARIA_INSTANTIATE(double)

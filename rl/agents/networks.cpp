@@ -29,9 +29,9 @@ ActorTrunk::ActorTrunk(int obs_dim, const OffPolicyParams& common, const GfwnPar
   if (gfwn.enabled)
     gfwn_ = std::make_unique<nn::Gfwn>(common.hidden_units, gfwn.groups,
                                        gfwn.effective_norm_groups(), rng);
-  second_ = nn::Mlp(layer_sizes(first_.out_features(), common.hidden_layers - before,
-                                common.hidden_units),
-                    true, rng);
+  second_ = nn::Mlp(
+      layer_sizes(first_.out_features(), common.hidden_layers - before, common.hidden_units), true,
+      rng);
   features_ = second_.out_features();
 }
 
@@ -166,7 +166,8 @@ std::int64_t DeterministicActor::macs_per_sample() const {
 CriticEnsemble::CriticEnsemble(int obs_dim, int act_dim, int n_critics, int outputs,
                                const OffPolicyParams& common, std::mt19937_64& rng)
     : obs_dim_(obs_dim), act_dim_(act_dim) {
-  std::vector<int> sizes = layer_sizes(obs_dim + act_dim, common.hidden_layers, common.hidden_units);
+  std::vector<int> sizes =
+      layer_sizes(obs_dim + act_dim, common.hidden_layers, common.hidden_units);
   sizes.push_back(outputs);
   for (int n = 0; n < n_critics; ++n) critics_.emplace_back(sizes, false, rng);
   outputs_.assign(critics_.size(), nullptr);

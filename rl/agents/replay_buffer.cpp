@@ -82,7 +82,8 @@ void ReplayBuffer::load(std::istream& in) {
                                 std::to_string(obs_dim_) + ", " + std::to_string(act_dim_));
   const std::int64_t stored_capacity = r.i64("capacity");
   const std::int64_t size = r.i64("size"), next = r.i64("next");
-  if (size < 0 || size > stored_capacity || next < 0 || next >= std::max<std::int64_t>(stored_capacity, 1))
+  if (size < 0 || size > stored_capacity || next < 0 ||
+      next >= std::max<std::int64_t>(stored_capacity, 1))
     throw std::invalid_argument("replay buffer file: damaged size/position");
   if (size > static_cast<std::int64_t>(capacity_))
     throw std::invalid_argument("replay buffer file holds " + std::to_string(size) +
@@ -107,9 +108,8 @@ void ReplayBuffer::load(std::istream& in) {
   size_ = static_cast<std::size_t>(size);
   // Same capacity: continue the ring where it was. Another capacity (transfer): append
   // after the loaded transitions.
-  next_ = stored_capacity == static_cast<std::int64_t>(capacity_)
-              ? static_cast<std::size_t>(next)
-              : size_ % capacity_;
+  next_ = stored_capacity == static_cast<std::int64_t>(capacity_) ? static_cast<std::size_t>(next)
+                                                                  : size_ % capacity_;
   rng_ = rng;
 }
 

@@ -12,9 +12,9 @@ SacAgent::SacAgent(std::string variant, int obs_dim, int act_dim, const ActionBo
   init_critics(config.sac.n_critics, 1);
 }
 
-void SacAgent::critic_update(const Batch& batch, const Matrix& actions,
-                             const Matrix& next_actions, const Matrix& next_log_prob,
-                             float alpha, std::int64_t, UpdateStats& stats) {
+void SacAgent::critic_update(const Batch& batch, const Matrix& actions, const Matrix& next_actions,
+                             const Matrix& next_log_prob, float alpha, std::int64_t,
+                             UpdateStats& stats) {
   const Eigen::Index rows = batch.obs.rows();
   const int n_critics = critics_.size();
   const float gamma = static_cast<float>(config_.common.gamma);
@@ -46,7 +46,8 @@ void SacAgent::actor_value(Matrix& value, std::vector<Matrix>& grad_outputs) {
   const int n_critics = critics_.size();
   const Eigen::Index rows = critics_.output(0).rows();
   for (int n = 0; n < n_critics; ++n) {
-    if (grad_outputs[n].rows() != rows || grad_outputs[n].cols() != 1) grad_outputs[n].resize(rows, 1);
+    if (grad_outputs[n].rows() != rows || grad_outputs[n].cols() != 1)
+      grad_outputs[n].resize(rows, 1);
     grad_outputs[n].setZero();
   }
   for (Eigen::Index b = 0; b < rows; ++b) {

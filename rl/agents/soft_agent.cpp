@@ -60,8 +60,7 @@ void ActionBox::to_env(const float* normalised, float* env, int dims) const {
 
 SoftAgentBase::SoftAgentBase(std::string variant, int obs_dim, int act_dim, const ActionBox& box,
                              const AgentConfig& config, std::uint64_t seed,
-                             bool auto_target_entropy, double target_entropy,
-                             double initial_alpha)
+                             bool auto_target_entropy, double target_entropy, double initial_alpha)
     : variant_(std::move(variant)),
       obs_dim_(obs_dim),
       act_dim_(act_dim),
@@ -185,7 +184,9 @@ bool SoftAgentBase::parameters_finite() const {
          nn::all_finite(target_params_) && std::isfinite(log_alpha_(0, 0));
 }
 
-double SoftAgentBase::alpha() const { return std::exp(static_cast<double>(log_alpha_(0, 0))); }
+double SoftAgentBase::alpha() const {
+  return std::exp(static_cast<double>(log_alpha_(0, 0)));
+}
 
 void SoftAgentBase::write(nn::BinaryWriter& out) const {
   out.string("variant", variant_);
@@ -222,11 +223,12 @@ void SoftAgentBase::read(nn::BinaryReader& in) {
   const std::int64_t groups = in.i64("gfwn_groups");
   const std::int64_t norm_groups = in.i64("gfwn_norm_groups");
   if ((groups > 0) != actor_.trunk().has_gfwn())
-    throw std::invalid_argument(std::string("agent file ") +
-                                (groups > 0 ? "has" : "has no") + " GFWN layer, this agent " +
+    throw std::invalid_argument(std::string("agent file ") + (groups > 0 ? "has" : "has no") +
+                                " GFWN layer, this agent " +
                                 (actor_.trunk().has_gfwn() ? "has one" : "has none"));
   config_.gfwn.norm_groups = static_cast<int>(norm_groups);
-  if (groups > 0 && groups != actor_.trunk().gfwn_groups()) set_gfwn_groups(static_cast<int>(groups));
+  if (groups > 0 && groups != actor_.trunk().gfwn_groups())
+    set_gfwn_groups(static_cast<int>(groups));
   config_.dl2.lambda0 = in.f64("dl2_lambda0");
   config_.dl2.horizon_steps = in.f64("dl2_horizon_steps");
   in.params("actor.", actor_params_);
@@ -270,12 +272,11 @@ void SoftAgentBase::load_networks_from(const Agent& other_agent) {
   const auto* other = dynamic_cast<const SoftAgentBase*>(&other_agent);
   if (other == nullptr || other->variant_ != variant_ || other->obs_dim_ != obs_dim_ ||
       other->act_dim_ != act_dim_)
-    throw std::invalid_argument("cannot transfer networks from a '" +
-                                std::string(other_agent.variant()) + "' agent (obs " +
-                                std::to_string(other_agent.obs_dim()) + ", act " +
-                                std::to_string(other_agent.act_dim()) + ") to a '" + variant_ +
-                                "' agent (obs " + std::to_string(obs_dim_) + ", act " +
-                                std::to_string(act_dim_) + ")");
+    throw std::invalid_argument(
+        "cannot transfer networks from a '" + std::string(other_agent.variant()) + "' agent (obs " +
+        std::to_string(other_agent.obs_dim()) + ", act " + std::to_string(other_agent.act_dim()) +
+        ") to a '" + variant_ + "' agent (obs " + std::to_string(obs_dim_) + ", act " +
+        std::to_string(act_dim_) + ")");
   if (other->actor_.trunk().gfwn_groups() != actor_.trunk().gfwn_groups())
     set_gfwn_groups(other->actor_.trunk().gfwn_groups());
   auto check_and_copy = [](const std::vector<ParamView>& from, const std::vector<ParamView>& to) {

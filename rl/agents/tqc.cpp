@@ -21,9 +21,9 @@ TqcAgent::TqcAgent(std::string variant, int obs_dim, int act_dim, const ActionBo
   pooled_.resize(static_cast<std::size_t>(pooled));
 }
 
-void TqcAgent::critic_update(const Batch& batch, const Matrix& actions,
-                             const Matrix& next_actions, const Matrix& next_log_prob,
-                             float alpha, std::int64_t env_step, UpdateStats& stats) {
+void TqcAgent::critic_update(const Batch& batch, const Matrix& actions, const Matrix& next_actions,
+                             const Matrix& next_log_prob, float alpha, std::int64_t env_step,
+                             UpdateStats& stats) {
   const int n_critics = config_.tqc.n_critics, quantiles = config_.tqc.n_quantiles;
   const Eigen::Index rows = batch.obs.rows();
   const float gamma = static_cast<float>(config_.common.gamma);
@@ -34,7 +34,8 @@ void TqcAgent::critic_update(const Batch& batch, const Matrix& actions,
   if (target_.rows() != rows || target_.cols() != kept_) target_.resize(rows, kept_);
   for (Eigen::Index b = 0; b < rows; ++b) {
     for (int n = 0; n < n_critics; ++n)
-      for (int m = 0; m < quantiles; ++m) pooled_[n * quantiles + m] = target_critics_.output(n)(b, m);
+      for (int m = 0; m < quantiles; ++m)
+        pooled_[n * quantiles + m] = target_critics_.output(n)(b, m);
     std::partial_sort(pooled_.begin(), pooled_.begin() + kept_, pooled_.end());
     const float bootstrap = gamma * (1.0f - batch.terminated(b, 0));
     const float entropy = alpha * next_log_prob(b, 0);
@@ -45,9 +46,9 @@ void TqcAgent::critic_update(const Batch& batch, const Matrix& actions,
   // Eqs. 13 to 15 per critic, averaged over the critics; Eqs. 16 to 18 when DL2 is on.
   critics_.forward(batch.obs, actions);
   const double inv_critics = 1.0 / n_critics;
-  const double lambda =
-      config_.dl2.enabled ? dl2_lambda(config_.dl2.lambda0, config_.dl2.horizon_steps, env_step)
-                          : 0.0;
+  const double lambda = config_.dl2.enabled
+                            ? dl2_lambda(config_.dl2.lambda0, config_.dl2.horizon_steps, env_step)
+                            : 0.0;
   double loss = 0.0, spread = 0.0;
   for (int n = 0; n < n_critics; ++n) {
     loss += quantile_huber_loss(critics_.output(n), target_, config_.tqc.huber_kappa,

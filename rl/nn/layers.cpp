@@ -127,9 +127,9 @@ void softmax_rows_backward(const MatrixT<Scalar>& a, const MatrixT<Scalar>& da,
 template <class Scalar>
 GroupNormT<Scalar>::GroupNormT(int channels, int groups) : groups_(groups) {
   if (groups <= 0 || channels % groups != 0)
-    throw std::invalid_argument("GroupNorm: groups = " + std::to_string(groups) +
-                                " must be positive and divide channels = " +
-                                std::to_string(channels));
+    throw std::invalid_argument(
+        "GroupNorm: groups = " + std::to_string(groups) +
+        " must be positive and divide channels = " + std::to_string(channels));
   gamma.setOnes(1, channels);
   beta.setZero(1, channels);
   grad_gamma.setZero(1, channels);
@@ -196,8 +196,7 @@ void GroupNormT<Scalar>::backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx
 }
 
 template <class Scalar>
-void GroupNormT<Scalar>::collect(const std::string& prefix,
-                                 std::vector<ParamViewT<Scalar>>& out) {
+void GroupNormT<Scalar>::collect(const std::string& prefix, std::vector<ParamViewT<Scalar>>& out) {
   out.push_back({prefix + "weight", &gamma, &grad_gamma});
   out.push_back({prefix + "bias", &beta, &grad_beta});
 }
@@ -210,13 +209,13 @@ GfwnT<Scalar>::GfwnT(int features, int groups, int norm_groups, std::mt19937_64&
     : features_(features), groups_(groups) {
   if (groups <= 0 || features % groups != 0)
     throw std::invalid_argument("gfwn.groups = " + std::to_string(groups) +
-                                ": expected a positive divisor of the " +
-                                std::to_string(features) + " features");
+                                ": expected a positive divisor of the " + std::to_string(features) +
+                                " features");
   const int channels = features / groups;
   if (norm_groups <= 0 || channels % norm_groups != 0)
     throw std::invalid_argument("gfwn.norm_groups = " + std::to_string(norm_groups) +
-                                ": expected a positive divisor of the " +
-                                std::to_string(channels) + " channels of a group");
+                                ": expected a positive divisor of the " + std::to_string(channels) +
+                                " channels of a group");
   norm_ = GroupNormT<Scalar>(channels, norm_groups);
   // The two branches Linear(c -> c) are stored as one Linear(c -> 2c): rows 0..c-1 are
   // branch 1, rows c..2c-1 branch 2. Each is initialised as PyTorch initialises a
@@ -247,8 +246,8 @@ void GfwnT<Scalar>::forward(const MatrixT<Scalar>& x, MatrixT<Scalar>& y) {
   resize_if_needed(y, batch, features_);
   const Scalar g = gamma(0, 0);
   for (int k = 0; k < groups_; ++k)
-    y.middleCols(k * c, c) = g * (sum_a_.middleRows(k * batch, batch).array() *
-                                  n_.middleRows(k * batch, batch).array());
+    y.middleCols(k * c, c) =
+        g * (sum_a_.middleRows(k * batch, batch).array() * n_.middleRows(k * batch, batch).array());
 }
 
 template <class Scalar>
@@ -256,11 +255,11 @@ void GfwnT<Scalar>::backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, boo
   const Eigen::Index batch = dy.rows();
   const int c = features_ / groups_;
   resize_if_needed(d_stacked_, batch * groups_, c);
-  for (int k = 0; k < groups_; ++k) d_stacked_.middleRows(k * batch, batch) = dy.middleCols(k * c, c);
+  for (int k = 0; k < groups_; ++k)
+    d_stacked_.middleRows(k * batch, batch) = dy.middleCols(k * c, c);
   const Scalar g = gamma(0, 0);
   // out = g (a1 + a2) n: d g = sum(dy (a1 + a2) n); d a1 = d a2 = g dy n.
-  if (param_grads)
-    grad_gamma(0, 0) = (d_stacked_.array() * sum_a_.array() * n_.array()).sum();
+  if (param_grads) grad_gamma(0, 0) = (d_stacked_.array() * sum_a_.array() * n_.array()).sum();
   resize_if_needed(d_n_, batch * groups_, c);
   d_n_ = g * (d_stacked_.array() * sum_a_.array());
   resize_if_needed(d_a_, batch * groups_, c);
@@ -275,7 +274,8 @@ void GfwnT<Scalar>::backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, boo
   norm_.backward(d_n_, dx != nullptr ? &d_x_stacked_ : nullptr, param_grads);
   if (dx == nullptr) return;
   resize_if_needed(*dx, batch, features_);
-  for (int k = 0; k < groups_; ++k) dx->middleCols(k * c, c) = d_x_stacked_.middleRows(k * batch, batch);
+  for (int k = 0; k < groups_; ++k)
+    dx->middleCols(k * c, c) = d_x_stacked_.middleRows(k * batch, batch);
 }
 
 template <class Scalar>
@@ -356,14 +356,14 @@ std::int64_t MlpT<Scalar>::macs_per_sample() const {
 
 // ---------------------------------------------------------------------------------------
 
-#define FRAGARIA_INSTANTIATE(S)                                                          \
-  template class LinearT<S>;                                                             \
-  template class GroupNormT<S>;                                                          \
-  template class GfwnT<S>;                                                               \
-  template class MlpT<S>;                                                                \
-  template void relu_inplace<S>(MatrixT<S>&);                                            \
-  template void relu_backward_inplace<S>(const MatrixT<S>&, MatrixT<S>&);                \
-  template void softmax_rows<S>(const MatrixT<S>&, MatrixT<S>&);                         \
+#define FRAGARIA_INSTANTIATE(S)                                           \
+  template class LinearT<S>;                                              \
+  template class GroupNormT<S>;                                           \
+  template class GfwnT<S>;                                                \
+  template class MlpT<S>;                                                 \
+  template void relu_inplace<S>(MatrixT<S>&);                             \
+  template void relu_backward_inplace<S>(const MatrixT<S>&, MatrixT<S>&); \
+  template void softmax_rows<S>(const MatrixT<S>&, MatrixT<S>&);          \
   template void softmax_rows_backward<S>(const MatrixT<S>&, const MatrixT<S>&, MatrixT<S>&);
 FRAGARIA_INSTANTIATE(float)
 FRAGARIA_INSTANTIATE(double)

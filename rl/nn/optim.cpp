@@ -16,8 +16,7 @@ void Adam::bind(const std::vector<ParamView>& params) {
   for (std::size_t i = 0; i < params.size(); ++i) {
     bool kept = false;
     for (std::size_t j = 0; j < params_.size(); ++j) {
-      if (params_[j].value == params[i].value &&
-          state_[j].m.rows() == params[i].value->rows() &&
+      if (params_[j].value == params[i].value && state_[j].m.rows() == params[i].value->rows() &&
           state_[j].m.cols() == params[i].value->cols()) {
         state[i] = std::move(state_[j]);
         kept = true;
@@ -68,8 +67,7 @@ void Adam::load(BinaryReader& in, const std::string& prefix) {
   const std::int64_t count = in.i64(prefix + "count");
   if (count != static_cast<std::int64_t>(params_.size()))
     throw std::invalid_argument("optimiser " + prefix + ": " + std::to_string(count) +
-                                " parameters stored, expected " +
-                                std::to_string(params_.size()));
+                                " parameters stored, expected " + std::to_string(params_.size()));
   for (std::size_t i = 0; i < params_.size(); ++i) {
     in.matrix(prefix + params_[i].name + ".exp_avg", state_[i].m);
     in.matrix(prefix + params_[i].name + ".exp_avg_sq", state_[i].v);

@@ -19,8 +19,7 @@ class BinaryReader;
 class Adam {
  public:
   Adam() = default;
-  explicit Adam(double learning_rate, double beta1 = 0.9, double beta2 = 0.999,
-                double eps = 1e-8);
+  explicit Adam(double learning_rate, double beta1 = 0.9, double beta2 = 0.999, double eps = 1e-8);
 
   /// Binds the parameters to optimise. State (moments, step) of a parameter already bound
   /// (same value pointer) is kept; new parameters start with zero state.

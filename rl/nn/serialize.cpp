@@ -103,8 +103,7 @@ BinaryReader::BinaryReader(std::istream& in, const std::string& kind) : in_(in) 
   char magic[sizeof kMagic] = {};
   in_.read(magic, sizeof magic);
   if (!in_ || std::memcmp(magic, kMagic, sizeof kMagic) != 0)
-    throw std::invalid_argument("not a fragaria learner file (bad magic), expected '" + kind +
-                                "'");
+    throw std::invalid_argument("not a fragaria learner file (bad magic), expected '" + kind + "'");
   const auto version = get<std::uint32_t>(in_, "version");
   if (version != kFormatVersion)
     throw std::invalid_argument("learner file format version " + std::to_string(version) +
@@ -117,8 +116,8 @@ BinaryReader::BinaryReader(std::istream& in, const std::string& kind) : in_(in) 
 void BinaryReader::expect(const std::string& name, char type) {
   const std::string stored = get_string(in_, name);
   if (stored != name)
-    throw std::invalid_argument("learner file: found record '" + stored + "', expected '" +
-                                name + "'");
+    throw std::invalid_argument("learner file: found record '" + stored + "', expected '" + name +
+                                "'");
   const char t = get<char>(in_, name);
   if (t != type)
     throw std::invalid_argument("learner file: record '" + name + "' has the wrong type");
@@ -131,7 +130,8 @@ void BinaryReader::floats(const std::string& name, float* data, std::int64_t row
   if (r != rows || c != cols)
     throw std::invalid_argument("learner file: record '" + name + "' has shape " + shape(r, c) +
                                 ", expected " + shape(rows, cols));
-  in_.read(reinterpret_cast<char*>(data), static_cast<std::streamsize>(rows * cols * sizeof(float)));
+  in_.read(reinterpret_cast<char*>(data),
+           static_cast<std::streamsize>(rows * cols * sizeof(float)));
   if (!in_) throw std::invalid_argument("binary stream ends inside record '" + name + "'");
 }
 

@@ -4,3 +4,10 @@ fragaria_test(rl_learning_test SOURCES learning_test.cpp LIBS fragaria_rl TIMEOU
 fragaria_test(rl_agent_test SOURCES agent_test.cpp LIBS fragaria_rl)
 fragaria_test(rl_optim_test SOURCES optim_test.cpp LIBS fragaria_rl)
 fragaria_test(rl_no_allocation_test SOURCES no_allocation_test.cpp LIBS fragaria_rl)
+
+# GCC 12's false maybe-uninitialized warnings inside its AVX-512 intrinsics (Eigen's packet
+# code inlined into the tests; see rl/nn/CMakeLists.txt).
+foreach(t rl_nn_layers_test rl_losses_test rl_learning_test rl_agent_test rl_optim_test
+          rl_no_allocation_test)
+  target_compile_options(${t} PRIVATE -Wno-maybe-uninitialized)
+endforeach()

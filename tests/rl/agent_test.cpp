@@ -190,7 +190,9 @@ TEST(Agent, ChangingKRebuildsOnlyGfwnAndKeepsOptimiserState) {
   for (const auto& [name, value] : actor_after) {
     if (name.rfind("gfwn.", 0) == 0) {
       ++rebuilt;
-      if (name == "gfwn.branches.weight") EXPECT_EQ(value.rows(), 32);  // 2 x 16 channels
+      if (name == "gfwn.branches.weight") {
+        EXPECT_EQ(value.rows(), 32);  // 2 x 16 channels
+      }
       continue;
     }
     ++kept;

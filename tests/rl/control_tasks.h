@@ -58,7 +58,8 @@ class Pendulum {
     const double u = std::clamp(static_cast<double>(action[0]), -2.0, 2.0);
     const double th = angle_normalize(theta_);
     const double cost = th * th + 0.1 * theta_dot_ * theta_dot_ + 0.001 * u * u;
-    double new_theta_dot = theta_dot_ + (3.0 * g / (2.0 * l) * std::sin(theta_) + 3.0 / (m * l * l) * u) * dt;
+    double new_theta_dot =
+        theta_dot_ + (3.0 * g / (2.0 * l) * std::sin(theta_) + 3.0 / (m * l * l) * u) * dt;
     new_theta_dot = std::clamp(new_theta_dot, -8.0, 8.0);
     theta_ = theta_ + new_theta_dot * dt;
     theta_dot_ = new_theta_dot;

@@ -33,8 +33,9 @@ TEST(QuantileHuber, GradientCheck) {
   const MatrixD target = random_matrix(6, 8, rng, 2.0);
   MatrixD grad;
   quantile_huber_loss(current, target, 1.0, &grad, 1.0);
-  expect_gradient(current, [&] { return quantile_huber_loss(current, target, 1.0, nullptr); },
-                  grad, "quantile Huber", 1e-7, 1e-6);
+  expect_gradient(
+      current, [&] { return quantile_huber_loss(current, target, 1.0, nullptr); }, grad,
+      "quantile Huber", 1e-7, 1e-6);
 }
 
 TEST(QuantileHuber, FloatMatchesDouble) {
@@ -44,8 +45,8 @@ TEST(QuantileHuber, FloatMatchesDouble) {
   nn::Matrix grad_f;
   MatrixD grad_d;
   const double d = quantile_huber_loss(current, target, 1.0, &grad_d);
-  const double f = quantile_huber_loss<float>(current.cast<float>(), target.cast<float>(), 1.0,
-                                              &grad_f);
+  const double f =
+      quantile_huber_loss<float>(current.cast<float>(), target.cast<float>(), 1.0, &grad_f);
   EXPECT_NEAR(f, d, 1e-5 * std::abs(d));
   EXPECT_LT((grad_f.cast<double>() - grad_d).cwiseAbs().maxCoeff(), 1e-9);
 }
@@ -79,7 +80,8 @@ TEST(Dl2, GradientCheck) {
   MatrixD q = random_matrix(4, 7, rng);
   MatrixD grad = MatrixD::Zero(4, 7);
   dl2_spread(q, &grad, 1.0);
-  expect_gradient(q, [&] { return dl2_spread(q, nullptr); }, grad, "DL2");
+  expect_gradient(
+      q, [&] { return dl2_spread(q, nullptr); }, grad, "DL2");
 }
 
 TEST(Dl2, LambdaSchedule) {
@@ -100,8 +102,8 @@ TEST(SquashedGaussian, LogProbMatchesClosedForm) {
   for (int j = 0; j < 2; ++j) {
     const double u = mean(0, j) + std::exp(ls[j]) * eps(0, j);
     EXPECT_NEAR(a(0, j), std::tanh(u), 1e-15);
-    const double normal = -0.5 * std::pow((u - mean(0, j)) / std::exp(ls[j]), 2) - ls[j] -
-                          0.5 * std::log(2 * M_PI);
+    const double normal =
+        -0.5 * std::pow((u - mean(0, j)) / std::exp(ls[j]), 2) - ls[j] - 0.5 * std::log(2 * M_PI);
     expected += normal - std::log(1 - std::tanh(u) * std::tanh(u) + 1e-6);
   }
   EXPECT_NEAR(lp(0, 0), expected, 1e-12);

@@ -15,7 +15,9 @@ using test::expect_gradient;
 using test::random_matrix;
 
 // Loss = sum(R * y) with a fixed random R, so dL/dy = R.
-double weighted_sum(const MatrixD& y, const MatrixD& r) { return (y.array() * r.array()).sum(); }
+double weighted_sum(const MatrixD& y, const MatrixD& r) {
+  return (y.array() * r.array()).sum();
+}
 
 TEST(Linear, PytorchInitialisationBounds) {
   std::mt19937_64 rng(1);
