@@ -240,8 +240,7 @@ struct Screen {
     switch (c.kind) {
       case Kind::Quit:
         if (session) {
-          if (c.checkpoint) session->checkpoint_now();
-          session->stop();
+          session->stop(c.checkpoint);
         }
         return false;
       case Kind::TogglePause:
@@ -722,8 +721,7 @@ struct Screen {
         if (session) {
           text(row + 2, col + 2, "Checkpoint the run before quitting?", 56);
           text(row + 3, col + 2, "y checkpoint and quit   n quit   Esc cancel", 56, A_BOLD);
-          // rl::Trainer::run checkpoints on every stop request; there is no way to skip it.
-          text(row + 4, col + 2, "(the trainer also checkpoints whenever it stops)", 56, A_DIM);
+          text(row + 4, col + 2, "(without one, a resume starts from the last epoch end)", 56, A_DIM);
         } else {
           text(row + 2, col + 2,
                model.editor && model.editor->dirty ? "The scene has unsaved changes (w saves)."

@@ -24,8 +24,8 @@ class TrainingSession {
   virtual void set_paused(bool paused) = 0;
   virtual void single_step() = 0;
   virtual void checkpoint_now() = 0;
-  // Ends the run and joins its thread (the trainer checkpoints when it stops).
-  virtual void stop() = 0;
+  // Ends the run and joins its thread, with a checkpoint unless `checkpoint` is false.
+  virtual void stop(bool checkpoint = true) = 0;
   virtual std::filesystem::path run_dir() const = 0;
   virtual std::string scene_file() const = 0;
   // The run's values of the parameter panel's keys ("reward.delta1", ...), and the

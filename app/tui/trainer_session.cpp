@@ -74,7 +74,8 @@ class TrainerSession final : public TrainingSession {
     control_.single_steps.fetch_add(1);
   }
   void checkpoint_now() override { control_.checkpoint_now.store(true); }
-  void stop() override {
+  void stop(bool checkpoint = true) override {
+    control_.checkpoint_on_stop.store(checkpoint);
     control_.stop.store(true);
     control_.paused.store(false);
     if (thread_.joinable()) thread_.join();

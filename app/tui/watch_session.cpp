@@ -79,7 +79,7 @@ class WatchSession final : public TrainingSession {
   void set_paused(bool) override {}
   void single_step() override {}
   void checkpoint_now() override {}
-  void stop() override {}
+  void stop(bool) override {}
   fs::path run_dir() const override { return dir_; }
   std::string scene_file() const override { return scene_; }
   std::vector<std::pair<std::string, std::string>> param_values() const override { return values_; }

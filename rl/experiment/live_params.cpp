@@ -11,13 +11,13 @@ namespace fragaria::rl {
 
 bool is_live_key(const std::string& key) {
   const auto starts = [&](const char* prefix) { return key.rfind(prefix, 0) == 0; };
-  return starts("reward.") || starts("grasp.") || key == "dl2.lambda0" || key == "dl2.horizon" ||
+  return starts("reward.") || starts("grasp.") || key == "dl2.lambda0" || key == "dl2.horizon_steps" ||
          key == "gfwn.groups" || key == "agent.learning_rate";
 }
 
 std::vector<std::string> live_keys_help() {
   return {"reward.* (delta1, delta2, delta3, d_phi, ...)", "grasp.*", "dl2.lambda0",
-          "dl2.horizon", "gfwn.groups", "agent.learning_rate"};
+          "dl2.horizon_steps", "gfwn.groups", "agent.learning_rate"};
 }
 
 void ParamQueue::push(ParamChange change) {

@@ -668,8 +668,11 @@ RunState Trainer::run(RunControl& control, const ProgressFn& on_progress) {
   m.epoch_clock_updates = m.agent->update_count();
   while (m.state != RunState::Finished && m.state != RunState::Failed) {
     if (control.stop.load()) {
-      m.write_checkpoint();
-      m.event(JsonLine(m.step, "stop").add("message", "stopped on request"));
+      const bool keep = control.checkpoint_on_stop.load();
+      if (keep) m.write_checkpoint();
+      m.event(JsonLine(m.step, "stop")
+                  .add("message", keep ? "stopped on request, checkpointed"
+                                       : "stopped on request without a checkpoint"));
       m.state = RunState::Stopped;
       break;
     }

@@ -32,7 +32,8 @@ struct TransferOptions {
 
 // Flags another thread may set while run() goes on.
 struct RunControl {
-  std::atomic<bool> stop{false};            // checkpoint and return Stopped
+  std::atomic<bool> stop{false};            // return Stopped (after a checkpoint, unless
+  std::atomic<bool> checkpoint_on_stop{true};  //   this is false)
   std::atomic<bool> paused{false};          // run() idles between steps
   std::atomic<int> single_steps{0};         // while paused: steps still to do
   std::atomic<bool> checkpoint_now{false};  // checkpoint at the next step boundary

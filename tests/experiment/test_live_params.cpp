@@ -61,6 +61,9 @@ TEST(ParamQueue, DrainsInOrderAcrossThreads) {
 TEST(LiveKeys, OnlyTunableKeys) {
   EXPECT_TRUE(is_live_key("reward.delta3"));
   EXPECT_TRUE(is_live_key("gfwn.groups"));
+  EXPECT_TRUE(is_live_key("dl2.horizon_steps"));
+  EXPECT_TRUE(is_live_key("dl2.lambda0"));
+  EXPECT_TRUE(is_live_key("agent.learning_rate"));
   EXPECT_FALSE(is_live_key("train.seed"));
   EXPECT_FALSE(is_live_key("tqc.quantiles"));
 }
