@@ -13,7 +13,8 @@ cmake --build build -j "$(nproc)"
 
 case $mode in
   run)
-    exec build/app/fragaria --help ;;
+    # The workbench: a new DRFW-TQC run on the simple scene, in the TUI.
+    exec build/app/fragaria tui --scene scenes/four.toml --algo drfw-tqc ;;
   test)
     exec ctest --test-dir build --output-on-failure -j "$(nproc)" ;;
 esac

@@ -1,8 +1,8 @@
 // `fragaria render`: frames of a picking scene through the OSMesa renderer.
 // --scene FILE draws a scene file after a reset (the randomisation of --seed
 // applied, the arm at its home pose); --demo draws the renderer's built-in
-// stand-in bed. Replaying a run (--run DIR --episode N) needs the experiments
-// layer and is not offered yet.
+// stand-in bed; --run DIR --episode N replays an episode of a training run
+// (its recorded reset seed, the checkpoint's actor) into a video or frames.
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -19,6 +19,8 @@
 #include "render/image.h"
 #include "render/scene_renderer.h"
 #include "render/video.h"
+#include "rl/experiment/trainer.h"
+#include "sim/picking_env.h"
 #include "sim/scene_file.h"
 #include "sim/scene_random.h"
 #include "sim/world.h"
@@ -28,6 +30,9 @@ namespace {
 
 struct RenderArgs {
   std::string scene_file;
+  std::string run_dir;
+  std::int64_t episode = -1;
+  bool stochastic = false;
   bool demo = false;
   std::uint64_t seed = 1;
   std::string camera = "three-quarter";
@@ -49,8 +54,12 @@ Eigen::Vector3f vector3(const std::vector<double>& v, const char* option) {
 }
 
 int run_render(const RenderArgs& args) {
-  if (args.demo == !args.scene_file.empty())
-    throw std::invalid_argument("render: give exactly one of --scene FILE and --demo");
+  const int sources = (args.demo ? 1 : 0) + (args.scene_file.empty() ? 0 : 1) +
+                      (args.run_dir.empty() ? 0 : 1);
+  if (sources != 1)
+    throw std::invalid_argument("render: give exactly one of --scene FILE, --run DIR and --demo");
+  if (!args.run_dir.empty() && args.episode < 0)
+    throw std::invalid_argument("render --run: give --episode N (a row of the run's episodes.csv)");
   const auto [width, height] = render::parse_image_size(args.size);
   if (args.samples < 1 || args.samples > 16)
     throw std::invalid_argument("--samples " + std::to_string(args.samples) + ": expected 1..16");
@@ -73,6 +82,21 @@ int run_render(const RenderArgs& args) {
   options.samples = args.samples;
   options.shadows = !args.no_shadows;
   render::SceneRenderer renderer(options);
+  if (!args.run_dir.empty()) {
+    if (args.out.ends_with(".png"))
+      throw std::invalid_argument("--out '" + args.out +
+                                  "': an episode is a video (e.g. ep.mp4) or a DIR/ of frames");
+    render::VideoSink sink(args.out, width, height, args.fps);
+    const rl::EpisodeRecord e = rl::replay_episode(
+        args.run_dir, args.episode, !args.stochastic,
+        [&](const sim::PickingEnv& env) { sink.add(renderer.render(env.world().visuals(), camera)); });
+    sink.close();
+    std::printf("episode %lld (seed %llu): %d steps, %d of %d picked%s; wrote %d frames to %s%s\n",
+                static_cast<long long>(e.episode), static_cast<unsigned long long>(e.seed), e.steps,
+                e.picks, e.targets, e.success ? ", success" : "", sink.frame_count(),
+                sink.output().string().c_str(), sink.png_sequence() ? " (PNG sequence)" : "");
+    return 0;
+  }
   std::vector<sim::VisualInstance> scene;
   if (args.demo) {
     render::DemoSceneOptions scene_options;
@@ -120,6 +144,10 @@ void add_render_command(CLI::App& cli, Runner& run) {
   CLI::App* command =
       cli.add_subcommand("render", "Draw the picking scene off-screen (OSMesa) to PNG or video");
   command->add_option("--scene", args->scene_file, "Scene file (TOML) to draw after a reset");
+  command->add_option("--run", args->run_dir, "Run directory whose episode to replay");
+  command->add_option("--episode", args->episode, "Episode of --run to replay (episodes.csv)");
+  command->add_flag("--stochastic", args->stochastic,
+                    "Sample the actor's actions when replaying (default: the mean action)");
   command->add_flag("--demo", args->demo,
                     "Draw the renderer's built-in stand-in bed and arm instead");
   command->add_option("--seed", args->seed, "Seed of the reset's randomisation")

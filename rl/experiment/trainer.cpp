@@ -5,6 +5,8 @@
 #include "rl/experiment/trainer.h"
 
 #include <chrono>
+#include <fstream>
+#include <optional>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -738,31 +740,53 @@ TrainerSnapshot Trainer::snapshot() const {
   return impl_->snap;
 }
 
-EvalResult evaluate_run(const fs::path& run_dir, int episodes, bool deterministic,
-                        std::uint64_t seed, const std::string& scene_override) {
-  if (episodes < 1) throw std::invalid_argument("--episodes must be at least 1");
+namespace {
+
+// A finished or stopped run's configuration, environment and actor, for
+// evaluation and replays.
+struct LoadedRun {
+  BoundConfig bound;
+  std::unique_ptr<sim::PickingEnv> env;
+  std::unique_ptr<agents::Agent> agent;
+};
+
+std::unique_ptr<LoadedRun> load_run(const fs::path& run_dir, std::uint64_t seed,
+                                    const std::string& scene_override) {
   std::error_code ec;
   if (!fs::is_directory(run_dir, ec)) {
     throw std::invalid_argument(run_dir.string() + ": no such run directory");
   }
   const fs::path ckpt = run_dir / "checkpoint" / "checkpoint.bin";
   if (!fs::exists(ckpt, ec)) {
-    throw std::invalid_argument(run_dir.string() + ": has no checkpoint to evaluate");
+    throw std::invalid_argument(run_dir.string() + ": has no checkpoint (checkpoint/checkpoint.bin)");
   }
   const BlobFile file = BlobFile::load(ckpt);
-  BoundConfig b;
-  b.settings.load_toml_string(file.at("config", ckpt), ckpt.string());
-  if (!scene_override.empty()) b.config.train.scene = scene_override;
-  agents::apply_variant_flags(b.config.train.algo, b.config.agent);
-  const sim::SceneSpec scene = sim::load_scene(b.config.train.scene);
-  sim::PickingEnv env(scene, b.config.env);
-  const int act_dim = env.action_size();
+  auto run = std::make_unique<LoadedRun>();
+  ExperimentConfig& c = run->bound.config;
+  run->bound.settings.load_toml_string(file.at("config", ckpt), ckpt.string());
+  if (!scene_override.empty()) c.train.scene = scene_override;
+  agents::apply_variant_flags(c.train.algo, c.agent);
+  const sim::SceneSpec scene = sim::load_scene(c.train.scene);
+  run->env = std::make_unique<sim::PickingEnv>(scene, c.env);
+  const int act_dim = run->env->action_size();
   const Eigen::VectorXf high =
-      Eigen::VectorXf::Constant(act_dim, static_cast<float>(b.config.env.action_limit_rad));
-  auto agent = agents::make_agent(b.config.train.algo, env.observation_size(), act_dim, -high,
-                                  high, b.config.agent, seed);
+      Eigen::VectorXf::Constant(act_dim, static_cast<float>(c.env.action_limit_rad));
+  run->agent = agents::make_agent(c.train.algo, run->env->observation_size(), act_dim, -high,
+                                  high, c.agent, seed);
   std::istringstream a(file.at("agent", ckpt));
-  agent->load(a);
+  run->agent->load(a);
+  return run;
+}
+
+}  // namespace
+
+EvalResult evaluate_run(const fs::path& run_dir, int episodes, bool deterministic,
+                        std::uint64_t seed, const std::string& scene_override) {
+  if (episodes < 1) throw std::invalid_argument("--episodes must be at least 1");
+  auto run = load_run(run_dir, seed, scene_override);
+  sim::PickingEnv& env = *run->env;
+  agents::Agent* agent = run->agent.get();
+  const int act_dim = env.action_size();
 
   EvalResult out;
   std::mt19937_64 seeds(seed);
@@ -817,6 +841,62 @@ EvalResult evaluate_run(const fs::path& run_dir, int episodes, bool deterministi
   out.mean_steps = steps_sum / episodes;
   out.mean_return = return_sum / episodes;
   return out;
+}
+
+}  // namespace fragaria::rl
+
+namespace fragaria::rl {
+
+EpisodeRecord replay_episode(const fs::path& run_dir, std::int64_t episode, bool deterministic,
+                             const std::function<void(const sim::PickingEnv&)>& on_frame) {
+  // The episode's seed, from episodes.csv.
+  const fs::path episodes_csv = run_dir / "episodes.csv";
+  std::ifstream in(episodes_csv);
+  if (!in) throw std::invalid_argument(episodes_csv.string() + ": cannot open");
+  std::string line;
+  std::getline(in, line);  // header
+  std::optional<std::uint64_t> seed;
+  std::int64_t count = 0;
+  while (std::getline(in, line)) {
+    ++count;
+    const auto comma = line.find(',');
+    if (comma == std::string::npos) continue;
+    if (line.substr(0, comma) == std::to_string(episode)) {
+      const auto next = line.find(',', comma + 1);
+      seed = std::stoull(line.substr(comma + 1, next - comma - 1));
+      break;
+    }
+  }
+  if (!seed) {
+    throw std::invalid_argument(episodes_csv.string() + ": no episode " + std::to_string(episode) +
+                                " (the run has " + std::to_string(count) + " ended episodes)");
+  }
+  auto run = load_run(run_dir, *seed, "");
+  sim::PickingEnv& env = *run->env;
+  EpisodeRecord rec;
+  rec.episode = episode;
+  rec.seed = *seed;
+  const auto& o = env.reset(*seed);
+  std::vector<float> obs(o.begin(), o.end());
+  std::vector<float> action(static_cast<std::size_t>(env.action_size()));
+  on_frame(env);
+  while (true) {
+    run->agent->act(obs, action, deterministic);
+    const sim::StepResult& r = env.step(action);
+    ++rec.steps;
+    rec.episode_return += r.reward;
+    on_frame(env);
+    if (r.terminated || r.truncated) {
+      rec.picks = r.picked_total;
+      rec.targets = env.target_count();
+      rec.success = r.success;
+      rec.terminated = r.terminated;
+      rec.truncated = r.truncated;
+      break;
+    }
+    obs.assign(r.observation.begin(), r.observation.end());
+  }
+  return rec;
 }
 
 }  // namespace fragaria::rl

@@ -21,6 +21,10 @@
 #include "rl/experiment/metrics.h"
 #include "rl/experiment/progress.h"
 
+namespace fragaria::sim {
+class PickingEnv;
+}
+
 namespace fragaria::rl {
 
 // What to take from a finished run (the paper's transfer strategy, Section 2.4.4).
@@ -134,6 +138,15 @@ struct EvalResult {
 };
 EvalResult evaluate_run(const std::filesystem::path& run_dir, int episodes, bool deterministic,
                         std::uint64_t seed, const std::string& scene_override = "");
+
+// Replays episode `episode` of a run: the run's scene reset with the seed that
+// episodes.csv records for it, acted on by the checkpoint's actor
+// (deterministic unless told otherwise). `on_frame(env)` is called after the
+// reset and after every step. Returns the episode as it went now; the actor is
+// the checkpoint's, so it can differ from the episode during training.
+EpisodeRecord replay_episode(const std::filesystem::path& run_dir, std::int64_t episode,
+                             bool deterministic,
+                             const std::function<void(const sim::PickingEnv&)>& on_frame);
 
 // Header of episodes.csv and one formatted row.
 extern const char* const kEpisodesHeader;

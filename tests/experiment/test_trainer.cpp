@@ -13,6 +13,7 @@
 
 #include "rl/experiment/binary_io.h"
 #include "rl/experiment/experiment_config.h"
+#include "sim/picking_env.h"
 
 namespace fragaria::rl {
 namespace {
@@ -133,6 +134,29 @@ TEST(Trainer, TransferCarriesNetworksAndBuffer) {
   EXPECT_TRUE(t->failure().empty()) << t->failure();
   fs::remove_all(src);
   fs::remove_all(dst);
+}
+
+TEST(Trainer, ReplayEpisodeFollowsTheRecordedSeed) {
+  const fs::path dir = scratch("replay");
+  {
+    BoundConfig b;
+    b.settings.load_toml_string(small_config("sac", 120, 1), "test");
+    b.settings.set("env.max_steps", "50", "test");  // several episodes end within the run
+    auto t = Trainer::create(b.settings.to_toml(), dir);
+    run_to_end(*t);
+  }
+  int frames = 0;
+  const EpisodeRecord e = replay_episode(dir, 1, true, [&](const sim::PickingEnv&) { ++frames; });
+  EXPECT_EQ(frames, e.steps + 1);  // the reset and every step
+  EXPECT_GE(e.steps, 1);
+  EXPECT_LE(e.steps, 50);
+  const std::string episodes = slurp(dir / "episodes.csv");
+  EXPECT_NE(episodes.find("\n1," + std::to_string(e.seed) + ","), std::string::npos) << episodes;
+  EXPECT_THROW(replay_episode(dir, 99, true, [](const sim::PickingEnv&) {}),
+               std::invalid_argument);
+  EXPECT_THROW(replay_episode(dir / "missing", 0, true, [](const sim::PickingEnv&) {}),
+               std::invalid_argument);
+  fs::remove_all(dir);
 }
 
 TEST(Trainer, RefusesExistingOutputAndMissingRun) {
