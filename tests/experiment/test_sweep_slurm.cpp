@@ -336,5 +336,5 @@ TEST(SweepSlurmE2E, RealTrainerTaskKilledAndRequeuedResumes) {
                     "the Slurm backend";
   }
   // Enough epochs that task 0 is still running when it is killed.
-  submit_kill_requeue(real_trainer(settings, 12, 50), 2, 150);
+  submit_kill_requeue(real_trainer(settings, 40, 50), 2, 240);
 }
