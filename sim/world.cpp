@@ -424,6 +424,18 @@ struct World::Impl {
       v.object = object;
       visuals.push_back(v);
     }
+    // The pedestal the arm's base stands on (drawn only: the arm never reaches
+    // below its base, and the floor already bounds the workspace).
+    const double pedestal_m = spec.robot.base_position_m.z() - spec.floor.height_m;
+    if (pedestal_m > 0.01) {
+      Visual v;
+      v.mesh = std::make_shared<TriangleMesh>(make_cylinder(0.11, pedestal_m, 24));
+      v.local = Eigen::Isometry3d(Eigen::Translation3d(
+          spec.robot.base_position_m.x(), spec.robot.base_position_m.y(),
+          spec.floor.height_m + 0.5 * pedestal_m));
+      v.material = Material::Other;
+      visuals.push_back(v);
+    }
     // Ridge: static, so a mesh file collides as its triangles.
     if (spec.ridge.enabled) {
       const auto& r = spec.ridge;
