@@ -434,6 +434,11 @@ struct World::Impl {
           spec.robot.base_position_m.x(), spec.robot.base_position_m.y(),
           spec.floor.height_m + 0.5 * pedestal_m));
       v.material = Material::Other;
+      for (std::size_t i = 0; i < objects.size(); ++i) {  // it belongs to the arm's base
+        if (objects[i].kind == WorldObject::Kind::ArmLink && objects[i].index == 0) {
+          v.object = static_cast<int>(i);
+        }
+      }
       visuals.push_back(v);
     }
     // Ridge: static, so a mesh file collides as its triangles.
