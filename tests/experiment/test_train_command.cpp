@@ -1,0 +1,141 @@
+// `fragaria train` as a user runs it: bad input exits 2 naming what was wrong
+// and writes nothing; SIGINT checkpoints and exits 130; --resume continues the run.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kBinary = FRAGARIA_BINARY;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("fragaria-train-cmd-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+pid_t spawn(std::vector<std::string> args, const fs::path& output) {
+  args.insert(args.begin(), kBinary);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  pid_t pid = -1;
+  posix_spawn(&pid, kBinary.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+int run(const std::vector<std::string>& args, const fs::path& output) {
+  return wait_exit(spawn(args, output));
+}
+
+const std::vector<std::string> kSmall = {
+    "--scene", "scenes/four.toml", "--algo", "tqc", "--seed", "5",
+    "--set", "agent.hidden_units=32", "--set", "agent.batch_size=16",
+    "--set", "agent.learning_starts=20", "--set", "train.steps_per_epoch=60"};
+
+std::vector<std::string> train_args(const fs::path& out, int epochs) {
+  std::vector<std::string> a = {"train", "--out", out.string(), "--epochs", std::to_string(epochs)};
+  a.insert(a.end(), kSmall.begin(), kSmall.end());
+  return a;
+}
+
+TEST(TrainCommand, BadInputExitsTwoAndWritesNothing) {
+  if (kBinary.empty()) GTEST_SKIP() << "the fragaria binary is not built";
+  const fs::path log = scratch("bad.log");
+  const fs::path out = scratch("bad");
+
+  auto args = train_args(out, 1);
+  args.insert(args.end(), {"--set", "reward.delta9=3"});
+  EXPECT_EQ(run(args, log), 2);
+  EXPECT_NE(slurp(log).find("--set: reward.delta9 = '3': unknown setting"), std::string::npos)
+      << slurp(log);
+  EXPECT_FALSE(fs::exists(out));
+
+  args = train_args(out, 1);
+  args.insert(args.end(), {"--set", "train.epochs=0"});
+  EXPECT_EQ(run(args, log), 2);
+  EXPECT_NE(slurp(log).find("train.epochs = '0'"), std::string::npos) << slurp(log);
+
+  args = train_args(out, 1);
+  std::replace(args.begin(), args.end(), std::string("scenes/four.toml"),
+               std::string("scenes/missing.toml"));
+  EXPECT_EQ(run(args, log), 2);
+  EXPECT_NE(slurp(log).find("missing.toml"), std::string::npos) << slurp(log);
+  EXPECT_FALSE(fs::exists(out));
+
+  fs::create_directories(out);
+  EXPECT_EQ(run(train_args(out, 1), log), 2);
+  EXPECT_NE(slurp(log).find("already exists"), std::string::npos) << slurp(log);
+  EXPECT_EQ(run({"train", "--resume", (out / "nope").string()}, log), 2);
+  EXPECT_NE(slurp(log).find("no such run directory"), std::string::npos) << slurp(log);
+  fs::remove_all(out);
+  fs::remove(log);
+}
+
+TEST(TrainCommand, InterruptCheckpointsAndResumeContinues) {
+  if (kBinary.empty()) GTEST_SKIP() << "the fragaria binary is not built";
+  const fs::path out = scratch("sigint");
+  const fs::path log = scratch("sigint.log");
+  const pid_t pid = spawn(train_args(out, 400), log);
+  // Wait for the first epoch, then interrupt as Ctrl-C would.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline) {
+    const std::string epochs = slurp(out / "epochs.csv");
+    if (std::count(epochs.begin(), epochs.end(), '\n') >= 2) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ::kill(pid, SIGINT);
+  EXPECT_EQ(wait_exit(pid), 130) << slurp(log);
+  EXPECT_NE(slurp(log).find("continue with: fragaria train --resume"), std::string::npos)
+      << slurp(log);
+  const std::string events = slurp(out / "events.jsonl");
+  EXPECT_NE(events.find("\"type\":\"stop\""), std::string::npos) << events;
+  ASSERT_TRUE(fs::exists(out / "checkpoint" / "checkpoint.bin"));
+  EXPECT_FALSE(fs::exists(out / "checkpoint" / "checkpoint.bin.tmp"));
+
+  // Resume it and stop it again: the resume is recorded and checkpointed in turn.
+  const pid_t again = spawn({"train", "--resume", out.string()}, log);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ::kill(again, SIGINT);
+  EXPECT_EQ(wait_exit(again), 130) << slurp(log);
+  EXPECT_NE(slurp(out / "events.jsonl").find("\"type\":\"resume\""), std::string::npos);
+  fs::remove_all(out);
+  fs::remove(log);
+}
+
+}  // namespace
