@@ -15,20 +15,6 @@
 namespace fragaria::rl {
 namespace {
 
-std::string quote(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default: out += c;
-    }
-  }
-  return out + "\"";
-}
-
 std::string format_double(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
@@ -117,7 +103,7 @@ std::string Settings::get_json(std::string_view key) const {
   const int i = find(key);
   const std::string v = get(key);
   if (std::holds_alternative<std::string*>(entries_[static_cast<std::size_t>(i)].target)) {
-    return quote(v);
+    return toml_quote(v);
   }
   return v;
 }
@@ -260,9 +246,31 @@ std::string Settings::to_toml() const {
     }
     const std::string v = get(e.key);
     out << e.name << " = "
-        << (std::holds_alternative<std::string*>(e.target) ? quote(v) : v) << "\n";
+        << (std::holds_alternative<std::string*>(e.target) ? toml_quote(v) : v) << "\n";
   }
   return out.str();
+}
+
+std::string toml_quote(std::string_view s) {
+  std::string out = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned char>(c));
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
 }
 
 std::pair<std::string, std::string> split_assignment(std::string_view text,

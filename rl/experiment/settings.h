@@ -84,6 +84,9 @@ class Settings {
   std::vector<Validator> validators_;
 };
 
+// A TOML basic string: quoted, with quotes, backslashes and control characters escaped.
+std::string toml_quote(std::string_view s);
+
 // Splits "key=value" (as given to --set); throws std::invalid_argument.
 std::pair<std::string, std::string> split_assignment(std::string_view text,
                                                      std::string_view origin);

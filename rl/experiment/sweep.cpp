@@ -1,5 +1,7 @@
 #include "rl/experiment/sweep.h"
 
+#include "rl/experiment/settings.h"
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -54,32 +56,6 @@ std::string folder_safe(std::string_view s) {
     out += ok ? c : '_';
   }
   return out;
-}
-
-std::string toml_quote(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out + "\"";
 }
 
 // A value of --set written as TOML for a key whose type is unknown here: bare
