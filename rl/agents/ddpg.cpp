@@ -201,16 +201,12 @@ void DdpgAgent::save(std::ostream& out) const {
 }
 
 void DdpgAgent::load(std::istream& in) {
-  const std::string data{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  {
-    auto scratch = make_agent(variant_, obs_dim_, act_dim_, box_.low, box_.high, config_, 0);
-    std::istringstream first(data);
-    nn::BinaryReader reader(first, "agent");
-    dynamic_cast<DdpgAgent&>(*scratch).read(reader);
-  }
-  std::istringstream second(data);
-  nn::BinaryReader reader(second, "agent");
-  read(reader);
+  // A scratch agent reads the stream first: a damaged or mismatched file leaves this one
+  // untouched.
+  auto scratch = make_agent(variant_, obs_dim_, act_dim_, box_.low, box_.high, config_, 0);
+  nn::read_record_checked(
+      in, "agent", [&](nn::BinaryReader& r) { dynamic_cast<DdpgAgent&>(*scratch).read(r); },
+      [&](nn::BinaryReader& r) { read(r); });
 }
 
 void DdpgAgent::load_networks_from(const Agent& other_agent) {

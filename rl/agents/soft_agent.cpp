@@ -254,18 +254,12 @@ void SoftAgentBase::save(std::ostream& out) const {
 }
 
 void SoftAgentBase::load(std::istream& in) {
-  // Read into a scratch agent first so that a damaged or mismatched file leaves this agent
+  // A scratch agent reads the stream first: a damaged or mismatched file leaves this one
   // untouched.
-  const std::string data{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  {
-    auto scratch = make_agent(variant_, obs_dim_, act_dim_, box_.low, box_.high, config_, 0);
-    std::istringstream first(data);
-    nn::BinaryReader reader(first, "agent");
-    dynamic_cast<SoftAgentBase&>(*scratch).read(reader);
-  }
-  std::istringstream second(data);
-  nn::BinaryReader reader(second, "agent");
-  read(reader);
+  auto scratch = make_agent(variant_, obs_dim_, act_dim_, box_.low, box_.high, config_, 0);
+  nn::read_record_checked(
+      in, "agent", [&](nn::BinaryReader& r) { dynamic_cast<SoftAgentBase&>(*scratch).read(r); },
+      [&](nn::BinaryReader& r) { read(r); });
 }
 
 void SoftAgentBase::load_networks_from(const Agent& other_agent) {

@@ -3,6 +3,7 @@
 
 #include <cstring>
 #include <istream>
+#include <iterator>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -166,6 +167,20 @@ void BinaryReader::rng(const std::string& name, std::mt19937_64& rng) {
   std::istringstream text(string(name));
   text >> rng;
   if (!text) throw std::invalid_argument("learner file: record '" + name + "' is not a generator");
+}
+
+void read_record_checked(std::istream& in, const std::string& kind,
+                         const std::function<void(BinaryReader&)>& check,
+                         const std::function<void(BinaryReader&)>& apply) {
+  const std::string data{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  {
+    std::istringstream first(data);
+    BinaryReader reader(first, kind);
+    check(reader);
+  }
+  std::istringstream second(data);
+  BinaryReader reader(second, kind);
+  apply(reader);
 }
 
 }  // namespace fragaria::rl::nn

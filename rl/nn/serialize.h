@@ -9,6 +9,7 @@
 #include "rl/nn/layers.h"
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <random>
 #include <string>
@@ -55,5 +56,12 @@ class BinaryReader {
   void expect(const std::string& name, char type);
   std::istream& in_;
 };
+
+// Reads one whole record of `kind` twice: first with `check` (into a scratch
+// object), so that a damaged or mismatched stream throws before anything
+// changes, then with `apply`.
+void read_record_checked(std::istream& in, const std::string& kind,
+                         const std::function<void(BinaryReader&)>& check,
+                         const std::function<void(BinaryReader&)>& apply);
 
 }  // namespace fragaria::rl::nn
