@@ -80,6 +80,8 @@ void relu_backward_inplace(const MatrixT<Scalar>& relu_output, MatrixT<Scalar>& 
 // Row statistics are computed for blocks of kRowChunk rows in stack buffers, so the
 // column-major inner loops stay contiguous (vectorised) and nothing is allocated.
 constexpr Eigen::Index kRowChunk = 256;
+// GFWN works on blocks of this many rows so that its fused passes stay in the L1 cache.
+constexpr Eigen::Index kGfwnRowChunk = 128;
 
 template <class Scalar>
 void softmax_rows(const MatrixT<Scalar>& z, MatrixT<Scalar>& a) {
@@ -206,81 +208,232 @@ void GroupNormT<Scalar>::collect(const std::string& prefix, std::vector<ParamVie
 
 template <class Scalar>
 GfwnT<Scalar>::GfwnT(int features, int groups, int norm_groups, std::mt19937_64& rng)
-    : features_(features), groups_(groups) {
+    : features_(features), groups_(groups), norm_groups_(norm_groups) {
   if (groups <= 0 || features % groups != 0)
     throw std::invalid_argument("gfwn.groups = " + std::to_string(groups) +
                                 ": expected a positive divisor of the " + std::to_string(features) +
                                 " features");
-  const int channels = features / groups;
-  if (norm_groups <= 0 || channels % norm_groups != 0)
+  const int c = features / groups;
+  if (norm_groups <= 0 || c % norm_groups != 0)
     throw std::invalid_argument("gfwn.norm_groups = " + std::to_string(norm_groups) +
-                                ": expected a positive divisor of the " + std::to_string(channels) +
+                                ": expected a positive divisor of the " + std::to_string(c) +
                                 " channels of a group");
-  norm_ = GroupNormT<Scalar>(channels, norm_groups);
+  norm_weight_.setOnes(1, c);
+  norm_bias_.setZero(1, c);
+  grad_norm_weight_.setZero(1, c);
+  grad_norm_bias_.setZero(1, c);
   // The two branches Linear(c -> c) are stored as one Linear(c -> 2c): rows 0..c-1 are
   // branch 1, rows c..2c-1 branch 2. Each is initialised as PyTorch initialises a
   // Linear(c, c) (same fan-in, same bound), and one product serves both.
-  branches_ = LinearT<Scalar>(channels, 2 * channels, rng);
+  branches_ = LinearT<Scalar>(c, 2 * c, rng);
   gamma.setOnes(1, 1);
   grad_gamma.setZero(1, 1);
 }
 
 template <class Scalar>
+int GfwnT<Scalar>::group_threads() const {
+  return std::max(1, std::min(Eigen::nbThreads(), groups_));
+}
+
+template <class Scalar>
 void GfwnT<Scalar>::forward(const MatrixT<Scalar>& x, MatrixT<Scalar>& y) {
   const Eigen::Index batch = x.rows();
-  const int c = features_ / groups_;
-  resize_if_needed(stacked_, batch * groups_, c);
-  for (int k = 0; k < groups_; ++k) stacked_.middleRows(k * batch, batch) = x.middleCols(k * c, c);
-  norm_.forward(stacked_, n_);
-  branches_.forward(n_, z_);
-  resize_if_needed(a1_, batch * groups_, c);
-  resize_if_needed(a2_, batch * groups_, c);
-  // Softmax of each branch over the group's channels (column blocks of z_).
-  resize_if_needed(z_half_, batch * groups_, c);
-  z_half_ = z_.leftCols(c);
-  softmax_rows(z_half_, a1_);
-  z_half_ = z_.rightCols(c);
-  softmax_rows(z_half_, a2_);
-  resize_if_needed(sum_a_, batch * groups_, c);
-  sum_a_ = a1_ + a2_;
+  resize_if_needed(normalised_, batch, features_);
+  resize_if_needed(norm_out_, batch, features_);
+  resize_if_needed(inv_std_, batch, groups_ * norm_groups_);
+  resize_if_needed(weights_, batch, 2 * features_);
   resize_if_needed(y, batch, features_);
-  const Scalar g = gamma(0, 0);
-  for (int k = 0; k < groups_; ++k)
-    y.middleCols(k * c, c) =
-        g * (sum_a_.middleRows(k * batch, batch).array() * n_.middleRows(k * batch, batch).array());
+  // Groups are independent; inside the parallel region Eigen's products stay single-threaded.
+  const int threads = group_threads();
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+  for (int k = 0; k < groups_; ++k) forward_group(k, x, y);
+}
+
+// The row blocks of GFWN's fused passes. A full block has a size known at compile time, so
+// that its per-row statistics stay in registers; the last, partial block uses the same code
+// with a run-time size (and the same fixed-capacity storage, no allocation).
+template <class Scalar, int N>
+using RowStat = Eigen::Array<Scalar, N, 1, Eigen::ColMajor, kGfwnRowChunk, 1>;
+
+template <class Body>
+void for_row_blocks(Eigen::Index rows, Body&& body) {
+  Eigen::Index r0 = 0;
+  for (; r0 + kGfwnRowChunk <= rows; r0 += kGfwnRowChunk)
+    body.template operator()<static_cast<int>(kGfwnRowChunk)>(r0, kGfwnRowChunk);
+  if (r0 < rows) body.template operator()<Eigen::Dynamic>(r0, rows - r0);
+}
+
+template <class Scalar>
+void GfwnT<Scalar>::forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scalar>& y) {
+  const Eigen::Index batch = x.rows();
+  const int c = channels(), per_norm = c / norm_groups_, col0 = k * c, zcol0 = 2 * k * c;
+  const Scalar inv_per_norm = Scalar(1) / Scalar(per_norm);
+
+  // GroupNorm of this group's channels.
+  for_row_blocks(batch, [&]<int N>(Eigen::Index r0, Eigen::Index n) {
+    auto rows = [&](auto& m, int col) { return m.col(col).template segment<N>(r0, n); };
+    for (int g = 0; g < norm_groups_; ++g) {
+      const int first = col0 + g * per_norm;
+      RowStat<Scalar, N> mean = rows(x, first).array();
+      for (int j = 1; j < per_norm; ++j) mean += rows(x, first + j).array();
+      mean *= inv_per_norm;
+      RowStat<Scalar, N> var = RowStat<Scalar, N>::Zero(n);
+      for (int j = 0; j < per_norm; ++j) var += (rows(x, first + j).array() - mean).square();
+      const RowStat<Scalar, N> inv_std = (var * inv_per_norm + eps_).rsqrt();
+      rows(inv_std_, k * norm_groups_ + g) = inv_std.matrix();
+      for (int j = 0; j < per_norm; ++j) {
+        const int channel = g * per_norm + j;
+        const RowStat<Scalar, N> nj = (rows(x, first + j).array() - mean) * inv_std;
+        rows(normalised_, first + j) = nj.matrix();
+        rows(norm_out_, first + j) =
+            (nj * norm_weight_(0, channel) + norm_bias_(0, channel)).matrix();
+      }
+    }
+  });
+
+  // Both branches in one product: z_k = n_k W^T + b.
+  auto zk = weights_.middleCols(zcol0, 2 * c);  // softmaxed in place below
+  zk.rowwise() = branches_.bias.row(0);
+  zk.noalias() += norm_out_.middleCols(col0, c) * branches_.weight.transpose();
+
+  // Softmax of each branch over the group's channels, then y = gamma (w1 + w2) n.
+  const Scalar scale = gamma(0, 0);
+  for_row_blocks(batch, [&]<int N>(Eigen::Index r0, Eigen::Index n) {
+    auto rows = [&](auto& m, int col) { return m.col(col).template segment<N>(r0, n); };
+    RowStat<Scalar, N> inv_sum[2];
+    for (int half = 0; half < 2; ++half) {
+      const int first = zcol0 + half * c;
+      RowStat<Scalar, N> row_max = rows(weights_, first).array();
+      for (int j = 1; j < c; ++j) row_max = row_max.max(rows(weights_, first + j).array());
+      RowStat<Scalar, N> sum = RowStat<Scalar, N>::Zero(n);
+      for (int j = 0; j < c; ++j) {
+        const RowStat<Scalar, N> e = (rows(weights_, first + j).array() - row_max).exp();
+        rows(weights_, first + j) = e.matrix();  // in place: z_k becomes the weights
+        sum += e;
+      }
+      inv_sum[half] = sum.inverse();
+    }
+    for (int j = 0; j < c; ++j) {
+      const RowStat<Scalar, N> w1 = rows(weights_, zcol0 + j).array() * inv_sum[0];
+      const RowStat<Scalar, N> w2 = rows(weights_, zcol0 + c + j).array() * inv_sum[1];
+      rows(weights_, zcol0 + j) = w1.matrix();
+      rows(weights_, zcol0 + c + j) = w2.matrix();
+      rows(y, col0 + j) = (scale * (w1 + w2) * rows(norm_out_, col0 + j).array()).matrix();
+    }
+  });
 }
 
 template <class Scalar>
 void GfwnT<Scalar>::backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, bool param_grads) {
   const Eigen::Index batch = dy.rows();
-  const int c = features_ / groups_;
-  resize_if_needed(d_stacked_, batch * groups_, c);
-  for (int k = 0; k < groups_; ++k)
-    d_stacked_.middleRows(k * batch, batch) = dy.middleCols(k * c, c);
-  const Scalar g = gamma(0, 0);
-  // out = g (a1 + a2) n: d g = sum(dy (a1 + a2) n); d a1 = d a2 = g dy n.
-  if (param_grads) grad_gamma(0, 0) = (d_stacked_.array() * sum_a_.array() * n_.array()).sum();
-  resize_if_needed(d_n_, batch * groups_, c);
-  d_n_ = g * (d_stacked_.array() * sum_a_.array());
-  resize_if_needed(d_a_, batch * groups_, c);
-  d_a_ = g * (d_stacked_.array() * n_.array());
-  resize_if_needed(d_z_, batch * groups_, 2 * c);
-  softmax_rows_backward(a1_, d_a_, d_z_part_);
-  d_z_.leftCols(c) = d_z_part_;
-  softmax_rows_backward(a2_, d_a_, d_z_part_);
-  d_z_.rightCols(c) = d_z_part_;
-  branches_.backward(n_, d_z_, &d_n_branch_, param_grads);
-  d_n_ += d_n_branch_;
-  norm_.backward(d_n_, dx != nullptr ? &d_x_stacked_ : nullptr, param_grads);
+  const int c = channels();
+  resize_if_needed(d_norm_out_, batch, features_);
+  resize_if_needed(d_z_, batch, 2 * features_);
+  if (dx != nullptr) resize_if_needed(*dx, batch, features_);
+  if (param_grads) {
+    grad_branch_weight_parts_.resize(groups_);
+    for (auto& part : grad_branch_weight_parts_) resize_if_needed(part, 2 * c, c);
+    resize_if_needed(grad_branch_bias_parts_, groups_, 2 * c);
+    resize_if_needed(grad_norm_weight_parts_, groups_, c);
+    resize_if_needed(grad_norm_bias_parts_, groups_, c);
+    resize_if_needed(grad_gamma_parts_, groups_, 1);
+  }
+  const int threads = group_threads();
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+  for (int k = 0; k < groups_; ++k) backward_group(k, dy, dx, param_grads);
+  if (!param_grads) return;
+  // The shared parameters' gradients, summed in group order.
+  branches_.grad_weight = grad_branch_weight_parts_[0];
+  for (int k = 1; k < groups_; ++k) branches_.grad_weight += grad_branch_weight_parts_[k];
+  branches_.grad_bias = grad_branch_bias_parts_.colwise().sum();
+  grad_norm_weight_ = grad_norm_weight_parts_.colwise().sum();
+  grad_norm_bias_ = grad_norm_bias_parts_.colwise().sum();
+  grad_gamma(0, 0) = grad_gamma_parts_.sum();
+}
+
+template <class Scalar>
+void GfwnT<Scalar>::backward_group(int k, const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx,
+                                   bool param_grads) {
+  const Eigen::Index batch = dy.rows();
+  const int c = channels(), per_norm = c / norm_groups_, col0 = k * c, zcol0 = 2 * k * c;
+  const Scalar scale = gamma(0, 0), inv_per_norm = Scalar(1) / Scalar(per_norm);
+
+  // out = g (w1 + w2) n. dL/dg = sum(dy (w1 + w2) n); dL/dw1 = dL/dw2 = g dy n; the direct
+  // part of dL/dn is g dy (w1 + w2). Then each softmax's backward: dz = w (dw - sum(dw w)).
+  Scalar grad_scale = 0;
+  for_row_blocks(batch, [&]<int N>(Eigen::Index r0, Eigen::Index n) {
+    auto rows = [&](auto& m, int col) { return m.col(col).template segment<N>(r0, n); };
+    RowStat<Scalar, N> dot_1 = RowStat<Scalar, N>::Zero(n), dot_2 = RowStat<Scalar, N>::Zero(n);
+    RowStat<Scalar, N> scale_part = RowStat<Scalar, N>::Zero(n);
+    for (int j = 0; j < c; ++j) {
+      const RowStat<Scalar, N> dyj = rows(dy, col0 + j).array();
+      const RowStat<Scalar, N> nj = rows(norm_out_, col0 + j).array();
+      const RowStat<Scalar, N> w = rows(weights_, zcol0 + j).array() +
+                                   rows(weights_, zcol0 + c + j).array();
+      const RowStat<Scalar, N> dw = scale * dyj * nj;
+      dot_1 += dw * rows(weights_, zcol0 + j).array();
+      dot_2 += dw * rows(weights_, zcol0 + c + j).array();
+      rows(d_norm_out_, col0 + j) = (scale * dyj * w).matrix();
+      scale_part += dyj * w * nj;
+    }
+    if (param_grads) grad_scale += scale_part.sum();
+    for (int j = 0; j < c; ++j) {
+      const RowStat<Scalar, N> dw =
+          scale * rows(dy, col0 + j).array() * rows(norm_out_, col0 + j).array();
+      rows(d_z_, zcol0 + j) = (rows(weights_, zcol0 + j).array() * (dw - dot_1)).matrix();
+      rows(d_z_, zcol0 + c + j) = (rows(weights_, zcol0 + c + j).array() * (dw - dot_2)).matrix();
+    }
+  });
+
+  // Through the branches: dW_k = dz_k^T n_k, db_k = colsum dz_k, dn_k += dz_k W.
+  const auto dzk = d_z_.middleCols(zcol0, 2 * c);
+  const auto nk = norm_out_.middleCols(col0, c);
+  auto dnk = d_norm_out_.middleCols(col0, c);
+  if (param_grads) {
+    grad_gamma_parts_(k, 0) = grad_scale;
+    grad_branch_weight_parts_[k].noalias() = dzk.transpose() * nk;
+    grad_branch_bias_parts_.row(k) = dzk.colwise().sum();
+  }
+  dnk.noalias() += dzk * branches_.weight;
+
+  if (param_grads) {
+    grad_norm_weight_parts_.row(k) =
+        (dnk.array() * normalised_.middleCols(col0, c).array()).colwise().sum();
+    grad_norm_bias_parts_.row(k) = dnk.colwise().sum();
+  }
   if (dx == nullptr) return;
-  resize_if_needed(*dx, batch, features_);
-  for (int k = 0; k < groups_; ++k)
-    dx->middleCols(k * c, c) = d_x_stacked_.middleRows(k * batch, batch);
+  // GroupNorm backward: dx = inv_std (dn^ - mean(dn^) - n^ mean(dn^ n^)), dn^ = dn * weight,
+  // within each (sample, statistic).
+  for_row_blocks(batch, [&]<int N>(Eigen::Index r0, Eigen::Index n) {
+    auto rows = [&](auto& m, int col) { return m.col(col).template segment<N>(r0, n); };
+    for (int g = 0; g < norm_groups_; ++g) {
+      const int first = col0 + g * per_norm;
+      RowStat<Scalar, N> mean_dn = RowStat<Scalar, N>::Zero(n);
+      RowStat<Scalar, N> mean_dn_n = RowStat<Scalar, N>::Zero(n);
+      for (int j = 0; j < per_norm; ++j) {
+        const RowStat<Scalar, N> dn =
+            rows(d_norm_out_, first + j).array() * norm_weight_(0, g * per_norm + j);
+        mean_dn += dn;
+        mean_dn_n += dn * rows(normalised_, first + j).array();
+      }
+      mean_dn *= inv_per_norm;
+      mean_dn_n *= inv_per_norm;
+      const RowStat<Scalar, N> inv_std = rows(inv_std_, k * norm_groups_ + g).array();
+      for (int j = 0; j < per_norm; ++j) {
+        const RowStat<Scalar, N> dn =
+            rows(d_norm_out_, first + j).array() * norm_weight_(0, g * per_norm + j);
+        rows(*dx, first + j) =
+            ((dn - mean_dn - rows(normalised_, first + j).array() * mean_dn_n) * inv_std)
+                .matrix();
+      }
+    }
+  });
 }
 
 template <class Scalar>
 void GfwnT<Scalar>::collect(const std::string& prefix, std::vector<ParamViewT<Scalar>>& out) {
-  norm_.collect(prefix + "norm.", out);
+  out.push_back({prefix + "norm.weight", &norm_weight_, &grad_norm_weight_});
+  out.push_back({prefix + "norm.bias", &norm_bias_, &grad_norm_bias_});
   branches_.collect(prefix + "branches.", out);
   out.push_back({prefix + "gamma", &gamma, &grad_gamma});
 }

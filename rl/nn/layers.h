@@ -111,6 +111,13 @@ class GroupNormT {
 /// group's output is gamma * (w1_k * n_k + w2_k * n_k) with one learnable scalar gamma
 /// (starting at 1). The groups are concatenated again. norm_groups = K reproduces the paper
 /// (statistics over c/K channels; at K = 16 that is one channel and the output collapses to 0).
+///
+/// The layer is computed group by group, each group in place in its own column block: its
+/// GroupNorm and its softmax-and-weighting run as single fused passes over blocks of rows, with
+/// one matrix product between them (and three in the backward pass). With more than one
+/// thread (Eigen::nbThreads()), the groups run concurrently; the gradients of the shared
+/// parameters are summed over the groups in group order, so the result does not depend on the
+/// thread count. Same arithmetic as GroupNormT, LinearT and softmax_rows composed.
 template <class Scalar>
 class GfwnT {
  public:
@@ -121,23 +128,38 @@ class GfwnT {
 
   int features() const { return features_; }
   int groups() const { return groups_; }
-  int norm_groups() const { return norm_.groups(); }
+  int norm_groups() const { return norm_groups_; }
+  int channels() const { return features_ / groups_; }
 
+  /// x, y: (batch x features); y may not alias x.
   void forward(const MatrixT<Scalar>& x, MatrixT<Scalar>& y);
-  /// Overwrites the parameter gradients when `param_grads`; writes dL/dx into *dx if not null.
+  /// Uses the activations of the last forward. Overwrites the parameter gradients when
+  /// `param_grads`; writes dL/dx into *dx if not null.
   void backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, bool param_grads);
+  /// Parameters, in this order: norm.weight, norm.bias (1 x c), branches.weight (2c x c: rows
+  /// 0..c-1 branch 1, c..2c-1 branch 2), branches.bias (1 x 2c), gamma (1 x 1).
   void collect(const std::string& prefix, std::vector<ParamViewT<Scalar>>& out);
 
   MatrixT<Scalar> gamma, grad_gamma;  // (1 x 1), the learnable scale
 
  private:
-  int features_ = 0, groups_ = 1;
-  GroupNormT<Scalar> norm_;
+  void forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scalar>& y);
+  void backward_group(int k, const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, bool param_grads);
+  int group_threads() const;
+
+  int features_ = 0, groups_ = 1, norm_groups_ = 1;
+  Scalar eps_ = Scalar(1e-5);
+  MatrixT<Scalar> norm_weight_, norm_bias_, grad_norm_weight_, grad_norm_bias_;  // (1 x c)
   LinearT<Scalar> branches_;  // both branches: Linear(c -> 2c)
-  // The groups are stacked into one (K*batch x c) matrix, rows k*batch..k*batch+batch-1
-  // holding group k, so that the shared layers run as one product each.
-  MatrixT<Scalar> stacked_, n_, z_, z_half_, a1_, a2_, sum_a_;
-  MatrixT<Scalar> d_stacked_, d_n_, d_a_, d_z_, d_z_part_, d_n_branch_, d_x_stacked_;
+  // Saved by forward, batch-major like the input. Group k owns columns k*c..k*c+c-1 of the
+  // (batch x features) matrices and k*2c..k*2c+2c-1 of the (batch x 2 features) ones.
+  // weights_ holds the branches' outputs z_k = n_k W^T + b, then their softmaxes in place.
+  MatrixT<Scalar> normalised_, norm_out_, inv_std_, weights_;
+  MatrixT<Scalar> d_norm_out_, d_z_;
+  // Per-group parts of the shared parameters' gradients (row or matrix k for group k).
+  std::vector<MatrixT<Scalar>> grad_branch_weight_parts_;
+  MatrixT<Scalar> grad_branch_bias_parts_, grad_norm_weight_parts_, grad_norm_bias_parts_,
+      grad_gamma_parts_;
 };
 
 /// A stack of Linear layers with ReLU between them, optionally also after the last one.

@@ -172,6 +172,115 @@ TEST(Gfwn, GradientCheckEveryParameterAndInput) {
   }
 }
 
+// GFWN written out from its parts (GroupNorm, one Linear(c -> 2c), two row softmaxes) on the
+// groups stacked into one (K batch x c) matrix, forward and backward: an independent route to
+// the same numbers as the fused layer.
+struct ComposedGfwn {
+  GroupNormT<double> norm;
+  LinearT<double> branches;
+  double gamma = 1.0;
+  int groups = 1;
+  MatrixD stacked, n, z, a1, a2;
+
+  ComposedGfwn(std::vector<ParamViewT<double>>& p, int k, int norm_groups)
+      : norm(static_cast<int>(p[0].value->cols()), norm_groups), groups(k) {
+    norm.gamma = *p[0].value;
+    norm.beta = *p[1].value;
+    branches.weight = *p[2].value;
+    branches.bias = *p[3].value;
+    gamma = (*p[4].value)(0, 0);
+  }
+
+  MatrixD forward(const MatrixD& x) {
+    const Eigen::Index b = x.rows();
+    const int c = static_cast<int>(x.cols()) / groups;
+    stacked.resize(b * groups, c);
+    for (int k = 0; k < groups; ++k) stacked.middleRows(k * b, b) = x.middleCols(k * c, c);
+    norm.forward(stacked, n);
+    branches.forward(n, z);
+    softmax_rows<double>(z.leftCols(c), a1);
+    softmax_rows<double>(z.rightCols(c), a2);
+    const MatrixD out = gamma * ((a1 + a2).array() * n.array()).matrix();
+    MatrixD y(b, x.cols());
+    for (int k = 0; k < groups; ++k) y.middleCols(k * c, c) = out.middleRows(k * b, b);
+    return y;
+  }
+
+  // dL/dx and the gradients, in the order of GfwnT::collect.
+  std::vector<MatrixD> backward(const MatrixD& dy) {
+    const Eigen::Index b = dy.rows();
+    const int c = static_cast<int>(dy.cols()) / groups;
+    MatrixD d(b * groups, c);
+    for (int k = 0; k < groups; ++k) d.middleRows(k * b, b) = dy.middleCols(k * c, c);
+    const MatrixD da = gamma * (d.array() * n.array()).matrix();
+    MatrixD dz(b * groups, 2 * c), part;
+    softmax_rows_backward<double>(a1, da, part);
+    dz.leftCols(c) = part;
+    softmax_rows_backward<double>(a2, da, part);
+    dz.rightCols(c) = part;
+    MatrixD dn_branch, dstacked;
+    branches.backward(n, dz, &dn_branch, true);
+    const MatrixD dn = gamma * (d.array() * (a1 + a2).array()).matrix() + dn_branch;
+    norm.backward(dn, &dstacked, true);
+    MatrixD dx(b, dy.cols());
+    for (int k = 0; k < groups; ++k) dx.middleCols(k * c, c) = dstacked.middleRows(k * b, b);
+    MatrixD dgamma(1, 1);
+    dgamma(0, 0) = (d.array() * (a1 + a2).array() * n.array()).sum();
+    return {dx, norm.grad_gamma, norm.grad_beta, branches.grad_weight, branches.grad_bias,
+            dgamma};
+  }
+};
+
+TEST(Gfwn, FusedLayerEqualsItsPartsComposedOnAnyThreadCount) {
+  // 300 rows: two full row blocks of the fused passes and a partial one. K = 4 groups of 16
+  // channels, GroupNorm with 2 statistics per group, random affine and gamma.
+  for (int threads : {1, 2}) {
+    Eigen::setNbThreads(threads);
+    std::mt19937_64 rng(21);
+    GfwnT<double> gfwn(64, 4, 2, rng);
+    std::vector<ParamViewT<double>> params;
+    gfwn.collect("", params);
+    *params[0].value = random_matrix(1, 16, rng);
+    *params[1].value = random_matrix(1, 16, rng, 0.3);
+    gfwn.gamma(0, 0) = 0.8;
+    ComposedGfwn reference(params, 4, 2);
+    const MatrixD x = random_matrix(300, 64, rng, 2.0);
+    const MatrixD dy = random_matrix(300, 64, rng);
+    MatrixD y, dx;
+    gfwn.forward(x, y);
+    const MatrixD y_ref = reference.forward(x);
+    EXPECT_LT((y - y_ref).cwiseAbs().maxCoeff(), 1e-12) << threads << " threads";
+    gfwn.backward(dy, &dx, true);
+    const std::vector<MatrixD> grads = reference.backward(dy);
+    EXPECT_LT((dx - grads[0]).cwiseAbs().maxCoeff(), 1e-12) << threads << " threads";
+    for (std::size_t i = 0; i < params.size(); ++i)
+      EXPECT_LT((*params[i].grad - grads[i + 1]).cwiseAbs().maxCoeff(), 1e-10)
+          << params[i].name << ", " << threads << " threads";
+  }
+  Eigen::setNbThreads(1);
+}
+
+TEST(Gfwn, FloatResultsDoNotDependOnTheThreadCount) {
+  std::mt19937_64 data_rng(22);
+  const Matrix x = random_matrix(256, 256, data_rng).cast<float>();
+  const Matrix dy = random_matrix(256, 256, data_rng).cast<float>();
+  Matrix y[2], dx[2], grad_w[2];
+  for (int threads : {1, 2}) {
+    Eigen::setNbThreads(threads);
+    std::mt19937_64 rng(23);
+    Gfwn gfwn(256, 4, 4, rng);
+    gfwn.forward(x, y[threads - 1]);
+    gfwn.backward(dy, &dx[threads - 1], true);
+    std::vector<ParamView> params;
+    gfwn.collect("", params);
+    grad_w[threads - 1] = *params[2].grad;
+  }
+  Eigen::setNbThreads(1);
+  EXPECT_EQ(y[0], y[1]);
+  EXPECT_EQ(dx[0], dx[1]);
+  EXPECT_EQ(grad_w[0], grad_w[1]);
+}
+
 TEST(Gfwn, OutputWithUniformWeightsIsTwiceGammaTimesNormalised) {
   std::mt19937_64 rng(7);
   GfwnT<double> gfwn(8, 2, 1, rng);
