@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <set>
 #include <utility>
 
 namespace fragaria::sim {
@@ -62,20 +61,27 @@ double collision_penalty(ContactKind kind, bool is_target_stalk, const RewardPar
 
 double reward_collision(std::span<const Contact> contacts, int target_fruit_index,
                         const RewardParams& p) {
+  // The object a contact touched, (kind, index); self-collisions as the unordered link pair.
+  auto object_of = [](const Contact& c) {
+    int object = c.object_index;
+    if (c.kind == ContactKind::SelfCollision)
+      object = std::min(c.arm_link, c.object_index) * 1000 + std::max(c.arm_link, c.object_index);
+    return std::pair<int, int>(static_cast<int>(c.kind), object);
+  };
   double largest = 0.0;
   double sum = 0.0;
-  // An object touched by several links (or listed twice) is paid once.
-  std::set<std::pair<int, int>> seen;
-  for (const Contact& c : contacts) {
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    const Contact& c = contacts[i];
     const bool target_stalk = c.kind == ContactKind::Stalk && target_fruit_index >= 0 &&
                               c.object_index == target_fruit_index;
     const double penalty = collision_penalty(c.kind, target_stalk, p);
     largest = std::max(largest, penalty);
-    int object = c.object_index;
-    if (c.kind == ContactKind::SelfCollision) {
-      object = std::min(c.arm_link, c.object_index) * 1000 + std::max(c.arm_link, c.object_index);
-    }
-    if (seen.insert({static_cast<int>(c.kind), object}).second) sum += penalty;
+    // An object touched by several links (or listed twice) is paid once. A step has a few
+    // contacts, so a scan of the earlier ones is cheaper than a set and allocates nothing.
+    const auto object = object_of(c);
+    bool first = true;
+    for (std::size_t j = 0; j < i && first; ++j) first = object_of(contacts[j]) != object;
+    if (first) sum += penalty;
   }
   return -(p.collision_sum_over_objects ? sum : largest);  // Eq. 4
 }
