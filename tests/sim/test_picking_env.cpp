@@ -330,5 +330,27 @@ TEST(PickingEnv, PlainStepsDoNotAllocate) {
   EXPECT_EQ(g_allocations.load(), 0);
 }
 
+TEST(PickingEnv, StepsWithContactsDoNotAllocate) {
+  // A leaf across the jaws at home (as above) and an unripe fruit pressed into a pad: every
+  // step has contacts, with two links on the leaf, summed over distinct objects.
+  LeafSpec leaf;
+  leaf.position_m = kHomeTcp;
+  leaf.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(1.5707963, Eigen::Vector3d::UnitZ()));
+  leaf.length_m = 0.14;
+  const FruitSpec unripe = fruit_at(kHomeTcp + Eigen::Vector3d(0, 0.06, 0), false);
+  EnvParams params;
+  params.reward.collision_sum_over_objects = true;
+  PickingEnv env(constructed({fruit_at({0.6, -0.3, 0.3}), unripe}, {leaf}), params);
+  env.reset(0);
+  env.step(kZero);
+  int steps_with_contacts = 0;
+  g_allocations = 0;
+  g_count_allocations = true;
+  for (int i = 0; i < 20; ++i) steps_with_contacts += env.step(kZero).contacts.empty() ? 0 : 1;
+  g_count_allocations = false;
+  EXPECT_EQ(steps_with_contacts, 20);
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
 }  // namespace
 }  // namespace fragaria::sim
