@@ -38,7 +38,7 @@ class Uniform {
 
 constexpr std::uint64_t kLayout = 1, kFruitOffset = 2, kFruitTilt = 3, kLeafOffset = 4,
                         kRedrawLayout = 5;
-constexpr int kLayoutTries = 200;
+constexpr int kLayoutTries = 200, kOffsetTries = 100;
 
 double extent_along(const FruitSpec& f, const Eigen::Vector3d& u) {
   const Eigen::Vector3d local = f.orientation.normalized().conjugate() * u;
@@ -82,14 +82,24 @@ SceneSpec randomise(const SceneSpec& spec, std::uint64_t seed) {
   const RandomisationSpec& z = spec.randomisation;
   SceneSpec out = z.redraw_layout_y ? draw_layout(spec, mix(seed ^ kRedrawLayout)) : spec;
   Uniform offsets(seed, kFruitOffset), tilts(seed, kFruitTilt), leaves(seed, kLeafOffset);
-  for (FruitSpec& f : out.fruits) {
-    f.position_m += offsets.offset(z.fruit_offset_m);
+  const bool moves = z.fruit_offset_m.maxCoeff() > 0.0;
+  for (std::size_t i = 0; i < out.fruits.size(); ++i) {
+    FruitSpec& f = out.fruits[i];
+    const Eigen::Vector3d centre = f.position_m;
     if (z.fruit_tilt_rad > 0.0) {
       const double heading = tilts.between(0.0, 2.0 * std::numbers::pi);
       const double angle = tilts.between(0.0, z.fruit_tilt_rad);
       const Eigen::Vector3d axis(std::cos(heading), std::sin(heading), 0.0);
       f.orientation =
           (Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)) * f.orientation).normalized();
+    }
+    // The offset is redrawn (a bounded number of times) while the fruit would overlap one
+    // already placed; a draw without a clash is the first one, as if nothing were checked.
+    for (int attempt = 0; attempt < kOffsetTries; ++attempt) {
+      f.position_m = centre + offsets.offset(z.fruit_offset_m);
+      bool clash = false;
+      for (std::size_t j = 0; j < i && !clash && moves; ++j) clash = overlaps(f, out.fruits[j]);
+      if (!clash) break;  // after kOffsetTries the last draw stays, overlapping
     }
   }
   for (LeafSpec& l : out.leaves) l.position_m += leaves.offset(z.leaf_offset_m);

@@ -15,9 +15,10 @@ namespace fragaria::sim {
 SceneSpec draw_layout(const SceneSpec& spec, std::uint64_t seed);
 
 // One reset's scene: if redraw_layout_y, first draw_layout; then every fruit (ripe and
-// unripe) moves by an independent offset U[-o, o] per axis (o = fruit_offset_m) and tilts by
-// an angle U[0, fruit_tilt_rad] about a uniformly drawn horizontal axis (applied before its
-// orientation, in the world frame); each leaf moves by U[-o, o] per axis (o =
+// unripe) tilts by an angle U[0, fruit_tilt_rad] about a uniformly drawn horizontal axis
+// (applied before its orientation, in the world frame) and moves by an offset U[-o, o] per
+// axis (o = fruit_offset_m), redrawn (up to a bounded number of tries) while its body would
+// overlap a fruit placed before it; each leaf moves by U[-o, o] per axis (o =
 // leaf_offset_m). Zero ranges draw nothing: a spec without randomisation comes back equal.
 SceneSpec randomise(const SceneSpec& spec, std::uint64_t seed);
 

@@ -91,6 +91,28 @@ TEST(Randomise, TiltIsAboutAHorizontalAxisWithinTheRange) {
   EXPECT_GT(largest, 0.39);  // the whole range is used
 }
 
+TEST(Randomise, OffsetsKeepCloseFruitApart) {
+  // Two upright fruit 0.03 wide, 0.04 apart in y, each moved up to 0.03 per axis: without the
+  // check about a third of the draws would overlap (|dy| < 0.03 with dx = dz = 0).
+  SceneSpec spec;
+  for (const double y : {0.0, 0.04}) {
+    FruitSpec f;
+    f.position_m = {0.6, y, 0.3};
+    spec.fruits.push_back(f);
+  }
+  spec.randomisation.fruit_offset_m = {0.0, 0.03, 0.0};
+  int moved_apart = 0;
+  for (std::uint64_t seed = 0; seed < 500; ++seed) {
+    const SceneSpec r = randomise(spec, seed);
+    const double gap = std::abs(r.fruits[1].position_m.y() - r.fruits[0].position_m.y());
+    ASSERT_GE(gap, 0.03) << "seed " << seed;
+    ASSERT_LE(std::abs(r.fruits[1].position_m.y() - 0.04), 0.03);
+    ASSERT_TRUE(scene_specs_equal(randomise(spec, seed), r));
+    moved_apart += gap < 0.04 ? 1 : 0;
+  }
+  EXPECT_GT(moved_apart, 100);  // fruit still come closer than their spacing often
+}
+
 TEST(DrawLayout, YWithinTheRangeFruitApartOthersStay) {
   SceneSpec spec = three_fruit();
   for (int k = 0; k < 5; ++k) {
