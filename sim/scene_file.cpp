@@ -3,6 +3,9 @@
 // key it does not know) instead of stopping at the first, and throws them all at the end.
 #include "sim/scene_file.h"
 
+#include "sim/mesh_file.h"
+#include "sim/robot_model.h"
+
 #include <toml++/toml.h>
 
 #include <unistd.h>
@@ -542,8 +545,15 @@ class Checker {
     problems_.push_back(
         {spec_.source_path, std::move(key), std::move(value), std::move(message), line});
   }
-  void positive(const std::string& key, double v) {
-    if (!(v > 0.0) || !std::isfinite(v)) problem(key, format_double(v), "expected a size > 0");
+  // A size > 0, and at most `most` (default 100: metres, kilograms, newtons, seconds; far
+  // above anything in a strawberry bed, so that only a typing slip such as 1e308 is refused,
+  // which the physics would otherwise turn into NaN).
+  void positive(const std::string& key, double v, double most = 100.0) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      problem(key, format_double(v), "expected a size > 0");
+    } else if (v > most) {
+      problem(key, format_double(v), "expected at most " + format_short(most));
+    }
   }
   void non_negative(const std::string& key, double v) {
     if (!(v >= 0.0) || !std::isfinite(v)) problem(key, format_double(v), "expected a value >= 0");
@@ -611,6 +621,8 @@ class Checker {
   }
 
   std::vector<SceneProblem> run();
+  // The problems added from outside (see scene_file_problems), without running the checks.
+  std::vector<SceneProblem> run_files_only() { return std::move(problems_); }
 
  private:
   const SceneSpec& spec_;
@@ -620,12 +632,17 @@ class Checker {
 
 std::vector<SceneProblem> Checker::run() {
   const PhysicsSpec& ph = spec_.physics;
-  positive("physics.timestep_s", ph.timestep_s);
+  positive("physics.timestep_s", ph.timestep_s, 1.0);
   if (ph.substeps_per_action < 1) {
     problem("physics.substeps_per_action", std::to_string(ph.substeps_per_action),
             "expected at least 1 physics step per action");
   }
   finite("physics.gravity_mps2", ph.gravity_mps2);
+  if (ph.gravity_mps2.allFinite() && ph.gravity_mps2.norm() > 100.0) {
+    problem("physics.gravity_mps2", format_vec(ph.gravity_mps2),
+            "expected a gravity of at most 100 m/s^2 (its size is " +
+                format_short(ph.gravity_mps2.norm()) + ")");
+  }
 
   const RobotSpec& rb = spec_.robot;
   finite("robot.base_position_m", rb.base_position_m);
@@ -901,6 +918,12 @@ ParseOutcome parse_collecting(std::string_view toml_text, const fs::path& file) 
 }
 
 ParseOutcome read_collecting(const fs::path& file) {
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) {
+    ParseOutcome out;
+    out.problems.push_back({file.string(), "", "", "is a directory, not a scene file"});
+    return out;
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     ParseOutcome out;
@@ -948,7 +971,33 @@ SceneSpec load_scene(const std::filesystem::path& file) {
 
 std::vector<SceneProblem> scene_file_problems(const std::filesystem::path& file) {
   ParseOutcome outcome = read_collecting(file);
-  return all_problems(outcome);
+  std::vector<SceneProblem> problems = all_problems(outcome);
+  if (!problems.empty()) return problems;
+  // The scene is sound; now read the files it names, as building the world will.
+  Checker files(outcome.spec, &outcome.lines);
+  const SceneSpec& spec = outcome.spec;
+  const fs::path dir = fs::path(spec.source_path).parent_path();
+  auto attempt = [&](const std::string& key, const std::string& value, auto&& load) {
+    try {
+      load();
+    } catch (const std::exception& e) {
+      files.problem(key, format_string(value), e.what());
+    }
+  };
+  const fs::path urdf = fs::path(spec.robot.urdf).is_absolute() ? fs::path(spec.robot.urdf)
+                                                                 : dir / spec.robot.urdf;
+  attempt("robot.urdf", spec.robot.urdf, [&] { load_urdf(urdf.string()); });
+  auto mesh = [&](const std::string& key, const std::optional<MeshRef>& m) {
+    if (m) attempt(key + ".path", m->path, [&] { load_mesh(*m, dir); });
+  };
+  mesh("ridge.mesh", spec.ridge.mesh);
+  for (std::size_t i = 0; i < spec.fruits.size(); ++i)
+    mesh("fruits[" + std::to_string(i) + "].mesh", spec.fruits[i].mesh);
+  for (std::size_t i = 0; i < spec.leaves.size(); ++i)
+    mesh("leaves[" + std::to_string(i) + "].mesh", spec.leaves[i].mesh);
+  problems = files.run_files_only();
+  sort_by_line(problems);
+  return problems;
 }
 
 std::vector<SceneProblem> check_scene(const SceneSpec& spec) {

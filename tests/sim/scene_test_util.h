@@ -16,8 +16,9 @@ class TempDir {
     path_ = std::filesystem::temp_directory_path() /
             ("fragaria-scene-test-" + std::to_string(entropy()) + std::to_string(entropy()));
     std::filesystem::create_directories(path_ / "robots");
-    // check_scene only needs the robot file to exist; the world loads the real one.
-    write("robots/panda.urdf", "<robot name=\"stand-in\"/>\n");
+    // The project's robot: `scene check` reads the URDF a scene names.
+    std::filesystem::copy_file(std::filesystem::path(FRAGARIA_SOURCE_DIR) / "scenes/robots/panda.urdf",
+                               path_ / "robots/panda.urdf");
   }
   ~TempDir() {
     std::error_code ec;

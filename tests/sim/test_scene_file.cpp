@@ -323,6 +323,42 @@ TEST(SceneFile, UnreadableFileIsBadInput) {
   }
 }
 
+TEST(SceneFile, TheCheckReadsTheFilesTheSceneNames) {
+  // Files that exist but cannot be used: the command's check reads them as the world will.
+  TempDir dir;
+  dir.write("robots/broken.urdf", "garbage");
+  dir.write("meshes/bad.obj", "garbage binary ###\n");
+  const auto file = dir.write("scene.toml", std::string(kMinimal) + R"(mesh = { path = "meshes/bad.obj" }
+[robot]
+urdf = "robots/broken.urdf"
+)");
+  const auto problems = scene_file_problems(file);
+  ASSERT_EQ(problems.size(), 2u) << (problems.empty() ? "" : problems[0].to_string());
+  EXPECT_EQ(problems[0].key_path, "fruits[0].mesh.path");
+  EXPECT_EQ(problems[0].value, "\"meshes/bad.obj\"");
+  EXPECT_EQ(problems[1].key_path, "robot.urdf");
+  EXPECT_EQ(problems[1].line, 7);
+  EXPECT_NE(problems[1].message.find("not a valid URDF"), std::string::npos) << problems[1].message;
+  // A folder given as the scene is named as such.
+  const auto folder = scene_file_problems(dir.path());
+  ASSERT_EQ(folder.size(), 1u);
+  EXPECT_NE(folder[0].message.find("is a directory"), std::string::npos);
+}
+
+TEST(SceneCheck, ValuesThePhysicsWouldTurnIntoNaN) {
+  TempDir dir;
+  const auto problems = problems_of(dir, std::string(kMinimal) + R"(mass_kg = 1e308
+[physics]
+timestep_s = 1e308
+gravity_mps2 = [0.0, 0.0, -1e308]
+)");
+  EXPECT_EQ(only_problem_at(problems, "physics.timestep_s").message, "expected at most 1");
+  EXPECT_NE(only_problem_at(problems, "physics.gravity_mps2").message.find("at most 100 m/s^2"),
+            std::string::npos);
+  EXPECT_EQ(only_problem_at(problems, "fruits[0].mass_kg").message, "expected at most 100");
+  EXPECT_EQ(problems.size(), 3u);
+}
+
 TEST(SceneCheck, SizesQuaternionsAndRanges) {
   TempDir dir;
   const auto problems = problems_of(dir, R"(
