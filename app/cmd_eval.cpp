@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "rl/experiment/trainer.h"
 
@@ -21,9 +22,11 @@ void add_eval_command(CLI::App& cli, Runner& run) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = cli.add_subcommand("eval", "Run a trained actor without learning and report how it picks");
   cmd->add_option("--run", o->run_dir, "Run directory with a checkpoint")->required();
-  cmd->add_option("--episodes", o->episodes, "Episodes to run")->check(CLI::PositiveNumber);
+  cmd->add_option("--episodes", o->episodes, "Episodes to run")
+      ->check(integer_at_least(1, "episodes"));
   cmd->add_flag("--deterministic", o->deterministic, "Use the mean action (no sampling)");
-  cmd->add_option("--seed", o->seed, "Seed of the evaluation resets");
+  cmd->add_option("--seed", o->seed, "Seed of the evaluation resets")
+      ->check(integer_at_least(0, "a seed"));
   cmd->add_option("--scene", o->scene, "Evaluate on another scene file");
   cmd->add_flag("--episodes-table", o->per_episode, "Also print one line per episode");
   cmd->callback([o, &run] {

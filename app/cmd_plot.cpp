@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -167,8 +168,12 @@ int run_curves(const CurvesArgs& args) {
   const std::string column = args.metric;
   if (column == "epoch") throw std::invalid_argument("--metric epoch: that is the x axis");
   std::vector<render::CurveSeries> series;
+  std::set<std::string> names;
   for (const auto& group : args.groups) {
     const auto [name, runs] = parse_group(group);
+    if (!names.insert(name).second)
+      throw std::invalid_argument("--group '" + group + "': a second group named '" + name +
+                                  "' (give one group its runs as NAME=DIR,DIR,...)");
     std::vector<std::vector<double>> xs, ys;
     for (const auto& run : runs) {
       const rl::CsvTable table = read_run_table(run, "epochs.csv", "epochs");

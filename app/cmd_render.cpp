@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "render/camera.h"
 #include "render/demo_scene.h"
@@ -38,10 +39,12 @@ struct RenderArgs {
   std::string camera = "three-quarter";
   std::vector<double> camera_position, camera_target;
   double fov_deg = 0.0;
+  bool fov_given = false;
   std::string size = "1280x720";
   int samples = 4;
   bool no_shadows = false;
   int orbit_frames = 0;
+  bool orbit_given = false;
   double fps = 30.0;
   std::string out;
 };
@@ -50,6 +53,10 @@ Eigen::Vector3f vector3(const std::vector<double>& v, const char* option) {
   if (v.size() != 3)
     throw std::invalid_argument(std::string(option) + ": expected three numbers x y z (m), got " +
                                 std::to_string(v.size()));
+  for (const double x : v)
+    if (!std::isfinite(x) || std::abs(x) > 1000.0)
+      throw std::invalid_argument(std::string(option) + " " + std::to_string(x) +
+                                  ": expected a finite coordinate within 1000 m");
   return Eigen::Vector3d(v[0], v[1], v[2]).cast<float>();
 }
 
@@ -67,8 +74,11 @@ int run_render(const RenderArgs& args) {
   if (!args.camera_position.empty())
     camera.position = vector3(args.camera_position, "--camera-position");
   if (!args.camera_target.empty()) camera.target = vector3(args.camera_target, "--camera-target");
-  if (args.fov_deg != 0.0) {
-    if (!(args.fov_deg > 1.0 && args.fov_deg < 170.0))
+  if (args.orbit_given && args.orbit_frames < 1)
+    throw std::invalid_argument("--orbit " + std::to_string(args.orbit_frames) +
+                                ": expected 1 or more frames");
+  if (args.fov_given) {
+    if (!(args.fov_deg >= 1.0 && args.fov_deg <= 170.0))
       throw std::invalid_argument("--fov " + std::to_string(args.fov_deg) +
                                   ": expected 1..170 degrees");
     camera.fov_y_deg = static_cast<float>(args.fov_deg);
@@ -145,12 +155,14 @@ void add_render_command(CLI::App& cli, Runner& run) {
       cli.add_subcommand("render", "Draw the picking scene off-screen (OSMesa) to PNG or video");
   command->add_option("--scene", args->scene_file, "Scene file (TOML) to draw after a reset");
   command->add_option("--run", args->run_dir, "Run directory whose episode to replay");
-  command->add_option("--episode", args->episode, "Episode of --run to replay (episodes.csv)");
+  command->add_option("--episode", args->episode, "Episode of --run to replay (episodes.csv)")
+      ->check(integer_at_least(0, "an episode number"));
   command->add_flag("--stochastic", args->stochastic,
                     "Sample the actor's actions when replaying (default: the mean action)");
   command->add_flag("--demo", args->demo,
                     "Draw the renderer's built-in stand-in bed and arm instead");
   command->add_option("--seed", args->seed, "Seed of the reset's randomisation")
+      ->check(integer_at_least(0, "a seed"))
       ->capture_default_str();
   command->add_option("--camera", args->camera, "Camera preset: front, side, top, three-quarter")
       ->capture_default_str();
@@ -161,13 +173,16 @@ void add_render_command(CLI::App& cli, Runner& run) {
   command
       ->add_option("--camera-target", args->camera_target, "Point the camera looks at, x y z (m)")
       ->expected(3);
-  command->add_option("--fov", args->fov_deg, "Vertical field of view (degrees)");
+  command->add_option("--fov", args->fov_deg, "Vertical field of view (degrees, 1..170)")
+      ->each([args](const std::string&) { args->fov_given = true; });
   command->add_option("--size", args->size, "Image size WIDTHxHEIGHT")->capture_default_str();
   command->add_option("--samples", args->samples, "Multisamples per pixel (anti-aliasing)")
       ->capture_default_str();
   command->add_flag("--no-shadows", args->no_shadows, "Skip the shadow map");
-  command->add_option("--orbit", args->orbit_frames,
-                      "Render N frames orbiting the target (video or PNG sequence)");
+  command
+      ->add_option("--orbit", args->orbit_frames,
+                   "Render N frames orbiting the target (video or PNG sequence)")
+      ->each([args](const std::string&) { args->orbit_given = true; });
   command->add_option("--fps", args->fps, "Frames per second of a video")->capture_default_str();
   command->add_option("--out", args->out, "Output: frame.png, video.mp4, or DIR/ for numbered PNGs")
       ->required();

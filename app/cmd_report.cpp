@@ -3,7 +3,9 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -56,10 +58,16 @@ std::vector<std::filesystem::path> expand(const std::string& group, const std::s
 // Write to a temporary name in the same folder, flush, then rename, so that a
 // reader never sees half a report.
 void write_atomically(const std::filesystem::path& path, const std::string& text) {
+  if (path.has_parent_path() && !std::filesystem::is_directory(path.parent_path()))
+    throw std::invalid_argument("--out " + path.string() + ": the folder " +
+                                path.parent_path().string() + " does not exist");
   const auto tmp = path.string() + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(tmp + ": cannot open for writing");
+    if (!out)
+      throw std::invalid_argument("--out " + path.string() + ": cannot write in " +
+                                  (path.has_parent_path() ? path.parent_path().string() : ".") +
+                                  " (" + std::strerror(errno) + ")");
     out << text;
     out.flush();
     if (!out) {
@@ -125,7 +133,14 @@ int run_report(const ReportArgs& args) {
   if (groups.empty() && order.empty()) {
     throw std::invalid_argument("give --group NAME=GLOB (repeatable) or --sweep DIR");
   }
-  if (baseline.empty()) throw std::invalid_argument("--baseline: which group the others are compared with");
+  if (baseline.empty()) {
+    // As for a sweep: the group named drfw-tqc if there is one, else the first group.
+    baseline = order.front();
+    for (const auto& name : order)
+      if (name == "drfw-tqc") baseline = name;
+    std::fprintf(stderr, "fragaria report: baseline %s (choose another with --baseline)\n",
+                 baseline.c_str());
+  }
   for (const auto& name : order) {
     rl::RunGroup g;
     g.name = name;
@@ -165,8 +180,8 @@ void add_report_command(CLI::App& cli, Runner& run) {
   cmd->add_option("--sweep", args->sweep,
                   "a sweep directory: its finished runs grouped by method and grid value");
   cmd->add_option("--baseline", args->baseline,
-                  "the group every other group is compared with (with --sweep: the drfw-tqc "
-                  "group by default)");
+                  "the group every other group is compared with (default: the drfw-tqc "
+                  "group, else the first group)");
   cmd->add_flag("--all-pairs", args->all_pairs, "also compare every pair of the other groups");
   cmd->add_flag("--transfer", args->transfer,
                 "title the output as the paper's Table 3 (a transfer comparison)");

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "sim/picking_env.h"
 #include "sim/scene_file.h"
@@ -130,6 +131,7 @@ void add_rollout_command(CLI::App& cli, Runner& run) {
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the first episode (episode i uses seed + i)")
+      ->check(integer_at_least(0, "a seed"))
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "print one JSON document instead of text");
   cmd->callback([&run, o] { run = [o] { return run_rollout(*o); }; });

@@ -10,8 +10,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "rl/experiment/sweep.h"
 #include "rl/experiment/sweep_runner.h"
@@ -19,6 +21,8 @@
 #ifdef FRAGARIA_HAS_TRAINER
 #include "rl/agents/config.h"
 #include "rl/experiment/experiment_config.h"
+#include "sim/picking_env.h"
+#include "sim/scene_file.h"
 #endif
 
 namespace fragaria::app {
@@ -47,8 +51,10 @@ void on_stop_signal(int) {
 }
 
 // The configuration of one run, resolved the way `fragaria train --config`
-// would: defaults, then each override, every value checked.
-rl::ResolvedConfig resolve_overrides(const std::vector<rl::Override>& overrides) {
+// would: defaults, then each override, every value checked, and the scene loaded and
+// checked (once per scene file: `action_sizes` remembers them).
+rl::ResolvedConfig resolve_overrides(const std::vector<rl::Override>& overrides,
+                                     std::map<std::string, int>& action_sizes) {
 #ifdef FRAGARIA_HAS_TRAINER
   rl::BoundConfig b;
   for (const auto& o : overrides) b.settings.set(o.key, o.value, o.origin);
@@ -56,8 +62,16 @@ rl::ResolvedConfig resolve_overrides(const std::vector<rl::Override>& overrides)
   // What the trainer will run: the variant's flags (gfwn/dl2) on, as it sets them.
   rl::agents::apply_variant_flags(b.config.train.algo, b.config.agent);
   b.settings.validate_all();
+  // The runs start in the planning folder, so the scene path is read from here.
+  auto [known, fresh] = action_sizes.try_emplace(b.config.train.scene, 0);
+  if (fresh) {
+    const sim::SceneSpec scene = sim::load_scene(b.config.train.scene);
+    known->second = sim::PickingEnv(scene, b.config.env).action_size();
+  }
+  rl::agents::validate(b.config.agent, known->second);
   return {b.settings.to_toml(), b.config.train.epochs, b.config.train.steps_per_epoch};
 #else
+  (void)action_sizes;
   return rl::overrides_only_config(overrides);
 #endif
 }
@@ -79,8 +93,11 @@ int plan(const SweepOptions& o) {
   for (const auto& g : o.grids) req.grid.push_back(rl::parse_grid_axis(g, "--grid"));
   std::optional<rl::SweepManifest> source;
   if (!o.transfer_from.empty()) source = rl::read_manifest(o.transfer_from);
-  rl::SweepManifest m =
-      rl::plan_sweep(req, resolve_overrides, source ? &*source : nullptr, o.transfer_from);
+  std::map<std::string, int> action_sizes;
+  const auto resolve = [&action_sizes](const std::vector<rl::Override>& overrides) {
+    return resolve_overrides(overrides, action_sizes);
+  };
+  rl::SweepManifest m = rl::plan_sweep(req, resolve, source ? &*source : nullptr, o.transfer_from);
 #ifndef FRAGARIA_HAS_TRAINER
   m.configs_resolved = false;
   std::fprintf(stderr,
@@ -149,7 +166,8 @@ void add_sweep_command(CLI::App& cli, Runner& run) {
   CLI::App* r = cmd->add_subcommand(
       "run", "Run the sweep here: N trainers at once; stop and start again at any time");
   r->add_option("dir", o->dir, "Sweep directory")->required();
-  r->add_option("--jobs,-j", o->jobs, "Trainer processes at once (default: one per core)");
+  r->add_option("--jobs,-j", o->jobs, "Trainer processes at once (default: one per core)")
+      ->check(integer_at_least(1, "trainer processes"));
   r->add_flag("--retry-failed", o->retry_failed, "Start failed runs again");
   r->callback([o, &run] { run = [o] { return run_local(*o); }; });
 
@@ -157,10 +175,13 @@ void add_sweep_command(CLI::App& cli, Runner& run) {
       "submit", "Submit the unfinished runs as a Slurm job array (sbatch), requeue-safe");
   s->add_option("dir", o->dir, "Sweep directory")->required();
   s->add_option("--partition", o->sbatch.partition, "Slurm partition");
-  s->add_option("--time", o->sbatch.time_limit, "Time limit of each task (HH:MM:SS)");
+  s->add_option("--time", o->sbatch.time_limit,
+                "Time limit of each task (Slurm's forms: MM, HH:MM:SS, D-HH:MM, ...)")
+      ->check(matches(R"(^(\d+-)?\d+(:\d{1,2}){0,2}$)", "a Slurm time such as 12:00:00 or 1-00:00"));
   s->add_option("--cpus-per-task", o->sbatch.cpus_per_task, "CPUs of each task")
       ->capture_default_str();
-  s->add_option("--mem", o->sbatch.mem, "Memory of each task (e.g. 4G)");
+  s->add_option("--mem", o->sbatch.mem, "Memory of each task (e.g. 4G)")
+      ->check(matches(R"(^\d+[KMGT]?$)", "a Slurm memory size such as 4000, 4G or 512M"));
   s->add_option("--max-parallel", o->sbatch.max_parallel, "At most N tasks at once (%N)");
   s->add_option("--job-name", o->sbatch.job_name, "Slurm job name")->capture_default_str();
   s->add_option("--sbatch-option", o->sbatch.extra, "A further #SBATCH option (repeatable)");

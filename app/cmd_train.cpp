@@ -22,12 +22,31 @@ struct TrainOptions {
   std::string scene, algo, out, config_file, resume, transfer_from, schedule_file;
   std::string transfer = "networks,buffer";
   std::vector<std::string> sets;
-  std::int64_t seed = -1;
-  std::int64_t steps = 0;
-  int epochs = 0;
-  int threads = 0;
+  std::int64_t seed = 0, steps = 0;
+  int epochs = 0, threads = 0;
   bool list_settings = false;
+  // Which of the numeric options were given (their values are checked only then).
+  const CLI::Option *seed_given = nullptr, *steps_given = nullptr, *epochs_given = nullptr,
+                    *threads_given = nullptr;
 };
+
+// The numeric options given on the command line must be in range; CLI11's own range
+// messages print the type's limits, so these are checked here.
+void check_numbers(const TrainOptions& o) {
+  auto bad = [](const std::string& option, long long value, const char* expected) {
+    throw std::invalid_argument(option + " " + std::to_string(value) + ": expected " + expected);
+  };
+  if (o.seed_given->count() > 0 && o.seed < 0) bad("--seed", o.seed, "0 or more");
+  if (o.steps_given->count() > 0 && o.steps < 1) bad("--steps", o.steps, "1 or more steps");
+  if (o.epochs_given->count() > 0 && o.epochs < 1) bad("--epochs", o.epochs, "1 or more epochs");
+  if (o.threads_given->count() > 0 && (o.threads < 1 || o.threads > 64))
+    bad("--threads", o.threads, "1 to 64");
+  if (o.steps_given->count() > 0 && o.epochs_given->count() > 0 && o.steps % o.epochs != 0) {
+    throw std::invalid_argument("--steps " + std::to_string(o.steps) + " --epochs " +
+                                std::to_string(o.epochs) +
+                                ": the steps must divide into the epochs evenly");
+  }
+}
 
 // The one place a signal handler can reach: the control block of the run in progress.
 std::atomic<rl::RunControl*> g_interrupt_target{nullptr};
@@ -43,17 +62,22 @@ std::string resolve_config(const TrainOptions& o) {
   if (!o.config_file.empty()) b.settings.load_toml_file(o.config_file);
   if (!o.scene.empty()) b.settings.set("train.scene", o.scene, "--scene");
   if (!o.algo.empty()) b.settings.set("train.algo", o.algo, "--algo");
-  if (o.seed >= 0) b.settings.set("train.seed", std::to_string(o.seed), "--seed");
-  if (o.epochs > 0) b.settings.set("train.epochs", std::to_string(o.epochs), "--epochs");
-  if (o.threads > 0) b.settings.set("train.threads", std::to_string(o.threads), "--threads");
+  if (o.seed_given->count() > 0) b.settings.set("train.seed", std::to_string(o.seed), "--seed");
+  if (o.epochs_given->count() > 0)
+    b.settings.set("train.epochs", std::to_string(o.epochs), "--epochs");
+  if (o.threads_given->count() > 0)
+    b.settings.set("train.threads", std::to_string(o.threads), "--threads");
   for (const auto& s : o.sets) {
     auto [key, value] = rl::split_assignment(s, "--set");
     b.settings.set(key, value, "--set");
   }
-  if (o.steps > 0) {
-    // Total steps: whole epochs of steps_per_epoch; a shorter run is one epoch.
+  if (o.steps_given->count() > 0) {
     auto& t = b.config.train;
-    if (o.steps < t.steps_per_epoch) {
+    if (o.epochs_given->count() > 0) {
+      // Both: that many epochs sharing the steps.
+      b.settings.set("train.steps_per_epoch", std::to_string(o.steps / o.epochs), "--steps");
+    } else if (o.steps < t.steps_per_epoch) {
+      // Total steps: whole epochs of steps_per_epoch; a shorter run is one epoch.
       t.steps_per_epoch = static_cast<int>(o.steps);
       t.epochs = 1;
     } else {
@@ -115,11 +139,16 @@ void add_train_command(CLI::App& cli, Runner& run) {
       "train", "Train a learner on a scene (the paper's protocol by default: 111 epochs of 1,980 steps)");
   cmd->add_option("--scene", o->scene, "Scene file (TOML), e.g. scenes/four.toml");
   cmd->add_option("--algo", o->algo, "tqc, tqc+dl2, tqc+gfwn, drfw-tqc, sac or ddpg");
-  cmd->add_option("--seed", o->seed, "Seed of every random generator of the run");
+  o->seed_given = cmd->add_option("--seed", o->seed, "Seed of every random generator of the run");
   cmd->add_option("--out", o->out, "Run directory to create (must not exist)");
-  cmd->add_option("--steps", o->steps, "Total environment steps (whole epochs)");
-  cmd->add_option("--epochs", o->epochs, "Number of epochs");
-  cmd->add_option("--threads", o->threads, "Threads for the network products (1 or 2)");
+  o->steps_given = cmd->add_option(
+      "--steps", o->steps,
+      "Total environment steps: whole epochs of train.steps_per_epoch (one shorter epoch "
+      "below that), or with --epochs, that many epochs sharing the steps");
+  o->epochs_given = cmd->add_option("--epochs", o->epochs, "Number of epochs");
+  o->threads_given = cmd->add_option(
+      "--threads", o->threads, "Threads for the network products, 1 to 64 (default 1; more "
+      "threads than cores is slower)");
   cmd->add_option("--config", o->config_file, "TOML file with any of the settings");
   cmd->add_option("--set", o->sets, "Override one setting: section.key=value (repeatable)");
   cmd->add_option("--schedule", o->schedule_file,
@@ -136,14 +165,20 @@ void add_train_command(CLI::App& cli, Runner& run) {
         std::cout << b.settings.to_toml();
         return 0;
       }
+      check_numbers(*o);
       std::vector<rl::ParamChange> schedule;
       if (!o->schedule_file.empty()) schedule = rl::read_schedule(o->schedule_file);
       std::unique_ptr<rl::Trainer> trainer;
       if (!o->resume.empty()) {
-        if (!o->out.empty() || !o->sets.empty() || !o->config_file.empty()) {
+        const bool other = !o->out.empty() || !o->sets.empty() || !o->config_file.empty() ||
+                           !o->scene.empty() || !o->algo.empty() || !o->transfer_from.empty() ||
+                           o->seed_given->count() > 0 || o->steps_given->count() > 0 ||
+                           o->epochs_given->count() > 0 || o->threads_given->count() > 0;
+        if (other) {
           throw std::invalid_argument(
-              "--resume continues a run with its own configuration; --out, --config and --set "
-              "do not apply");
+              "--resume continues a run with its own configuration; --out, --scene, --algo, "
+              "--seed, --steps, --epochs, --threads, --config, --set and --transfer-from do not "
+              "apply (--schedule does)");
         }
         trainer = rl::Trainer::resume(o->resume, std::move(schedule));
       } else {

@@ -4,7 +4,9 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <stdexcept>
+#include <string>
 
 #include "app/commands.h"
 
@@ -36,6 +38,13 @@ int main(int argc, char** argv) {
     return run();
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "fragaria: %s\n", e.what());
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user gave that cannot be created or written (an output under /proc, a
+    // read-only folder, ...).
+    std::string paths = e.path1().string();
+    if (!e.path2().empty()) paths += ", " + e.path2().string();
+    std::fprintf(stderr, "fragaria: %s: %s\n", paths.c_str(), e.code().message().c_str());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fragaria: error: %s\n", e.what());

@@ -333,15 +333,22 @@ void draw_panel_text(cv::Mat& image, const GraspPanel& panel, const GraspPanelVi
     outward /= std::max(std::hypot(outward.x, outward.y), 1e-9);
     const double lo = view.bounds.min()[axis], hi = view.bounds.max()[axis];
     const double step = nice_tick_step(lo, hi, 5);
+    int widest_tick = 0, baseline = 0;
     for (const double tick : nice_ticks(lo, hi, 5)) {
       Eigen::Vector3d at = base;
       at[axis] = (tick - lo) / (hi - lo) - 0.5;
       const cv::Point2d p = pixel(at);
+      const std::string text = format_tick(tick, step);
+      widest_tick = std::max(
+          widest_tick, cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.42, 1, &baseline).width);
       cv::line(image, p, p + outward * 5.0, cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
-      centred_text(image, format_tick(tick, step), p + outward * (axis == 2 ? 26.0 : 20.0), 0.42);
+      centred_text(image, text, p + outward * (axis == 2 ? 26.0 : 20.0), 0.42);
     }
-    centred_text(image, names[axis], middle + outward * (axis == 2 ? 62.0 : 58.0), 0.5, 1,
-                 {0, 0, 0});
+    // The vertical axis's name sits beside its tick labels, clear of the widest of them.
+    const int name_width =
+        cv::getTextSize(names[axis], cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline).width;
+    const double name_offset = axis == 2 ? 26.0 + widest_tick / 2.0 + 10.0 + name_width / 2.0 : 58.0;
+    centred_text(image, names[axis], middle + outward * name_offset, 0.5, 1, {0, 0, 0});
   }
   if (!panel.title.empty())
     centred_text(image, panel.title,

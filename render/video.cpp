@@ -22,6 +22,7 @@ struct VideoSink::Impl {
   bool png = false, closed = false;
   std::string message;
   int frames = 0;
+  std::vector<fs::path> created_folders;  // by this sink, outermost first
 };
 
 namespace {
@@ -31,6 +32,17 @@ std::string lower_extension(const fs::path& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
   return ext;
+}
+
+// create_directories that reports which folders it made (outermost first).
+void make_folders(const fs::path& path, std::vector<fs::path>& created) {
+  std::vector<fs::path> missing;
+  for (fs::path p = path; !p.empty() && !fs::exists(p); p = p.parent_path()) {
+    missing.push_back(p);
+    if (p == p.parent_path()) break;
+  }
+  fs::create_directories(path);
+  created.insert(created.end(), missing.rbegin(), missing.rend());
 }
 
 }  // namespace
@@ -52,11 +64,11 @@ VideoSink::VideoSink(const fs::path& out, int width_px, int height_px, double fr
   if (folder) {
     s.png = true;
     s.frames_folder = out;
-    fs::create_directories(out);
+    make_folders(out, s.created_folders);
     return;
   }
   s.final_path = out;
-  if (out.has_parent_path()) fs::create_directories(out.parent_path());
+  if (out.has_parent_path()) make_folders(out.parent_path(), s.created_folders);
   std::string temporary_name = out.stem().string();
   temporary_name.insert(0, 1, '.');
   temporary_name += ".partial";
@@ -76,17 +88,29 @@ VideoSink::VideoSink(const fs::path& out, int width_px, int height_px, double fr
   fs::remove(s.temporary_path, ignored);
   s.png = true;
   s.frames_folder = out.parent_path() / (out.stem().string() + "_frames");
-  fs::create_directories(s.frames_folder);
+  make_folders(s.frames_folder, s.created_folders);
   s.message = "no video codec for " + out.string() + " is available here; writing PNG frames to " +
               s.frames_folder.string() + "/ instead";
   std::cerr << "fragaria: " << s.message << "\n";
 }
 
 VideoSink::~VideoSink() {
-  try {
-    close();
-  } catch (...) {
+  Impl& s = *impl_;
+  if (s.closed) return;
+  // Not closed: the work failed part way, so nothing it wrote is left behind.
+  std::error_code ignored;
+  if (s.png) {
+    for (int i = 0; i < s.frames; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%06d.png", i);
+      fs::remove(s.frames_folder / name, ignored);
+    }
+  } else {
+    s.writer.release();
+    fs::remove(s.temporary_path, ignored);
   }
+  for (auto it = s.created_folders.rbegin(); it != s.created_folders.rend(); ++it)
+    fs::remove(*it, ignored);  // only if empty
 }
 
 void VideoSink::add(const Image& frame) {

@@ -19,7 +19,9 @@ class VideoSink {
   // extensions try mp4v. Throws std::invalid_argument for a bad size or fps.
   VideoSink(const std::filesystem::path& out, int width_px, int height_px,
             double frames_per_s = 30.0);
-  ~VideoSink();  // closes if close() was not called (errors are swallowed)
+  // Without close() (the work failed part way), removes what the sink wrote: the partial
+  // video or the frames, and the folders it created.
+  ~VideoSink();
   VideoSink(const VideoSink&) = delete;
   VideoSink& operator=(const VideoSink&) = delete;
 

@@ -1,5 +1,7 @@
 #include "rl/analysis/run_log.h"
 
+#include <cstdio>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -84,6 +86,16 @@ double RunMetrics::value(Metric metric) const {
   throw std::logic_error("unknown metric");
 }
 
+namespace {
+
+std::string format_cell(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.10g", v);
+  return text;
+}
+
+}  // namespace
+
 RunLog read_run(const std::filesystem::path& dir) {
   std::filesystem::path file;
   std::error_code ec;
@@ -128,6 +140,24 @@ RunLog read_run(const std::filesystem::path& dir) {
   log.timeout = table.numbers("timeout", {"outtime"});
   log.first_success = table.numbers("first_success");
   log.angle_error = table.numbers("angle_error");
+  // Values no log can hold: a rate outside [0, 1], a negative count or angle.
+  const auto check = [&](const char* name, const std::vector<double>& values, double most,
+                         const char* expected) {
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (values[i] < 0.0 || values[i] > most) {
+        throw std::invalid_argument(file.string() + ":" + std::to_string(i + 2) + ": " + name +
+                                    " = " + format_cell(values[i]) + ": expected " + expected);
+      }
+    }
+  };
+  constexpr double kAny = std::numeric_limits<double>::infinity();
+  check("success_rate", log.success_rate, 1.0, "a rate in [0, 1]");
+  check("success_count", log.success_count, kAny, "a count >= 0");
+  check("reset_count", log.reset_count, kAny, "a count >= 0");
+  check("collision", log.collision, kAny, "a count >= 0");
+  check("timeout", log.timeout, kAny, "a count >= 0");
+  check("first_success", log.first_success, kAny, "a step >= 0");
+  check("angle_error", log.angle_error, kAny, "an angle >= 0 (rad)");
   require_epochs(log);
   return log;
 }

@@ -35,6 +35,7 @@ struct TrainParams {
     v("threads", threads); v("log_contacts", log_contacts);
   }
   void validate() const {
+    if (seed < 0) throw std::invalid_argument("seed must be 0 or more");
     if (steps_per_epoch < 1) throw std::invalid_argument("steps_per_epoch must be at least 1");
     if (epochs < 1) throw std::invalid_argument("epochs must be at least 1");
     if (checkpoint_every_epochs < 0) {

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "rl/experiment/experiment_config.h"
 #include "rl/experiment/settings.h"
 
 namespace fragaria::rl {
@@ -61,7 +62,16 @@ std::vector<ParamChange> read_schedule(const std::filesystem::path& path) {
     }
     auto [key, value] = split_assignment(line.substr(line.find_first_not_of(" \t", space)), where);
     if (!is_live_key(key)) {
-      throw std::invalid_argument(where + ": '" + key + "' cannot be changed during training");
+      const BoundConfig all;
+      if (!all.settings.has(key)) {
+        throw std::invalid_argument(where + ": '" + key +
+                                    "': unknown setting (`fragaria train --list-settings` lists "
+                                    "them)");
+      }
+      std::string live;
+      for (const auto& k : live_keys_help()) live += (live.empty() ? "" : ", ") + k;
+      throw std::invalid_argument(where + ": '" + key +
+                                  "' cannot be changed during training (these can: " + live + ")");
     }
     change.key = key;
     change.value = value;

@@ -123,7 +123,7 @@ void Settings::validate_section(const std::string& section, std::string_view ori
 void Settings::set(std::string_view key, std::string_view value, std::string_view origin) {
   const int i = find(key);
   if (i < 0) {
-    bad(origin, key, value, "unknown setting (`fragaria train --help-settings` lists them)");
+    bad(origin, key, value, "unknown setting (`fragaria train --list-settings` lists them)");
   }
   Entry& e = entries_[static_cast<std::size_t>(i)];
   const std::string old = get(key);

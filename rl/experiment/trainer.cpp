@@ -291,6 +291,13 @@ struct Trainer::Impl {
     begin_episode();
   }
 
+  // What a failed run leaves to resume from.
+  std::string kept_checkpoint() const {
+    const fs::path ckpt = dir / "checkpoint" / "checkpoint.bin";
+    if (!fs::exists(ckpt)) return "and no checkpoint had been written yet (nothing to resume)";
+    return "the last good checkpoint (" + ckpt.string() + ") is kept";
+  }
+
   void fail(const std::string& message) {
     failure = message;
     state = RunState::Failed;
@@ -307,14 +314,13 @@ struct Trainer::Impl {
     for (const auto& [name, v] : values) {
       if (!std::isfinite(v)) {
         fail("step " + std::to_string(step) + ": the " + name + " is " + format_number(v) +
-             "; training stopped, the last good checkpoint is kept");
+             "; training stopped, " + kept_checkpoint());
         return false;
       }
     }
     if (!s.finite) {
       fail("step " + std::to_string(step) +
-           ": a network weight became NaN or infinite; training stopped, the last good "
-           "checkpoint is kept");
+           ": a network weight became NaN or infinite; training stopped, " + kept_checkpoint());
       return false;
     }
     return true;
@@ -374,8 +380,7 @@ struct Trainer::Impl {
     epoch_clock_updates = agent->update_count();
     if (!agent->parameters_finite()) {
       fail("step " + std::to_string(step) +
-           ": a network weight became NaN or infinite; training stopped, the last good "
-           "checkpoint is kept");
+           ": a network weight became NaN or infinite; training stopped, " + kept_checkpoint());
       return;
     }
     {

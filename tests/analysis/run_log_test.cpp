@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -98,6 +102,42 @@ TEST(ReadRun, ErrorsNameFileLineAndColumn) {
   EXPECT_NE(message_of("does-not-exist").find("no such run directory"), std::string::npos);
   EXPECT_NE(message_of("").find("not a run directory"),
             std::string::npos);  // the runs folder itself
+}
+
+TEST(ReadRun, ValuesNoLogCanHoldAreRefused) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("fragaria-run-log-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  auto write = [&](double rate_of_row_3, double count_of_row_5) {
+    std::ofstream out(dir / "epochs.csv");
+    out << "epoch,success_count,reset_count,success_rate,reward,collision,timeout,"
+           "first_success,angle_error\n";
+    for (int e = 1; e <= 10; ++e) {
+      out << 1980 * e << "," << (e == 5 ? count_of_row_5 : 1) << ",4,"
+          << (e == 3 ? rate_of_row_3 : 0.25) << ",10.5,2,1,0,0.1\n";
+    }
+  };
+  write(7.0, 1);
+  try {
+    read_run(dir);
+    ADD_FAILURE() << "a success rate of 7 must be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("epochs.csv:4: success_rate = 7: expected a rate in [0, 1]"),
+              std::string::npos)
+        << e.what();
+  }
+  write(0.5, -1);
+  try {
+    read_run(dir);
+    ADD_FAILURE() << "a negative count must be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("epochs.csv:6: success_count = -1: expected a count >= 0"),
+              std::string::npos)
+        << e.what();
+  }
+  write(0.5, 1);
+  EXPECT_EQ(read_run(dir).success_rate.size(), 10u);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 // transfer sweep that waits for its source.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "tests/experiment/sweep_test_util.h"
 
 using namespace sweep_test;
@@ -15,6 +17,7 @@ namespace {
 
 const std::string kBinary = FRAGARIA_BINARY;
 const std::string kFake = FAKE_TRAIN;
+const std::string kScene = std::string(FRAGARIA_SOURCE_DIR) + "/scenes/four.toml";
 
 struct Sweep {
   fs::path dir;
@@ -159,6 +162,24 @@ TEST(SweepLocalE2E, FailedRunHasItsReasonAndIsNotRetriedUnlessAsked) {
   EXPECT_EQ(
       run({kBinary, "sweep", "plan", "--seeds", "3-1", "--out", (root / "bad").string()}, {}, log),
       2);
+  EXPECT_FALSE(fs::exists(root / "bad"));
+  // A value the agent refuses, and a scene that does not parse: refused when planning, as
+  // `fragaria train` would refuse them, not when every run fails.
+  EXPECT_EQ(run({kBinary, "sweep", "plan", "--seeds", "0", "--scene", kScene, "--set",
+                 "agent.gamma=2", "--out", (root / "bad").string()},
+                {}, log),
+            2);
+  EXPECT_NE(read_file(log).find("agent.gamma"), std::string::npos) << read_file(log);
+  EXPECT_FALSE(fs::exists(root / "bad"));
+  {
+    std::ofstream broken(root / "broken.toml");
+    broken << "name = \"x\n[physics]\n";
+  }
+  EXPECT_EQ(run({kBinary, "sweep", "plan", "--seeds", "0", "--scene",
+                 (root / "broken.toml").string(), "--out", (root / "bad").string()},
+                {}, log),
+            2);
+  EXPECT_NE(read_file(log).find("broken.toml"), std::string::npos) << read_file(log);
   EXPECT_FALSE(fs::exists(root / "bad"));
   EXPECT_EQ(run({kBinary, "sweep", "run", (root / "nothing").string()}, {}, log), 2);
   fs::remove_all(root);

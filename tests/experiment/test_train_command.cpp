@@ -107,6 +107,55 @@ TEST(TrainCommand, BadInputExitsTwoAndWritesNothing) {
   fs::remove(log);
 }
 
+TEST(TrainCommand, NumericOptionsOutOfRangeAreRefused) {
+  if (kBinary.empty()) GTEST_SKIP() << "the fragaria binary is not built";
+  const fs::path log = scratch("numbers.log");
+  const fs::path out = scratch("numbers");
+  const std::pair<std::vector<std::string>, std::string> cases[] = {
+      {{"--steps", "0"}, "--steps 0: expected 1 or more steps"},
+      {{"--steps=-5"}, "--steps -5: expected 1 or more steps"},
+      {{"--epochs", "-1"}, "--epochs -1: expected 1 or more epochs"},
+      {{"--seed", "-1"}, "--seed -1: expected 0 or more"},
+      {{"--threads", "0"}, "--threads 0: expected 1 to 64"},
+      {{"--steps", "7", "--epochs", "3"}, "the steps must divide into the epochs evenly"},
+  };
+  for (const auto& [extra, message] : cases) {
+    std::vector<std::string> args = {"train", "--out", out.string()};
+    args.insert(args.end(), kSmall.begin(), kSmall.end());
+    if (extra[0] == "--seed") {  // in place of kSmall's own --seed 5
+      const auto seed = std::find(args.begin(), args.end(), "--seed");
+      args.erase(seed, seed + 2);
+    }
+    args.insert(args.end(), extra.begin(), extra.end());
+    EXPECT_EQ(run(args, log), 2) << extra[0];
+    EXPECT_NE(slurp(log).find(message), std::string::npos) << slurp(log);
+    EXPECT_FALSE(fs::exists(out));
+  }
+  // --resume takes its run's configuration: other run options are refused.
+  EXPECT_EQ(run({"train", "--resume", out.string(), "--algo", "sac"}, log), 2);
+  EXPECT_NE(slurp(log).find("--resume continues a run with its own configuration"),
+            std::string::npos)
+      << slurp(log);
+  fs::remove(log);
+}
+
+TEST(TrainCommand, StepsWithEpochsShareTheSteps) {
+  if (kBinary.empty()) GTEST_SKIP() << "the fragaria binary is not built";
+  const fs::path log = scratch("share.log");
+  const fs::path out = scratch("share");
+  std::vector<std::string> args = {"train", "--out", out.string(), "--steps", "80", "--epochs",
+                                   "2"};
+  args.insert(args.end(), kSmall.begin(), kSmall.end());
+  ASSERT_EQ(run(args, log), 0) << slurp(log);
+  const std::string config = slurp(out / "config.toml");
+  EXPECT_NE(config.find("steps_per_epoch = 40"), std::string::npos) << config;
+  EXPECT_NE(config.find("epochs = 2"), std::string::npos) << config;
+  const std::string epochs = slurp(out / "epochs.csv");
+  EXPECT_EQ(std::count(epochs.begin(), epochs.end(), '\n'), 3);  // header and two epochs
+  fs::remove_all(out);
+  fs::remove(log);
+}
+
 TEST(TrainCommand, InterruptCheckpointsAndResumeContinues) {
   if (kBinary.empty()) GTEST_SKIP() << "the fragaria binary is not built";
   const fs::path out = scratch("sigint");

@@ -25,6 +25,7 @@ TEST(VideoTest, FolderGivesNumberedPngs) {
     for (int i = 0; i < 3; ++i) sink.add(Image(32, 24, {std::uint8_t(80 * i), 0, 0}));
     EXPECT_TRUE(sink.png_sequence());
     EXPECT_EQ(sink.frame_count(), 3);
+    sink.close();
   }
   EXPECT_TRUE(fs::exists(dir / "frame_000000.png"));
   EXPECT_TRUE(fs::exists(dir / "frame_000002.png"));
@@ -49,6 +50,28 @@ TEST(VideoTest, Mp4IsWrittenOrFallsBackWithAMessage) {
     EXPECT_GT(fs::file_size(path), 100u);
     EXPECT_FALSE(fs::exists(scratch() / ".clip.partial.mp4"));  // renamed into place
   }
+  fs::remove_all(scratch());
+}
+
+TEST(VideoTest, ASinkNotClosedLeavesNothingBehind) {
+  // A failure part way (the sink destroyed without close()): no frames, no partial video and
+  // none of the folders it made; a folder that existed before stays.
+  const fs::path existing = scratch() / "existing";
+  fs::create_directories(existing);
+  {
+    VideoSink sink(existing / "new" / "deeper/", 32, 24);
+    sink.add(Image(32, 24));
+    sink.add(Image(32, 24));
+    ASSERT_TRUE(fs::exists(existing / "new" / "deeper" / "frame_000001.png"));
+  }
+  EXPECT_FALSE(fs::exists(existing / "new"));
+  EXPECT_TRUE(fs::exists(existing));
+  {
+    VideoSink sink(existing / "videos" / "clip.mp4", 32, 24);
+    sink.add(Image(32, 24));
+  }
+  EXPECT_FALSE(fs::exists(existing / "videos"));
+  EXPECT_TRUE(fs::is_empty(existing));
   fs::remove_all(scratch());
 }
 
