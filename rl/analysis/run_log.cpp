@@ -30,7 +30,8 @@ const std::vector<double>& column_of(const RunLog& log, Metric metric) {
 void require_epochs(const RunLog& log) {
   if (log.epochs() < kMetricEpochs) {
     throw std::invalid_argument(log.file.string() + ": " + std::to_string(log.epochs()) +
-                                " epochs, at least " + std::to_string(kMetricEpochs) +
+                                (log.epochs() == 1 ? " epoch" : " epochs") + ", at least " +
+                                std::to_string(kMetricEpochs) +
                                 " are needed (the metrics use the last " +
                                 std::to_string(kMetricEpochs) + ")");
   }
