@@ -204,6 +204,7 @@ std::string format_event(const std::string& line) {
     if (key && value) {
       out += *key + " = " + *value;
       if (previous) out += " (was " + *previous + ")";
+      out += "  ";
     }
   }
   for (const auto& [k, v] : fields) out += k + "=" + v + " ";

@@ -11,9 +11,10 @@
 namespace fragaria::app::tui {
 namespace {
 
-// Whole-text number parse: "1e-3" yes, "1e-" or "12x" no.
+// Whole-text decimal number parse: "1e-3" yes, "1e-", "12x", "0x10" or "inf" no.
 std::optional<double> parse_number(const std::string& text) {
-  if (text.empty()) return std::nullopt;
+  if (text.empty() || text.find_first_not_of("0123456789.+-eE") != std::string::npos)
+    return std::nullopt;
   const char* begin = text.c_str();
   char* end = nullptr;
   const double value = std::strtod(begin, &end);
@@ -61,14 +62,41 @@ std::string validate_param(const std::string& key, const std::string& text, int 
     }
     return "";
   }
+  if (key == "dl2.horizon_steps") {
+    const auto t = parse_integer(text);
+    if (!t) return "T is a whole number of steps";
+    return *t > 0 && *t <= 1000000000 ? "" : "T must be 1 to 1e9 steps";
+  }
   const auto value = parse_number(text);
-  if (!value) return "a number is expected";
-  if (key == "dl2.horizon_steps") return *value > 0 ? "" : "T must be > 0 steps";
+  if (!value) {
+    const bool digits_only = !text.empty() &&
+                             text.find_first_not_of("0123456789.+-eE") == std::string::npos &&
+                             std::isinf(std::strtod(text.c_str(), nullptr));
+    return digits_only ? "out of range" : "a number is expected";
+  }
   if (key == "agent.learning_rate") {
     return *value > 0 && *value <= 1 ? "" : "the learning rate must be in (0, 1]";
   }
-  // reward.delta1..3, reward.d_phi_m, dl2.lambda0: weights and offsets, never negative.
-  return *value >= 0 ? "" : "must be >= 0";
+  // reward.delta1..3, reward.d_phi_m, dl2.lambda0: weights and offsets, never negative,
+  // and bounded well above any sensible value so that a slip of the keyboard is caught.
+  if (*value < 0) return "must be >= 0";
+  const double most = key == "dl2.lambda0" ? 1.0 : key == "reward.d_phi_m" ? 10.0 : 1e6;
+  if (*value > most) {
+    std::ostringstream msg;
+    msg << "must be <= " << most;
+    return msg.str();
+  }
+  return "";
+}
+
+void panel_mark_unavailable(ParamPanel& panel, const std::string& algo) {
+  const bool gfwn = algo == "tqc+gfwn" || algo == "drfw-tqc";
+  const bool dl2 = algo == "tqc+dl2" || algo == "drfw-tqc";
+  for (auto& f : panel.fields) {
+    f.unavailable.clear();
+    if (f.key == "gfwn.groups" && !gfwn) f.unavailable = "n/a: " + algo + " has no GFWN layer";
+    if (f.key.rfind("dl2.", 0) == 0 && !dl2) f.unavailable = "n/a: " + algo + " has no DL2 term";
+  }
 }
 
 ParamPanel make_param_panel(int hidden_units,
@@ -101,6 +129,7 @@ ParamPanel make_param_panel(int hidden_units,
 void panel_type(ParamPanel& panel, int key) {
   if (panel.fields.empty()) return;
   ParamField& f = panel.fields[panel.focused];
+  if (!f.unavailable.empty()) return;
   if (key == key::kBackspace || key == 127 || key == 8) {
     if (!f.text.empty()) f.text.pop_back();
   } else if (key >= 32 && key < 127 && f.text.size() < 24) {
@@ -114,7 +143,7 @@ void panel_type(ParamPanel& panel, int key) {
 void panel_cycle_choice(ParamPanel& panel, int direction) {
   if (panel.fields.empty()) return;
   ParamField& f = panel.fields[panel.focused];
-  if (f.choices.empty()) return;
+  if (f.choices.empty() || !f.unavailable.empty()) return;
   int index = -1;
   for (std::size_t i = 0; i < f.choices.size(); ++i) {
     if (f.choices[i] == f.text) index = static_cast<int>(i);
@@ -129,7 +158,7 @@ std::vector<std::pair<std::string, std::string>> panel_pending_changes(const Par
                                                                        std::string* error) {
   std::vector<std::pair<std::string, std::string>> out;
   for (const auto& f : panel.fields) {
-    if (!f.pending()) continue;
+    if (!f.pending() || !f.unavailable.empty()) continue;
     if (!f.error.empty()) {
       if (error) *error = f.label + " = " + f.text + ": " + f.error;
       return {};

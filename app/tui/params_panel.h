@@ -20,6 +20,7 @@ struct ParamField {
   std::string error;    // why `text` is not valid; empty when it is
   std::string sent;     // sent to the trainer, not yet confirmed by its log; empty otherwise
   std::vector<std::string> choices;  // when not empty, the only values offered (K)
+  std::string unavailable;  // why this run cannot change it (no GFWN, no DL2); "" if it can
   bool pending() const { return text != applied; }
 };
 
@@ -34,9 +35,13 @@ struct ParamPanel {
 std::vector<int> divisors(int n);
 
 // Why `text` is not a valid value for `key` ("" when it is). Checks the number format and
-// the range: deltas and d_phi >= 0, K a divisor of hidden_units, lambda0 >= 0, T > 0,
-// 0 < learning rate <= 1.
+// the range: deltas in [0, 1e6], d_phi in [0, 10] m, K a divisor of hidden_units, lambda0
+// in [0, 1], T a whole number of steps in [1, 1e9], 0 < learning rate <= 1.
 std::string validate_param(const std::string& key, const std::string& text, int hidden_units);
+
+// The fields a variant does not have (K without GFWN, lambda0 and T without DL2) become
+// unavailable: typing into them does nothing and they are never sent.
+void panel_mark_unavailable(ParamPanel& panel, const std::string& algo);
 
 // The panel with the paper's defaults as applied values (or `initial` overrides, by key).
 ParamPanel make_param_panel(int hidden_units,

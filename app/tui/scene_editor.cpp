@@ -25,6 +25,7 @@ void push_undo(SceneEditor& e) {
 
 void changed(SceneEditor& e) {
   e.dirty = true;
+  if (e.status.rfind("saved ", 0) == 0) e.status.clear();  // no longer true
   editor_recheck(e);
 }
 
@@ -295,7 +296,11 @@ void editor_select(SceneEditor& e, int direction) {
 void editor_move(SceneEditor& e, double dx, double dy, double dz) {
   if (e.selected < 0 || e.selected >= item_count(e)) return;
   push_undo(e);
-  item_position(e, e.selected) += Eigen::Vector3d(dx, dy, dz);
+  Eigen::Vector3d& p = item_position(e, e.selected);
+  p += Eigen::Vector3d(dx, dy, dz);
+  // Steps are whole millimetres: round to the micrometre so that repeated steps do not
+  // accumulate binary fractions (0.7600000000000001) in the saved file.
+  for (int k = 0; k < 3; ++k) p[k] = std::round(p[k] * 1e6) / 1e6;
   changed(e);
 }
 
@@ -350,6 +355,7 @@ void editor_delete(SceneEditor& e) {
   }
   e.selected = std::min(e.selected, item_count(e) - 1);
   changed(e);
+  e.status = "deleted (z undoes)";
 }
 
 bool editor_undo(SceneEditor& e) {
@@ -438,6 +444,8 @@ std::string range_set(sim::RandomisationSpec& r, int i, const std::string& text)
 }
 
 EditorAction editor_key(SceneEditor& e, int key) {
+  const bool save_confirmed = e.save_armed;  // the previous key was w on a layout with problems
+  e.save_armed = false;
   if (e.ranges_mode) {
     if (e.range_editing) {
       if (key == key::kEnter) {
@@ -563,6 +571,12 @@ EditorAction editor_key(SceneEditor& e, int key) {
       e.range_focused = 0;
       break;
     case 'w':
+      if (!e.problems.empty() && !save_confirmed) {
+        e.save_armed = true;
+        e.status = "the layout has " + std::to_string(e.problems.size()) +
+                   " problem(s) (marked !): press w again to save it anyway";
+        break;
+      }
       return EditorAction::Save;
     case 'v':
       return EditorAction::Preview;

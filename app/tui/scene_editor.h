@@ -27,6 +27,7 @@ struct SceneEditor {
   std::vector<sim::SceneProblem> problems;  // check_scene of spec
   bool dirty = false;                       // changed since the last load or save
   std::string status;                       // the last message for the status line
+  bool save_armed = false;                  // w pressed once on a layout with problems
 
   static constexpr std::size_t kUndoDepth = 200;
 };

@@ -2,11 +2,13 @@
 
 #include <curses.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <clocale>
 #include <cmath>
@@ -25,6 +27,15 @@ extern char** environ;
 
 namespace fragaria::app::tui {
 namespace {
+
+// Set by SIGINT, SIGTERM or SIGHUP (Ctrl-C, kill, a closed terminal): the one thing a signal
+// handler may touch. The main loop then stops the run with a checkpoint and leaves cleanly.
+std::atomic<bool> g_interrupted{false};
+
+void on_interrupt(int) {
+  g_interrupted.store(true);
+}
+
 
 using Clock = std::chrono::steady_clock;
 
@@ -169,6 +180,8 @@ struct Screen {
   bool unicode = true;
   bool colors = false;
 
+  bool interrupted = false;  // the loop ended on a signal
+
   explicit Screen(const ScreenOptions& o) : options(o) {}
 
   attr_t color(short pair) const { return colors ? COLOR_PAIR(pair) : A_NORMAL; }
@@ -180,6 +193,7 @@ struct Screen {
     if (session) {
       model.params = make_param_panel(session->hidden_units(), session->param_values());
       snap = session->snapshot();
+      panel_mark_unavailable(model.params, snap.algo);
     }
   }
 
@@ -360,7 +374,7 @@ struct Screen {
   void draw_header() {
     std::string line;
     if (!session) {
-      line = training_available() ? "no training run: n starts one"
+      line = training_available() ? "no training run: t (or n) starts one"
                                   : "no training run (this build has no trainer)";
     } else {
       const auto& p = snap.progress;
@@ -372,17 +386,21 @@ struct Screen {
                                 : model.paused && snap.state == rl::RunState::Running
                                     ? "pausing"
                                     : state_name(snap.state);
+      // While paused (or stopped) the last rates would be stale: none are shown.
+      const bool moving = !model.paused && snap.state == rl::RunState::Running;
       std::ostringstream s;
       s << snap.algo << " on " << scene << "  seed " << snap.seed << "  " << state << "  step "
-        << p.step << "/" << p.total_steps << "  epoch " << p.epoch << "/" << p.epochs << "  "
-        << fmt("%.0f", p.steps_per_s) << " steps/s  " << fmt("%.1f", p.updates_per_s)
-        << " updates/s  ETA " << duration_text(eta);
+        << p.step << "/" << p.total_steps << "  epoch " << p.epoch << "/" << p.epochs;
+      if (moving)
+        s << "  " << fmt("%.0f", p.steps_per_s) << " steps/s  " << fmt("%.1f", p.updates_per_s)
+          << " updates/s  ETA " << duration_text(eta);
       if (static_cast<int>(s.str().size()) > COLS - 2) {  // the short form for narrow terminals
         s.str("");
         s << snap.algo << " " << scene << " s" << snap.seed << " " << state << " " << p.step << "/"
-          << p.total_steps << " ep " << p.epoch << "/" << p.epochs << " "
-          << fmt("%.0f", p.steps_per_s) << "/s " << fmt("%.1f", p.updates_per_s) << "u/s ETA "
-          << duration_text(eta);
+          << p.total_steps << " ep " << p.epoch << "/" << p.epochs;
+        if (moving)
+          s << " " << fmt("%.0f", p.steps_per_s) << "/s " << fmt("%.1f", p.updates_per_s)
+            << "u/s ETA " << duration_text(eta);
       }
       if (snap.state == rl::RunState::Failed && !snap.message.empty()) s << "  " << snap.message;
       line = s.str();
@@ -441,13 +459,15 @@ struct Screen {
     const int left_w = COLS / 2;
     const int right_c = left_w + 1, right_w = COLS - right_c - 1;
     const auto& cur = snap.current;
-    const rl::EpochRow& last = snap.epochs.empty() ? cur : snap.epochs.back();
+    // No epoch finished yet: nothing to show on the right.
+    const bool any_finished = !snap.epochs.empty();
+    const std::string last_reward = any_finished ? fmt("%.1f", snap.epochs.back().reward) : "-";
+    const std::string last_success =
+        any_finished ? fmt("%.3f", snap.epochs.back().success_rate) : "-";
     int row = top;
     box_title(row++, 0, left_w, "Metrics (this epoch | last finished)");
-    text(row++, 1, "AR reward  " + fmt("%.1f", cur.reward) + " | " + fmt("%.1f", last.reward),
-         left_w - 2);
-    text(row++, 1,
-         "PS success " + fmt("%.3f", cur.success_rate) + " | " + fmt("%.3f", last.success_rate),
+    text(row++, 1, "AR reward  " + fmt("%.1f", cur.reward) + " | " + last_reward, left_w - 2);
+    text(row++, 1, "PS success " + fmt("%.3f", cur.success_rate) + " | " + last_success,
          left_w - 2);
     text(row++, 1,
          "AE " + fmt("%.4f", cur.angle_error) + " rad  FS " + std::to_string(cur.first_success) +
@@ -543,7 +563,9 @@ struct Screen {
       text(row, 1, focused ? ">" : " ", 1);
       text(row, 2, buf, COLS - 4, attr);
       std::string note;
-      if (!f.error.empty()) {
+      if (!f.unavailable.empty()) {
+        note = f.unavailable;
+      } else if (!f.error.empty()) {
         note = f.error;
       } else if (!f.sent.empty() && f.sent == f.text) {
         note = "sent; applies at the trainer's next step";
@@ -727,15 +749,15 @@ struct Screen {
                model.editor && model.editor->dirty ? "The scene has unsaved changes (w saves)."
                                                    : "Quit fragaria?",
                56);
-          text(row + 3, col + 2, "y or n quits   Esc cancels", 56, A_BOLD);
+          text(row + 3, col + 2, "y quits (so does n)   Esc cancels", 56, A_BOLD);
         }
         return;
       }
       case Overlay::NewRun: {
         const int n = static_cast<int>(model.algorithms.size());
-        draw_overlay_box(50, n + 5, "New run: algorithm (Enter starts, Esc cancels)", row, col);
+        draw_overlay_box(56, n + 5, "New run: algorithm (Enter starts, Esc cancels)", row, col);
         const std::string scene = model.new_run_scene.empty() ? run_scene() : model.new_run_scene;
-        text(row + 1, col + 2, "scene: " + scene, 46, A_DIM);
+        text(row + 1, col + 2, "scene: " + scene, 52, A_DIM);
         for (int i = 0; i < n; ++i) {
           text(row + 2 + i, col + 4, model.algorithms[i], 40,
                i == model.new_run_choice ? A_REVERSE : A_NORMAL);
@@ -753,8 +775,16 @@ struct Screen {
       const std::string need = "terminal too small: " + std::to_string(COLS) + "x" +
                                std::to_string(LINES) + ", fragaria needs at least " +
                                std::to_string(kMinColumns) + "x" + std::to_string(kMinRows);
-      for (std::size_t off = 0, row = 0; off < need.size(); off += std::max(1, COLS), ++row) {
-        text(static_cast<int>(row), 0, need.substr(off), COLS);
+      // Wrapped at spaces, so that no word is cut.
+      std::vector<std::string> lines{""};
+      std::istringstream words(need);
+      for (std::string w; words >> w;) {
+        if (!lines.back().empty() && static_cast<int>(lines.back().size() + 1 + w.size()) > COLS)
+          lines.emplace_back();
+        lines.back() += (lines.back().empty() ? "" : " ") + w;
+      }
+      for (std::size_t row = 0; row < lines.size(); ++row) {
+        text(static_cast<int>(row), 0, lines[row], COLS);
       }
       refresh();
       return;
@@ -781,6 +811,11 @@ struct Screen {
   int loop() {
     auto last_snapshot = Clock::now();
     for (;;) {
+      if (g_interrupted.load()) {
+        if (session) session->stop(true);
+        interrupted = true;
+        return 130;
+      }
       const int ch = getch();  // waits at most 100 ms (timeout below)
       if (ch != ERR && ch != KEY_RESIZE) {
         // Keys pressed while the terminal is too small still work (q quits).
@@ -861,6 +896,10 @@ int run_screen(const ScreenOptions& options) {
     init_pair(kAccent, COLOR_YELLOW, -1);
     screen.colors = true;
   }
+  struct sigaction stop_action {};
+  stop_action.sa_handler = on_interrupt;
+  sigemptyset(&stop_action.sa_mask);
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &stop_action, nullptr);
   int code = 0;
   try {
     code = screen.loop();
@@ -870,7 +909,12 @@ int run_screen(const ScreenOptions& options) {
     throw;
   }
   endwin();
-  if (screen.session) {
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) signal(sig, SIG_DFL);
+  if (screen.interrupted && screen.session && screen.session->controllable()) {
+    std::printf("interrupted: the run stopped with a checkpoint; continue with: fragaria tui "
+                "--run %s\n",
+                screen.session->run_dir().string().c_str());
+  } else if (screen.session) {
     std::printf("run directory: %s\n", screen.session->run_dir().string().c_str());
   }
   return code;

@@ -121,9 +121,11 @@ std::unique_ptr<TrainingSession> start_session(const SessionRequest& request) {
         request.run_dir.empty() ? default_run_dir(bound.config.train.algo) : request.run_dir;
     trainer = rl::Trainer::create(bound.settings.to_toml(), dir);
   }
+  // The values the trainer runs with: after a resume, the live changes made before its
+  // checkpoint included (config.toml holds the values the run started with).
   std::vector<std::pair<std::string, std::string>> values;
   for (const char* key : kPanelKeys) {
-    if (bound.settings.has(key)) values.emplace_back(key, bound.settings.get(key));
+    if (bound.settings.has(key)) values.emplace_back(key, trainer->setting(key));
   }
   return std::make_unique<TrainerSession>(std::move(trainer), bound.config.train.scene,
                                           std::move(values),

@@ -112,19 +112,8 @@ class WatchSession final : public TrainingSession {
     std::string line;
     std::getline(epochs, line);  // header
     while (std::getline(epochs, line)) {
-      const auto c = split_csv(line);
-      if (c.size() < 9) continue;  // a row being written
       rl::EpochRow r;
-      r.epoch = static_cast<std::int64_t>(number(c[0]));
-      r.success_count = static_cast<std::int64_t>(number(c[1]));
-      r.reset_count = static_cast<std::int64_t>(number(c[2]));
-      r.success_rate = number(c[3]);
-      r.reward = number(c[4]);
-      r.collision = static_cast<std::int64_t>(number(c[5]));
-      r.timeout = static_cast<std::int64_t>(number(c[6]));
-      r.first_success = static_cast<std::int64_t>(number(c[7]));
-      r.angle_error = number(c[8]);
-      s.epochs.push_back(r);
+      if (rl::parse_epoch_row(line, r)) s.epochs.push_back(r);  // not a row being written
     }
     if (!s.epochs.empty()) {
       s.current = s.epochs.back();

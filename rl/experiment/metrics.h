@@ -26,6 +26,9 @@ inline constexpr const char* kEpochsHeader =
     "epoch,success_count,reset_count,success_rate,reward,collision,timeout,first_success,"
     "angle_error";
 std::string format_epoch_row(const EpochRow& row);
+// Reads a row that format_epoch_row wrote; false for a line that is not one (a row cut off
+// while being written, text).
+bool parse_epoch_row(const std::string& line, EpochRow& row);
 
 class EpochMetrics {
  public:

@@ -5,9 +5,10 @@
 #include "rl/experiment/trainer.h"
 
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <optional>
-#include <cmath>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -163,6 +164,28 @@ struct Trainer::Impl {
     snap.run_dir = dir.string();
   }
 
+  // After a resume: the finished epochs, the steps of live changes and the latest events
+  // from the logs (already cut back to the checkpoint), so that a dashboard shows the whole
+  // run and not only what follows the resume.
+  void restore_dashboard() {
+    std::lock_guard lock(snapshot_mutex);
+    std::ifstream epochs(dir / "epochs.csv");
+    std::string line;
+    std::getline(epochs, line);  // header
+    while (std::getline(epochs, line)) {
+      EpochRow row;
+      if (parse_epoch_row(line, row)) snap.epochs.push_back(row);
+    }
+    std::ifstream events(dir / "events.jsonl");
+    while (std::getline(events, line)) {
+      if (line.find("\"type\":\"param\"") != std::string::npos) {
+        snap.change_steps.push_back(std::atoll(line.c_str() + line.find(':') + 1));
+      }
+      snap.recent_events.push_back(line);
+      while (snap.recent_events.size() > 50) snap.recent_events.pop_front();
+    }
+  }
+
   void event(const JsonLine& line) {
     events_log.write_line(line.str());
     std::lock_guard lock(snapshot_mutex);
@@ -191,6 +214,13 @@ struct Trainer::Impl {
     try {
       if (!is_live_key(key)) {
         throw std::invalid_argument(origin + ": " + key + " cannot be changed during training");
+      }
+      // A change to a part this variant does not have would be logged but do nothing.
+      if ((key == "gfwn.groups" && !cfg.agent.gfwn.enabled) ||
+          (key.rfind("dl2.", 0) == 0 && !cfg.agent.dl2.enabled)) {
+        throw std::invalid_argument(origin + ": " + key + ": " + cfg.train.algo + " has no " +
+                                    (key == "gfwn.groups" ? "GFWN layer" : "Dynamic L2 term") +
+                                    " (tqc+gfwn and drfw-tqc have GFWN, tqc+dl2 and drfw-tqc DL2)");
       }
       const std::string previous = bound.settings.get(key);
       const std::string previous_json = bound.settings.get_json(key);
@@ -662,7 +692,7 @@ std::unique_ptr<Trainer> Trainer::resume(const fs::path& run_dir, std::vector<Pa
   impl->schedule = std::move(schedule);
   impl->restore(file, ckpt);
   if (impl->epochs_done >= impl->cfg.train.epochs) impl->state = RunState::Finished;
-  // Epochs already in the log, for the dashboard.
+  impl->restore_dashboard();
   impl->event(JsonLine(impl->step, "resume").add("epoch", impl->epochs_done));
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
 }
@@ -739,6 +769,9 @@ std::int64_t Trainer::step() const { return impl_->step; }
 std::int64_t Trainer::total_steps() const { return impl_->cfg.train.total_steps(); }
 const fs::path& Trainer::run_dir() const { return impl_->dir; }
 const std::string& Trainer::failure() const { return impl_->failure; }
+std::string Trainer::setting(const std::string& key) const {
+  return impl_->bound.settings.get(key);
+}
 
 TrainerSnapshot Trainer::snapshot() const {
   std::lock_guard lock(impl_->snapshot_mutex);

@@ -118,6 +118,10 @@ class Trainer {
   const std::filesystem::path& run_dir() const;
   // The failure message when step_once() returned false on a failure.
   const std::string& failure() const;
+  // The value a setting ("reward.delta1", ...) has now, live changes included (after a
+  // resume: as the checkpoint recorded them). Call it from the thread that runs the trainer,
+  // or before run() starts.
+  std::string setting(const std::string& key) const;
 
  private:
   struct Impl;

@@ -42,6 +42,41 @@ TEST(ParamsPanel, ValidatesEachKey) {
             std::string::npos);
 }
 
+TEST(ParamsPanel, RefusesWhatNoRunCouldUse) {
+  EXPECT_EQ(validate_param("dl2.horizon_steps", "1.5", 256), "T is a whole number of steps");
+  EXPECT_EQ(validate_param("dl2.horizon_steps", "0x10", 256), "T is a whole number of steps");
+  EXPECT_EQ(validate_param("dl2.horizon_steps", "2000000000", 256), "T must be 1 to 1e9 steps");
+  EXPECT_EQ(validate_param("reward.delta1", "0x10", 256), "a number is expected");
+  EXPECT_EQ(validate_param("reward.delta1", "inf", 256), "a number is expected");
+  EXPECT_EQ(validate_param("reward.delta3", "1e400", 256), "out of range");
+  EXPECT_EQ(validate_param("reward.delta2", "1e300", 256), "must be <= 1e+06");
+  EXPECT_EQ(validate_param("reward.delta2", "1000000", 256), "");
+  EXPECT_EQ(validate_param("reward.d_phi_m", "11", 256), "must be <= 10");
+  EXPECT_EQ(validate_param("dl2.lambda0", "2", 256), "must be <= 1");
+}
+
+TEST(ParamsPanel, PartsTheVariantLacksAreNotOffered) {
+  ParamPanel p = make_param_panel(256);
+  panel_mark_unavailable(p, "tqc");
+  const int k = field_index(p, "gfwn.groups"), lambda0 = field_index(p, "dl2.lambda0");
+  EXPECT_NE(p.fields[k].unavailable.find("no GFWN layer"), std::string::npos);
+  EXPECT_NE(p.fields[lambda0].unavailable.find("no DL2 term"), std::string::npos);
+  EXPECT_TRUE(p.fields[field_index(p, "reward.delta1")].unavailable.empty());
+  p.focused = k;
+  panel_cycle_choice(p, 1);
+  p.focused = lambda0;
+  panel_type(p, '5');
+  EXPECT_FALSE(p.fields[k].pending());
+  EXPECT_FALSE(p.fields[lambda0].pending());
+  std::string error;
+  EXPECT_TRUE(panel_pending_changes(p, &error).empty());
+  panel_mark_unavailable(p, "drfw-tqc");
+  EXPECT_TRUE(p.fields[k].unavailable.empty());
+  panel_mark_unavailable(p, "tqc+dl2");
+  EXPECT_FALSE(p.fields[k].unavailable.empty());
+  EXPECT_TRUE(p.fields[lambda0].unavailable.empty());
+}
+
 TEST(ParamsPanel, DefaultsAreThePapersValues) {
   const ParamPanel p = make_param_panel(256);
   EXPECT_EQ(p.fields[field_index(p, "reward.delta1")].applied, "100");

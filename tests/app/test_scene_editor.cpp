@@ -2,6 +2,8 @@
 // delete, undo, randomisation ranges, problems in place, the views, and save -> load.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -118,6 +120,30 @@ TEST(SceneEditor, ShowsProblemsOnTheItem) {
   editor_move(e, 0, 0.2, 0);
   EXPECT_FALSE(e.problems.empty());
   EXPECT_TRUE(!item_problems(e, 0).empty() || !item_problems(e, 1).empty());
+}
+
+TEST(SceneEditor, SavingALayoutWithProblemsNeedsASecondW) {
+  SceneEditor e = make_scene_editor(small_scene(), "");
+  e.selected = 0;
+  editor_move(e, 0.18, 0.3, -0.16);  // into the ridge
+  ASSERT_FALSE(e.problems.empty());
+  EXPECT_EQ(editor_key(e, 'w'), EditorAction::None);
+  EXPECT_NE(e.status.find("press w again"), std::string::npos) << e.status;
+  EXPECT_EQ(editor_key(e, 'w'), EditorAction::Save);
+  // Another key in between disarms it.
+  EXPECT_EQ(editor_key(e, 'w'), EditorAction::None);
+  editor_key(e, key::kTab);
+  EXPECT_EQ(editor_key(e, 'w'), EditorAction::None);
+}
+
+TEST(SceneEditor, RepeatedStepsStayOnTheMillimetreGrid) {
+  SceneEditor e = make_scene_editor(small_scene(), "");
+  e.selected = 0;
+  const double x0 = e.spec.fruits[0].position_m.x();
+  for (int i = 0; i < 16; ++i) editor_move(e, 0.01, 0, 0);
+  // 0.6 + 16 x 0.01 summed in binary is 0.7600000000000001 without the rounding.
+  EXPECT_EQ(e.spec.fruits[0].position_m.x(), std::round((x0 + 0.16) * 1e6) / 1e6);
+  EXPECT_EQ(e.spec.fruits[0].position_m.x(), 0.76);
 }
 
 TEST(SceneEditor, EditsRandomisationRanges) {

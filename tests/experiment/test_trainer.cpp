@@ -102,6 +102,40 @@ TEST(Trainer, ScheduledChangeAppliesAtItsStepAndIsLogged) {
   fs::remove_all(dir);
 }
 
+TEST(Trainer, ResumeKeepsLiveValuesAndTheDashboardHistory) {
+  const fs::path dir = scratch("resume_live");
+  std::vector<ParamChange> schedule{{"reward.delta1", "55", 30}, {"dl2.lambda0", "0.002", 40}};
+  {
+    auto t = Trainer::create(small_config("drfw-tqc", 50, 3), dir, {}, schedule);
+    while (t->step() < 100) ASSERT_TRUE(t->step_once());  // two epochs, checkpointed
+  }
+  auto resumed = Trainer::resume(dir);
+  // The values in effect, not config.toml's (which holds 100 and 0.001).
+  EXPECT_EQ(resumed->setting("reward.delta1"), "55.0");
+  EXPECT_EQ(resumed->setting("dl2.lambda0"), "0.002");
+  const TrainerSnapshot s = resumed->snapshot();
+  ASSERT_EQ(s.epochs.size(), 2u);
+  EXPECT_EQ(s.epochs[0].epoch, 50);
+  EXPECT_EQ(s.epochs[1].epoch, 100);
+  EXPECT_EQ(s.change_steps, (std::vector<std::int64_t>{30, 40}));
+  EXPECT_FALSE(s.recent_events.empty());
+  fs::remove_all(dir);
+}
+
+TEST(Trainer, RefusesLiveChangesToPartsTheVariantLacks) {
+  const fs::path dir = scratch("absent_parts");
+  std::vector<ParamChange> schedule{{"gfwn.groups", "8", 10}, {"dl2.lambda0", "0.005", 20}};
+  auto t = Trainer::create(small_config("tqc", 50, 1), dir, {}, schedule);
+  run_to_end(*t);
+  const std::string events = slurp(dir / "events.jsonl");
+  EXPECT_NE(events.find(R"({"step":10,"type":"error","key":"gfwn.groups")"), std::string::npos)
+      << events;
+  EXPECT_NE(events.find("tqc has no GFWN layer"), std::string::npos) << events;
+  EXPECT_NE(events.find(R"({"step":20,"type":"error","key":"dl2.lambda0")"), std::string::npos);
+  EXPECT_EQ(events.find(R"("type":"param")"), std::string::npos) << events;
+  fs::remove_all(dir);
+}
+
 TEST(Trainer, NonFiniteLossStopsAndKeepsLastCheckpoint) {
   const fs::path dir = scratch("nan");
   // In the second epoch the reward weight overflows float: the critic loss is
