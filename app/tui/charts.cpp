@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <sstream>
 
 #include "app/tui/params_panel.h"
 
@@ -210,6 +211,24 @@ std::string format_event(const std::string& line) {
   for (const auto& [k, v] : fields) out += k + "=" + v + " ";
   while (!out.empty() && out.back() == ' ') out.pop_back();
   return out;
+}
+
+std::vector<std::string> wrap_words(const std::string& text, int width) {
+  width = std::max(width, 1);
+  std::vector<std::string> lines{""};
+  std::istringstream words(text);
+  for (std::string w; words >> w;) {
+    if (!lines.back().empty() && static_cast<int>(lines.back().size() + 1 + w.size()) > width)
+      lines.emplace_back();
+    if (!lines.back().empty()) lines.back() += ' ';
+    lines.back() += w;
+    while (static_cast<int>(lines.back().size()) > width) {  // a word longer than a line
+      std::string rest = lines.back().substr(static_cast<std::size_t>(width));
+      lines.back().resize(static_cast<std::size_t>(width));
+      lines.push_back(std::move(rest));
+    }
+  }
+  return lines;
 }
 
 }  // namespace fragaria::app::tui

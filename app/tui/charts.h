@@ -40,6 +40,10 @@ std::vector<std::string> schedule_plot(double lambda0, double horizon_steps, dou
 // Glyphs in a UTF-8 string (continuation bytes not counted).
 int utf8_length(const std::string& text);
 
+// Breaks text into lines of at most `width` characters at spaces; a word longer than a line
+// is cut.
+std::vector<std::string> wrap_words(const std::string& text, int width);
+
 }  // namespace fragaria::app::tui
 
 namespace fragaria::app::tui {
@@ -51,5 +55,9 @@ namespace fragaria::app::tui {
 std::string format_event(const std::string& json_line);
 // The fields of such a line in order (string values unquoted); empty if it is not one.
 std::vector<std::pair<std::string, std::string>> event_fields(const std::string& json_line);
+
+// Breaks text into lines of at most `width` characters at spaces; a word longer than a line
+// is cut.
+std::vector<std::string> wrap_words(const std::string& text, int width);
 
 }  // namespace fragaria::app::tui

@@ -682,10 +682,8 @@ struct Screen {
       }
       row = top + 1 + list_rows;
       box_title(row++, c, side_w, "Selected");
-      const std::string summary = item_summary(e, e.selected);
-      text(row++, c, summary.substr(0, side_w), side_w);
-      if (summary.size() > static_cast<std::size_t>(side_w))
-        text(row++, c, summary.substr(side_w), side_w);
+      const auto summary = wrap_words(item_summary(e, e.selected), side_w);
+      for (std::size_t i = 0; i < summary.size() && i < 2; ++i) text(row++, c, summary[i], side_w);
     }
     box_title(bottom - 7, c, side_w, "Problems (" + std::to_string(e.problems.size()) + ")");
     int prow = bottom - 6;
@@ -693,9 +691,9 @@ struct Screen {
     if (list.empty()) list = e.problems;
     for (const auto& p : list) {
       if (prow >= bottom) break;
-      const std::string line = p.key_path + ": " + p.message;
-      for (std::size_t off = 0; off < line.size() && prow < bottom; off += side_w) {
-        text(prow++, c, line.substr(off, side_w), side_w, color(kProblem));
+      for (const auto& line : wrap_words(p.key_path + ": " + p.message, side_w)) {
+        if (prow >= bottom) break;
+        text(prow++, c, line, side_w, color(kProblem));
       }
     }
     if (e.problems.empty()) text(prow, c, "none", side_w, color(kGood));
@@ -775,14 +773,7 @@ struct Screen {
       const std::string need = "terminal too small: " + std::to_string(COLS) + "x" +
                                std::to_string(LINES) + ", fragaria needs at least " +
                                std::to_string(kMinColumns) + "x" + std::to_string(kMinRows);
-      // Wrapped at spaces, so that no word is cut.
-      std::vector<std::string> lines{""};
-      std::istringstream words(need);
-      for (std::string w; words >> w;) {
-        if (!lines.back().empty() && static_cast<int>(lines.back().size() + 1 + w.size()) > COLS)
-          lines.emplace_back();
-        lines.back() += (lines.back().empty() ? "" : " ") + w;
-      }
+      const std::vector<std::string> lines = wrap_words(need, COLS);
       for (std::size_t row = 0; row < lines.size(); ++row) {
         text(static_cast<int>(row), 0, lines[row], COLS);
       }

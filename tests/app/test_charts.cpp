@@ -90,6 +90,18 @@ TEST(EventLog, FormatsEventLines) {
                 {"step", "5"}, {"type", "param"}, {"key", "gfwn.groups"}, {"value", "8"}}));
   EXPECT_TRUE(event_fields("{\"step\":").empty());
   EXPECT_EQ(format_event(R"({"step":1,"type")"), R"({"step":1,"type")");  // cut short
+  // Fields after a change are set apart from it.
+  EXPECT_EQ(format_event(R"({"step":7,"type":"param","key":"dl2.lambda0","value":0.002,)"
+                         R"("previous":0.001,"source":"tui"})"),
+            "step 7  param  dl2.lambda0 = 0.002 (was 0.001)  source=tui");
+}
+
+TEST(TextWrap, BreaksAtSpacesAndCutsOnlyOverlongWords) {
+  EXPECT_EQ(wrap_words("fragaria needs at least 80x24", 14),
+            (std::vector<std::string>{"fragaria needs", "at least 80x24"}));
+  EXPECT_EQ(wrap_words("abcdefghij", 4), (std::vector<std::string>{"abcd", "efgh", "ij"}));
+  EXPECT_EQ(wrap_words("", 10), (std::vector<std::string>{""}));
+  EXPECT_EQ(wrap_words("a b", 10), (std::vector<std::string>{"a b"}));
 }
 
 }  // namespace
