@@ -117,7 +117,7 @@ TEST(TrainCommand, NumericOptionsOutOfRangeAreRefused) {
       {{"--epochs", "-1"}, "--epochs -1: expected 1 or more epochs"},
       {{"--seed", "-1"}, "--seed -1: expected 0 or more"},
       {{"--threads", "0"}, "--threads 0: expected 1 to 64"},
-      {{"--steps", "7", "--epochs", "3"}, "the steps must divide into the epochs evenly"},
+      {{"--steps", "7", "--epochs", "3"}, "--steps must be a multiple of --epochs"},
   };
   for (const auto& [extra, message] : cases) {
     std::vector<std::string> args = {"train", "--out", out.string()};
