@@ -44,7 +44,8 @@ void check_numbers(const TrainOptions& o) {
   if (o.steps_given->count() > 0 && o.epochs_given->count() > 0 && o.steps % o.epochs != 0) {
     throw std::invalid_argument("--steps " + std::to_string(o.steps) + " --epochs " +
                                 std::to_string(o.epochs) +
-                                ": --steps must be a multiple of --epochs (each epoch has the same number of steps)");
+                                ": --steps must be a multiple of --epochs (each epoch has "
+                                "the same number of steps)");
   }
 }
 
