@@ -63,9 +63,11 @@ std::string validate_param(const std::string& key, const std::string& text, int 
     return "";
   }
   if (key == "dl2.horizon_steps") {
-    const auto t = parse_integer(text);
-    if (!t) return "T is a whole number of steps";
-    return *t > 0 && *t <= 1000000000 ? "" : "T must be 1 to 1e9 steps";
+    // A whole number of steps, however written ("100000", "1e+05" as the run's settings
+    // print it).
+    const auto t = parse_number(text);
+    if (!t || *t != std::floor(*t)) return "T is a whole number of steps";
+    return *t >= 1 && *t <= 1e9 ? "" : "T must be 1 to 1e9 steps";
   }
   const auto value = parse_number(text);
   if (!value) {

@@ -46,6 +46,8 @@ TEST(ParamsPanel, RefusesWhatNoRunCouldUse) {
   EXPECT_EQ(validate_param("dl2.horizon_steps", "1.5", 256), "T is a whole number of steps");
   EXPECT_EQ(validate_param("dl2.horizon_steps", "0x10", 256), "T is a whole number of steps");
   EXPECT_EQ(validate_param("dl2.horizon_steps", "2000000000", 256), "T must be 1 to 1e9 steps");
+  // As a run's settings print it.
+  EXPECT_EQ(validate_param("dl2.horizon_steps", "1e+05", 256), "");
   EXPECT_EQ(validate_param("reward.delta1", "0x10", 256), "a number is expected");
   EXPECT_EQ(validate_param("reward.delta1", "inf", 256), "a number is expected");
   EXPECT_EQ(validate_param("reward.delta3", "1e400", 256), "out of range");
@@ -53,6 +55,16 @@ TEST(ParamsPanel, RefusesWhatNoRunCouldUse) {
   EXPECT_EQ(validate_param("reward.delta2", "1000000", 256), "");
   EXPECT_EQ(validate_param("reward.d_phi_m", "11", 256), "must be <= 10");
   EXPECT_EQ(validate_param("dl2.lambda0", "2", 256), "must be <= 1");
+}
+
+TEST(ParamsPanel, TheRunsOwnValuesAreValid) {
+  // As a run's settings print them (`fragaria train --list-settings`): a resumed run's panel
+  // starts without errors.
+  const ParamPanel p = make_param_panel(
+      256, {{"reward.delta1", "100.0"}, {"reward.delta2", "150.0"}, {"reward.delta3", "20.0"},
+            {"reward.d_phi_m", "0.3"}, {"gfwn.groups", "4"}, {"dl2.lambda0", "0.001"},
+            {"dl2.horizon_steps", "1e+05"}, {"agent.learning_rate", "3e-04"}});
+  for (const auto& f : p.fields) EXPECT_EQ(f.error, "") << f.key << " = " << f.text;
 }
 
 TEST(ParamsPanel, PartsTheVariantLacksAreNotOffered) {
