@@ -579,6 +579,12 @@ struct Screen {
       ++row;
     }
     ++row;
+    for (const auto& f : p.fields) {
+      if (f.key == "dl2.lambda0" && !f.unavailable.empty()) {
+        box_title(row++, 0, COLS, "DL2 schedule: " + f.unavailable.substr(5));  // no "n/a: "
+        return;
+      }
+    }
     const double lambda0 = panel_value(p, "dl2.lambda0", true).value_or(0.0);
     const double horizon = panel_value(p, "dl2.horizon_steps", true).value_or(1.0);
     const double step = static_cast<double>(snap.progress.step);
