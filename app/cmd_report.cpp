@@ -18,6 +18,7 @@
 
 #include "app/commands.h"
 #include "rl/analysis/report.h"
+#include "rl/experiment/run_files.h"
 #include "rl/experiment/sweep.h"
 
 namespace fragaria::app {
@@ -55,32 +56,18 @@ std::vector<std::filesystem::path> expand(const std::string& group, const std::s
   return existing;
 }
 
-// Write to a temporary name in the same folder, flush, then rename, so that a
-// reader never sees half a report.
-void write_atomically(const std::filesystem::path& path, const std::string& text) {
-  if (path.has_parent_path() && !std::filesystem::is_directory(path.parent_path()))
-    throw std::invalid_argument("--out " + path.string() + ": the folder " +
-                                path.parent_path().string() + " does not exist");
-  const auto tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw std::invalid_argument("--out " + path.string() + ": cannot write in " +
-                                  (path.has_parent_path() ? path.parent_path().string() : ".") +
-                                  " (" + std::strerror(errno) + ")");
-    out << text;
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(tmp);
-      throw std::runtime_error(tmp + ": write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error(path.string() + ": cannot rename into place: " + ec.message());
-  }
+// The report goes through rl::write_file_atomic (temporary file, flush, rename), so that a
+// reader never sees half a report. An --out in a folder that is missing or not writable is
+// bad input.
+void write_report(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
+  if (!std::filesystem::is_directory(folder))
+    throw std::invalid_argument("--out " + path.string() + ": the folder " + folder.string() +
+                                " does not exist");
+  if (::access(folder.c_str(), W_OK) != 0)
+    throw std::invalid_argument("--out " + path.string() + ": cannot write in " +
+                                folder.string() + " (" + std::strerror(errno) + ")");
+  rl::write_file_atomic(path, text);
 }
 
 // The groups of a sweep (method and grid value), finished runs only; the
@@ -159,7 +146,7 @@ int run_report(const ReportArgs& args) {
   if (args.out.empty()) {
     std::cout << text << std::flush;
   } else {
-    write_atomically(args.out, text);
+    write_report(args.out, text);
   }
   return 0;
 }

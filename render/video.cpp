@@ -34,6 +34,13 @@ std::string lower_extension(const fs::path& path) {
   return ext;
 }
 
+// The file of frame `index` in a PNG sequence.
+std::string frame_name(int index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%06d.png", index);
+  return name;
+}
+
 // create_directories that reports which folders it made (outermost first).
 void make_folders(const fs::path& path, std::vector<fs::path>& created) {
   std::vector<fs::path> missing;
@@ -100,11 +107,7 @@ VideoSink::~VideoSink() {
   // Not closed: the work failed part way, so nothing it wrote is left behind.
   std::error_code ignored;
   if (s.png) {
-    for (int i = 0; i < s.frames; ++i) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%06d.png", i);
-      fs::remove(s.frames_folder / name, ignored);
-    }
+    for (int i = 0; i < s.frames; ++i) fs::remove(s.frames_folder / frame_name(i), ignored);
   } else {
     s.writer.release();
     fs::remove(s.temporary_path, ignored);
@@ -121,9 +124,7 @@ void VideoSink::add(const Image& frame) {
                                 std::to_string(frame.height) + ": expected " +
                                 std::to_string(s.width_px) + "x" + std::to_string(s.height_px));
   if (s.png) {
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%06d.png", s.frames);
-    write_png(frame, s.frames_folder / name);
+    write_png(frame, s.frames_folder / frame_name(s.frames));
   } else {
     const cv::Mat rgb(frame.height, frame.width, CV_8UC3,
                       const_cast<std::uint8_t*>(frame.rgb.data()));

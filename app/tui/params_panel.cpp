@@ -91,9 +91,7 @@ std::string validate_param(const std::string& key, const std::string& text, int 
   return "";
 }
 
-void panel_mark_unavailable(ParamPanel& panel, const std::string& algo) {
-  const bool gfwn = algo == "tqc+gfwn" || algo == "drfw-tqc";
-  const bool dl2 = algo == "tqc+dl2" || algo == "drfw-tqc";
+void panel_mark_unavailable(ParamPanel& panel, const std::string& algo, bool gfwn, bool dl2) {
   for (auto& f : panel.fields) {
     f.unavailable.clear();
     if (f.key == "gfwn.groups" && !gfwn) f.unavailable = "n/a: " + algo + " has no GFWN layer";

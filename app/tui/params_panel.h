@@ -39,9 +39,10 @@ std::vector<int> divisors(int n);
 // in [0, 1], T a whole number of steps in [1, 1e9], 0 < learning rate <= 1.
 std::string validate_param(const std::string& key, const std::string& text, int hidden_units);
 
-// The fields a variant does not have (K without GFWN, lambda0 and T without DL2) become
-// unavailable: typing into them does nothing and they are never sent.
-void panel_mark_unavailable(ParamPanel& panel, const std::string& algo);
+// The fields of parts the run's variant `algo` does not have (K without GFWN, lambda0 and T
+// without DL2; the session knows which it has) become unavailable: typing into them does
+// nothing and they are never sent.
+void panel_mark_unavailable(ParamPanel& panel, const std::string& algo, bool gfwn, bool dl2);
 
 // The panel with the paper's defaults as applied values (or `initial` overrides, by key).
 ParamPanel make_param_panel(int hidden_units,

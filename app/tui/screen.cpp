@@ -193,7 +193,7 @@ struct Screen {
     if (session) {
       model.params = make_param_panel(session->hidden_units(), session->param_values());
       snap = session->snapshot();
-      panel_mark_unavailable(model.params, snap.algo);
+      panel_mark_unavailable(model.params, snap.algo, session->has_gfwn(), session->has_dl2());
     }
   }
 

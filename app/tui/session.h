@@ -32,6 +32,10 @@ class TrainingSession {
   // layer width (agent.hidden_units) that K must divide.
   virtual std::vector<std::pair<std::string, std::string>> param_values() const = 0;
   virtual int hidden_units() const = 0;
+  // Whether the run's learner has a GFWN layer (K can change) and a Dynamic L2 term
+  // (lambda0 and T can change).
+  virtual bool has_gfwn() const { return true; }
+  virtual bool has_dl2() const { return true; }
   // False for a session that only watches a run directory: no pause, steps, changes.
   virtual bool controllable() const { return true; }
 };

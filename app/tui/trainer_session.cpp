@@ -39,11 +39,14 @@ std::string default_run_dir(const std::string& algo) {
 class TrainerSession final : public TrainingSession {
  public:
   TrainerSession(std::unique_ptr<rl::Trainer> trainer, std::string scene,
-                 std::vector<std::pair<std::string, std::string>> values, int hidden_units)
+                 std::vector<std::pair<std::string, std::string>> values, int hidden_units,
+                 const rl::agents::AgentConfig& variant)
       : trainer_(std::move(trainer)),
         scene_(std::move(scene)),
         values_(std::move(values)),
-        hidden_units_(hidden_units) {
+        hidden_units_(hidden_units),
+        has_gfwn_(variant.gfwn.enabled),
+        has_dl2_(variant.dl2.enabled) {
     thread_ = std::thread([this] {
       // An exception must not leave the thread (std::terminate); the TUI shows it instead.
       try {
@@ -84,6 +87,8 @@ class TrainerSession final : public TrainingSession {
   std::string scene_file() const override { return scene_; }
   std::vector<std::pair<std::string, std::string>> param_values() const override { return values_; }
   int hidden_units() const override { return hidden_units_; }
+  bool has_gfwn() const override { return has_gfwn_; }
+  bool has_dl2() const override { return has_dl2_; }
 
  private:
   std::unique_ptr<rl::Trainer> trainer_;
@@ -92,6 +97,7 @@ class TrainerSession final : public TrainingSession {
   std::string scene_;
   std::vector<std::pair<std::string, std::string>> values_;
   int hidden_units_;
+  bool has_gfwn_, has_dl2_;
   mutable std::mutex failure_mutex_;
   std::string failure_;  // what run() threw, if it did
 };
@@ -128,8 +134,8 @@ std::unique_ptr<TrainingSession> start_session(const SessionRequest& request) {
     if (bound.settings.has(key)) values.emplace_back(key, trainer->setting(key));
   }
   return std::make_unique<TrainerSession>(std::move(trainer), bound.config.train.scene,
-                                          std::move(values),
-                                          bound.config.agent.common.hidden_units);
+                                          std::move(values), bound.config.agent.common.hidden_units,
+                                          rl::agents::config_for_variant(bound.config.train.algo));
 }
 
 }  // namespace fragaria::app::tui

@@ -69,7 +69,7 @@ TEST(ParamsPanel, TheRunsOwnValuesAreValid) {
 
 TEST(ParamsPanel, PartsTheVariantLacksAreNotOffered) {
   ParamPanel p = make_param_panel(256);
-  panel_mark_unavailable(p, "tqc");
+  panel_mark_unavailable(p, "tqc", false, false);
   const int k = field_index(p, "gfwn.groups"), lambda0 = field_index(p, "dl2.lambda0");
   EXPECT_NE(p.fields[k].unavailable.find("no GFWN layer"), std::string::npos);
   EXPECT_NE(p.fields[lambda0].unavailable.find("no DL2 term"), std::string::npos);
@@ -82,9 +82,9 @@ TEST(ParamsPanel, PartsTheVariantLacksAreNotOffered) {
   EXPECT_FALSE(p.fields[lambda0].pending());
   std::string error;
   EXPECT_TRUE(panel_pending_changes(p, &error).empty());
-  panel_mark_unavailable(p, "drfw-tqc");
+  panel_mark_unavailable(p, "drfw-tqc", true, true);
   EXPECT_TRUE(p.fields[k].unavailable.empty());
-  panel_mark_unavailable(p, "tqc+dl2");
+  panel_mark_unavailable(p, "tqc+dl2", false, true);
   EXPECT_FALSE(p.fields[k].unavailable.empty());
   EXPECT_TRUE(p.fields[lambda0].unavailable.empty());
 }
