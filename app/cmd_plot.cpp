@@ -18,6 +18,7 @@
 #include "render/figures.h"
 #include "render/image.h"
 #include "rl/analysis/csv_table.h"
+#include "rl/rundir/epochs.h"
 
 namespace fragaria::app {
 namespace {
@@ -126,7 +127,8 @@ struct CurvesArgs {
   std::string title;
 };
 
-// NAME=DIR[,DIR...]; a DIR without epochs.csv but with run folders inside stands for those runs.
+// NAME=DIR[,DIR...]; a DIR without an epochs file (epochs.csv, or the authors'
+// epoch_stats.csv) but with run folders inside stands for those runs.
 std::pair<std::string, std::vector<fs::path>> parse_group(const std::string& text) {
   const auto equals = text.find('=');
   if (equals == std::string::npos || equals == 0 || equals + 1 == text.size())
@@ -140,15 +142,16 @@ std::pair<std::string, std::vector<fs::path>> parse_group(const std::string& tex
         rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (!dir.empty()) {
       const fs::path path(dir);
-      if (fs::is_directory(path) && !fs::exists(path / "epochs.csv")) {
+      if (fs::is_directory(path) && !rl::has_epochs_file(path)) {
         std::vector<fs::path> inside;
         for (const auto& entry : fs::directory_iterator(path))
-          if (entry.is_directory() && fs::exists(entry.path() / "epochs.csv"))
+          if (entry.is_directory() && rl::has_epochs_file(entry.path()))
             inside.push_back(entry.path());
         std::sort(inside.begin(), inside.end());
         if (inside.empty())
           throw std::invalid_argument("run directory '" + dir +
-                                      "' has no epochs.csv and no run folders with one");
+                                      "' has no epochs.csv or epoch_stats.csv and no run "
+                                      "folders with one");
         runs.insert(runs.end(), inside.begin(), inside.end());
       } else {
         runs.push_back(path);
@@ -167,6 +170,11 @@ int run_curves(const CurvesArgs& args) {
     throw std::invalid_argument("plot curves: give at least one --group NAME=DIR");
   const std::string column = args.metric;
   if (column == "epoch") throw std::invalid_argument("--metric epoch: that is the x axis");
+  try {
+    rl::epoch_value(rl::EpochRow{}, column);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--metric: ") + e.what());
+  }
   std::vector<render::CurveSeries> series;
   std::set<std::string> names;
   for (const auto& group : args.groups) {
@@ -176,13 +184,18 @@ int run_curves(const CurvesArgs& args) {
                                   "' (give one group its runs as NAME=DIR,DIR,...)");
     std::vector<std::vector<double>> xs, ys;
     for (const auto& run : runs) {
-      const rl::CsvTable table = read_run_table(run, "epochs.csv", "epochs");
-      if (!table.has(column))
-        throw std::invalid_argument(
-            (run / "epochs.csv").string() + ": no column '" + column +
-            "' (--metric: success_rate, reward, or another epochs.csv column)");
-      xs.push_back(table.numbers("epoch"));
-      ys.push_back(table.numbers(column));
+      const rl::EpochsLog log =
+          rl::read_epochs(rl::find_epochs_file(run), rl::EpochsReading::kFinished);
+      if (log.rows.empty())
+        throw std::invalid_argument(log.file.string() +
+                                    ": no rows (the run has not logged any epochs yet)");
+      std::vector<double> x, y;
+      for (const auto& row : log.rows) {
+        x.push_back(static_cast<double>(row.epoch));
+        y.push_back(rl::epoch_value(row, column));
+      }
+      xs.push_back(std::move(x));
+      ys.push_back(std::move(y));
     }
     series.push_back(render::mean_and_standard_error(name, xs, ys));
   }

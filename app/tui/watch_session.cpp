@@ -95,6 +95,7 @@ class WatchSession final : public TrainingSession {
       return it == config.end() ? fallback : it->second;
     };
     rl::TrainerSnapshot s;
+    std::string epochs_error;
     s.algo = get("train.algo", "?");
     s.scene = scene_ = get("train.scene", "");
     s.run_dir = dir_.string();
@@ -108,12 +109,14 @@ class WatchSession final : public TrainingSession {
       if (config.count(key)) values_.emplace_back(key, config.at(key));
     }
 
-    std::ifstream epochs(dir_ / "epochs.csv");
-    std::string line;
-    std::getline(epochs, line);  // header
-    while (std::getline(epochs, line)) {
-      rl::EpochRow r;
-      if (rl::parse_epoch_row(line, r)) s.epochs.push_back(r);  // not a row being written
+    // The trainer may be writing the last row: the live reading leaves it for the next reload.
+    // A damaged file is refused when the watch begins; later, the rows read before stay.
+    try {
+      s.epochs = rl::read_epochs(dir_ / rl::kEpochsFile, rl::EpochsReading::kLive).rows;
+    } catch (const std::invalid_argument& e) {
+      if (!watching_) throw;
+      s.epochs = snap_.epochs;
+      epochs_error = e.what();
     }
     if (!s.epochs.empty()) {
       s.current = s.epochs.back();
@@ -123,6 +126,7 @@ class WatchSession final : public TrainingSession {
       s.progress.last_reward = s.epochs.back().reward;
     }
 
+    std::string line;
     std::ifstream episodes(dir_ / "episodes.csv");
     std::getline(episodes, line);
     std::deque<rl::EpisodeRecord> recent;
@@ -155,8 +159,9 @@ class WatchSession final : public TrainingSession {
     s.state = s.progress.total_steps > 0 && s.progress.step >= s.progress.total_steps
                   ? rl::RunState::Finished
                   : rl::RunState::Running;
-    s.message = "watching " + dir_.string();
+    s.message = epochs_error.empty() ? "watching " + dir_.string() : epochs_error;
     snap_ = std::move(s);
+    watching_ = true;
   }
 
   fs::path dir_;
@@ -166,6 +171,7 @@ class WatchSession final : public TrainingSession {
   mutable std::string scene_;
   mutable std::vector<std::pair<std::string, std::string>> values_;
   mutable int hidden_units_ = 256;
+  mutable bool watching_ = false;  // a first reload succeeded
 };
 
 }  // namespace

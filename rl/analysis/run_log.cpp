@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "rl/analysis/csv_table.h"
+#include "rl/rundir/epochs.h"
 
 namespace fragaria::rl {
 namespace {
@@ -98,49 +98,21 @@ std::string format_cell(double v) {
 }  // namespace
 
 RunLog read_run(const std::filesystem::path& dir) {
-  std::filesystem::path file;
-  std::error_code ec;
-  if (std::filesystem::is_regular_file(dir, ec)) {
-    file = dir;
-  } else if (std::filesystem::is_directory(dir, ec)) {
-    if (std::filesystem::exists(dir / "epochs.csv", ec)) {
-      file = dir / "epochs.csv";
-    } else if (std::filesystem::exists(dir / "epoch_stats.csv", ec)) {
-      file = dir / "epoch_stats.csv";
-    } else {
-      throw std::invalid_argument(dir.string() +
-                                  ": not a run directory (no epochs.csv or epoch_stats.csv)");
-    }
-  } else {
-    throw std::invalid_argument(dir.string() + ": no such run directory");
-  }
-
-  const CsvTable table = read_csv(file);
+  const EpochsLog epochs = read_epochs(find_epochs_file(dir), EpochsReading::kFinished);
+  const std::filesystem::path& file = epochs.file;
   RunLog log;
   log.file = file;
-  // Check every column exists before reading cells so that a wrong format is
-  // reported as such rather than as the first bad cell.
-  for (const char* name : {"epoch", "success_count", "reset_count", "success_rate", "reward",
-                           "first_success", "angle_error"}) {
-    if (!table.has(name)) {
-      throw std::invalid_argument(file.string() + ":1: missing column '" + name + "'");
-    }
+  for (const EpochRow& row : epochs.rows) {
+    log.epoch_steps.push_back(static_cast<double>(row.epoch));
+    log.success_count.push_back(static_cast<double>(row.success_count));
+    log.reset_count.push_back(static_cast<double>(row.reset_count));
+    log.success_rate.push_back(row.success_rate);
+    log.reward.push_back(row.reward);
+    log.collision.push_back(static_cast<double>(row.collision));
+    log.timeout.push_back(static_cast<double>(row.timeout));
+    log.first_success.push_back(static_cast<double>(row.first_success));
+    log.angle_error.push_back(row.angle_error);
   }
-  if (!table.has("collision", {"collsion"})) {
-    throw std::invalid_argument(file.string() + ":1: missing column 'collision' (or 'collsion')");
-  }
-  if (!table.has("timeout", {"outtime"})) {
-    throw std::invalid_argument(file.string() + ":1: missing column 'timeout' (or 'outtime')");
-  }
-  log.epoch_steps = table.numbers("epoch");
-  log.success_count = table.numbers("success_count");
-  log.reset_count = table.numbers("reset_count");
-  log.success_rate = table.numbers("success_rate");
-  log.reward = table.numbers("reward");
-  log.collision = table.numbers("collision", {"collsion"});
-  log.timeout = table.numbers("timeout", {"outtime"});
-  log.first_success = table.numbers("first_success");
-  log.angle_error = table.numbers("angle_error");
   // Values no log can hold: a rate outside [0, 1], a negative count or angle.
   const auto check = [&](const char* name, const std::vector<double>& values, double most,
                          const char* expected) {

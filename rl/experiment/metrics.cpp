@@ -8,47 +8,6 @@
 
 namespace fragaria::rl {
 
-bool parse_epoch_row(const std::string& line, EpochRow& row) {
-  double cells[9];
-  int count = 0;
-  const char* at = line.c_str();
-  const char* const end = at + line.size();
-  while (count < 9 && at < end) {
-    char* stop = nullptr;
-    cells[count] = std::strtod(at, &stop);
-    if (stop == at || !std::isfinite(cells[count])) return false;
-    ++count;
-    at = stop;
-    if (at < end && *at != ',') return false;
-    if (at < end) ++at;
-  }
-  if (count != 9 || at != end) return false;
-  row.epoch = static_cast<std::int64_t>(cells[0]);
-  row.success_count = static_cast<std::int64_t>(cells[1]);
-  row.reset_count = static_cast<std::int64_t>(cells[2]);
-  row.success_rate = cells[3];
-  row.reward = cells[4];
-  row.collision = static_cast<std::int64_t>(cells[5]);
-  row.timeout = static_cast<std::int64_t>(cells[6]);
-  row.first_success = static_cast<std::int64_t>(cells[7]);
-  row.angle_error = cells[8];
-  return true;
-}
-
-std::string format_epoch_row(const EpochRow& r) {
-  std::string s;
-  s += std::to_string(r.epoch) + ",";
-  s += std::to_string(r.success_count) + ",";
-  s += std::to_string(r.reset_count) + ",";
-  s += format_number(r.success_rate) + ",";
-  s += format_number(r.reward) + ",";
-  s += std::to_string(r.collision) + ",";
-  s += std::to_string(r.timeout) + ",";
-  s += std::to_string(r.first_success) + ",";
-  s += format_number(r.angle_error);
-  return s;
-}
-
 void EpochMetrics::on_step(double reward, bool collided, std::span<const double> pick_angle_errors) {
   reward_ += reward;
   collisions_ += collided ? 1 : 0;

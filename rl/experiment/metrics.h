@@ -6,29 +6,10 @@
 #include <cstdint>
 #include <iosfwd>
 #include <span>
-#include <string>
+
+#include "rl/rundir/epochs.h"
 
 namespace fragaria::rl {
-
-struct EpochRow {
-  std::int64_t epoch = 0;          // environment steps so far
-  std::int64_t success_count = 0;  // fully successful episodes ended in this epoch
-  std::int64_t reset_count = 0;    // episodes ended in this epoch
-  double success_rate = 0.0;       // success_count / reset_count (0 when none ended)
-  double reward = 0.0;             // sum of step rewards in this epoch
-  std::int64_t collision = 0;      // cumulative steps with a penalised contact
-  std::int64_t timeout = 0;        // cumulative truncated episodes
-  std::int64_t first_success = 0;  // step of the first fully successful episode, 0 until then
-  double angle_error = 0.0;        // cumulative mean angle error over all picks (rad)
-};
-
-inline constexpr const char* kEpochsHeader =
-    "epoch,success_count,reset_count,success_rate,reward,collision,timeout,first_success,"
-    "angle_error";
-std::string format_epoch_row(const EpochRow& row);
-// Reads a row that format_epoch_row wrote; false for a line that is not one (a row cut off
-// while being written, text).
-bool parse_epoch_row(const std::string& line, EpochRow& row);
 
 class EpochMetrics {
  public:

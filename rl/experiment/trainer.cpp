@@ -169,13 +169,9 @@ struct Trainer::Impl {
   // run and not only what follows the resume.
   void restore_dashboard() {
     std::lock_guard lock(snapshot_mutex);
-    std::ifstream epochs(dir / "epochs.csv");
+    // The log was cut back to the checkpoint at a row's end: every row in it is whole.
+    snap.epochs = read_epochs(dir / kEpochsFile, EpochsReading::kFinished).rows;
     std::string line;
-    std::getline(epochs, line);  // header
-    while (std::getline(epochs, line)) {
-      EpochRow row;
-      if (parse_epoch_row(line, row)) snap.epochs.push_back(row);
-    }
     std::ifstream events(dir / "events.jsonl");
     while (std::getline(events, line)) {
       if (line.find("\"type\":\"param\"") != std::string::npos) {
