@@ -20,6 +20,7 @@
 #include <iosfwd>
 #include <memory>
 #include <span>
+#include <string>
 #include <string_view>
 
 namespace fragaria::rl::agents {
@@ -35,6 +36,12 @@ struct UpdateStats {
   double dl2_term = 0;  // pairwise quantile spread (Eq. 16) before weighting
   double lambda = 0;    // DL2 weight at this step (Eq. 17)
   bool finite = true;
+};
+
+/// What a live change did beyond changing values: a sentence for the run's events and the
+/// TUI's status line ("GFWN layer re-initialised (K 4 -> 8)"), empty when only values changed.
+struct LiveEffect {
+  std::string note;
 };
 
 class Agent {
@@ -63,7 +70,10 @@ class Agent {
   virtual bool parameters_finite() const = 0;
 
   /// Networks, target networks, optimiser states, entropy coefficient, every generator and
-  /// counter, and the live settings (learning rate, K, DL2 schedule). load throws
+  /// counter, and the settings that shape the state (K, GroupNorm groups; the learning rate,
+  /// the DL2 schedule and the entropy target too). The other live values (tau, DDPG's noise
+  /// sigma) come from the configuration: a resumed agent is built from the configuration it
+  /// was saved with, then loaded. load throws
   /// std::invalid_argument (naming the record) for another variant, other shapes or a
   /// damaged stream; after a successful load the agent continues bit-identically.
   virtual void save(std::ostream& out) const = 0;
@@ -73,14 +83,22 @@ class Agent {
   /// kept). Throws std::invalid_argument otherwise.
   virtual void load_networks_from(const Agent& other) = 0;
 
-  /// Live changes, applied between updates.
-  virtual void set_learning_rate(double learning_rate) = 0;
-  /// Rebuilds the actor's GFWN with K groups (norm_groups follows K unless it was set apart
-  /// and still divides 256/K), keeping every other weight and optimiser state. Throws
-  /// std::invalid_argument unless K > 0 divides hidden_units. Without GFWN only the setting
-  /// is stored.
-  virtual void set_gfwn_groups(int groups) = 0;
-  virtual void set_dl2_schedule(double lambda0, double horizon_steps) = 0;
+  /// Applies, between updates, every live setting of `config` that differs from config():
+  ///   agent.learning_rate (TQC, SAC; DDPG uses ddpg.learning_rate), ddpg.learning_rate
+  ///   (DDPG), agent.tau, the entropy target (tqc.* for TQC, sac.* for SAC:
+  ///   auto_target_entropy and target_entropy), gfwn.groups and gfwn.norm_groups (with GFWN),
+  ///   dl2.lambda0 and dl2.horizon_steps (with DL2), ddpg.noise_sigma (DDPG).
+  /// A new K re-initialises the GFWN layer (its weights from the agent's initialisation
+  /// generator, its optimiser state from zero), keeping every other weight and state, and says
+  /// so in the note; a new norm_groups alone regroups GroupNorm's statistics and keeps the
+  /// weights. The variant's flags are applied to `config` first (as make_agent does).
+  /// Fields this agent does not read (the trainer's agent.buffer_size, learning_starts,
+  /// train_freq and gradient_steps, and the sections of other algorithms) are taken over into
+  /// config() without effect. Any other field that differs (network shapes, batch size, gamma,
+  /// critic and quantile counts, initial alpha, the noise kind, ...) is std::logic_error, as is
+  /// an invalid K (the settings schema validates every value first: K divides hidden_units,
+  /// and norm_groups, 0 meaning K, divides hidden_units / K).
+  virtual LiveEffect apply_live(const AgentConfig& config) = 0;
   /// Entropy coefficient now (0 for DDPG).
   virtual double alpha() const = 0;
 

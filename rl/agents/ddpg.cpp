@@ -223,27 +223,24 @@ void DdpgAgent::load_networks_from(const Agent& other_agent) {
   policy_stale_ = true;
 }
 
-void DdpgAgent::set_learning_rate(double learning_rate) {
-  if (!(learning_rate > 0))
-    throw std::invalid_argument("ddpg.learning_rate = " + std::to_string(learning_rate) +
-                                ": expected a positive number");
-  actor_opt_.set_learning_rate(learning_rate);
-  critic_opt_.set_learning_rate(learning_rate);
-  config_.ddpg.learning_rate = learning_rate;
-}
-
-void DdpgAgent::set_gfwn_groups(int groups) {
-  const int units = config_.common.hidden_units;
-  if (groups <= 0 || units % groups != 0)
-    throw std::invalid_argument("gfwn.groups = " + std::to_string(groups) +
-                                ": expected a positive divisor of " + std::to_string(units));
-  config_.gfwn.groups = groups;
-  // DDPG's variant has no GFWN; the setting is only stored.
-}
-
-void DdpgAgent::set_dl2_schedule(double lambda0, double horizon_steps) {
-  config_.dl2.lambda0 = lambda0;
-  config_.dl2.horizon_steps = horizon_steps;
+LiveEffect DdpgAgent::apply_live(const AgentConfig& config) {
+  AgentConfig next = config;
+  apply_variant_flags(variant_, next);
+  require_unchanged("agent.batch_size", config_.common.batch_size, next.common.batch_size);
+  require_unchanged("agent.gamma", config_.common.gamma, next.common.gamma);
+  require_unchanged("agent.hidden_layers", config_.common.hidden_layers,
+                    next.common.hidden_layers);
+  require_unchanged("agent.hidden_units", config_.common.hidden_units, next.common.hidden_units);
+  require_unchanged("ddpg.noise", config_.ddpg.noise, next.ddpg.noise);
+  require_unchanged("ddpg.ou_theta", config_.ddpg.ou_theta, next.ddpg.ou_theta);
+  require_unchanged("ddpg.ou_dt", config_.ddpg.ou_dt, next.ddpg.ou_dt);
+  if (next.ddpg.learning_rate != config_.ddpg.learning_rate) {
+    actor_opt_.set_learning_rate(next.ddpg.learning_rate);
+    critic_opt_.set_learning_rate(next.ddpg.learning_rate);
+  }
+  // tau and the noise sigma are read from config_ at every update and action.
+  config_ = next;
+  return {};
 }
 
 std::int64_t DdpgAgent::macs_per_update() const {

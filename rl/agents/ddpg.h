@@ -32,9 +32,7 @@ class DdpgAgent final : public Agent {
   void save(std::ostream& out) const override;
   void load(std::istream& in) override;
   void load_networks_from(const Agent& other) override;
-  void set_learning_rate(double learning_rate) override;
-  void set_gfwn_groups(int groups) override;
-  void set_dl2_schedule(double lambda0, double horizon_steps) override;
+  LiveEffect apply_live(const AgentConfig& config) override;
   double alpha() const override { return 0.0; }
   std::int64_t macs_per_update() const override;
 

@@ -32,8 +32,11 @@ class ActorTrunk {
 
   bool has_gfwn() const { return gfwn_ != nullptr; }
   int gfwn_groups() const { return gfwn_ ? gfwn_->groups() : 0; }
+  int gfwn_norm_groups() const { return gfwn_ ? gfwn_->norm_groups() : 0; }
   /// Replaces the GFWN layer (fresh initialisation); other layers untouched.
   void rebuild_gfwn(int groups, int norm_groups, std::mt19937_64& rng);
+  /// Regroups the GFWN layer's GroupNorm statistics, keeping its weights.
+  void set_gfwn_norm_groups(int norm_groups) { gfwn_->set_norm_groups(norm_groups); }
   int features() const { return features_; }
   std::int64_t macs_per_sample() const;
   /// Multiply-adds of the GFWN layer per sample (its two branch products).

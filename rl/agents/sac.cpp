@@ -59,4 +59,14 @@ void SacAgent::actor_value(Matrix& value, std::vector<Matrix>& grad_outputs) {
   }
 }
 
+double SacAgent::configured_target_entropy(const AgentConfig& config) const {
+  return config.sac.auto_target_entropy ? -static_cast<double>(act_dim_)
+                                        : config.sac.target_entropy;
+}
+
+void SacAgent::require_same_algorithm(const AgentConfig& next) const {
+  require_unchanged("sac.n_critics", config_.sac.n_critics, next.sac.n_critics);
+  require_unchanged("sac.initial_alpha", config_.sac.initial_alpha, next.sac.initial_alpha);
+}
+
 }  // namespace fragaria::rl::agents

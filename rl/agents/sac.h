@@ -16,6 +16,8 @@ class SacAgent final : public SoftAgentBase {
                      UpdateStats& stats) override;
   void actor_value(Matrix& value, std::vector<Matrix>& grad_outputs) override;
   std::int64_t critic_output_count() const override { return config_.sac.n_critics; }
+  double configured_target_entropy(const AgentConfig& config) const override;
+  void require_same_algorithm(const AgentConfig& next) const override;
 
   Matrix target_;  // (batch x 1)
 };

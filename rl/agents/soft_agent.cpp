@@ -226,9 +226,18 @@ void SoftAgentBase::read(nn::BinaryReader& in) {
     throw std::invalid_argument(std::string("agent file ") + (groups > 0 ? "has" : "has no") +
                                 " GFWN layer, this agent " +
                                 (actor_.trunk().has_gfwn() ? "has one" : "has none"));
-  config_.gfwn.norm_groups = static_cast<int>(norm_groups);
-  if (groups > 0 && groups != actor_.trunk().gfwn_groups())
-    set_gfwn_groups(static_cast<int>(groups));
+  if (groups > 0) {
+    GfwnParams stored = config_.gfwn;
+    stored.groups = static_cast<int>(groups);
+    stored.norm_groups = static_cast<int>(norm_groups);
+    const int units = config_.common.hidden_units;
+    if (!gfwn_fits(stored, units))
+      throw std::invalid_argument("agent file has GFWN groups " + std::to_string(groups) +
+                                  " and norm_groups " + std::to_string(norm_groups) +
+                                  ", which do not fit " + std::to_string(units) + " units");
+    reshape_gfwn(stored.groups, stored.effective_norm_groups());
+    config_.gfwn = stored;
+  }
   config_.dl2.lambda0 = in.f64("dl2_lambda0");
   config_.dl2.horizon_steps = in.f64("dl2_horizon_steps");
   in.params("actor.", actor_params_);
@@ -271,8 +280,11 @@ void SoftAgentBase::load_networks_from(const Agent& other_agent) {
         std::to_string(other_agent.obs_dim()) + ", act " + std::to_string(other_agent.act_dim()) +
         ") to a '" + variant_ + "' agent (obs " + std::to_string(obs_dim_) + ", act " +
         std::to_string(act_dim_) + ")");
-  if (other->actor_.trunk().gfwn_groups() != actor_.trunk().gfwn_groups())
-    set_gfwn_groups(other->actor_.trunk().gfwn_groups());
+  if (actor_.trunk().has_gfwn()) {
+    reshape_gfwn(other->actor_.trunk().gfwn_groups(), other->actor_.trunk().gfwn_norm_groups());
+    config_.gfwn.groups = other->config_.gfwn.groups;
+    config_.gfwn.norm_groups = other->config_.gfwn.norm_groups;
+  }
   auto check_and_copy = [](const std::vector<ParamView>& from, const std::vector<ParamView>& to) {
     if (from.size() != to.size())
       throw std::invalid_argument("cannot transfer networks: different layer counts");
@@ -290,38 +302,56 @@ void SoftAgentBase::load_networks_from(const Agent& other_agent) {
   policy_stale_ = true;
 }
 
-void SoftAgentBase::set_learning_rate(double learning_rate) {
-  if (!(learning_rate > 0))
-    throw std::invalid_argument("agent.learning_rate = " + std::to_string(learning_rate) +
-                                ": expected a positive number");
-  actor_opt_.set_learning_rate(learning_rate);
-  critic_opt_.set_learning_rate(learning_rate);
-  alpha_opt_.set_learning_rate(learning_rate);
-  config_.common.learning_rate = learning_rate;
+LiveEffect SoftAgentBase::apply_live(const AgentConfig& config) {
+  AgentConfig next = config;
+  apply_variant_flags(variant_, next);
+  const OffPolicyParams &now = config_.common, &to = next.common;
+  require_unchanged("agent.batch_size", now.batch_size, to.batch_size);
+  require_unchanged("agent.gamma", now.gamma, to.gamma);
+  require_unchanged("agent.hidden_layers", now.hidden_layers, to.hidden_layers);
+  require_unchanged("agent.hidden_units", now.hidden_units, to.hidden_units);
+  require_same_algorithm(next);
+
+  LiveEffect effect;
+  if (actor_.trunk().has_gfwn()) {
+    const GfwnParams& g = next.gfwn;
+    const int units = to.hidden_units;
+    if (!gfwn_fits(g, units))
+      throw std::logic_error("apply_live: gfwn.groups = " + std::to_string(g.groups) +
+                             " with gfwn.norm_groups = " + std::to_string(g.norm_groups) +
+                             " does not fit agent.hidden_units = " + std::to_string(units));
+    const int k_before = actor_.trunk().gfwn_groups();
+    const int norm_before = actor_.trunk().gfwn_norm_groups();
+    if (g.groups != k_before)
+      effect.note = "GFWN layer re-initialised (K " + std::to_string(k_before) + " -> " +
+                    std::to_string(g.groups) + ")";
+    else if (g.effective_norm_groups() != norm_before)
+      effect.note = "GFWN GroupNorm regrouped (" + std::to_string(norm_before) + " -> " +
+                    std::to_string(g.effective_norm_groups()) +
+                    " statistics per group), weights kept";
+    reshape_gfwn(g.groups, g.effective_norm_groups());
+  }
+  if (to.learning_rate != now.learning_rate) {
+    actor_opt_.set_learning_rate(to.learning_rate);
+    critic_opt_.set_learning_rate(to.learning_rate);
+    alpha_opt_.set_learning_rate(to.learning_rate);
+  }
+  if (configured_target_entropy(next) != configured_target_entropy(config_))
+    target_entropy_ = configured_target_entropy(next);
+  // tau and the DL2 schedule are read from config_ at every update.
+  config_ = next;
+  return effect;
 }
 
-void SoftAgentBase::set_gfwn_groups(int groups) {
-  const int units = config_.common.hidden_units;
-  if (groups <= 0 || units % groups != 0)
-    throw std::invalid_argument("gfwn.groups = " + std::to_string(groups) +
-                                ": expected a positive divisor of " + std::to_string(units));
-  const int channels = units / groups;
-  int norm_groups = config_.gfwn.norm_groups;
-  if (norm_groups <= 0 || channels % norm_groups != 0) norm_groups = groups;
-  if (channels % norm_groups != 0) norm_groups = 1;
-  config_.gfwn.groups = groups;
-  if (!actor_.trunk().has_gfwn()) return;
-  actor_.trunk().rebuild_gfwn(groups, norm_groups, init_rng_);
-  rebind_actor();
-}
-
-void SoftAgentBase::set_dl2_schedule(double lambda0, double horizon_steps) {
-  if (!(lambda0 >= 0) || !(horizon_steps > 0))
-    throw std::invalid_argument("dl2: lambda0 = " + std::to_string(lambda0) +
-                                ", horizon_steps = " + std::to_string(horizon_steps) +
-                                ": expected lambda0 >= 0 and horizon_steps > 0");
-  config_.dl2.lambda0 = lambda0;
-  config_.dl2.horizon_steps = horizon_steps;
+void SoftAgentBase::reshape_gfwn(int groups, int norm_groups) {
+  ActorTrunk& trunk = actor_.trunk();
+  if (groups != trunk.gfwn_groups()) {
+    trunk.rebuild_gfwn(groups, norm_groups, init_rng_);
+    rebind_actor();
+  } else if (norm_groups != trunk.gfwn_norm_groups()) {
+    trunk.set_gfwn_norm_groups(norm_groups);
+    policy_.trunk().set_gfwn_norm_groups(norm_groups);
+  }
 }
 
 std::int64_t SoftAgentBase::macs_per_update() const {

@@ -8,7 +8,10 @@
 #include "rl/nn/optim.h"
 
 #include <random>
+#include <sstream>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace fragaria::rl::nn {
@@ -30,6 +33,24 @@ struct ActionBox {
   void to_env(const float* normalised, float* env, int dims) const;
 };
 
+/// For apply_live: throws std::logic_error naming `key` when a setting that a running agent
+/// cannot take differs.
+template <class T>
+void require_unchanged(std::string_view key, const T& now, const T& next) {
+  if (now == next) return;
+  std::ostringstream message;
+  message << "apply_live: " << key << " cannot change in a running agent (" << now << " -> "
+          << next << ")";
+  throw std::logic_error(message.str());
+}
+
+/// The rule for K at the start, live and on load: K > 0 divides hidden_units, and the GroupNorm
+/// groups (norm_groups, 0 meaning K) divide hidden_units / K.
+inline bool gfwn_fits(const GfwnParams& gfwn, int hidden_units) {
+  return gfwn.groups > 0 && hidden_units % gfwn.groups == 0 && gfwn.norm_groups >= 0 &&
+         (hidden_units / gfwn.groups) % gfwn.effective_norm_groups() == 0;
+}
+
 class SoftAgentBase : public Agent {
  public:
   SoftAgentBase(std::string variant, int obs_dim, int act_dim, const ActionBox& box,
@@ -48,9 +69,7 @@ class SoftAgentBase : public Agent {
   void save(std::ostream& out) const override;
   void load(std::istream& in) override;
   void load_networks_from(const Agent& other) override;
-  void set_learning_rate(double learning_rate) override;
-  void set_gfwn_groups(int groups) override;
-  void set_dl2_schedule(double lambda0, double horizon_steps) override;
+  LiveEffect apply_live(const AgentConfig& config) override;
   double alpha() const override;
   std::int64_t macs_per_update() const override;
 
@@ -74,6 +93,10 @@ class SoftAgentBase : public Agent {
   virtual void actor_value(Matrix& value, std::vector<Matrix>& grad_outputs) = 0;
   /// Extra multiply-adds of the critic loss (none for the networks themselves).
   virtual std::int64_t critic_output_count() const = 0;
+  /// The target entropy H_T that `config` sets for this algorithm (its own section).
+  virtual double configured_target_entropy(const AgentConfig& config) const = 0;
+  /// apply_live's check of the algorithm's own settings that cannot change (logic_error).
+  virtual void require_same_algorithm(const AgentConfig& next) const = 0;
 
   std::string variant_;
   int obs_dim_, act_dim_;
@@ -102,6 +125,9 @@ class SoftAgentBase : public Agent {
   void write(nn::BinaryWriter& out) const;
   void read(nn::BinaryReader& in);
   void rebind_actor();
+  /// Gives the actor's GFWN layer K groups and `norm_groups` GroupNorm groups per group: a new
+  /// K re-initialises the layer from init_rng_; the same K only regroups the statistics.
+  void reshape_gfwn(int groups, int norm_groups);
 };
 
 }  // namespace fragaria::rl::agents

@@ -83,3 +83,21 @@ std::int64_t TqcAgent::critic_output_count() const {
 }
 
 }  // namespace fragaria::rl::agents
+
+namespace fragaria::rl::agents {
+
+double TqcAgent::configured_target_entropy(const AgentConfig& config) const {
+  return config.tqc.auto_target_entropy ? -static_cast<double>(act_dim_)
+                                        : config.tqc.target_entropy;
+}
+
+void TqcAgent::require_same_algorithm(const AgentConfig& next) const {
+  const TqcParams &now = config_.tqc, &to = next.tqc;
+  require_unchanged("tqc.n_critics", now.n_critics, to.n_critics);
+  require_unchanged("tqc.n_quantiles", now.n_quantiles, to.n_quantiles);
+  require_unchanged("tqc.drop_per_critic", now.drop_per_critic, to.drop_per_critic);
+  require_unchanged("tqc.initial_alpha", now.initial_alpha, to.initial_alpha);
+  require_unchanged("tqc.huber_kappa", now.huber_kappa, to.huber_kappa);
+}
+
+}  // namespace fragaria::rl::agents

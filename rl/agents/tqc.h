@@ -17,6 +17,8 @@ class TqcAgent final : public SoftAgentBase {
                      UpdateStats& stats) override;
   void actor_value(Matrix& value, std::vector<Matrix>& grad_outputs) override;
   std::int64_t critic_output_count() const override;
+  double configured_target_entropy(const AgentConfig& config) const override;
+  void require_same_algorithm(const AgentConfig& next) const override;
 
   int kept_ = 0;               // G = N M - d N atoms in the target
   std::vector<float> pooled_;  // one sample's N M target quantiles

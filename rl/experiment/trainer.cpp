@@ -221,20 +221,25 @@ struct Trainer::Impl {
       const std::string previous = bound.settings.get(key);
       const std::string previous_json = bound.settings.get_json(key);
       bound.settings.set(key, value, origin);
+      agents::LiveEffect effect;
       try {
         if (key.rfind("reward.", 0) == 0) env->set_reward_params(cfg.env.reward);
         else if (key.rfind("grasp.", 0) == 0) env->set_grasp_params(cfg.env.grasp);
-        else if (key.rfind("dl2.", 0) == 0) agent->set_dl2_schedule(cfg.agent.dl2.lambda0, cfg.agent.dl2.horizon_steps);
-        else if (key == "gfwn.groups") agent->set_gfwn_groups(cfg.agent.gfwn.groups);
-        else if (key == "agent.learning_rate") agent->set_learning_rate(cfg.agent.common.learning_rate);
+        else {
+          agents::validate(cfg.agent, agent->act_dim());  // the same rules as at the start
+          effect = agent->apply_live(cfg.agent);
+        }
       } catch (const std::invalid_argument& e) {
         bound.settings.set(key, previous, "revert");
         throw std::invalid_argument(origin + ": " + key + " = '" + value + "': " + e.what());
       }
       episode_changes.push_back({static_cast<int>(step - episode_start_step), key, value});
       if (log) {
-        event(JsonLine(step, "param").add("key", key).add_raw("value", bound.settings.get_json(key))
-                  .add_raw("previous", previous_json).add("source", source));
+        JsonLine line(step, "param");
+        line.add("key", key).add_raw("value", bound.settings.get_json(key))
+            .add_raw("previous", previous_json).add("source", source);
+        if (!effect.note.empty()) line.add("note", effect.note);
+        event(line);
         std::lock_guard lock(snapshot_mutex);
         snap.change_steps.push_back(step);
       }

@@ -231,6 +231,15 @@ GfwnT<Scalar>::GfwnT(int features, int groups, int norm_groups, std::mt19937_64&
 }
 
 template <class Scalar>
+void GfwnT<Scalar>::set_norm_groups(int norm_groups) {
+  if (norm_groups <= 0 || channels() % norm_groups != 0)
+    throw std::invalid_argument("gfwn.norm_groups = " + std::to_string(norm_groups) +
+                                ": expected a positive divisor of the " +
+                                std::to_string(channels()) + " channels of a group");
+  norm_groups_ = norm_groups;
+}
+
+template <class Scalar>
 int GfwnT<Scalar>::group_threads() const {
   return std::max(1, std::min(Eigen::nbThreads(), groups_));
 }

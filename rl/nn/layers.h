@@ -130,6 +130,9 @@ class GfwnT {
   int groups() const { return groups_; }
   int norm_groups() const { return norm_groups_; }
   int channels() const { return features_ / groups_; }
+  /// Changes how many GroupNorm statistics each group has, keeping every weight. Throws
+  /// std::invalid_argument unless norm_groups divides channels().
+  void set_norm_groups(int norm_groups);
 
   /// x, y: (batch x features); y may not alias x.
   void forward(const MatrixT<Scalar>& x, MatrixT<Scalar>& y);

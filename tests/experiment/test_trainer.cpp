@@ -84,15 +84,16 @@ TEST(Trainer, ResumeAfterKillContinuesByteForByte) {
 
 TEST(Trainer, ScheduledChangeAppliesAtItsStepAndIsLogged) {
   const fs::path dir = scratch("schedule");
-  std::vector<ParamChange> schedule{{"reward.delta1", "55", 60}, {"gfwn.groups", "8", 80},
-                                    {"gfwn.groups", "5", 90}};  // 5 does not divide 32
+  // K = 2 fits 32 units (norm_groups 0 = K, and K divides 32 / K), 5 does not divide 32.
+  std::vector<ParamChange> schedule{{"reward.delta1", "55", 60}, {"gfwn.groups", "2", 80},
+                                    {"gfwn.groups", "5", 90}};
   auto t = Trainer::create(small_config("drfw-tqc", 100, 1), dir, {}, schedule);
   run_to_end(*t);
   const std::string events = slurp(dir / "events.jsonl");
   EXPECT_NE(events.find(R"({"step":60,"type":"param","key":"reward.delta1","value":55.0,"previous":100.0)"),
             std::string::npos)
       << events;
-  EXPECT_NE(events.find(R"({"step":80,"type":"param","key":"gfwn.groups","value":8,"previous":4)"),
+  EXPECT_NE(events.find(R"x({"step":80,"type":"param","key":"gfwn.groups","value":2,"previous":4,"source":"schedule","note":"GFWN layer re-initialised (K 4 -> 2)"})x"),
             std::string::npos)
       << events;
   EXPECT_NE(events.find(R"({"step":90,"type":"error","key":"gfwn.groups","value":"5")"),

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -163,12 +164,15 @@ TEST(Agent, LoadRejectsOtherVariantsShapesAndDamageAndLeavesAgentUntouched) {
   EXPECT_THROW(tqc->load(garbage), std::invalid_argument);
 }
 
-TEST(Agent, ChangingKRebuildsOnlyGfwnAndKeepsOptimiserState) {
+TEST(Agent, LiveKChangeRebuildsOnlyGfwnAndSaveLoadContinuesBitIdentically) {
   set_num_threads(1);
   AgentConfig c = small("drfw-tqc");
   ReplayBuffer buffer = filled_buffer(100, 13);
+  ReplayBuffer twin_buffer = buffer;  // the buffer's generator is part of the state
   auto agent = make("drfw-tqc", c, 14);
+  auto twin = make("drfw-tqc", c, 14);
   run(*agent, buffer, 3, 100);
+  run(*twin, twin_buffer, 3, 100);
   auto& soft = dynamic_cast<SoftAgentBase&>(*agent);
   auto snapshot = [](const std::vector<nn::ParamView>& ps) {
     std::map<std::string, nn::Matrix> out;
@@ -181,10 +185,11 @@ TEST(Agent, ChangingKRebuildsOnlyGfwnAndKeepsOptimiserState) {
   for (std::size_t i = 0; i < soft.actor_optimizer().params().size(); ++i)
     moments_before[soft.actor_optimizer().params()[i].name] = soft.actor_optimizer().exp_avg(i);
 
-  EXPECT_THROW(agent->set_gfwn_groups(3), std::invalid_argument);
-  EXPECT_THROW(agent->set_gfwn_groups(0), std::invalid_argument);
-  agent->set_gfwn_groups(2);  // 32 units: groups of 16, GroupNorm with 2 groups
+  AgentConfig k2 = c;
+  k2.gfwn.groups = 2;  // 32 units: groups of 16, GroupNorm with 2 groups (norm_groups 0 = K)
+  EXPECT_EQ(agent->apply_live(k2).note, "GFWN layer re-initialised (K 4 -> 2)");
   EXPECT_EQ(agent->config().gfwn.groups, 2);
+  EXPECT_EQ(soft.actor_parameters().size(), actor_before.size());
   const auto actor_after = snapshot(soft.actor_parameters());
   int kept = 0, rebuilt = 0;
   for (const auto& [name, value] : actor_after) {
@@ -192,6 +197,7 @@ TEST(Agent, ChangingKRebuildsOnlyGfwnAndKeepsOptimiserState) {
       ++rebuilt;
       if (name == "gfwn.branches.weight") {
         EXPECT_EQ(value.rows(), 32);  // 2 x 16 channels
+        EXPECT_NE(value.rows(), actor_before.at(name).rows());
       }
       continue;
     }
@@ -211,15 +217,155 @@ TEST(Agent, ChangingKRebuildsOnlyGfwnAndKeepsOptimiserState) {
       EXPECT_EQ(opt.exp_avg(i), moments_before.at(name)) << name;
     }
   }
-  // It keeps learning, and a save/load round trip carries the new K.
+  // The re-initialisation comes from the agent's own generators: the same change on a twin
+  // gives the same agent.
+  EXPECT_EQ(twin->apply_live(k2).note, "GFWN layer re-initialised (K 4 -> 2)");
+  EXPECT_EQ(agent->apply_live(k2).note, "");  // nothing differs any more
+  EXPECT_TRUE(bytes(*twin) == bytes(*agent));
+
+  // Resume as the trainer does: an agent built from the saved configuration (K = 2) with
+  // another seed, then loaded, continues bit-identically. So does one built with K = 4.
   run(*agent, buffer, 2, 103);
-  EXPECT_TRUE(agent->parameters_finite());
-  auto other = make("drfw-tqc", c, 15);
+  ReplayBuffer resumed_buffer = buffer, k4_buffer = buffer;
   std::stringstream file(bytes(*agent));
-  other->load(file);
-  EXPECT_EQ(other->config().gfwn.groups, 2);
-  EXPECT_TRUE(bytes(*other) == bytes(*agent));
+  auto resumed = make("drfw-tqc", agent->config(), 15);
+  resumed->load(file);
+  EXPECT_EQ(resumed->config().gfwn.groups, 2);
+  EXPECT_TRUE(bytes(*resumed) == bytes(*agent));
+  std::stringstream file4(bytes(*agent));
+  auto from_k4 = make("drfw-tqc", c, 16);
+  from_k4->load(file4);
+  EXPECT_EQ(from_k4->config().gfwn.groups, 2);
+  const std::string expected = run(*agent, buffer, 4, 105);
+  EXPECT_EQ(run(*resumed, resumed_buffer, 4, 105), expected);
+  EXPECT_EQ(run(*from_k4, k4_buffer, 4, 105), expected);
+  EXPECT_TRUE(bytes(*resumed) == bytes(*agent));
+  EXPECT_TRUE(agent->parameters_finite());
 }
+
+TEST(Agent, LiveNormGroupsChangeKeepsTheWeights) {
+  set_num_threads(1);
+  AgentConfig c = small("tqc+gfwn");  // K = 4: groups of 8 channels, GroupNorm with 4 groups
+  ReplayBuffer buffer = filled_buffer(100, 13);
+  AgentConfig two = c;
+  two.gfwn.norm_groups = 2;
+  // Changed before the first update, the agent is the one built with the value.
+  auto built = make("tqc+gfwn", two, 3), changed = make("tqc+gfwn", c, 3);
+  const LiveEffect effect = changed->apply_live(two);
+  EXPECT_NE(effect.note.find("weights kept"), std::string::npos) << effect.note;
+  ReplayBuffer b1 = buffer, b2 = buffer, b3 = buffer;
+  const std::string expected = run(*built, b1, 3, 100);
+  EXPECT_EQ(run(*changed, b2, 3, 100), expected);
+  EXPECT_TRUE(bytes(*changed) == bytes(*built));
+  auto plain = make("tqc+gfwn", c, 3);
+  EXPECT_NE(run(*plain, b3, 3, 100), expected);
+}
+
+TEST(Agent, LiveChangesOfOtherSettingsAreIgnoredOrRefused) {
+  set_num_threads(1);
+  ReplayBuffer buffer = filled_buffer(100, 21);
+  const AgentConfig c = small("drfw-tqc");
+  auto agent = make("drfw-tqc", c, 4), reference = make("drfw-tqc", c, 4);
+  // The trainer's settings and other algorithms' sections: taken over, no effect.
+  AgentConfig ignored = c;
+  ignored.common.buffer_size = 77;
+  ignored.common.train_freq = 3;
+  ignored.ddpg.learning_rate = 0.5;
+  ignored.sac.target_entropy = 3.0;
+  EXPECT_EQ(agent->apply_live(ignored).note, "");
+  EXPECT_EQ(agent->config().common.buffer_size, 77);
+  ReplayBuffer copy = buffer;
+  EXPECT_EQ(run(*agent, buffer, 3, 100), run(*reference, copy, 3, 100));
+  // Settings a running agent cannot take: an internal fault, not bad input.
+  for (auto change : std::vector<std::function<void(AgentConfig&)>>{
+           [](AgentConfig& x) { x.common.hidden_units = 64; },
+           [](AgentConfig& x) { x.common.batch_size = 8; },
+           [](AgentConfig& x) { x.common.gamma = 0.9; },
+           [](AgentConfig& x) { x.tqc.n_quantiles = 5; },
+           [](AgentConfig& x) { x.gfwn.groups = 3; },                          // 32 % 3 != 0
+           [](AgentConfig& x) { x.gfwn.groups = 8; },                          // 4 % 8 != 0
+           [](AgentConfig& x) { x.gfwn.groups = 2; x.gfwn.norm_groups = 3; }}) {  // 16 % 3
+    AgentConfig bad = c;
+    change(bad);
+    const std::string before = bytes(*agent);
+    try {
+      agent->apply_live(bad);
+      ADD_FAILURE() << "no exception";
+    } catch (const std::invalid_argument& e) {
+      ADD_FAILURE() << "bad input, not an internal fault: " << e.what();
+    } catch (const std::logic_error& e) {
+      EXPECT_NE(std::string(e.what()).find("apply_live"), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(bytes(*agent) == before);
+  }
+  // Without GFWN, K is only stored.
+  auto tqc = make("tqc", small("tqc"), 4);
+  AgentConfig k8 = small("tqc");
+  k8.gfwn.groups = 8;
+  EXPECT_EQ(tqc->apply_live(k8).note, "");
+  EXPECT_EQ(tqc->config().gfwn.groups, 8);
+}
+
+// Each live setting takes effect: an agent changed live before its first update is the agent
+// built with the new value (and differs from one without the change).
+struct LiveCase {
+  std::string name, variant;
+  std::function<void(AgentConfig&)> change;
+};
+
+void PrintTo(const LiveCase& c, std::ostream* out) { *out << c.name; }
+
+class LiveSetting : public ::testing::TestWithParam<LiveCase> {};
+
+TEST_P(LiveSetting, TakesEffectAsIfBuiltWithIt) {
+  set_num_threads(1);
+  const LiveCase& param = GetParam();
+  AgentConfig base = small(param.variant);
+  base.ddpg.noise = "gaussian";
+  AgentConfig changed = base;
+  param.change(changed);
+  ReplayBuffer buffer = filled_buffer(100, 22);
+  auto built = make(param.variant, changed, 5);
+  auto live = make(param.variant, base, 5);
+  auto unchanged = make(param.variant, base, 5);
+  EXPECT_EQ(live->apply_live(changed).note, "");
+  ReplayBuffer b1 = buffer, b2 = buffer, b3 = buffer;
+  const std::string expected = run(*built, b1, 4, 30000);
+  EXPECT_EQ(run(*live, b2, 4, 30000), expected);
+  EXPECT_TRUE(bytes(*live) == bytes(*built));
+  EXPECT_NE(run(*unchanged, b3, 4, 30000), expected) << "the setting had no effect";
+  // And it survives save/load into an agent built from the changed configuration.
+  std::stringstream file(bytes(*live));
+  auto resumed = make(param.variant, live->config(), 6);
+  resumed->load(file);
+  ReplayBuffer b4 = b2;
+  EXPECT_EQ(run(*resumed, b4, 3, 30004), run(*live, b2, 3, 30004));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Agent, LiveSetting,
+    ::testing::Values(
+        LiveCase{"tqc_learning_rate", "tqc", [](AgentConfig& c) { c.common.learning_rate = 1e-2; }},
+        LiveCase{"sac_learning_rate", "sac", [](AgentConfig& c) { c.common.learning_rate = 1e-2; }},
+        LiveCase{"ddpg_learning_rate", "ddpg", [](AgentConfig& c) { c.ddpg.learning_rate = 1e-2; }},
+        LiveCase{"tqc_tau", "tqc", [](AgentConfig& c) { c.common.tau = 0.3; }},
+        LiveCase{"sac_tau", "sac", [](AgentConfig& c) { c.common.tau = 0.3; }},
+        LiveCase{"ddpg_tau", "ddpg", [](AgentConfig& c) { c.common.tau = 0.3; }},
+        LiveCase{"tqc_target_entropy", "drfw-tqc",
+                 [](AgentConfig& c) {
+                   c.tqc.auto_target_entropy = false;
+                   c.tqc.target_entropy = 1.5;
+                 }},
+        LiveCase{"sac_target_entropy", "sac",
+                 [](AgentConfig& c) {
+                   c.sac.auto_target_entropy = false;
+                   c.sac.target_entropy = 1.5;
+                 }},
+        LiveCase{"dl2_lambda0", "tqc+dl2", [](AgentConfig& c) { c.dl2.lambda0 = 0.5; }},
+        LiveCase{"dl2_horizon_steps", "drfw-tqc",
+                 [](AgentConfig& c) { c.dl2.horizon_steps = 40000; }},
+        LiveCase{"ddpg_noise_sigma", "ddpg", [](AgentConfig& c) { c.ddpg.noise_sigma = 0.4; }}),
+    [](const ::testing::TestParamInfo<LiveCase>& info) { return info.param.name; });
 
 TEST(Agent, TransferCopiesNetworksAndAlpha) {
   set_num_threads(1);
@@ -239,23 +385,23 @@ TEST(Agent, TransferCopiesNetworksAndAlpha) {
   EXPECT_THROW(sac->load_networks_from(*source), std::invalid_argument);
 }
 
-TEST(Agent, Dl2ScheduleAndLiveLearningRate) {
+TEST(Agent, Dl2Schedule) {
   set_num_threads(1);
   ReplayBuffer buffer = filled_buffer(100, 19);
   auto agent = make("tqc+dl2", small("tqc+dl2"), 20);
   UpdateStats s = agent->update(buffer, 25000);
   EXPECT_DOUBLE_EQ(s.lambda, 0.75e-3);
   EXPECT_GT(s.dl2_term, 0.0);
-  agent->set_dl2_schedule(2e-3, 50000);
+  AgentConfig c = small("tqc+dl2");
+  c.dl2.lambda0 = 2e-3;
+  c.dl2.horizon_steps = 50000;
+  agent->apply_live(c);
   s = agent->update(buffer, 25000);
   EXPECT_DOUBLE_EQ(s.lambda, 1e-3);
   s = agent->update(buffer, 60000);
   EXPECT_DOUBLE_EQ(s.lambda, 0.0);
   auto plain = make("tqc", small("tqc"), 20);
   EXPECT_EQ(plain->update(buffer, 0).lambda, 0.0);
-  agent->set_learning_rate(1e-4);
-  EXPECT_DOUBLE_EQ(agent->config().common.learning_rate, 1e-4);
-  EXPECT_THROW(agent->set_learning_rate(-1), std::invalid_argument);
 }
 
 TEST(Agent, TqcFlopCountMatchesTheIssueFigure) {
