@@ -1,14 +1,19 @@
 // `fragaria render`: frames of a picking scene through the OSMesa renderer.
 // --scene FILE draws a scene file after a reset (the randomisation of --seed
-// applied, the arm at its home pose); --demo draws the renderer's built-in
+// applied, the arm at its home pose); with --mark-problems, the layout as written
+// even when `scene check` finds problems, a pin over each item that has one (the
+// editor's preview); --demo draws the renderer's built-in
 // stand-in bed; --run DIR --episode N replays an episode of a training run
 // (its recorded reset seed, the checkpoint's actor) into a video or frames.
 #include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <numbers>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -18,6 +23,7 @@
 #include "render/camera.h"
 #include "render/demo_scene.h"
 #include "render/image.h"
+#include "render/primitives.h"
 #include "render/scene_renderer.h"
 #include "render/video.h"
 #include "rl/experiment/trainer.h"
@@ -35,6 +41,7 @@ struct RenderArgs {
   std::int64_t episode = -1;
   bool stochastic = false;
   bool demo = false;
+  bool mark_problems = false;
   std::uint64_t seed = 1;
   std::string camera = "three-quarter";
   std::vector<double> camera_position, camera_target;
@@ -60,11 +67,69 @@ Eigen::Vector3f vector3(const std::vector<double>& v, const char* option) {
   return Eigen::Vector3d(v[0], v[1], v[2]).cast<float>();
 }
 
+// The item a problem's key path names ("fruits[2].position" -> its position), if any.
+std::optional<Eigen::Vector3d> problem_item(const sim::SceneSpec& spec, const std::string& key) {
+  for (const std::string prefix : {"fruits[", "leaves["}) {
+    if (key.rfind(prefix, 0) != 0) continue;
+    const std::size_t index = std::strtoul(key.c_str() + prefix.size(), nullptr, 10);
+    if (prefix == "fruits[" && index < spec.fruits.size()) return spec.fruits[index].position_m;
+    if (prefix == "leaves[" && index < spec.leaves.size()) return spec.leaves[index].position_m;
+  }
+  return std::nullopt;
+}
+
+// A pin standing on each point: a thin post 12 cm high with a ball on top, magenta.
+std::vector<sim::VisualInstance> problem_pins(const std::vector<Eigen::Vector3d>& points) {
+  const render::MeshPtr post = render::make_cylinder(12);
+  const render::MeshPtr ball = render::make_sphere(10, 16);
+  std::vector<sim::VisualInstance> pins;
+  for (const auto& p : points) {
+    const Eigen::Vector3f base = p.cast<float>();
+    sim::VisualInstance v;
+    v.material = sim::Material::Marker;
+    v.mesh = post;
+    v.pose.translation() = base + Eigen::Vector3f(0, 0, 0.085f);
+    v.scale = {0.005f, 0.005f, 0.11f};
+    pins.push_back(v);
+    v.mesh = ball;
+    v.pose.translation() = base + Eigen::Vector3f(0, 0, 0.15f);
+    v.scale = Eigen::Vector3f::Constant(0.018f);
+    pins.push_back(v);
+  }
+  return pins;
+}
+
+// The scene file as written, its problems listed and its items with problems pinned.
+std::vector<sim::VisualInstance> scene_with_problems_marked(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::invalid_argument(file + ": cannot open the scene file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const sim::SceneSpec spec = sim::parse_scene(text.str(), file);  // syntax: still an error
+  const auto problems = sim::check_scene(spec);
+  std::vector<Eigen::Vector3d> marked;
+  for (const auto& p : problems) {
+    std::printf("problem: %s\n", p.to_string().c_str());
+    if (const auto at = problem_item(spec, p.key_path)) marked.push_back(*at);
+  }
+  std::vector<sim::VisualInstance> scene;
+  try {
+    scene = sim::World(spec).visuals();
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(file + ": the layout cannot be built to draw it: " + e.what());
+  }
+  for (auto& pin : problem_pins(marked)) scene.push_back(std::move(pin));
+  std::printf("%zu problem(s), %zu item(s) marked\n", problems.size(), marked.size());
+  return scene;
+}
+
 int run_render(const RenderArgs& args) {
   const int sources = (args.demo ? 1 : 0) + (args.scene_file.empty() ? 0 : 1) +
                       (args.run_dir.empty() ? 0 : 1);
   if (sources != 1)
     throw std::invalid_argument("render: give exactly one of --scene FILE, --run DIR and --demo");
+  if (args.mark_problems && args.scene_file.empty())
+    throw std::invalid_argument("render --mark-problems: give --scene FILE");
   if (!args.run_dir.empty() && args.episode < 0)
     throw std::invalid_argument("render --run: give --episode N (a row of the run's episodes.csv)");
   const auto [width, height] = render::parse_image_size(args.size);
@@ -112,6 +177,8 @@ int run_render(const RenderArgs& args) {
     render::DemoSceneOptions scene_options;
     scene_options.seed = args.seed;
     scene = render::demo_picking_scene(scene_options);
+  } else if (args.mark_problems) {
+    scene = scene_with_problems_marked(args.scene_file);
   } else {
     // A reset: the spec randomised with the seed, the world built at the home pose.
     const sim::SceneSpec spec = sim::randomise(sim::load_scene(args.scene_file), args.seed);
@@ -159,6 +226,9 @@ void add_render_command(CLI::App& cli, Runner& run) {
       ->check(integer_at_least(0, "an episode number"));
   command->add_flag("--stochastic", args->stochastic,
                     "Sample the actor's actions when replaying (default: the mean action)");
+  command->add_flag("--mark-problems", args->mark_problems,
+                    "With --scene: draw the layout as written (no randomisation) even if "
+                    "`scene check` finds problems, with a magenta pin on each item that has one");
   command->add_flag("--demo", args->demo,
                     "Draw the renderer's built-in stand-in bed and arm instead");
   command->add_option("--seed", args->seed, "Seed of the reset's randomisation")

@@ -156,6 +156,8 @@ Rgb material_colour(sim::Material material) {
       return {38, 38, 42};
     case sim::Material::Other:
       return {128, 130, 138};
+    case sim::Material::Marker:
+      return {222, 40, 200};
   }
   return {255, 0, 255};
 }

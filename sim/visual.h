@@ -22,6 +22,7 @@ enum class Material : std::uint8_t {
   Hand,
   Finger,       // dark
   Other,
+  Marker,       // magenta: drawn over a scene to point something out (items with problems)
 };
 
 // An indexed triangle mesh with per-vertex normals, in the object's own frame.

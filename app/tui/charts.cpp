@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -10,24 +12,17 @@
 namespace fragaria::app::tui {
 namespace {
 
-// U+2581..U+2588: one to eight eighths of a cell.
-const char* const kEighths[9] = {" ",      "\u2581", "\u2582", "\u2583", "\u2584",
-                                 "\u2585", "\u2586", "\u2587", "\u2588"};
+// Cell glyphs: the ASCII fallbacks second.
+char32_t glyph(bool unicode, char32_t fancy, char32_t plain) {
+  return unicode ? fancy : plain;
+}
 
-void value_range(const std::vector<double>& values, const ChartOptions& options, double& lo,
-                 double& hi) {
-  lo = options.y_min;
-  hi = options.y_max;
-  if (lo == hi) {
-    lo = 0.0;
-    hi = 0.0;
-    for (double v : values) {
-      if (!std::isfinite(v)) continue;
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
+int decimals_for(double step) {
+  for (int d = 0; d < 6; ++d) {
+    const double scaled = step * std::pow(10.0, d);
+    if (std::abs(scaled - std::round(scaled)) < 1e-6 * std::max(1.0, scaled)) return d;
   }
-  if (hi <= lo) hi = lo + 1.0;
+  return 6;
 }
 
 }  // namespace
@@ -38,66 +33,267 @@ int utf8_length(const std::string& text) {
   return n;
 }
 
-std::vector<double> bucket_series(const std::vector<double>& values, int width) {
-  const auto count = static_cast<std::int64_t>(values.size());
-  if (width <= 0) return {};
-  if (count <= width) return values;
-  std::vector<double> sums(width, 0.0);
-  std::vector<int> counts(width, 0);
-  for (std::int64_t i = 0; i < count; ++i) {
-    const int c = bucket_column(i, count, width);
-    sums[c] += values[i];
-    ++counts[c];
+std::vector<double> ema_smooth(const std::vector<double>& values, double weight) {
+  std::vector<double> out;
+  out.reserve(values.size());
+  double last = 0.0;
+  int count = 0;
+  for (double v : values) {
+    if (!std::isfinite(v)) {
+      out.push_back(v);
+      continue;
+    }
+    last = last * weight + (1.0 - weight) * v;
+    ++count;
+    const double debias = weight >= 1.0 ? 1.0 : 1.0 - std::pow(weight, count);
+    out.push_back(last / debias);
   }
-  for (int c = 0; c < width; ++c) sums[c] = counts[c] ? sums[c] / counts[c] : 0.0;
-  return sums;
+  return out;
 }
 
-int bucket_column(std::int64_t index, std::int64_t count, int width) {
-  if (count <= width) return static_cast<int>(index);
-  return static_cast<int>(std::min<std::int64_t>(width - 1, index * width / count));
-}
-
-std::vector<std::string> column_chart(const std::vector<double>& values,
-                                      const std::vector<int>& mark_columns,
-                                      const ChartOptions& options) {
-  const int width = std::max(1, options.width);
-  const int height = std::max(1, options.height);
-  const auto columns = bucket_series(values, width);
-  double lo = 0, hi = 0;
-  value_range(columns, options, lo, hi);
-  std::vector<bool> marked(width, false);
-  for (int c : mark_columns) {
-    if (c >= 0 && c < width) marked[c] = true;
-  }
-  // Height of each column in eighths of a cell.
-  std::vector<int> eighths(width, -1);  // -1: no data
-  for (int c = 0; c < static_cast<int>(columns.size()); ++c) {
-    const double v = std::isfinite(columns[c]) ? columns[c] : lo;
-    const double fraction = std::clamp((v - lo) / (hi - lo), 0.0, 1.0);
-    eighths[c] = static_cast<int>(std::lround(fraction * height * 8));
-  }
-  std::vector<std::string> lines;
-  for (int row = height - 1; row >= 0; --row) {  // top row first
-    std::string line;
-    for (int c = 0; c < width; ++c) {
-      const int in_cell = eighths[c] < 0 ? 0 : std::clamp(eighths[c] - row * 8, 0, 8);
-      if (in_cell == 0) {
-        line += marked[c] ? (options.unicode ? "\u2506" : "|") : " ";
-      } else if (options.unicode) {
-        line += kEighths[in_cell];
-      } else {
-        line += in_cell >= 4 ? "#" : (row == 0 ? "_" : " ");
+AxisTicks nice_axis(double lo, double hi, int max_ticks, bool fixed) {
+  if (!(hi > lo)) hi = lo + 1.0;
+  max_ticks = std::max(2, max_ticks);
+  const double raw = (hi - lo) / (max_ticks - 1);
+  double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  AxisTicks axis;
+  for (int attempt = 0; attempt < 40; ++attempt) {
+    for (double m : {1.0, 2.0, 2.5, 5.0}) {
+      const double step = m * magnitude;
+      if (step < raw * (1 - 1e-9)) continue;
+      const double a = fixed ? lo : std::floor(lo / step + 1e-9) * step;
+      const double b = fixed ? hi : std::ceil(hi / step - 1e-9) * step;
+      std::vector<double> ticks;
+      for (double t = std::ceil(a / step - 1e-9) * step; t <= b + step * 1e-9; t += step)
+        ticks.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
+      if (static_cast<int>(ticks.size()) <= max_ticks || attempt == 39) {
+        axis.lo = a;
+        axis.hi = b > a ? b : a + step;
+        axis.step = step;
+        axis.ticks = std::move(ticks);
+        return axis;
       }
     }
-    lines.push_back(line);
+    magnitude *= 10.0;
   }
-  std::string axis;
-  for (int c = 0; c < width; ++c) {
-    axis += marked[c] ? (options.unicode ? "\u25b2" : "^") : (options.unicode ? "\u2500" : "-");
+  return axis;
+}
+
+std::string axis_label(double value, double step, AxisUnit unit) {
+  const char* suffix = "";
+  if (unit == AxisUnit::Percent) {
+    value *= 100.0;
+    step *= 100.0;
+    suffix = "%";
+  } else if (std::abs(step) >= 1e6) {
+    value /= 1e6;
+    step /= 1e6;
+    suffix = "M";
+  } else if (std::abs(step) >= 1e3) {
+    value /= 1e3;
+    step /= 1e3;
+    suffix = "k";
   }
-  lines.push_back(axis);
-  return lines;
+  const int decimals = decimals_for(std::abs(step));
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
+  std::string text = buf;
+  if (text.find('.') != std::string::npos) {  // "-15.0k" reads as "-15k"
+    while (text.back() == '0') text.pop_back();
+    if (text.back() == '.') text.pop_back();
+  }
+  if (text.find_first_not_of("-0.") == std::string::npos)  // no "-0", no "0k"
+    return unit == AxisUnit::Percent ? "0%" : "0";
+  return text + suffix;
+}
+
+ColumnSpan epoch_columns(int index, int epochs_total, int width) {
+  epochs_total = std::max(1, epochs_total);
+  width = std::max(1, width);
+  auto edge = [&](std::int64_t i) {
+    return static_cast<int>(std::min<std::int64_t>(width, i * width / epochs_total));
+  };
+  const int first = std::min(width - 1, edge(index));
+  return {first, std::max(first + 1, edge(index + 1))};
+}
+
+std::vector<int> epoch_ticks(int epochs_total, int width) {
+  epochs_total = std::max(1, epochs_total);
+  width = std::max(1, width);
+  const int label_width = static_cast<int>(std::to_string(epochs_total).size());
+  int step = 1;
+  for (int magnitude = 1;; magnitude *= 10) {
+    bool found = false;
+    for (int m : {1, 2, 5}) {
+      step = m * magnitude;
+      const double spacing = static_cast<double>(step) * width / epochs_total;
+      if (spacing >= label_width + 2 || step >= epochs_total) {
+        found = true;
+        break;
+      }
+    }
+    if (found) break;
+  }
+  std::vector<int> ticks{0};
+  for (int epoch = step; epoch <= epochs_total; epoch += step) {
+    if (epoch - 1 > 0) ticks.push_back(epoch - 1);  // epoch numbers are 1-based
+  }
+  return ticks;
+}
+
+void draw_epoch_chart(Canvas& canvas, const Rect& area, const EpochChart& chart) {
+  if (area.empty()) return;
+  const bool u = chart.unicode;
+  const int n = static_cast<int>(chart.values.size());
+  const int total = std::max({chart.epochs_total, n, 1});
+  const bool epoch_labels = area.height >= 4;
+  const int bar_rows = std::max(1, area.height - (epoch_labels ? 2 : 1));
+  const bool smooth = chart.smoothing > 0.0;
+  const std::vector<double> smoothed =
+      smooth ? ema_smooth(chart.values, chart.smoothing) : std::vector<double>{};
+
+  double lo = chart.y_min, hi = chart.y_max;
+  if (!chart.fixed_range) {
+    lo = std::numeric_limits<double>::infinity();
+    hi = -lo;
+    for (double v : chart.values) {
+      if (!std::isfinite(v)) continue;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    if (!std::isfinite(lo)) {
+      lo = 0.0;
+      hi = 1.0;
+    } else if (hi == lo) {
+      const double pad = lo != 0.0 ? std::abs(lo) * 0.1 : 1.0;
+      lo -= pad;
+      hi += pad;
+    }
+  }
+  const AxisTicks axis = nice_axis(lo, hi, std::clamp(bar_rows / 3 + 1, 2, 6), chart.fixed_range);
+  lo = axis.lo;
+  hi = axis.hi;
+
+  // The scale: labels right-aligned, then the axis line.
+  std::vector<std::string> labels;
+  int label_width = 0;
+  for (double t : axis.ticks) {
+    labels.push_back(axis_label(t, axis.step, chart.unit));
+    label_width = std::max(label_width, utf8_length(labels.back()));
+  }
+  int gutter = label_width + 1;
+  if (area.width - gutter < 4) gutter = 0;  // too narrow for a scale: bars only
+  const int plot_col = area.col + gutter;
+  const int plot_w = area.width - gutter;
+  const int axis_row = area.row + bar_rows;
+  const Style dim{Color::Default, attr::kDim};
+
+  if (gutter > 0) {
+    std::vector<bool> labelled(bar_rows, false);
+    for (std::size_t i = 0; i < axis.ticks.size(); ++i) {
+      const int boundary =
+          static_cast<int>(std::lround((axis.ticks[i] - lo) / (hi - lo) * bar_rows));
+      const int from_bottom = std::clamp(boundary == 0 ? 0 : boundary - 1, 0, bar_rows - 1);
+      if (labelled[from_bottom]) continue;
+      labelled[from_bottom] = true;
+      const int row = area.row + bar_rows - 1 - from_bottom;
+      const int pad = label_width - utf8_length(labels[i]);
+      canvas.text(row, area.col + pad, labels[i], label_width, dim);
+    }
+    for (int r = 0; r < bar_rows; ++r) {
+      const bool tick = labelled[bar_rows - 1 - r];
+      canvas.put(area.row + r, plot_col - 1, tick ? glyph(u, kTeeLeft, '+') : glyph(u, kVLine, '|'),
+                 dim);
+    }
+    canvas.put(axis_row, plot_col - 1, glyph(u, kBottomLeft, '+'), dim);
+  }
+
+  // Column values: epochs averaged into a column, or one epoch over several columns.
+  std::vector<double> raw_sum(plot_w, 0.0), smooth_sum(plot_w, 0.0);
+  std::vector<int> count(plot_w, 0);
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(chart.values[i])) continue;
+    const ColumnSpan span = epoch_columns(i, total, plot_w);
+    for (int c = span.first; c < span.last && c < plot_w; ++c) {
+      raw_sum[c] += chart.values[i];
+      if (smooth) smooth_sum[c] += smoothed[i];
+      ++count[c];
+    }
+  }
+  std::vector<bool> marked(plot_w, false);
+  for (int e : chart.change_epochs) {
+    if (e >= 0 && e < total) {
+      const int c = epoch_columns(e, total, plot_w).first;
+      if (c < plot_w) marked[c] = true;
+    }
+  }
+  auto fraction = [&](double v) { return std::clamp((v - lo) / (hi - lo), 0.0, 1.0); };
+  // U+2581..U+2588: one to eight eighths of a cell.
+  static const char32_t kEighths[9] = {U' ',      U'\u2581', U'\u2582', U'\u2583', U'\u2584',
+                                       U'\u2585', U'\u2586', U'\u2587', U'\u2588'};
+  const Style bar_style{Color::Good, smooth ? attr::kDim : std::uint8_t{0}};
+  for (int c = 0; c < plot_w; ++c) {
+    const bool data = count[c] > 0;
+    int eighths = 0;
+    if (data) {
+      eighths = static_cast<int>(std::lround(fraction(raw_sum[c] / count[c]) * bar_rows * 8));
+      eighths = std::max(eighths, 1);  // the lowest value still shows
+    }
+    int smooth_row = -1;  // from the bottom
+    if (data && smooth) {
+      const double f = fraction(smooth_sum[c] / count[c]);
+      smooth_row = std::clamp(static_cast<int>(std::ceil(f * bar_rows)) - 1, 0, bar_rows - 1);
+    }
+    for (int r = 0; r < bar_rows; ++r) {  // r from the bottom
+      const int row = area.row + bar_rows - 1 - r;
+      const int in_cell = std::clamp(eighths - r * 8, 0, 8);
+      if (r == smooth_row) {
+        canvas.put(row, plot_col + c, glyph(u, U'\u2022', '*'), {Color::Accent, attr::kBold});
+      } else if (in_cell > 0) {
+        const char32_t g = u ? kEighths[in_cell] : in_cell >= 4 ? U'#' : r == 0 ? U'_' : U' ';
+        canvas.put(row, plot_col + c, g, bar_style);
+      } else if (marked[c]) {
+        canvas.put(row, plot_col + c, glyph(u, U'\u2506', '|'), {Color::Accent, attr::kDim});
+      }
+    }
+  }
+  if (n == 0) {
+    const std::string none = "no epoch has finished yet";
+    canvas.text(area.row + (bar_rows - 1) / 2, plot_col + std::max(0, (plot_w - 25) / 2), none,
+                plot_w, dim);
+  }
+
+  // The x axis: ticks at the labelled epochs, marks at live changes; the epoch numbers under
+  // it (a label closer than two blanks to the previous one is left out, and so is its tick).
+  std::vector<bool> tick_at(plot_w, false);
+  std::vector<std::pair<int, std::string>> epoch_labels_at;
+  int free_from = 0;  // the first column a label may use
+  for (int e : epoch_ticks(total, plot_w)) {
+    std::string label = std::to_string(e + 1);
+    const int width = static_cast<int>(label.size());
+    const int tick = epoch_columns(e, total, plot_w).first;
+    const int c = std::min(tick, plot_w - width);
+    if (c < free_from) continue;
+    tick_at[tick] = true;
+    epoch_labels_at.emplace_back(c, std::move(label));
+    free_from = c + width + 2;
+  }
+  for (int c = 0; c < plot_w; ++c) {
+    if (marked[c]) {
+      canvas.put(axis_row, plot_col + c, glyph(u, U'\u25b2', '^'), {Color::Accent, attr::kBold});
+    } else {
+      canvas.put(axis_row, plot_col + c, tick_at[c] ? glyph(u, kTeeUp, '+') : glyph(u, kHLine, '-'),
+                 dim);
+    }
+  }
+  if (!epoch_labels) return;
+  const int label_row = axis_row + 1;
+  if (gutter > 0) {
+    const std::string x_unit = gutter - 1 >= 5 ? "epoch" : "ep";
+    canvas.text(label_row, plot_col - 1 - utf8_length(x_unit), x_unit, gutter - 1, dim);
+  }
+  for (const auto& [c, label] : epoch_labels_at)
+    canvas.text(label_row, plot_col + c, label, static_cast<int>(label.size()), dim);
 }
 
 std::vector<std::string> schedule_plot(double lambda0, double horizon_steps, double total_steps,
@@ -216,12 +412,22 @@ std::string format_event(const std::string& line) {
 std::vector<std::string> wrap_words(const std::string& text, int width) {
   width = std::max(width, 1);
   std::vector<std::string> lines{""};
-  std::istringstream words(text);
-  for (std::string w; words >> w;) {
-    if (!lines.back().empty() && static_cast<int>(lines.back().size() + 1 + w.size()) > width)
-      lines.emplace_back();
-    if (!lines.back().empty()) lines.back() += ' ';
-    lines.back() += w;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    // The spaces before a word, then the word.
+    const std::size_t word_start = text.find_first_not_of(' ', i);
+    if (word_start == std::string::npos) break;
+    const std::size_t word_end = std::min(text.find(' ', word_start), text.size());
+    const std::string gap = text.substr(i, word_start - i);
+    const std::string word = text.substr(word_start, word_end - word_start);
+    i = word_end;
+    std::string& line = lines.back();
+    if (!line.empty() && static_cast<int>(line.size() + gap.size() + word.size()) > width) {
+      lines.push_back(word);  // a line break takes the gap's place
+    } else {
+      line += line.empty() ? "" : gap;
+      line += word;
+    }
     while (static_cast<int>(lines.back().size()) > width) {  // a word longer than a line
       std::string rest = lines.back().substr(static_cast<std::size_t>(width));
       lines.back().resize(static_cast<std::size_t>(width));

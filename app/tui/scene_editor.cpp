@@ -291,6 +291,7 @@ void editor_select(SceneEditor& e, int direction) {
     return;
   }
   e.selected = ((e.selected < 0 ? 0 : e.selected + direction) % n + n) % n;
+  e.problem_scroll = 0;  // the list shows the new item's problems from the top
 }
 
 void editor_move(SceneEditor& e, double dx, double dy, double dz) {
@@ -578,6 +579,12 @@ EditorAction editor_key(SceneEditor& e, int key) {
         break;
       }
       return EditorAction::Save;
+    case 'J':
+      ++e.problem_scroll;  // the view clamps it to the list
+      break;
+    case 'K':
+      e.problem_scroll = std::max(0, e.problem_scroll - 1);
+      break;
     case 'v':
       return EditorAction::Preview;
     case 't':

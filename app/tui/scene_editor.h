@@ -28,6 +28,7 @@ struct SceneEditor {
   bool dirty = false;                       // changed since the last load or save
   std::string status;                       // the last message for the status line
   bool save_armed = false;                  // w pressed once on a layout with problems
+  int problem_scroll = 0;                   // lines scrolled down in the problem list (J/K)
 
   static constexpr std::size_t kUndoDepth = 200;
 };

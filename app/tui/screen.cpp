@@ -19,9 +19,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "app/tui/canvas.h"
 #include "app/tui/charts.h"
 #include "app/tui/keys.h"
+#include "app/tui/layout.h"
 #include "app/tui/tui_model.h"
+#include "app/tui/views.h"
+#include "sim/scene_file.h"
 
 extern char** environ;
 
@@ -45,34 +49,6 @@ std::string fmt(const char* format, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, format, v);
   return buf;
-}
-
-std::string duration_text(double seconds) {
-  if (!(seconds >= 0) || !std::isfinite(seconds)) return "--";
-  const long s = std::lround(seconds);
-  char buf[32];
-  if (s >= 3600) {
-    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
-  } else {
-    std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
-  }
-  return buf;
-}
-
-const char* state_name(rl::RunState s) {
-  switch (s) {
-    case rl::RunState::Running:
-      return "running";
-    case rl::RunState::Paused:
-      return "paused";
-    case rl::RunState::Finished:
-      return "finished";
-    case rl::RunState::Stopped:
-      return "stopped";
-    case rl::RunState::Failed:
-      return "FAILED";
-  }
-  return "";
 }
 
 // ASCII text clipped to `width` columns.
@@ -137,6 +113,7 @@ int translate_key(int ch) {
 struct Job {
   pid_t pid = -1;
   std::string what, png, log;
+  std::string scratch;  // a file the job reads that is removed when it ends ("" = none)
 };
 
 std::optional<Job> spawn_self(const std::vector<std::string>& args, std::string what,
@@ -148,7 +125,7 @@ std::optional<Job> spawn_self(const std::vector<std::string>& args, std::string 
     return std::nullopt;
   }
   std::filesystem::create_directories(std::filesystem::path(png).parent_path(), ec);
-  Job job{-1, std::move(what), std::move(png), ""};
+  Job job{-1, std::move(what), std::move(png), "", ""};
   job.log = job.png + ".log";
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -213,13 +190,15 @@ struct Screen {
   }
 
   void launch(const std::vector<std::string>& args, const std::string& what,
-              const std::string& png) {
+              const std::string& png, const std::string& scratch = "") {
     std::string error;
     if (auto job = spawn_self(args, what, png, &error)) {
       model.status = what + ": rendering to " + png + " ...";
+      job->scratch = scratch;
       jobs.push_back(*job);
     } else {
       model.status = what + ": " + error;
+      if (!scratch.empty()) std::filesystem::remove(scratch);
     }
   }
 
@@ -234,6 +213,10 @@ struct Screen {
           std::string first;
           std::getline(log, first);
           model.status = it->what + " failed: " + first + " (log " + it->log + ")";
+        }
+        if (!it->scratch.empty()) {
+          std::error_code ec;
+          std::filesystem::remove(it->scratch, ec);
         }
         it = jobs.erase(it);
       } else {
@@ -311,10 +294,20 @@ struct Screen {
       case Kind::SaveScene:
         break;
       case Kind::PreviewScene: {
+        // The layout as it is in the editor, written beside the scene file (so that its
+        // relative paths resolve) under a hidden name, rendered with its problems marked.
         const std::filesystem::path file = model.editor->file;
-        const std::string png =
-            (file.parent_path() / (file.stem().string() + "-preview.png")).string();
-        launch({"render", "--scene", file.string(), "--out", png}, "preview", png);
+        const std::filesystem::path dir = file.parent_path();
+        const std::string png = (dir / (file.stem().string() + "-preview.png")).string();
+        const std::string scratch = (dir / ("." + file.stem().string() + "-preview.toml")).string();
+        try {
+          sim::save_scene(model.editor->spec, scratch);
+        } catch (const std::exception& e) {
+          model.status = std::string("preview: ") + e.what();
+          break;
+        }
+        launch({"render", "--scene", scratch, "--mark-problems", "--out", png}, "preview", png,
+               scratch);
         break;
       }
       case Kind::TrainOnScene:
@@ -354,196 +347,86 @@ struct Screen {
 
   // --- drawing -------------------------------------------------------------------
 
-  void draw_tabs() {
-    move(0, 0);
-    clrtoeol();
-    int col = 0;
-    text(0, col, " fragaria ", 10, A_BOLD | color(kAccent));
-    col += 11;
-    const int count = model.editor ? 3 : 2;
-    for (int i = 0; i < count; ++i) {
-      const Tab t = static_cast<Tab>(i);
-      const std::string name = std::string(" ") + tab_name(t) + " ";
-      text(0, col, name, COLS - col, t == model.tab ? A_REVERSE | A_BOLD : A_NORMAL);
-      col += static_cast<int>(name.size()) + 1;
-    }
-    const std::string hint = "Tab panels  ? help  q quit";
-    text(0, COLS - static_cast<int>(hint.size()) - 1, hint, static_cast<int>(hint.size()), A_DIM);
+  attr_t style_attr(Style st) const {
+    attr_t a = colors && st.color != Color::Default ? COLOR_PAIR(static_cast<short>(st.color))
+                                                    : A_NORMAL;
+    if (st.attrs & attr::kBold) a |= A_BOLD;
+    if (st.attrs & attr::kDim) a |= A_DIM;
+    if (st.attrs & attr::kReverse) a |= A_REVERSE;
+    if (st.attrs & attr::kUnderline) a |= A_UNDERLINE;
+    return a;
   }
 
-  void draw_header() {
-    std::string line;
-    if (!session) {
-      line = training_available() ? "no training run: t (or n) starts one"
-                                  : "no training run (this build has no trainer)";
-    } else {
-      const auto& p = snap.progress;
-      const double eta = p.steps_per_s > 0 && p.total_steps > p.step
-                             ? (p.total_steps - p.step) / p.steps_per_s
-                             : -1.0;
-      const std::string scene = std::filesystem::path(snap.scene).filename().string();
-      const std::string state = !session->controllable() ? "watching"
-                                : model.paused && snap.state == rl::RunState::Running
-                                    ? "pausing"
-                                    : state_name(snap.state);
-      // While paused (or stopped) the last rates would be stale: none are shown.
-      const bool moving = !model.paused && snap.state == rl::RunState::Running;
-      std::ostringstream s;
-      s << snap.algo << " on " << scene << "  seed " << snap.seed << "  " << state << "  step "
-        << p.step << "/" << p.total_steps << "  epoch " << p.epoch << "/" << p.epochs;
-      if (moving)
-        s << "  " << fmt("%.0f", p.steps_per_s) << " steps/s  " << fmt("%.1f", p.updates_per_s)
-          << " updates/s  ETA " << duration_text(eta);
-      if (static_cast<int>(s.str().size()) > COLS - 2) {  // the short form for narrow terminals
-        s.str("");
-        s << snap.algo << " " << scene << " s" << snap.seed << " " << state << " " << p.step << "/"
-          << p.total_steps << " ep " << p.epoch << "/" << p.epochs;
-        if (moving)
-          s << " " << fmt("%.0f", p.steps_per_s) << "/s " << fmt("%.1f", p.updates_per_s)
-            << "u/s ETA " << duration_text(eta);
+  // The terminal's own line characters for the canvas's box-drawing glyphs (0: not one).
+  static chtype line_char(char32_t g) {
+    switch (g) {
+      case kHLine:
+        return ACS_HLINE;
+      case kVLine:
+        return ACS_VLINE;
+      case kTopLeft:
+        return ACS_ULCORNER;
+      case kTopRight:
+        return ACS_URCORNER;
+      case kBottomLeft:
+        return ACS_LLCORNER;
+      case kBottomRight:
+        return ACS_LRCORNER;
+      case kTeeLeft:
+        return ACS_RTEE;
+      case kTeeUp:
+        return ACS_BTEE;
+      default:
+        return 0;
+    }
+  }
+
+  // Copies `area` of the canvas to the terminal, one run of same-styled glyphs at a time.
+  void blit(const Canvas& canvas, const Rect& area) {
+    for (int row = area.row; row < area.bottom() && row < canvas.height(); ++row) {
+      std::string run;
+      int run_col = area.col;
+      attr_t run_attr = A_NORMAL;
+      auto flush = [&] {
+        if (run.empty()) return;
+        attron(run_attr);
+        mvaddstr(row, run_col, run.c_str());
+        attroff(run_attr);
+        run.clear();
+      };
+      for (int col = area.col; col < area.right() && col < canvas.width(); ++col) {
+        const ScreenCell& cell = canvas.at(row, col);
+        const attr_t a = style_attr(cell.style);
+        if (const chtype line = line_char(cell.glyph)) {
+          flush();
+          mvaddch(row, col, line | a);
+          continue;
+        }
+        if (run.empty() || a != run_attr) {
+          flush();
+          run_col = col;
+          run_attr = a;
+        }
+        append_utf8(run, cell.glyph);
       }
-      if (snap.state == rl::RunState::Failed && !snap.message.empty()) s << "  " << snap.message;
-      line = s.str();
-    }
-    move(1, 0);
-    clrtoeol();
-    text(1, 1, line, COLS - 2, A_BOLD);
-  }
-
-  void draw_status() {
-    move(LINES - 1, 0);
-    clrtoeol();
-    text(LINES - 1, 1, model.status, COLS - 2, color(kAccent));
-  }
-
-  int steps_per_epoch() const {
-    return snap.progress.epochs > 0
-               ? static_cast<int>(snap.progress.total_steps / snap.progress.epochs)
-               : 1;
-  }
-
-  void draw_chart(int row, int col, int width, int height, const std::string& title,
-                  const std::vector<double>& values, double y_min, double y_max) {
-    box_title(row, col, width, title);
-    ChartOptions o;
-    o.width = width - 1;
-    o.height = height - 2;
-    o.unicode = unicode;
-    o.y_min = y_min;
-    o.y_max = y_max;
-    std::vector<int> marks;
-    const int per_epoch = std::max(1, steps_per_epoch());
-    const auto count = static_cast<std::int64_t>(values.size());
-    for (auto step : snap.change_steps) {
-      // A change at step t applies within epoch t / steps_per_epoch (0-based).
-      const std::int64_t epoch_index = step / per_epoch;
-      if (count > 0 && epoch_index < count)
-        marks.push_back(bucket_column(epoch_index, count, o.width));
-    }
-    const auto lines = column_chart(values, marks, o);
-    for (int i = 0; i < static_cast<int>(lines.size()); ++i) {
-      glyphs(row + 1 + i, col + 1, lines[i],
-             i + 1 == static_cast<int>(lines.size()) ? A_DIM : color(kGood));
+      flush();
     }
   }
 
-  void draw_dashboard(int top, int bottom) {
-    if (!session) {
-      text(top + 1, 2,
-           training_available() ? "No training run. Press n to start one, e for the scene editor."
-                                : "This build of fragaria has no trainer yet; the scene editor "
-                                  "(Tab or e) works.",
-           COLS - 4);
-      return;
+  // The step of the run's newest checkpoint: its event in the log, else -1 when the
+  // checkpoint folder is there (older than the log shows), else none.
+  std::optional<std::int64_t> checkpoint_step() const {
+    for (auto it = snap.recent_events.rbegin(); it != snap.recent_events.rend(); ++it) {
+      std::string type, step;
+      for (const auto& [k, v] : event_fields(*it)) {
+        if (k == "type") type = v;
+        if (k == "step") step = v;
+      }
+      if (type == "checkpoint" && !step.empty()) return std::atoll(step.c_str());
     }
-    const int left_w = COLS / 2;
-    const int right_c = left_w + 1, right_w = COLS - right_c - 1;
-    const auto& cur = snap.current;
-    // No epoch finished yet: nothing to show on the right.
-    const bool any_finished = !snap.epochs.empty();
-    const std::string last_reward = any_finished ? fmt("%.1f", snap.epochs.back().reward) : "-";
-    const std::string last_success =
-        any_finished ? fmt("%.3f", snap.epochs.back().success_rate) : "-";
-    int row = top;
-    box_title(row++, 0, left_w, "Metrics (this epoch | last finished)");
-    text(row++, 1, "AR reward  " + fmt("%.1f", cur.reward) + " | " + last_reward, left_w - 2);
-    text(row++, 1, "PS success " + fmt("%.3f", cur.success_rate) + " | " + last_success,
-         left_w - 2);
-    text(row++, 1,
-         "AE " + fmt("%.4f", cur.angle_error) + " rad  FS " + std::to_string(cur.first_success) +
-             "  TO " + std::to_string(cur.timeout) + "  col " + std::to_string(cur.collision),
-         left_w - 2);
-    std::vector<double> success, reward;
-    for (const auto& e : snap.epochs) {
-      success.push_back(e.success_rate);
-      reward.push_back(e.reward);
-    }
-    const int chart_rows = std::clamp((bottom - top - 15) / 2, 4, 9);
-    draw_chart(row, 0, left_w, chart_rows, "Success rate per epoch (0..1; marks: live changes)",
-               success, 0.0, 1.0);
-    row += chart_rows;
-    draw_chart(row, 0, left_w, chart_rows, "Reward per epoch", reward, 0.0, 0.0);
-    row += chart_rows;
-
-    int r = top;
-    box_title(r++, right_c, right_w, "Last episode: reward terms");
-    if (!snap.recent_episodes.empty()) {
-      const auto& e = snap.recent_episodes.back();
-      text(r++, right_c + 1,
-           "#" + std::to_string(e.episode) + "  " + std::to_string(e.steps) + " steps  return " +
-               fmt("%.1f", e.episode_return) + "  picks " + std::to_string(e.picks) + "/" +
-               std::to_string(e.targets) + (e.success ? "  success" : "") +
-               (e.truncated ? "  truncated" : ""),
-           right_w - 2);
-      if (!session->controllable()) {
-        text(r++, right_c + 1, "(not logged in the run directory)", right_w - 2, A_DIM);
-      } else
-        text(r++, right_c + 1,
-             "r_dis " + fmt("%.1f", e.r_dis) + "  r_tru " + fmt("%.1f", e.r_tru) + "  r_col " +
-                 fmt("%.1f", e.r_col) + "  r_suc " + fmt("%.1f", e.r_suc),
-             right_w - 2);
-    } else {
-      text(r++, right_c + 1, "no episode has ended yet", right_w - 2, A_DIM);
-      ++r;
-    }
-    box_title(r++, right_c, right_w, "Learner");
-    if (!session->controllable()) {
-      text(r++, right_c + 1, "(shown only while training here)", right_w - 2, A_DIM);
-      ++r;
-    } else {
-      text(r++, right_c + 1,
-           "critic loss " + fmt("%.4g", snap.critic_loss) + "  actor loss " +
-               fmt("%.4g", snap.actor_loss) + "  updates " + std::to_string(snap.updates),
-           right_w - 2);
-      text(r++, right_c + 1,
-           "alpha " + fmt("%.4g", snap.alpha) + "  lambda " + fmt("%.3g", snap.lambda) +
-               "  DL2 term " + fmt("%.3g", snap.dl2_term),
-           right_w - 2);
-    }
-    box_title(r++, right_c, right_w, "Recent episodes");
-    text(r++, right_c + 1, "   #  steps   return picks ok", right_w - 2, A_DIM);
-    const int episode_rows = std::max(0, row - r);
-    const int n = static_cast<int>(snap.recent_episodes.size());
-    for (int i = std::max(0, n - episode_rows); i < n; ++i) {
-      const auto& e = snap.recent_episodes[i];
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "%4lld %6d %8.1f %2d/%-2d %s",
-                    static_cast<long long>(e.episode), e.steps, e.episode_return, e.picks,
-                    e.targets, e.success ? "yes" : "");
-      text(r++, right_c + 1, buf, right_w - 2, e.success ? color(kGood) : A_NORMAL);
-    }
-
-    row = std::max(row, r);
-    box_title(row++, 0, COLS, "Events (up/down scroll)");
-    const int lines = bottom - row;
-    const int total = static_cast<int>(snap.recent_events.size());
-    model.event_scroll = std::clamp(model.event_scroll, 0, std::max(0, total - lines));
-    const int end = total - model.event_scroll;
-    for (int i = std::max(0, end - lines); i < end; ++i) {
-      const auto& line = snap.recent_events[i];
-      const bool error = line.find("\"error\"") != std::string::npos;
-      text(row++, 1, format_event(line), COLS - 2, error ? color(kError) | A_BOLD : A_NORMAL);
-    }
+    std::error_code ec;
+    if (session && std::filesystem::exists(session->run_dir() / "checkpoint", ec)) return -1;
+    return std::nullopt;
   }
 
   void draw_params(int top, int bottom) {
@@ -607,201 +490,28 @@ struct Screen {
     }
   }
 
-  attr_t ink_attr(Ink ink) const {
-    switch (ink) {
-      case Ink::Ridge:
-        return color(kRidge);
-      case Ink::Reach:
-        return color(kReach) | A_DIM;
-      case Ink::Base:
-        return A_BOLD;
-      case Ink::Ripe:
-        return color(kRipe) | A_BOLD;
-      case Ink::Unripe:
-        return color(kUnripe);
-      case Ink::Leaf:
-        return color(kLeaf);
-      case Ink::Selected:
-        return A_REVERSE | A_BOLD;
-      case Ink::Problem:
-        return color(kProblem) | A_BOLD | A_UNDERLINE;
-      case Ink::None:
-        return A_NORMAL;
-    }
-    return A_NORMAL;
-  }
-
-  void draw_grid(const CellGrid& g, int row, int col) {
-    for (int r = 0; r < g.height; ++r) {
-      for (int c = 0; c < g.width; ++c) {
-        const attr_t attr = ink_attr(g.ink(c, r));
-        attron(attr);
-        mvaddch(row + r, col + c, static_cast<unsigned char>(g.glyph(c, r)));
-        attroff(attr);
-      }
-    }
-  }
-
-  void draw_editor(int top, int bottom) {
-    auto& e = *model.editor;
-    const int side_w = 34;  // the item list / ranges column on the right
-    const int views_w = COLS - side_w - 1;
-    const int view_h = (bottom - top - 2) / 2;
-    box_title(top, 0, views_w,
-              "Top view (up: +x, left: +y)  " + std::filesystem::path(e.file).filename().string() +
-                  (e.dirty ? " [modified]" : ""));
-    draw_grid(top_view(e, views_w, view_h), top + 1, 0);
-    box_title(top + 1 + view_h, 0, views_w, "Side view (right: +x, up: +z)");
-    draw_grid(side_view(e, views_w, bottom - top - 2 - view_h), top + 2 + view_h, 0);
-
-    const int c = views_w + 1;
-    int row = top;
-    if (e.ranges_mode) {
-      box_title(row++, c, side_w, "Randomisation (Esc back)");
-      for (int i = 0; i <= range_count() && row < bottom; ++i) {
-        const bool focused = i == e.range_focused;
-        std::string value = i == range_count()
-                                ? (e.spec.randomisation.redraw_layout_y ? "yes" : "no")
-                                : range_value(e.spec.randomisation, i);
-        if (focused && e.range_editing) value = e.range_text + "_";
-        char buf[80];
-        std::snprintf(buf, sizeof buf, "%-20s %s",
-                      i == range_count() ? "redraw layout y" : range_label(i).c_str(),
-                      value.c_str());
-        text(row++, c, buf, side_w, focused ? A_REVERSE : A_NORMAL);
-      }
-      if (!e.range_error.empty() && row < bottom)
-        text(row++, c, e.range_error, side_w, color(kError));
-    } else {
-      box_title(row++, c, side_w,
-                std::string("Items ([ ] select, ") + (e.fine ? "fine" : "coarse") + ")");
-      const int n = item_count(e);
-      const int list_rows = std::max(1, bottom - top - 12);
-      const int first = std::clamp(e.selected - list_rows / 2, 0, std::max(0, n - list_rows));
-      for (int i = first; i < n && i < first + list_rows; ++i) {
-        const bool bad = !item_problems(e, i).empty();
-        std::string label =
-            (bad ? "! " : "  ") + item_key(e, i) + " " +
-            (item_is_fruit(e, i) ? (e.spec.fruits[i].ripe ? "ripe" : "unripe") : "leaf");
-        text(row++, c, label, side_w,
-             i == e.selected ? A_REVERSE : (bad ? color(kProblem) | A_BOLD : A_NORMAL));
-      }
-      row = top + 1 + list_rows;
-      box_title(row++, c, side_w, "Selected");
-      const auto summary = wrap_words(item_summary(e, e.selected), side_w);
-      for (std::size_t i = 0; i < summary.size() && i < 2; ++i) text(row++, c, summary[i], side_w);
-    }
-    box_title(bottom - 7, c, side_w, "Problems (" + std::to_string(e.problems.size()) + ")");
-    int prow = bottom - 6;
-    auto list = e.selected >= 0 ? item_problems(e, e.selected) : std::vector<sim::SceneProblem>{};
-    if (list.empty()) list = e.problems;
-    for (const auto& p : list) {
-      if (prow >= bottom) break;
-      for (const auto& line : wrap_words(p.key_path + ": " + p.message, side_w)) {
-        if (prow >= bottom) break;
-        text(prow++, c, line, side_w, color(kProblem));
-      }
-    }
-    if (e.problems.empty()) text(prow, c, "none", side_w, color(kGood));
-  }
-
-  void draw_overlay_box(int width, int height, const std::string& title, int& row, int& col) {
-    width = std::min(width, COLS - 2);
-    height = std::min(height, LINES - 2);
-    row = (LINES - height) / 2;
-    col = (COLS - width) / 2;
-    for (int r = 0; r < height; ++r) {
-      move(row + r, col);
-      for (int i = 0; i < width; ++i) addch(' ');
-    }
-    attron(A_BOLD);
-    mvhline(row, col, ACS_HLINE, width);
-    mvhline(row + height - 1, col, ACS_HLINE, width);
-    mvvline(row, col, ACS_VLINE, height);
-    mvvline(row, col + width - 1, ACS_VLINE, height);
-    mvaddch(row, col, ACS_ULCORNER);
-    mvaddch(row, col + width - 1, ACS_URCORNER);
-    mvaddch(row + height - 1, col, ACS_LLCORNER);
-    mvaddch(row + height - 1, col + width - 1, ACS_LRCORNER);
-    attroff(A_BOLD);
-    text(row, col + 2, " " + title + " ", width - 4, A_BOLD);
-  }
-
-  void draw_overlay() {
-    int row = 0, col = 0;
-    switch (model.overlay) {
-      case Overlay::None:
-        return;
-      case Overlay::Help: {
-        const auto& lines = help_lines();
-        draw_overlay_box(78, LINES - 2, "Keys (Esc closes, up/down scroll)", row, col);
-        const int rows = std::min(LINES - 2, LINES) - 2;
-        for (int i = 0; i < rows && model.help_scroll + i < static_cast<int>(lines.size()); ++i) {
-          const auto& l = lines[model.help_scroll + i];
-          text(row + 1 + i, col + 2, l, 74, l.empty() || l[0] == ' ' ? A_NORMAL : A_BOLD);
-        }
-        return;
-      }
-      case Overlay::QuitConfirm: {
-        draw_overlay_box(60, 7, "Quit", row, col);
-        if (session) {
-          text(row + 2, col + 2, "Checkpoint the run before quitting?", 56);
-          text(row + 3, col + 2, "y checkpoint and quit   n quit   Esc cancel", 56, A_BOLD);
-          text(row + 4, col + 2, "(without one, a resume starts from the last epoch end)", 56, A_DIM);
-        } else {
-          text(row + 2, col + 2,
-               model.editor && model.editor->dirty ? "The scene has unsaved changes (w saves)."
-                                                   : "Quit fragaria?",
-               56);
-          text(row + 3, col + 2, "y quits (so does n)   Esc cancels", 56, A_BOLD);
-        }
-        return;
-      }
-      case Overlay::NewRun: {
-        const int n = static_cast<int>(model.algorithms.size());
-        draw_overlay_box(56, n + 5, "New run: algorithm (Enter starts, Esc cancels)", row, col);
-        const std::string scene = model.new_run_scene.empty() ? run_scene() : model.new_run_scene;
-        text(row + 1, col + 2, "scene: " + scene, 52, A_DIM);
-        for (int i = 0; i < n; ++i) {
-          text(row + 2 + i, col + 4, model.algorithms[i], 40,
-               i == model.new_run_choice ? A_REVERSE : A_NORMAL);
-        }
-        if (session && session->controllable())
-          text(row + 3 + n, col + 2, "the current run stops with a checkpoint", 46, A_DIM);
-        return;
-      }
-    }
-  }
-
   void draw() {
+    Canvas canvas(COLS, LINES);
+    ViewFacts facts;
+    facts.snap = session ? &snap : nullptr;
+    facts.controllable = session && session->controllable();
+    facts.training_available = training_available();
+    facts.unicode = unicode;
+    facts.scene_file = run_scene();
+    if (model.overlay == Overlay::QuitConfirm) facts.checkpoint_step = checkpoint_step();
+    if (session) {
+      // The event log's length (for scrolling) at the width the dashboard gives it.
+      const Rect body = body_rect(canvas);
+      const Rect events = model.zoomed ? body : dashboard_layout(body, 0, 0, {})[Panel::Events];
+      model.event_lines = static_cast<int>(event_log_lines(snap, events.width - 2).size());
+    }
+    const Rect dialog = draw_screen(canvas, model, facts);
     erase();
-    if (COLS < kMinColumns || LINES < kMinRows) {
-      const std::string need = "terminal too small: " + std::to_string(COLS) + "x" +
-                               std::to_string(LINES) + ", fragaria needs at least " +
-                               std::to_string(kMinColumns) + "x" + std::to_string(kMinRows);
-      const std::vector<std::string> lines = wrap_words(need, COLS);
-      for (std::size_t row = 0; row < lines.size(); ++row) {
-        text(static_cast<int>(row), 0, lines[row], COLS);
-      }
-      refresh();
-      return;
+    blit(canvas, canvas.bounds());
+    if (model.tab == Tab::Params && COLS >= kMinColumns && LINES >= kMinRows) {
+      draw_params(2, LINES - 1);
+      if (!dialog.empty()) blit(canvas, dialog);  // the dialog stays on top
     }
-    draw_tabs();
-    draw_header();
-    const int top = 2, bottom = LINES - 1;
-    switch (model.tab) {
-      case Tab::Dashboard:
-        draw_dashboard(top, bottom);
-        break;
-      case Tab::Params:
-        draw_params(top, bottom);
-        break;
-      case Tab::Scene:
-        if (model.editor) draw_editor(top, bottom);
-        break;
-    }
-    draw_status();
-    draw_overlay();
     refresh();
   }
 

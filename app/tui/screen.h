@@ -7,6 +7,7 @@
 #include <string>
 
 #include "app/tui/session.h"
+#include "app/tui/views.h"
 
 namespace fragaria::app::tui {
 
@@ -22,9 +23,5 @@ struct ScreenOptions {
 // Runs until the user quits. Returns the process exit code. Throws std::invalid_argument
 // for a bad scene or configuration before the terminal is taken over.
 int run_screen(const ScreenOptions& options);
-
-// The smallest terminal the TUI draws in.
-inline constexpr int kMinColumns = 80;
-inline constexpr int kMinRows = 24;
 
 }  // namespace fragaria::app::tui

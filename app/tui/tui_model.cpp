@@ -1,6 +1,8 @@
 #include "app/tui/tui_model.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <iterator>
 #include <utility>
 
 #include "app/tui/keys.h"
@@ -99,6 +101,59 @@ std::vector<Command> params_key(TuiModel& m, int key) {
   }
 }
 
+std::string weight_text(double w) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%.2g", w);
+  return buf;
+}
+
+std::vector<Command> dashboard_key(TuiModel& m, int key) {
+  if (key >= '1' && key < '1' + kPanelCount) {
+    const auto panel = static_cast<Panel>(key - '1');
+    if (m.zoomed == panel) {
+      m.zoomed.reset();
+      m.status = "all panels";
+    } else {
+      m.zoomed = panel;
+      m.status = std::string("full screen: ") + panel_name(panel) + " (" + static_cast<char>(key) +
+                 ", 0 or Esc: all panels)";
+    }
+    return {};
+  }
+  switch (key) {
+    case '0':
+    case key::kEscape:
+      if (m.zoomed) m.status = "all panels";
+      m.zoomed.reset();
+      return {};
+    case '<':
+    case '>': {
+      constexpr int n = static_cast<int>(std::size(kSmoothingSteps));
+      int i = 0;
+      while (i + 1 < n && kSmoothingSteps[i] < m.smoothing) ++i;
+      i = std::clamp(i + (key == '>' ? 1 : -1), 0, n - 1);
+      m.smoothing = kSmoothingSteps[i];
+      m.status = m.smoothing > 0 ? "charts smoothed: EMA weight " + weight_text(m.smoothing) +
+                                       " (the raw bars faint; < less, > more)"
+                                 : "charts unsmoothed (> smooths)";
+      return {};
+    }
+    case key::kUp:
+    case 'k':
+      m.event_scroll = std::min(m.event_scroll + 1, std::max(0, m.event_lines - 1));
+      return {};
+    case key::kDown:
+    case 'j':
+      m.event_scroll = std::max(0, m.event_scroll - 1);
+      return {};
+    case key::kHome:
+      m.event_scroll = 0;
+      return {};
+    default:
+      return {};
+  }
+}
+
 }  // namespace
 
 const char* tab_name(Tab tab) {
@@ -126,6 +181,8 @@ const std::vector<std::string>& help_lines() {
       "  n          new run with another algorithm (same scene)",
       "",
       "Dashboard",
+      "  1-7        a panel full screen (its number; the same key, 0 or Esc: all)",
+      "  < >        less / more smoothing of the charts (EMA; raw bars faint)",
       "  up/down, k/j   scroll the event log    Home  back to the newest events",
       "",
       "Parameters",
@@ -144,7 +201,9 @@ const std::vector<std::string>& help_lines() {
       "  a  u  L    add a ripe fruit / an unripe fruit / a leaf",
       "  x, Delete  delete the selected item       z  undo",
       "  m          randomisation ranges (Enter edits or toggles, Esc back)",
-      "  w          save (TOML)    v  preview PNG    t  train on this scene",
+      "  J K        scroll the problem list down / up",
+      "  w          save (TOML)    t  train on this scene",
+      "  v          preview PNG of the layout as it is (problems marked)",
   };
   return lines;
 }
@@ -239,10 +298,7 @@ std::vector<Command> tui_key(TuiModel& m, int key) {
 
   switch (m.tab) {
     case Tab::Dashboard:
-      if (key == key::kUp || key == 'k') ++m.event_scroll;
-      if (key == key::kDown || key == 'j') m.event_scroll = std::max(0, m.event_scroll - 1);
-      if (key == key::kHome) m.event_scroll = 0;
-      return {};
+      return dashboard_key(m, key);
     case Tab::Params:
       return params_key(m, key);
     case Tab::Scene: {
@@ -258,10 +314,7 @@ std::vector<Command> tui_key(TuiModel& m, int key) {
           }
           return {{Kind::SaveScene}};
         case EditorAction::Preview:
-          if (m.editor->dirty && !editor_save(*m.editor)) {
-            m.status = m.editor->status;
-            return {};
-          }
+          // The layout as it is now, problems and all (marked in the picture); not saved.
           return {{Kind::PreviewScene}};
         case EditorAction::TrainOnScene:
           if (m.editor->dirty && !editor_save(*m.editor)) {

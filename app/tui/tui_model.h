@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/tui/layout.h"
 #include "app/tui/params_panel.h"
 #include "app/tui/scene_editor.h"
 
@@ -30,7 +31,7 @@ struct Command {
     NewRun,        // stop this run (with a checkpoint), start `algo` on the same scene
     ApplyParams,   // send `changes` to the running trainer
     SaveScene,     // the editor saved (done in the model); nothing else to do
-    PreviewScene,  // render the editor's scene file to a PNG
+    PreviewScene,  // render the editor's layout as it is (unsaved, problems marked) to a PNG
     TrainOnScene,  // start a run on the editor's (saved) scene file
   };
   Command(Kind k, bool checkpoint_first = false, std::string algorithm = {})
@@ -53,6 +54,9 @@ struct TuiModel {
   int new_run_choice = 0;
   std::string new_run_scene;  // set by "train on this scene", else "" (the current scene)
   int event_scroll = 0;       // lines scrolled back in the event log
+  int event_lines = 0;        // lines the event log holds (the host keeps it current)
+  std::optional<Panel> zoomed;  // the dashboard panel shown full-screen, if any
+  double smoothing = 0.0;       // EMA weight of the dashboard charts (0: raw bars only)
   int help_scroll = 0;
   std::string status;  // the last message of the status line
 };
@@ -63,6 +67,9 @@ const std::vector<std::string>& help_lines();
 
 // One key press. Commands come back in the order the host must run them.
 std::vector<Command> tui_key(TuiModel& model, int key);
+
+// The chart smoothing weights `<` and `>` step through (TensorBoard's slider, in steps).
+inline constexpr double kSmoothingSteps[] = {0.0, 0.3, 0.6, 0.8, 0.9, 0.95};
 
 // True when a text field takes the keys (global letters are typed, not commands).
 bool typing(const TuiModel& model);

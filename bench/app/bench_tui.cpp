@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "app/tui/charts.h"
+#include "app/tui/views.h"
 #include "app/tui/scene_editor.h"
 #include "rl/experiment/trainer.h"
 
@@ -42,17 +43,34 @@ void BM_SnapshotCopy(benchmark::State& state) {
 BENCHMARK(BM_SnapshotCopy);
 
 void BM_TwoCharts(benchmark::State& state) {
-  std::vector<double> values(111);
-  for (int i = 0; i < 111; ++i) values[i] = i / 111.0;
-  app::tui::ChartOptions o;
-  o.width = 59;
-  o.height = 7;
+  app::tui::EpochChart chart;
+  for (int i = 0; i < 111; ++i) chart.values.push_back(i / 111.0);
+  chart.change_epochs = {2, 4, 6};
+  chart.smoothing = 0.6;
+  app::tui::Canvas canvas(95, 40);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(app::tui::column_chart(values, {2, 4, 6}, o));
-    benchmark::DoNotOptimize(app::tui::column_chart(values, {2, 4, 6}, o));
+    app::tui::draw_epoch_chart(canvas, {0, 0, 20, 95}, chart);
+    app::tui::draw_epoch_chart(canvas, {20, 0, 20, 95}, chart);
+    benchmark::DoNotOptimize(canvas.at(0, 0));
   }
 }
 BENCHMARK(BM_TwoCharts);
+
+// The whole dashboard drawn into a canvas at 160x48, as the front end does every frame.
+void BM_DashboardFrame(benchmark::State& state) {
+  const rl::TrainerSnapshot s = full_snapshot();
+  app::tui::TuiModel model;
+  model.has_session = true;
+  model.smoothing = 0.6;
+  app::tui::ViewFacts facts;
+  facts.snap = &s;
+  for (auto _ : state) {
+    app::tui::Canvas canvas(160, 48);
+    app::tui::draw_screen(canvas, model, facts);
+    benchmark::DoNotOptimize(canvas.at(0, 0));
+  }
+}
+BENCHMARK(BM_DashboardFrame);
 
 void BM_SceneViews(benchmark::State& state) {
   sim::SceneSpec spec;

@@ -7,4 +7,5 @@ fragaria_test(test_tui_params_panel SOURCES test_params_panel.cpp LIBS fragaria_
 fragaria_test(test_tui_charts SOURCES test_charts.cpp LIBS fragaria_tui_model)
 fragaria_test(test_tui_scene_editor SOURCES test_scene_editor.cpp LIBS fragaria_tui_model)
 fragaria_test(test_tui_model SOURCES test_tui_model.cpp LIBS fragaria_tui_model)
+fragaria_test(test_tui_views SOURCES test_tui_views.cpp LIBS fragaria_tui_model)
 fragaria_test(test_tui_e2e SOURCES test_tui_e2e.cpp LIBS fragaria_tui_model TIMEOUT 240)

@@ -19,6 +19,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "sim/scene_file.h"
 
@@ -146,7 +147,7 @@ TEST(TuiEndToEnd, SceneEditorMovesAFruitAndSaves) {
   t.keys("w");
   ASSERT_TRUE(t.wait_for("saved", 10)) << t.screen();
   t.keys("?");
-  ASSERT_TRUE(t.wait_for("Keys (Esc closes", 5)) << t.screen();
+  ASSERT_TRUE(t.wait_for("Esc, q or ? closes", 5)) << t.screen();
   t.keys("Escape");
   t.keys("q");
   ASSERT_TRUE(t.wait_for("Quit fragaria?", 5)) << t.screen();
@@ -209,17 +210,28 @@ TEST(TuiEndToEnd, WatchShowsARunDirectory) {
       << screen;
   EXPECT_NE(screen.find("#40  61 steps  return 123.5  picks 4/4"), std::string::npos) << screen;
   EXPECT_NE(screen.find("step 2000  param  gfwn.groups = 8 (was 4)"), std::string::npos) << screen;
-  // The success chart's axis: one column per epoch from screen column 1, so the changes in
-  // epochs 10 and 20 are marked at columns 11 and 21.
-  std::istringstream lines(screen);
+  // Each chart's x axis runs over the protocol's 40 epochs with epoch numbers under it; the
+  // changes in epochs 11 and 21 (steps 1000 and 2000 at 100 steps an epoch) are marked
+  // between the labels 10 and 15 and between 20 and 25. Each has a y scale.
+  std::vector<std::string> rows;
   std::string line;
+  for (std::istringstream lines(screen); std::getline(lines, line);) rows.push_back(line);
   int axes = 0;
-  while (std::getline(lines, line)) {
-    if (line.rfind(" ---", 0) != 0) continue;
+  for (std::size_t i = 0; i + 1 < rows.size(); ++i) {
+    const std::string& axis = rows[i];
+    if (axis.find("+-") == std::string::npos || axis.find('^') == std::string::npos) continue;
     ++axes;
-    EXPECT_EQ(line.find('^'), 11u) << line;
-    EXPECT_EQ(line.find('^', 12), 21u) << line;
+    const std::string& labels = rows[i + 1];
+    const auto at = [&](const char* label) { return labels.find(std::string(" ") + label + " ") + 1; };
+    const auto first = axis.find('^'), second = axis.find('^', first + 1);
+    EXPECT_GT(first, at("10")) << axis << "\n" << labels;
+    EXPECT_LT(first, at("15")) << axis << "\n" << labels;
+    EXPECT_GT(second, at("20")) << axis << "\n" << labels;
+    EXPECT_LT(second, at("25")) << axis << "\n" << labels;
+    EXPECT_NE(labels.find("ep"), std::string::npos) << labels;
   }
+  EXPECT_NE(screen.find("100%+"), std::string::npos) << screen;  // the success rate's scale
+  EXPECT_NE(screen.find("-2k+"), std::string::npos) << screen;   // the reward's
   EXPECT_EQ(axes, 2);  // success rate and reward
   t.keys("p");
   EXPECT_TRUE(t.wait_for("read-only", 5)) << t.screen();

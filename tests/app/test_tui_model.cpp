@@ -169,13 +169,17 @@ TEST(TuiModel, EditorKeysReachTheEditor) {
 
 TEST(TuiModel, HelpListsEveryKey) {
   std::string help;
-  for (const auto& l : help_lines()) help += l + "\n";
+  for (const auto& l : help_lines()) {
+    help += l + "\n";
+    EXPECT_LE(l.size(), 74u) << l;  // the help dialog's width at 80 columns
+  }
   for (const char* k :
        {"  q ",         "  ? ",      "Tab",        "Shift-Tab",  "  e ",    "  p ",
         "  s ",         "  c ",      "  r ",       "  g ",       "  n ",    "Home",
         "Enter",        "Esc",       "left/right", "  a ",       "  u ",    "[ ]",
         "arrows, hjkl", "PgUp/PgDn", "  f ",       "< >",        "a  u  L", "x, Delete",
-        "z  undo",      "  m ",      "  w ",       "v  preview", "t  train"}) {
+        "z  undo",      "  m ",      "  w ",       "  v ",       "t  train",  "1-7",
+        "J K"}) {
     EXPECT_NE(help.find(k), std::string::npos) << "help lacks " << k;
   }
   TuiModel m;
