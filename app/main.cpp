@@ -9,6 +9,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "app/suggest.h"
 
 int main(int argc, char** argv) {
   CLI::App cli{"fragaria: a workbench for robotic strawberry picking with reinforcement learning"};
@@ -27,6 +28,12 @@ int main(int argc, char** argv) {
   fragaria::app::add_tui_command(cli, run);
   fragaria::app::add_sweep_command(cli, run);
 
+  // A mistyped command is named, with the nearest one, before CLI11 calls it an argument.
+  if (const std::string unknown = fragaria::app::unknown_command_message(cli, argc, argv);
+      !unknown.empty()) {
+    std::fprintf(stderr, "fragaria: %s\n", unknown.c_str());
+    return 2;
+  }
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -331,14 +331,19 @@ struct Screen {
     }
     for (std::size_t i = first; i < events.size(); ++i) {
       const auto fields = event_fields(events[i]);
-      std::string type, key, value, message;
+      std::string type, key, value, message, previous, step;
       for (const auto& [k, v] : fields) {
         if (k == "type") type = v;
         if (k == "key") key = v;
         if (k == "value") value = v;
         if (k == "message") message = v;
+        if (k == "previous") previous = v;
+        if (k == "step") step = v;
       }
-      if (type == "param" && !key.empty()) panel_sync_applied(model.params, key, value);
+      if (type == "param" && !key.empty()) {
+        panel_sync_applied(model.params, key, value);
+        model.applied_changes.push_back({std::atoll(step.c_str()), key, value, previous});
+      }
       if (type == "error" && !key.empty()) panel_refused(model.params, key);
       if (type == "error" && i + 1 == events.size()) model.status = "trainer: " + message;
     }

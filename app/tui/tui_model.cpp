@@ -27,6 +27,41 @@ std::vector<Command> need_session(TuiModel& m, Command command) {
   return {std::move(command)};
 }
 
+// u: typed values go back to the applied ones; with none typed, the values from before the
+// newest applied change are typed, for `a` to apply as a new (logged) change.
+std::vector<Command> undo_key(TuiModel& m) {
+  ParamPanel& p = m.params;
+  const bool typed = std::any_of(p.fields.begin(), p.fields.end(), [](const ParamField& f) {
+    return f.pending() && f.unavailable.empty();
+  });
+  if (typed) {
+    panel_revert(p);
+    m.status = "reverted the typed values to the applied ones";
+    return {};
+  }
+  if (m.applied_changes.empty()) {
+    m.status = "nothing to revert: no live change has applied to this run";
+    return {};
+  }
+  const std::int64_t step = m.applied_changes.back().step;
+  std::string what;
+  for (auto it = m.applied_changes.rbegin();
+       it != m.applied_changes.rend() && it->step == step; ++it) {
+    for (auto& f : p.fields) {
+      if (f.key != it->key || !f.unavailable.empty() || it->previous.empty()) continue;
+      f.text = it->previous;
+      f.error = validate_param(f.key, f.text, p.hidden_units);
+      what += (what.empty() ? "" : ", ") + f.label + " " + it->value + " -> " + it->previous;
+    }
+  }
+  p.editing = false;
+  m.status = what.empty() ? "the change at step " + std::to_string(step) + " cannot be reverted here"
+                          : "typed the values from before the change at step " +
+                                std::to_string(step) + " (" + what +
+                                "): a applies them as a new change, u drops them";
+  return {};
+}
+
 std::vector<Command> params_key(TuiModel& m, int key) {
   ParamPanel& p = m.params;
   const int n = static_cast<int>(p.fields.size());
@@ -87,9 +122,7 @@ std::vector<Command> params_key(TuiModel& m, int key) {
       return {apply};
     }
     case 'u':
-      panel_revert(p);
-      m.status = "reverted to the applied values";
-      return {};
+      return undo_key(m);
     default:
       // Typing a number starts editing the focused field afresh.
       if (!has_choices && ((key >= '0' && key <= '9') || key == '.' || key == '-')) {
@@ -190,7 +223,8 @@ const std::vector<std::string>& help_lines() {
       "  0-9 . -        start typing a new value  Esc  cancel the edit",
       "  left/right, h/l  K: previous / next divisor of the layer width",
       "  a          apply the changed fields to the running trainer (next step)",
-      "  u          revert to the last applied values",
+      "  u          typed values back to the applied ones; with none typed, types",
+      "             the values from before the last applied change (for a)",
       "",
       "Scene editor",
       "  [ ]        select previous / next fruit or leaf",

@@ -5,6 +5,7 @@
 // ncurses front end only draws this state and carries out the commands.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -43,12 +44,19 @@ struct Command {
   std::vector<std::pair<std::string, std::string>> changes;
 };
 
+// A live change the trainer reported applying (a "param" line of events.jsonl).
+struct AppliedChange {
+  std::int64_t step = 0;
+  std::string key, value, previous;  // previous: "" when the line does not say
+};
+
 struct TuiModel {
   Tab tab = Tab::Dashboard;
   Overlay overlay = Overlay::None;
   bool has_session = false;  // a training run is attached
   bool paused = false;       // as last requested
   ParamPanel params = make_param_panel(256);
+  std::vector<AppliedChange> applied_changes;  // the run's, oldest first (the host adds them)
   std::optional<SceneEditor> editor;
   std::vector<std::string> algorithms{"drfw-tqc", "tqc", "tqc+dl2", "tqc+gfwn", "sac", "ddpg"};
   int new_run_choice = 0;

@@ -1,5 +1,6 @@
-# The TUI: its model, charts and scene editor without a terminal, and end-to-end runs of
-# the real executable inside tmux.
+# The command line's typo suggestions; the TUI: its model, charts, views and scene editor
+# without a terminal, and end-to-end runs of the real executable inside tmux.
+fragaria_test(test_suggest SOURCES test_suggest.cpp LIBS fragaria_cli)
 if(NOT TARGET fragaria_tui_model)
   return()
 endif()

@@ -167,6 +167,34 @@ TEST(TuiModel, EditorKeysReachTheEditor) {
   EXPECT_EQ(m.editor->range_text, "0.05q");
 }
 
+TEST(TuiModel, UndoRevertsTheLastAppliedChangeAsANewOne) {
+  TuiModel m = with_session();
+  tui_key(m, key::kTab);
+  EXPECT_TRUE(tui_key(m, 'u').empty());
+  EXPECT_NE(m.status.find("nothing to revert"), std::string::npos);
+  // The trainer reported delta1 100 -> 80 and delta2 150 -> 120 at step 4000 (one apply),
+  // after delta3 20 -> 30 at step 1000.
+  m.applied_changes = {{1000, "reward.delta3", "30", "20"},
+                       {4000, "reward.delta1", "80", "100"},
+                       {4000, "reward.delta2", "120", "150"}};
+  panel_sync_applied(m.params, "reward.delta3", "30");
+  panel_sync_applied(m.params, "reward.delta1", "80");
+  panel_sync_applied(m.params, "reward.delta2", "120");
+  EXPECT_TRUE(tui_key(m, 'u').empty());  // types the values from before step 4000
+  EXPECT_EQ(m.params.fields[0].text, "100");
+  EXPECT_EQ(m.params.fields[1].text, "150");
+  EXPECT_EQ(m.params.fields[2].text, "30");  // the older change stays
+  EXPECT_NE(m.status.find("step 4000"), std::string::npos) << m.status;
+  auto c = tui_key(m, 'a');
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].changes, (std::vector<std::pair<std::string, std::string>>{
+                              {"reward.delta1", "100"}, {"reward.delta2", "150"}}));
+  // u again, before applying, drops the typed values.
+  tui_key(m, 'u');
+  EXPECT_EQ(m.params.fields[0].text, "80");
+  EXPECT_NE(m.status.find("reverted the typed values"), std::string::npos);
+}
+
 TEST(TuiModel, HelpListsEveryKey) {
   std::string help;
   for (const auto& l : help_lines()) {
