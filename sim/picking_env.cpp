@@ -73,6 +73,11 @@ void validate(const RewardParams& p) {
           p.truncation_penalty, ">= 0");
   require(finite_nonneg(p.failed_grasp_penalty), kRewardSection, "failed_grasp_penalty",
           p.failed_grasp_penalty, ">= 0");
+  require(finite_nonneg(p.stalk_touch_by_arm_penalty), kRewardSection,
+          "stalk_touch_by_arm_penalty", p.stalk_touch_by_arm_penalty, ">= 0");
+  require(!(p.collision_per_kind && p.collision_sum_over_objects), kRewardSection,
+          "collision_per_kind", "true",
+          "false while collision_sum_over_objects is true (one collision rule at a time)");
 }
 
 void validate(const GraspParams& p) {
@@ -114,7 +119,11 @@ struct PickingEnv::Impl {
     double best = std::numeric_limits<double>::infinity();
     for (int i = 0; i < world->fruit_count(); ++i) {
       if (!episode.fruits[i].ripe || !world->fruit_present(i)) continue;
-      const double d = (world->fruit_position(i) - ee).squaredNorm();
+      if (params.fixed_pick_order) {  // the first remaining in the scene's order
+        target = i;
+        break;
+      }
+      const double d = (world->fruit_target_point(i) - ee).squaredNorm();
       if (d < best) {
         best = d;
         target = i;
@@ -124,7 +133,38 @@ struct PickingEnv::Impl {
   }
 
   Eigen::Vector3d target_position() const {
-    return target >= 0 ? world->fruit_position(target) : Eigen::Vector3d::Zero();
+    return target >= 0 ? world->fruit_target_point(target) : Eigen::Vector3d::Zero();
+  }
+
+  // d_t: from the end-effector, or the mean of the two fingers' distances.
+  double distance_to(const Eigen::Vector3d& point) const {
+    if (!params.finger_distance_mean) return (point - world->end_effector_position()).norm();
+    return 0.5 * ((point - world->left_finger_point()).norm() +
+                  (point - world->right_finger_point()).norm());
+  }
+
+  // The authors' plants are one body: a stalk contact becomes a contact with its fruit.
+  void stalks_to_fruit() {
+    for (Contact& c : result.contacts) {
+      if (c.kind != ContactKind::Stalk) continue;
+      const int f = c.object_index;
+      c.kind = f == target              ? ContactKind::TargetFruit
+               : episode.fruits[f].ripe ? ContactKind::OtherRipeFruit
+                                        : ContactKind::UnripeFruit;
+    }
+    // Two contacts of one link may now be the same pair: keep the first.
+    auto& cs = result.contacts;
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      for (std::size_t j = i + 1; j < cs.size();) {
+        if (cs[j].kind == cs[i].kind && cs[j].arm_link == cs[i].arm_link &&
+            cs[j].object_index == cs[i].object_index) {
+          cs[i].normal_force_n = std::max(cs[i].normal_force_n, cs[j].normal_force_n);
+          cs.erase(cs.begin() + static_cast<std::ptrdiff_t>(j));
+        } else {
+          ++j;
+        }
+      }
+    }
   }
 
   void write_observation() {
@@ -231,11 +271,11 @@ struct PickingEnv::Impl {
   }
 };
 
-PickingEnv::PickingEnv(const SceneSpec& spec, const EnvParams& params)
+PickingEnv::PickingEnv(const SceneSpec& spec, const EnvParams& params, std::uint64_t run_seed)
     : impl_(std::make_unique<Impl>()) {
   validate(params);
   Impl& e = *impl_;
-  e.spec = spec;
+  e.spec = spec.randomisation.layout_per_run ? draw_layout(spec, run_seed) : spec;
   e.params = params;
   std::filesystem::path urdf(spec.robot.urdf);
   if (urdf.is_relative()) {
@@ -308,6 +348,7 @@ const StepResult& PickingEnv::step(std::span<const float> action) {
   const GraspParams& gp = e.params.grasp;
 
   r.terms = RewardTerms{};
+  r.collision_count = 0;
   r.picks = 0;
   r.pick_angle_errors_rad.clear();
   r.picked_fruits.clear();
@@ -327,13 +368,19 @@ const StepResult& PickingEnv::step(std::span<const float> action) {
     e.q_target[i] = q[i] + a;
   }
   w.set_arm_targets(e.q_target);
-  w.step(e.episode.physics.substeps_per_action);
+  const int substeps = e.episode.physics.substeps_per_action;
+  if (e.params.contacts_last_substep) {
+    w.step(substeps - 1);  // the same physics; only the last step's contacts are kept
+    w.step(1);
+  } else {
+    w.step(substeps);
+  }
   e.merge_contacts();
 
   const int target_during_step = e.target;
   r.end_effector_m = w.end_effector_position();
   const Eigen::Vector3d target_now = e.target_position();
-  r.distance_m = e.target >= 0 ? (target_now - r.end_effector_m).norm() : 0.0;
+  r.distance_m = e.target >= 0 ? e.distance_to(target_now) : 0.0;
   r.angle_error_rad = angle_error_rad(w.finger_orientation());
 
   // r_dis (Eq. 2) for the state the action reached.
@@ -342,10 +389,36 @@ const StepResult& PickingEnv::step(std::span<const float> action) {
     in.distance_m = r.distance_m;
     in.target_z_m = target_now.z();
     in.end_effector_z_m = r.end_effector_m.z();
+    in.highest_finger_z_m = std::max(w.left_finger_point().z(), w.right_finger_point().z());
     in.angle_error_rad = r.angle_error_rad;
     in.finger_height_difference_m = w.finger_height_difference_m();
     r.terms.distance = reward_distance(in, rp);
   }
+
+  // The authors' truncation: the step returns after r_dis and r_tru.
+  if (e.params.truncation_returns_early && e.step_index >= e.params.max_steps) {
+    r.picked_total = e.picked;
+    r.truncated = true;
+    r.terminated = e.params.truncation_terminates;
+    r.terms.truncation = reward_truncation(true, rp);
+    r.reward = r.terms.total();
+    e.over = true;
+    r.final_grasp_correct = target_during_step >= 0 && r.distance_m < gp.grasp_radius_m &&
+                            r.angle_error_rad < gp.angle_error_limit_rad;
+    r.target_index = e.target;
+    r.target_m = e.target_position();
+    e.write_observation();
+    std::copy(e.observation.begin(), e.observation.end(), r.observation.begin());
+    return r;
+  }
+  if (e.target >= 0) r.terms.distance += reward_finger_level(w.finger_height_difference_m(), rp);
+
+  // The authors' -5: a stalk touched by an arm link other than the hand and the fingers.
+  bool stalk_touched_by_arm = false;
+  for (const Contact& c : r.contacts)
+    stalk_touched_by_arm = stalk_touched_by_arm ||
+                           (c.kind == ContactKind::Stalk && !w.is_hand_link(c.arm_link));
+  if (e.params.stalk_part_of_fruit) e.stalks_to_fruit();
 
   bool sent_home = false;
   // Authors' code: touching another ripe fruit takes it away as a pick.
@@ -355,6 +428,7 @@ const StepResult& PickingEnv::step(std::span<const float> action) {
       r.terms.success += touch_pick_reward(e.picked, rp);
       e.pick(c.object_index, r.angle_error_rad);
       sent_home = true;
+      if (rp.touch_pick_first_only) break;
     }
   }
 
@@ -364,14 +438,22 @@ const StepResult& PickingEnv::step(std::span<const float> action) {
       r.angle_error_rad < gp.angle_error_limit_rad) {
     r.grasp_attempted = true;
     const double angle_at_grasp = r.angle_error_rad;
-    if (e.grasp()) {
+    bool held = false;
+    if (gp.instant) {
+      // The authors' grasp: the fingers shut at once, d measured again.
+      w.teleport_fingers(0.0);
+      held = e.distance_to(e.target_position()) < gp.hold_radius_m;
+    } else {
+      held = e.grasp();
+    }
+    if (held) {
       r.terms.success += success_reward(e.picked, rp);
       e.pick(e.target, angle_at_grasp);
       last_grasp_held = true;
       sent_home = true;
     } else {
       r.failed_grasp = true;
-      r.terms.success -= rp.failed_grasp_penalty;
+      r.terms.success += failed_grasp_reward(e.picked, rp);
     }
   }
 
@@ -384,12 +466,15 @@ const StepResult& PickingEnv::step(std::span<const float> action) {
   }
 
   r.terms.collision = reward_collision(r.contacts, target_during_step, rp);
+  r.collision_count = collision_count(r.contacts, target_during_step, rp);
+  if (stalk_touched_by_arm && !r.failed_grasp) r.terms.collision -= rp.stalk_touch_by_arm_penalty;
 
   r.picked_total = e.picked;
   r.success = e.picked >= e.targets;
   r.terminated = r.success || r.failed_grasp;
   r.truncated = !r.terminated && e.step_index >= e.params.max_steps;
   const bool ends = r.terminated || r.truncated;
+  if (r.truncated && e.params.truncation_terminates) r.terminated = true;
   r.terms.truncation = reward_truncation(ends, rp);
   r.reward = r.terms.total();
   e.over = ends;

@@ -42,6 +42,24 @@ struct EnvParams {
   double reach_in_duration_s = 0.75;
   // Reach-in stops early once the end-effector is this close to the fruit centre.
   double reach_in_tolerance_m = 0.005;
+  // The targets in the order of the scene's ripe fruit (after a sorted layout draw: nearest
+  // the origin first), not the remaining ripe fruit nearest the end-effector (paper).
+  bool fixed_pick_order = false;
+  // d_t is the mean of the two fingers' distances to the target point, not the distance
+  // of their mean (the authors' code).
+  bool finger_distance_mean = false;
+  // On the step that truncates the episode only r_dis (without the level-gripper term) and
+  // r_tru count: no touch, grasp or contact is judged (the authors' code returns there).
+  bool truncation_returns_early = false;
+  // The truncating step also reports terminated, so a learner does not bootstrap past it
+  // (the authors' environment set both, and stable-baselines3 then stores a terminal).
+  bool truncation_terminates = false;
+  // Only the contacts of the action's last physics step count (PyBullet's getContactPoints
+  // after stepping), not those of every physics step.
+  bool contacts_last_substep = false;
+  // A fruit's stalk is part of its plant: touching it counts as touching the fruit (the
+  // authors' plants are one body of fruit and branch).
+  bool stalk_part_of_fruit = false;
   RewardParams reward;
   GraspParams grasp;
 
@@ -61,6 +79,12 @@ struct EnvParams {
     v("max_steps", s.max_steps);
     v("reach_in_duration_s", s.reach_in_duration_s);
     v("reach_in_tolerance_m", s.reach_in_tolerance_m);
+    v("fixed_pick_order", s.fixed_pick_order);
+    v("finger_distance_mean", s.finger_distance_mean);
+    v("truncation_returns_early", s.truncation_returns_early);
+    v("truncation_terminates", s.truncation_terminates);
+    v("contacts_last_substep", s.contacts_last_substep);
+    v("stalk_part_of_fruit", s.stalk_part_of_fruit);
   }
 };
 inline constexpr const char* kEnvSection = "env";
@@ -80,12 +104,13 @@ struct StepResult {
   std::vector<double> pick_angle_errors_rad;  // angle error (Eq. 1) at each of those picks
   std::vector<int> picked_fruits;             // their SceneSpec::fruits indices
   std::vector<Contact> contacts;              // classified contacts of this step
+  int collision_count = 0;  // what the collision counter adds (reward.h collision_count)
   bool grasp_attempted = false;               // the jaws closed in this step
   // End-effector after the action's physics (before a pick sends the arm home): the
   // grasp point when a grasp was judged.
   Eigen::Vector3d end_effector_m = Eigen::Vector3d::Zero();
   int target_index = -1;  // current target (SceneSpec::fruits), -1: none
-  Eigen::Vector3d target_m = Eigen::Vector3d::Zero();  // its position now
+  Eigen::Vector3d target_m = Eigen::Vector3d::Zero();  // its target point now
   double distance_m = 0.0;                             // d_t after the action's physics
   double angle_error_rad = 0.0;                        // Eq. 1 after the action's physics
   int picked_total = 0;                                // picked so far in the episode
@@ -102,7 +127,9 @@ struct StepResult {
 class PickingEnv {
  public:
   // Loads the robot once (spec.robot.urdf); throws std::invalid_argument on bad params.
-  PickingEnv(const SceneSpec& spec, const EnvParams& params);
+  // With randomisation.layout_per_run the run's layout is drawn here from run_seed
+  // (sim::draw_layout), and scene() is that layout.
+  PickingEnv(const SceneSpec& spec, const EnvParams& params, std::uint64_t run_seed = 0);
   ~PickingEnv();
   PickingEnv(const PickingEnv&) = delete;
   PickingEnv& operator=(const PickingEnv&) = delete;
@@ -121,7 +148,7 @@ class PickingEnv {
   void set_grasp_params(const GraspParams& p);
   const EnvParams& params() const;
 
-  const SceneSpec& scene() const;          // the spec as given
+  const SceneSpec& scene() const;          // the spec as given (with the run's layout)
   const SceneSpec& episode_scene() const;  // this episode's randomised spec
   const World& world() const;
   const StepResult& last_step() const;

@@ -23,17 +23,22 @@ double angle_error_rad(const Eigen::Quaterniond& q_p, const Eigen::Quaterniond& 
 
 double reward_distance(const DistanceInputs& in, const RewardParams& p) {
   const double approach = in.distance_m + p.d_phi_m;
-  const double below_target = std::max(in.target_z_m - in.end_effector_z_m, 0.0);
+  const double z_p = p.height_from_highest_finger ? in.highest_finger_z_m : in.end_effector_z_m;
+  const double below_target = std::max(in.target_z_m - z_p, 0.0);
   const double theta_sq = in.angle_error_rad * in.angle_error_rad;
   double attitude = p.delta3 * theta_sq;  // Eq. 2
-  if (p.delta3_on_finger_level) {
-    const double dz = in.finger_height_difference_m;
-    attitude = p.delta3 * dz * dz + p.theta_error_weight * theta_sq;
-  }
+  if (p.delta3_on_finger_level)
+    attitude = p.theta_error_weight * (p.theta_error_squared ? theta_sq : in.angle_error_rad);
   return -p.delta1 * approach * approach - p.delta2 * below_target - attitude;
 }
 
+double reward_finger_level(double finger_height_difference_m, const RewardParams& p) {
+  if (!p.delta3_on_finger_level) return 0.0;
+  return -p.delta3 * finger_height_difference_m * finger_height_difference_m;
+}
+
 double reward_truncation(bool episode_ends_this_step, const RewardParams& p) {
+  if (p.truncation_penalty_on_last_step) return -p.truncation_penalty;
   return episode_ends_this_step ? 0.0 : -p.truncation_penalty;  // Eq. 3
 }
 
@@ -59,8 +64,17 @@ double collision_penalty(ContactKind kind, bool is_target_stalk, const RewardPar
   return 0.0;
 }
 
-double reward_collision(std::span<const Contact> contacts, int target_fruit_index,
-                        const RewardParams& p) {
+namespace {
+
+struct CollisionTally {
+  double largest = 0.0;       // the most severe penalty touched
+  double object_sum = 0.0;    // one penalty per distinct object
+  double kind_sum = 0.0;      // one penalty per kind (each unripe fruit a kind)
+  int penalised_kinds = 0;    // kinds with a penalty
+};
+
+CollisionTally tally_collisions(std::span<const Contact> contacts, int target_fruit_index,
+                                const RewardParams& p) {
   // The object a contact touched, (kind, index); self-collisions as the unordered link pair.
   auto object_of = [](const Contact& c) {
     int object = c.object_index;
@@ -68,22 +82,55 @@ double reward_collision(std::span<const Contact> contacts, int target_fruit_inde
       object = std::min(c.arm_link, c.object_index) * 1000 + std::max(c.arm_link, c.object_index);
     return std::pair<int, int>(static_cast<int>(c.kind), object);
   };
-  double largest = 0.0;
-  double sum = 0.0;
+  // The authors' kinds: each unripe fruit apart, every other kind as one.
+  auto kind_of = [](const Contact& c) {
+    const int object = c.kind == ContactKind::UnripeFruit ? c.object_index : -1;
+    return std::pair<int, int>(static_cast<int>(c.kind), object);
+  };
+  CollisionTally t;
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     const Contact& c = contacts[i];
     const bool target_stalk = c.kind == ContactKind::Stalk && target_fruit_index >= 0 &&
                               c.object_index == target_fruit_index;
     const double penalty = collision_penalty(c.kind, target_stalk, p);
-    largest = std::max(largest, penalty);
+    if (penalty <= 0.0) continue;
+    t.largest = std::max(t.largest, penalty);
     // An object touched by several links (or listed twice) is paid once. A step has a few
     // contacts, so a scan of the earlier ones is cheaper than a set and allocates nothing.
     const auto object = object_of(c);
-    bool first = true;
-    for (std::size_t j = 0; j < i && first; ++j) first = object_of(contacts[j]) != object;
-    if (first) sum += penalty;
+    const auto kind = kind_of(c);
+    bool first_object = true, first_kind = true;
+    for (std::size_t j = 0; j < i; ++j) {
+      const Contact& e = contacts[j];
+      const bool e_target_stalk = e.kind == ContactKind::Stalk && target_fruit_index >= 0 &&
+                                  e.object_index == target_fruit_index;
+      if (collision_penalty(e.kind, e_target_stalk, p) <= 0.0) continue;
+      first_object = first_object && object_of(e) != object;
+      first_kind = first_kind && kind_of(e) != kind;
+    }
+    if (first_object) t.object_sum += penalty;
+    if (first_kind) {
+      t.kind_sum += penalty;
+      ++t.penalised_kinds;
+    }
   }
-  return -(p.collision_sum_over_objects ? sum : largest);  // Eq. 4
+  return t;
+}
+
+}  // namespace
+
+double reward_collision(std::span<const Contact> contacts, int target_fruit_index,
+                        const RewardParams& p) {
+  const CollisionTally t = tally_collisions(contacts, target_fruit_index, p);
+  if (p.collision_per_kind) return -t.kind_sum;
+  return -(p.collision_sum_over_objects ? t.object_sum : t.largest);  // Eq. 4
+}
+
+int collision_count(std::span<const Contact> contacts, int target_fruit_index,
+                    const RewardParams& p) {
+  const CollisionTally t = tally_collisions(contacts, target_fruit_index, p);
+  if (p.collision_per_kind) return t.penalised_kinds;
+  return t.largest > 0.0 ? 1 : 0;
 }
 
 double success_reward(int picks_before, const RewardParams& p) {
@@ -99,7 +146,16 @@ double home_distance_reward(double home_to_next_target_m, const RewardParams& p)
 
 double touch_pick_reward(int picks_before, const RewardParams& p) {
   if (!p.touch_picks_ripe) return 0.0;
-  return p.touch_pick_bonus / static_cast<double>(picks_before + 1);
+  if (!p.touch_pick_bonus_sum) return p.touch_pick_bonus / static_cast<double>(picks_before + 1);
+  double sum = 0.0;
+  for (int i = 0; i <= picks_before; ++i) sum += p.touch_pick_bonus / static_cast<double>(i + 1);
+  return sum;
+}
+
+double failed_grasp_reward(int picked, const RewardParams& p) {
+  if (!p.failed_grasp_penalty_scaled) return -p.failed_grasp_penalty;
+  const double n = static_cast<double>(picked + 1);
+  return -p.failed_grasp_penalty / (n * n * n);
 }
 
 }  // namespace fragaria::sim

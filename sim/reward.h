@@ -40,16 +40,23 @@ struct DistanceInputs {
   double distance_m = 0.0;                  // d_t: end-effector (mean of the two fingers) to target
   double target_z_m = 0.0;                  // z_T
   double end_effector_z_m = 0.0;            // z_P
+  double highest_finger_z_m = 0.0;          // the higher finger's z (authors' variant of z_P)
   double angle_error_rad = 0.0;             // theta_error (Eq. 1)
   double finger_height_difference_m = 0.0;  // z of one finger minus the other (authors' variant)
 };
 
 // Eq. 2: -delta1 (d_t + d_phi)^2 - delta2 max(z_T - z_P, 0) - delta3 theta_error^2; with
-// delta3_on_finger_level: ... - delta3 dz_fingers^2 - theta_error_weight theta_error^2.
+// delta3_on_finger_level the last term is theta_error_weight theta_error^2 (theta_error
+// itself unless theta_error_squared) and delta3 goes to reward_finger_level. z_P is the
+// higher finger's z with height_from_highest_finger.
 double reward_distance(const DistanceInputs& in, const RewardParams& p);
 
+// The authors' level-gripper term: -delta3 dz_fingers^2 with delta3_on_finger_level, else 0.
+double reward_finger_level(double finger_height_difference_m, const RewardParams& p);
+
 // Eq. 3: -truncation_penalty on every step that does not end the episode (by truncation or
-// completion), 0 on the step that ends it.
+// completion), 0 on the step that ends it (-truncation_penalty on every step with
+// truncation_penalty_on_last_step).
 double reward_truncation(bool episode_ends_this_step, const RewardParams& p);
 
 // The penalty (a positive number) for touching one object of this kind; 0 for the target
@@ -60,8 +67,16 @@ double collision_penalty(ContactKind kind, bool is_target_stalk, const RewardPar
 // value per step), or minus the sum over distinct touched objects (kind, object_index)
 // with collision_sum_over_objects. target_fruit_index: SceneSpec::fruits index of the
 // current target (-1: none), used to recognise the target's stalk.
+// With collision_per_kind: minus the sum of one penalty per kind touched (each unripe fruit
+// its own kind, all leaves one kind).
 double reward_collision(std::span<const Contact> contacts, int target_fruit_index,
                         const RewardParams& p);
+
+// What the collision counter adds for a step: 1 if the step had a penalised contact (the
+// paper's "steps with a collision"), or with collision_per_kind the number of penalised
+// kinds touched (each unripe fruit its own kind, all leaves one).
+int collision_count(std::span<const Contact> contacts, int target_fruit_index,
+                    const RewardParams& p);
 
 // Eq. 5: R_i for the pick with 0-based index picks_before (fruit picked before it in the
 // episode): success_reward * (picks_before + 1) if success_reward_grows, else success_reward.
@@ -71,8 +86,14 @@ double success_reward(int picks_before, const RewardParams& p);
 // the end-effector's home position to the next target; 0 unless home_distance_penalty.
 double home_distance_reward(double home_to_next_target_m, const RewardParams& p);
 
-// Authors' code, touching another ripe fruit takes it: +touch_pick_bonus / (picks_before + 1);
-// 0 unless touch_picks_ripe. (The -penalty_other_ripe comes through reward_collision.)
+// Authors' code, touching another ripe fruit takes it: +touch_pick_bonus / (picks_before + 1),
+// or with touch_pick_bonus_sum the sum of touch_pick_bonus / (i + 1) for i = 0 ..
+// picks_before; 0 unless touch_picks_ripe. (The -penalty_other_ripe comes through
+// reward_collision.)
 double touch_pick_reward(int picks_before, const RewardParams& p);
+
+// A closing that holds nothing: -failed_grasp_penalty, divided by (picked + 1)^3 with
+// failed_grasp_penalty_scaled (picked: fruit picked before it in the episode).
+double failed_grasp_reward(int picked, const RewardParams& p);
 
 }  // namespace fragaria::sim

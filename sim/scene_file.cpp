@@ -161,6 +161,7 @@ class TableReader {
   void vec3(const char* key, Eigen::Vector3d& out);
   void quaternion(const char* key, Eigen::Quaterniond& out);
   void number_list(const char* key, std::vector<double>& out);
+  void vec3_list(const char* key, std::vector<Eigen::Vector3d>& out);
   // A sub-table (or inline table); nullptr if absent or (reported) not a table.
   const toml::table* table(const char* key);
   const toml::array* array_of_tables(const char* key);
@@ -328,6 +329,23 @@ void TableReader::number_list(const char* key, std::vector<double>& out) {
     wrong_type(key, *n, "an array of numbers");
 }
 
+void TableReader::vec3_list(const char* key, std::vector<Eigen::Vector3d>& out) {
+  const toml::node* n = get(key);
+  if (!n) return;
+  const toml::array* a = n->as_array();
+  std::vector<Eigen::Vector3d> points;
+  bool ok = a != nullptr;
+  for (std::size_t k = 0; ok && k < a->size(); ++k) {
+    const auto v = numbers_of((*a)[k], 3);
+    ok = v.has_value();
+    if (ok) points.emplace_back((*v)[0], (*v)[1], (*v)[2]);
+  }
+  if (ok)
+    out = std::move(points);
+  else
+    wrong_type(key, *n, "an array of points [[x, y, z], ...]");
+}
+
 const toml::table* TableReader::table(const char* key) {
   const toml::node* n = get(key);
   if (!n) return nullptr;
@@ -424,6 +442,11 @@ SceneSpec Parser::parse(const toml::table& root) {
     r.quaternion("base_orientation", spec.robot.base_orientation);
     r.number_list("home_joints", spec.robot.home_joints);
     r.number("home_finger_opening_m", spec.robot.home_finger_opening_m);
+    r.vec3("finger_point_m", spec.robot.finger_point_m);
+    r.boolean("self_collision", spec.robot.self_collision);
+    r.number("servo_gain_per_s", spec.robot.servo_gain_per_s);
+    r.boolean("servo_velocity_limited", spec.robot.servo_velocity_limited);
+    r.number("servo_torque_nm", spec.robot.servo_torque_nm);
     r.finish();
   }
   require_file("robot.urdf", spec.robot.urdf);
@@ -468,6 +491,8 @@ SceneSpec Parser::parse(const toml::table& root) {
         problem(path + ".stalk_attachment", format_string(attachment),
                 "expected \"fixed\" or \"pendulum\"");
       }
+      r.vec3_list("stalk_path_m", f.stalk_path_m);
+      r.vec3("target_offset_m", f.target_offset_m);
       read_mesh(r, "mesh", f.mesh);
       r.finish();
       spec.fruits.push_back(f);
@@ -483,9 +508,21 @@ SceneSpec Parser::parse(const toml::table& root) {
       r.number("length_m", l.length_m);
       r.number("width_m", l.width_m);
       r.number("thickness_m", l.thickness_m);
+      r.boolean("rigid", l.rigid);
       read_mesh(r, "mesh", l.mesh);
       r.finish();
       spec.leaves.push_back(l);
+    }
+  }
+  if (const toml::array* boxes = top.array_of_tables("boxes")) {
+    for (std::size_t i = 0; i < boxes->size(); ++i) {
+      TableReader r(*this, *(*boxes)[i].as_table(), "boxes[" + std::to_string(i) + "]");
+      BoxSpec b;
+      r.vec3("position_m", b.position_m);
+      r.quaternion("orientation", b.orientation);
+      r.vec3("size_m", b.size_m);
+      r.finish();
+      spec.boxes.push_back(b);
     }
   }
   if (const toml::table* t = top.table("randomisation")) {
@@ -497,6 +534,12 @@ SceneSpec Parser::parse(const toml::table& root) {
     r.number("layout_y_min_m", z.layout_y_min_m);
     r.number("layout_y_max_m", z.layout_y_max_m);
     r.boolean("redraw_layout_y", z.redraw_layout_y);
+    r.boolean("layout_per_run", z.layout_per_run);
+    r.boolean("layout_keep_apart", z.layout_keep_apart);
+    r.boolean("layout_sorted", z.layout_sorted);
+    r.boolean("offset_keep_apart", z.offset_keep_apart);
+    r.boolean("unripe_shared_offset", z.unripe_shared_offset);
+    r.boolean("reset_orientation", z.reset_orientation);
     r.finish();
   }
   read_params(top, kRewardSection, spec.reward);
@@ -600,13 +643,21 @@ class Checker {
     return semi.cwiseProduct(local).norm();
   }
 
-  // The corners of the box of places a fruit can be moved to by a reset.
+  // Whether the ripe fruit's places come from a layout draw instead of the file.
+  bool layout_drawn() const {
+    return spec_.randomisation.redraw_layout_y || spec_.randomisation.layout_per_run;
+  }
+
+  // The corners of the box of places a fruit's centre can be moved to by a reset (a layout
+  // draw places its target point's y in the layout range).
   std::vector<Eigen::Vector3d> reset_corners(const FruitSpec& f) const {
     const RandomisationSpec& z = spec_.randomisation;
     std::vector<double> ys{f.position_m.y() - z.fruit_offset_m.y(),
                            f.position_m.y() + z.fruit_offset_m.y()};
-    if (z.redraw_layout_y && f.ripe) {
-      ys = {z.layout_y_min_m - z.fruit_offset_m.y(), z.layout_y_max_m + z.fruit_offset_m.y()};
+    if (layout_drawn() && f.ripe) {
+      const double aim_y = (f.orientation.normalized() * f.target_offset_m).y();
+      ys = {z.layout_y_min_m - z.fruit_offset_m.y() - aim_y,
+            z.layout_y_max_m + z.fruit_offset_m.y() - aim_y};
     }
     std::vector<Eigen::Vector3d> corners;
     for (int sx = -1; sx <= 1; sx += 2) {
@@ -664,6 +715,16 @@ std::vector<SceneProblem> Checker::run() {
     problem("robot.home_finger_opening_m", format_double(rb.home_finger_opening_m),
             "expected a finger opening in [0, 0.04] m");
   }
+  finite("robot.finger_point_m", rb.finger_point_m);
+  if (rb.finger_point_m.allFinite() && rb.finger_point_m.norm() > 0.2) {
+    problem("robot.finger_point_m", format_vec(rb.finger_point_m),
+            "expected a point within 0.2 m of the finger's frame");
+  }
+  positive("robot.servo_gain_per_s", rb.servo_gain_per_s, 10000.0);
+  if (!(rb.servo_torque_nm >= 0.0 && rb.servo_torque_nm <= 10000.0)) {
+    problem("robot.servo_torque_nm", format_double(rb.servo_torque_nm),
+            "expected a torque in [0, 10000] N m (0: the URDF's effort limits)");
+  }
   if (!std::isfinite(spec_.floor.height_m)) {
     problem("floor.height_m", format_double(spec_.floor.height_m), "expected a finite height");
   }
@@ -691,6 +752,11 @@ std::vector<SceneProblem> Checker::run() {
     problem("randomisation.layout_y_max_m", format_double(rz.layout_y_max_m),
             "expected layout_y_max_m >= layout_y_min_m (" + format_double(rz.layout_y_min_m) + ")");
   }
+  if (rz.layout_per_run && rz.redraw_layout_y) {
+    problem("randomisation.layout_per_run", "true",
+            "expected at most one of layout_per_run and redraw_layout_y (once per run, or at "
+            "every reset)");
+  }
 
   if (spec_.ripe_count() == 0) {
     problem("fruits", std::to_string(spec_.fruits.size()) + " fruit",
@@ -709,6 +775,27 @@ std::vector<SceneProblem> Checker::run() {
     positive(key + ".mass_kg", f.mass_kg);
     positive(key + ".stalk_length_m", f.stalk_length_m);
     positive(key + ".stalk_radius_m", f.stalk_radius_m);
+    if (!f.stalk_path_m.empty()) {
+      if (f.stalk_path_m.size() < 2) {
+        problem(key + ".stalk_path_m", std::to_string(f.stalk_path_m.size()) + " point",
+                "expected at least 2 points");
+      }
+      if (f.stalk_attachment != StalkAttachment::Fixed) {
+        problem(key + ".stalk_path_m", std::to_string(f.stalk_path_m.size()) + " points",
+                "a stalk path needs stalk_attachment = \"fixed\"");
+      }
+      for (std::size_t k = 0; k < f.stalk_path_m.size(); ++k) {
+        const std::string at = key + ".stalk_path_m[" + std::to_string(k) + "]";
+        finite(at, f.stalk_path_m[k]);
+        if (f.stalk_path_m[k].allFinite() && f.stalk_path_m[k].norm() > 2.0)
+          problem(at, format_vec(f.stalk_path_m[k]), "expected a point within 2 m of the fruit");
+      }
+    }
+    finite(key + ".target_offset_m", f.target_offset_m);
+    if (f.target_offset_m.allFinite() && f.target_offset_m.norm() > 2.0) {
+      problem(key + ".target_offset_m", format_vec(f.target_offset_m),
+              "expected a target point within 2 m of the fruit");
+    }
     mesh(key + ".mesh", f.mesh);
     if (!f.position_m.allFinite()) continue;
     const double radius = f.bounding_radius_m();
@@ -733,25 +820,34 @@ std::vector<SceneProblem> Checker::run() {
       }
     }
     if (f.ripe) {
-      const double reach = (f.position_m - shoulder).norm();
+      // The arm must reach the target point (the fruit's centre unless target_offset_m).
+      const Eigen::Vector3d aim = f.orientation.normalized() * f.target_offset_m;
+      const double reach = (f.position_m + aim - shoulder).norm();
+      const std::string what = f.target_offset_m.isZero() ? "" : "'s target point";
       if (reach > kPandaReachM) {
         problem(key + ".position_m", format_vec(f.position_m),
-                "out of the arm's reach: " + format_short(reach) + " m from the shoulder at " +
-                    format_vec(shoulder) + ", the Panda reaches " + format_double(kPandaReachM) +
-                    " m");
+                "out of the arm's reach: " + (what.empty() ? "" : "the fruit" + what + " is ") +
+                    format_short(reach) + " m from the shoulder at " + format_vec(shoulder) +
+                    ", the Panda reaches " + format_double(kPandaReachM) + " m");
       } else {
-        for (const auto& c : reset_corners(f)) {
+        for (const auto& corner : reset_corners(f)) {
+          const Eigen::Vector3d c = corner + aim;
           if ((c - shoulder).norm() > kPandaReachM) {
             problem(key + ".position_m", format_vec(f.position_m),
-                    "randomisation can move the fruit out of the arm's reach (to " + format_vec(c) +
-                        ", " + format_short((c - shoulder).norm()) + " m from the shoulder)");
+                    "randomisation can move the fruit" + what + " out of the arm's reach (to " +
+                        format_vec(c) + ", " + format_short((c - shoulder).norm()) +
+                        " m from the shoulder)");
             break;
           }
         }
       }
     }
+    // A layout drawn without keeping the ripe fruit apart lets them overlap by design; the
+    // file's places of the ripe fruit are then not used.
+    const bool overlaps_allowed = layout_drawn() && !spec_.randomisation.layout_keep_apart;
     for (std::size_t j = 0; j < i; ++j) {
       const FruitSpec& g = spec_.fruits[j];
+      if (overlaps_allowed && (f.ripe || g.ripe)) continue;
       const Eigen::Vector3d between = f.position_m - g.position_m;
       const double distance = between.norm();
       if (!std::isfinite(distance)) continue;
@@ -773,6 +869,13 @@ std::vector<SceneProblem> Checker::run() {
     positive(key + ".width_m", l.width_m);
     positive(key + ".thickness_m", l.thickness_m);
     mesh(key + ".mesh", l.mesh);
+  }
+  for (std::size_t i = 0; i < spec_.boxes.size(); ++i) {
+    const BoxSpec& b = spec_.boxes[i];
+    const std::string key = "boxes[" + std::to_string(i) + "]";
+    finite(key + ".position_m", b.position_m);
+    unit(key + ".orientation", b.orientation);
+    for (int k = 0; k < 3; ++k) positive(key + ".size_m", b.size_m[k]);
   }
 
   // Task parameters: finite, and the few with a hard range.
@@ -1025,6 +1128,11 @@ std::string scene_to_toml(const SceneSpec& spec) {
   }
   w.line("home_joints", joints + "]");
   w.number("home_finger_opening_m", spec.robot.home_finger_opening_m);
+  w.vec3("finger_point_m", spec.robot.finger_point_m);
+  w.boolean("self_collision", spec.robot.self_collision);
+  w.number("servo_gain_per_s", spec.robot.servo_gain_per_s);
+  w.boolean("servo_velocity_limited", spec.robot.servo_velocity_limited);
+  w.number("servo_torque_nm", spec.robot.servo_torque_nm);
   w.raw("\n[floor]\n");
   w.boolean("enabled", spec.floor.enabled);
   w.number("height_m", spec.floor.height_m);
@@ -1049,6 +1157,13 @@ std::string scene_to_toml(const SceneSpec& spec) {
     w.number("stalk_radius_m", f.stalk_radius_m);
     w.string("stalk_attachment",
              f.stalk_attachment == StalkAttachment::Pendulum ? "pendulum" : "fixed");
+    if (!f.stalk_path_m.empty()) {
+      std::string points = "[";
+      for (std::size_t k = 0; k < f.stalk_path_m.size(); ++k)
+        points += (k ? ", " : "") + format_vec(f.stalk_path_m[k]);
+      w.line("stalk_path_m", points + "]");
+    }
+    w.vec3("target_offset_m", f.target_offset_m);
     w.mesh(f.mesh);
   }
   for (const LeafSpec& l : spec.leaves) {
@@ -1058,7 +1173,14 @@ std::string scene_to_toml(const SceneSpec& spec) {
     w.number("length_m", l.length_m);
     w.number("width_m", l.width_m);
     w.number("thickness_m", l.thickness_m);
+    w.boolean("rigid", l.rigid);
     w.mesh(l.mesh);
+  }
+  for (const BoxSpec& b : spec.boxes) {
+    w.raw("\n[[boxes]]\n");
+    w.vec3("position_m", b.position_m);
+    w.quaternion("orientation", b.orientation);
+    w.vec3("size_m", b.size_m);
   }
   const RandomisationSpec& z = spec.randomisation;
   w.raw("\n[randomisation]\n");
@@ -1068,6 +1190,12 @@ std::string scene_to_toml(const SceneSpec& spec) {
   w.number("layout_y_min_m", z.layout_y_min_m);
   w.number("layout_y_max_m", z.layout_y_max_m);
   w.boolean("redraw_layout_y", z.redraw_layout_y);
+  w.boolean("layout_per_run", z.layout_per_run);
+  w.boolean("layout_keep_apart", z.layout_keep_apart);
+  w.boolean("layout_sorted", z.layout_sorted);
+  w.boolean("offset_keep_apart", z.offset_keep_apart);
+  w.boolean("unripe_shared_offset", z.unripe_shared_offset);
+  w.boolean("reset_orientation", z.reset_orientation);
   w.params(kRewardSection, spec.reward);
   w.params(kGraspSection, spec.grasp);
   return w.str();
@@ -1105,7 +1233,11 @@ bool scene_specs_equal(const SceneSpec& a, const SceneSpec& b) {
   const RobotSpec &ra = a.robot, &rb = b.robot;
   if (ra.urdf != rb.urdf || ra.base_position_m != rb.base_position_m ||
       !same(ra.base_orientation, rb.base_orientation) || ra.home_joints != rb.home_joints ||
-      ra.home_finger_opening_m != rb.home_finger_opening_m) {
+      ra.home_finger_opening_m != rb.home_finger_opening_m ||
+      ra.finger_point_m != rb.finger_point_m || ra.self_collision != rb.self_collision ||
+      ra.servo_gain_per_s != rb.servo_gain_per_s ||
+      ra.servo_velocity_limited != rb.servo_velocity_limited ||
+      ra.servo_torque_nm != rb.servo_torque_nm) {
     return false;
   }
   if (a.floor.enabled != b.floor.enabled || a.floor.height_m != b.floor.height_m) return false;
@@ -1123,7 +1255,8 @@ bool scene_specs_equal(const SceneSpec& a, const SceneSpec& b) {
         !same(fa.orientation, fb.orientation) || fa.diameter_m != fb.diameter_m ||
         fa.length_m != fb.length_m || fa.mass_kg != fb.mass_kg ||
         fa.stalk_length_m != fb.stalk_length_m || fa.stalk_radius_m != fb.stalk_radius_m ||
-        fa.stalk_attachment != fb.stalk_attachment || !same(fa.mesh, fb.mesh)) {
+        fa.stalk_attachment != fb.stalk_attachment || fa.stalk_path_m != fb.stalk_path_m ||
+        fa.target_offset_m != fb.target_offset_m || !same(fa.mesh, fb.mesh)) {
       return false;
     }
   }
@@ -1131,14 +1264,25 @@ bool scene_specs_equal(const SceneSpec& a, const SceneSpec& b) {
     const LeafSpec &la = a.leaves[i], &lb = b.leaves[i];
     if (la.position_m != lb.position_m || !same(la.orientation, lb.orientation) ||
         la.length_m != lb.length_m || la.width_m != lb.width_m ||
-        la.thickness_m != lb.thickness_m || !same(la.mesh, lb.mesh)) {
+        la.thickness_m != lb.thickness_m || la.rigid != lb.rigid || !same(la.mesh, lb.mesh)) {
       return false;
     }
+  }
+  if (a.boxes.size() != b.boxes.size()) return false;
+  for (std::size_t i = 0; i < a.boxes.size(); ++i) {
+    const BoxSpec &ba = a.boxes[i], &bb = b.boxes[i];
+    if (ba.position_m != bb.position_m || !same(ba.orientation, bb.orientation) ||
+        ba.size_m != bb.size_m)
+      return false;
   }
   const RandomisationSpec &za = a.randomisation, &zb = b.randomisation;
   if (za.fruit_offset_m != zb.fruit_offset_m || za.fruit_tilt_rad != zb.fruit_tilt_rad ||
       za.leaf_offset_m != zb.leaf_offset_m || za.layout_y_min_m != zb.layout_y_min_m ||
-      za.layout_y_max_m != zb.layout_y_max_m || za.redraw_layout_y != zb.redraw_layout_y) {
+      za.layout_y_max_m != zb.layout_y_max_m || za.redraw_layout_y != zb.redraw_layout_y ||
+      za.layout_per_run != zb.layout_per_run || za.layout_keep_apart != zb.layout_keep_apart ||
+      za.layout_sorted != zb.layout_sorted || za.offset_keep_apart != zb.offset_keep_apart ||
+      za.unripe_shared_offset != zb.unripe_shared_offset ||
+      za.reset_orientation != zb.reset_orientation) {
     return false;
   }
   return field_values(a.reward) == field_values(b.reward) &&

@@ -34,6 +34,20 @@ struct RobotSpec {
   Eigen::Quaterniond base_orientation = Eigen::Quaterniond::Identity();
   std::vector<double> home_joints{0.0, 0.0, 0.0, -2.546, 0.0, 3.0, 0.75};
   double home_finger_opening_m = 0.04;  // each finger
+  // The point of each finger the task measures (distances, heights), in the left finger's
+  // link frame; the right finger's is mirrored in its y. Zero: the finger frames (the pad
+  // centres of the project's Panda). The authors' PyBullet Panda reported each finger's
+  // centre of mass, 2.5 cm back towards the wrist and 1 cm outwards: [0, 0.01, -0.025].
+  Eigen::Vector3d finger_point_m = Eigen::Vector3d::Zero();
+  // The arm's links collide with one another (PyBullet's default: they do not).
+  bool self_collision = true;
+  // The joint servo: each joint is driven at servo_gain_per_s times its position error,
+  // at most at the joint's velocity limit (servo_velocity_limited) and with at most its
+  // URDF effort limit (servo_torque_nm = 0) or servo_torque_nm. The authors' PyBullet
+  // position motors: gain 0.1 per physics step (12/s), no velocity limit, 1000 N m.
+  double servo_gain_per_s = 60.0;
+  bool servo_velocity_limited = true;
+  double servo_torque_nm = 0.0;
 };
 
 struct FloorSpec {
@@ -73,6 +87,14 @@ struct FruitSpec {
   double stalk_length_m = 0.06;  // from the fruit's top to its attachment
   double stalk_radius_m = 0.002;
   StalkAttachment stalk_attachment = StalkAttachment::Fixed;
+  // A bent stalk or branch instead of the straight one: a polyline of capsules of
+  // stalk_radius_m through these points (fruit frame, at least two); the first usually
+  // where it leaves the fruit. Empty: the straight stalk of stalk_length_m.
+  std::vector<Eigen::Vector3d> stalk_path_m;
+  // The point the task aims at (the target point: observation, distances, grasp), in the
+  // fruit frame relative to position_m. Zero: the fruit's centre. The authors' plants aim
+  // at their branch point, 0.2 m above the fruit.
+  Eigen::Vector3d target_offset_m = Eigen::Vector3d::Zero();
   std::optional<MeshRef> mesh;
 
   // Where the stalk meets the fruit's top, and its upper end (the attachment), world frame.
@@ -84,6 +106,8 @@ struct FruitSpec {
   }
   // Radius of a sphere about position_m that holds the fruit body.
   double bounding_radius_m() const { return 0.5 * std::max(diameter_m, length_m); }
+  // The target point, world frame.
+  Eigen::Vector3d target_point_m() const { return position_m + orientation * target_offset_m; }
 };
 
 // A leaf blade: centred at position_m, length along local x, width along local y,
@@ -94,7 +118,17 @@ struct LeafSpec {
   double length_m = 0.08;
   double width_m = 0.05;
   double thickness_m = 0.002;
+  // Whether the blade stops the arm. false: it bends out of the way (touching it is still
+  // reported and priced); true: a rigid plate, as the authors' leaf meshes were.
+  bool rigid = false;
   std::optional<MeshRef> mesh;
+};
+
+// A static box (a pedestal, a table): it collides, and touching it costs nothing.
+struct BoxSpec {
+  Eigen::Vector3d position_m{0.0, 0.0, 0.0};  // centre
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d size_m{0.1, 0.1, 0.1};  // full sizes along local x, y, z
 };
 
 // What changes at each reset, drawn from the reset's seed.
@@ -105,6 +139,26 @@ struct RandomisationSpec {
   double layout_y_min_m = -0.25;  // layout draw range of the ripe fruit's y
   double layout_y_max_m = 0.25;
   bool redraw_layout_y = false;  // draw the ripe fruit's y anew at each reset
+  // Draw the layout once per run, from the run's seed (the authors' plants: y drawn when the
+  // environment is made). Excludes redraw_layout_y.
+  bool layout_per_run = false;
+  // A layout draw keeps the ripe fruit apart (redrawing a y that would overlap). false: the
+  // draws stand as they fall (the authors' plants may overlap).
+  bool layout_keep_apart = true;
+  // A layout draw hands the drawn places to the ripe fruit nearest-first: the ripe fruit
+  // that comes first in the file gets the place whose target point is nearest the world
+  // origin (with a fixed pick order, the i-th target is the i-th nearest place).
+  bool layout_sorted = false;
+  // A reset's offset is redrawn while the fruit would overlap one placed before it.
+  // false: every draw stands (the authors' resets).
+  bool offset_keep_apart = true;
+  // The unripe fruit share one offset, drawn anew after each ripe fruit's and kept from the
+  // last draw (the authors' reset loop), instead of one offset each.
+  bool unripe_shared_offset = false;
+  // Every fruit turns back to the identity orientation at each reset, about its target
+  // point, before any tilt (the authors' resets: a plant loaded tilted stands upright from
+  // the first reset on).
+  bool reset_orientation = false;
 };
 
 struct SceneSpec {
@@ -116,6 +170,7 @@ struct SceneSpec {
   RidgeSpec ridge;
   std::vector<FruitSpec> fruits;
   std::vector<LeafSpec> leaves;
+  std::vector<BoxSpec> boxes;
   RandomisationSpec randomisation;
   RewardParams reward;  // [reward]: the task's constants for this scene
   GraspParams grasp;    // [grasp]

@@ -19,9 +19,16 @@ struct RewardParams {
   // level-gripper term) and theta_error^2 gets only theta_error_weight.
   bool delta3_on_finger_level = false;
   double theta_error_weight = 0.01;  // used only when delta3_on_finger_level
+  // The theta_error term squared (Eq. 2); false: theta_error itself (the authors' code).
+  bool theta_error_squared = true;
+  // z_P of Eq. 2 is the higher finger's measured point instead of the end-effector's
+  // (the authors' code: max(z_finger1, z_finger2)).
+  bool height_from_highest_finger = false;
 
   // r_tru = -truncation_penalty every step before the episode ends (Eq. 3).
   double truncation_penalty = 2.0;
+  // Also on the step that ends the episode (the authors' code: -2 on every step).
+  bool truncation_penalty_on_last_step = false;
 
   // r_col (Eq. 4): -25 for a non-target ripe fruit, -risk for obstacles.
   double penalty_other_ripe = 25.0;
@@ -34,6 +41,14 @@ struct RewardParams {
                             // not in the paper (no stalks there), priced like a leaf
   // Paper: one value per step, the most severe touched. true: the sum over touched objects.
   bool collision_sum_over_objects = false;
+  // The authors' code: the sum of one penalty per kind touched, each unripe fruit a kind of
+  // its own and all leaves one kind (the floor, the ridge, another ripe fruit, stalks, self
+  // collisions one each); the collision counter counts each of them. Excludes
+  // collision_sum_over_objects.
+  bool collision_per_kind = false;
+  // The authors' code: a fruit's stalk touched by an arm link other than the hand and the
+  // fingers costs this, once per step (0: no such term). Not on a failed grasp's step.
+  double stalk_touch_by_arm_penalty = 0.0;
 
   // r_suc: the pick with 0-based index i adds R_i = success_reward * (grows ? i + 1 : 1).
   // The paper leaves R_i open; the authors' code added 500 x (number picked so far).
@@ -47,16 +62,32 @@ struct RewardParams {
   // touch_pick_bonus / (i + 1) (i = fruit picked before it) to the -penalty_other_ripe.
   bool touch_picks_ripe = false;
   double touch_pick_bonus = 100.0;
+  // Authors' code: only the first other ripe fruit found touching is taken in a step.
+  bool touch_pick_first_only = false;
+  // Authors' code: the touch bonus is the sum of touch_pick_bonus / (i + 1) over every fruit
+  // picked so far, the touched one included (i = 0, 1, ...), not the touched one's term alone.
+  bool touch_pick_bonus_sum = false;
   // A closing of the jaws that holds nothing ends the episode with this penalty
   // (the facts say only "small"; the size of the per-step truncation penalty).
   double failed_grasp_penalty = 2.0;
+  // Authors' code: the failed-grasp penalty divided by (picked so far + 1)^3.
+  bool failed_grasp_penalty_scaled = false;
 
-  // Everything the authors' code did differently from the paper's text.
+  // Everything the authors' code did differently from the paper's text (the reward's part
+  // of scenes/configs/authors.toml).
   static RewardParams authors_code() {
     RewardParams p;
     p.delta3_on_finger_level = true;
+    p.theta_error_squared = false;
+    p.height_from_highest_finger = true;
+    p.truncation_penalty_on_last_step = true;
+    p.collision_per_kind = true;
+    p.stalk_touch_by_arm_penalty = 5.0;
     p.home_distance_penalty = true;
     p.touch_picks_ripe = true;
+    p.touch_pick_first_only = true;
+    p.touch_pick_bonus_sum = true;
+    p.failed_grasp_penalty_scaled = true;
     return p;
   }
 
@@ -78,7 +109,10 @@ struct RewardParams {
     v("d_phi_m", s.d_phi_m);
     v("delta3_on_finger_level", s.delta3_on_finger_level);
     v("theta_error_weight", s.theta_error_weight);
+    v("theta_error_squared", s.theta_error_squared);
+    v("height_from_highest_finger", s.height_from_highest_finger);
     v("truncation_penalty", s.truncation_penalty);
+    v("truncation_penalty_on_last_step", s.truncation_penalty_on_last_step);
     v("penalty_other_ripe", s.penalty_other_ripe);
     v("risk_unripe", s.risk_unripe);
     v("risk_floor", s.risk_floor);
@@ -87,13 +121,18 @@ struct RewardParams {
     v("risk_self_collision", s.risk_self_collision);
     v("risk_stalk", s.risk_stalk);
     v("collision_sum_over_objects", s.collision_sum_over_objects);
+    v("collision_per_kind", s.collision_per_kind);
+    v("stalk_touch_by_arm_penalty", s.stalk_touch_by_arm_penalty);
     v("success_reward", s.success_reward);
     v("success_reward_grows", s.success_reward_grows);
     v("home_distance_penalty", s.home_distance_penalty);
     v("home_distance_weight", s.home_distance_weight);
     v("touch_picks_ripe", s.touch_picks_ripe);
     v("touch_pick_bonus", s.touch_pick_bonus);
+    v("touch_pick_first_only", s.touch_pick_first_only);
+    v("touch_pick_bonus_sum", s.touch_pick_bonus_sum);
     v("failed_grasp_penalty", s.failed_grasp_penalty);
+    v("failed_grasp_penalty_scaled", s.failed_grasp_penalty_scaled);
   }
 };
 
@@ -107,6 +146,9 @@ struct GraspParams {
   // 0.1 rad, 76% of picks below 0.05 rad), so it does not change the task they learned.
   // Set to pi (3.1416) to check distance only, as the authors' code did.
   double angle_error_limit_rad = 0.5;
+  // The authors' grasp: the fingers are set shut at once (no physics, no reach-in) and the
+  // distance is measured again; the pick holds if it is still below hold_radius_m.
+  bool instant = false;
   // The closing: each finger driven towards 0 at this speed with at most this force
   // (Franka Hand: 70 N continuous; 20 N is gentle for fruit).
   double finger_close_speed_mps = 0.1;
@@ -132,6 +174,7 @@ struct GraspParams {
   static void fields(Self& s, Visitor& v) {
     v("grasp_radius_m", s.grasp_radius_m);
     v("angle_error_limit_rad", s.angle_error_limit_rad);
+    v("instant", s.instant);
     v("finger_close_speed_mps", s.finger_close_speed_mps);
     v("finger_force_n", s.finger_force_n);
     v("close_duration_s", s.close_duration_s);

@@ -26,10 +26,8 @@ namespace {
 constexpr btScalar kMargin = 0.001f;
 // A manifold point counts as touching below this separation.
 constexpr btScalar kTouchDistance = 0.001f;
-// Servo: the joint velocity asked for is this gain times the position error (1/s),
-// clamped to the joint's velocity limit. 60/s halves an error every ~1.4 substeps at
-// 120 Hz, well inside the stability of the implicit velocity motor (gain dt < 2).
-constexpr double kServoGainPerS = 60.0;
+// The fingers' servo gain (1/s): their speed is limited by the grasp's closing speed.
+constexpr double kFingerGainPerS = 60.0;
 
 btVector3 bt(const Eigen::Vector3d& v) {
   return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z()));
@@ -240,7 +238,7 @@ struct World::Impl {
     const RobotLink& root = m.links[0];
     arm = std::make_unique<btMultiBody>(n_links, mass_of(root), inertia_diag(root), true, false);
     arm->setBaseWorldTransform(bt(base * Eigen::Translation3d(root.com_m)));
-    arm->setHasSelfCollision(true);
+    arm->setHasSelfCollision(spec.robot.self_collision);
     arm->setLinearDamping(0.0f);
     arm->setAngularDamping(0.0f);
 
@@ -338,7 +336,8 @@ struct World::Impl {
       const bool finger =
           joint.type == JointType::Prismatic && contains(m.links[joint.child_link].name, "finger");
       (finger ? finger_dofs : arm_dofs).push_back(d);
-      const double effort = joint.effort_limit > 0 ? joint.effort_limit : 100.0;
+      double effort = joint.effort_limit > 0 ? joint.effort_limit : 100.0;
+      if (!finger && spec.robot.servo_torque_nm > 0) effort = spec.robot.servo_torque_nm;
       motors[d] = std::make_unique<btMultiBodyJointMotor>(
           arm.get(), joint.child_link - 1, btScalar(0), btScalar(effort * spec.physics.timestep_s));
       world->addMultiBodyConstraint(motors[d].get());
@@ -392,18 +391,37 @@ struct World::Impl {
     read_state();
   }
 
+  // Servo: the joint velocity asked for is the gain times the position error, clamped to
+  // the joint's velocity limit. The default 60/s halves an error every ~1.4 substeps at
+  // 120 Hz, well inside the stability of the implicit velocity motor (gain dt < 2).
+  void teleport_fingers(double opening) {
+    for (int d : finger_dofs) {
+      const RobotJoint& joint = robot->joints[robot->dof_joints[d]];
+      const int link = joint.child_link - 1;
+      arm->setJointPos(link, btScalar(std::clamp(opening, joint.lower, joint.upper)));
+      arm->setJointVel(link, 0);
+    }
+    finger_target = opening;
+    arm->forwardKinematics(scratch_q, scratch_m);
+    arm->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+    read_state();
+  }
+
   void drive_servos() {
     const double dt = spec.physics.timestep_s;
+    const double gain = spec.robot.servo_gain_per_s;
     for (std::size_t i = 0; i < arm_dofs.size(); ++i) {
       const RobotJoint& joint = robot->joints[robot->dof_joints[arm_dofs[i]]];
-      const double vmax = joint.velocity_limit > 0 ? joint.velocity_limit : 2.0;
-      const double v = std::clamp(kServoGainPerS * (arm_target[i] - q[arm_dofs[i]]), -vmax, vmax);
+      const double vmax = !spec.robot.servo_velocity_limited ? 1e9
+                          : joint.velocity_limit > 0         ? joint.velocity_limit
+                                                             : 2.0;
+      const double v = std::clamp(gain * (arm_target[i] - q[arm_dofs[i]]), -vmax, vmax);
       motors[arm_dofs[i]]->setVelocityTarget(btScalar(v), 1.0f);
     }
     for (int d : finger_dofs) {
       const RobotJoint& joint = robot->joints[robot->dof_joints[d]];
       const double target = std::clamp(finger_target, joint.lower, joint.upper);
-      const double v = std::clamp(kServoGainPerS * (target - q[d]), -finger_speed, finger_speed);
+      const double v = std::clamp(kFingerGainPerS * (target - q[d]), -finger_speed, finger_speed);
       motors[d]->setVelocityTarget(btScalar(v), 1.0f);
       motors[d]->setMaxAppliedImpulse(btScalar(finger_force * dt));
     }
@@ -427,7 +445,7 @@ struct World::Impl {
     // The pedestal the arm's base stands on (drawn only: the arm never reaches
     // below its base, and the floor already bounds the workspace).
     const double pedestal_m = spec.robot.base_position_m.z() - spec.floor.height_m;
-    if (pedestal_m > 0.01) {
+    if (pedestal_m > 0.01 && spec.boxes.empty()) {
       Visual v;
       v.mesh = std::make_shared<TriangleMesh>(make_cylinder(0.11, pedestal_m, 24));
       v.local = Eigen::Isometry3d(Eigen::Translation3d(
@@ -440,6 +458,17 @@ struct World::Impl {
         }
       }
       visuals.push_back(v);
+    }
+    // Boxes: static, they stop the arm; their contacts are not classified (they cost nothing).
+    for (std::size_t i = 0; i < spec.boxes.size(); ++i) {
+      const BoxSpec& b = spec.boxes[i];
+      const int object = add_object(WorldObject::Kind::Box, static_cast<int>(i));
+      auto* box = new btBoxShape(bt(Eigen::Vector3d(0.5 * b.size_m)));
+      box->setMargin(kMargin);
+      const Eigen::Isometry3d at = pose(b.position_m, b.orientation);
+      add_static(keep(box), at, object);
+      visuals.push_back({std::make_shared<TriangleMesh>(make_box(b.size_m)), at, Material::Other,
+                         object, -1, -1});
     }
     // Ridge: static, so a mesh file collides as its triangles.
     if (spec.ridge.enabled) {
@@ -482,9 +511,10 @@ struct World::Impl {
       const Eigen::Isometry3d at = pose(leaf.position_m, leaf.orientation);
       add_static(shape, at, object);
       // Leaves bend out of the way: touching one is reported (and priced) but does not
-      // stop the arm, as a rigid plate would.
-      statics.back()->setCollisionFlags(statics.back()->getCollisionFlags() |
-                                        btCollisionObject::CF_NO_CONTACT_RESPONSE);
+      // stop the arm, as a rigid plate would (unless the scene says it is one).
+      if (!leaf.rigid)
+        statics.back()->setCollisionFlags(statics.back()->getCollisionFlags() |
+                                          btCollisionObject::CF_NO_CONTACT_RESPONSE);
       visuals.push_back({mesh, at, Material::Leaf, object, -1, -1});
     }
     // Fruit with stalks.
@@ -536,6 +566,33 @@ struct World::Impl {
       fruit_shape = keep(new btMultiSphereShape(centres, radii, count));
       fruit_shape->setMargin(kMargin);  // the default 4 cm would exceed the radii
     }
+    const Eigen::Isometry3d at = pose(f.position_m, f.orientation);
+    visuals.push_back({mesh, Eigen::Isometry3d::Identity(), material, fruit.fruit_object, -1, i});
+    if (!f.stalk_path_m.empty()) {
+      // A bent stalk or branch: one capsule per segment of the path, in the fruit frame.
+      auto* compound = new btCompoundShape(true, static_cast<int>(f.stalk_path_m.size()));
+      keep(compound);
+      for (std::size_t k = 0; k + 1 < f.stalk_path_m.size(); ++k) {
+        const Eigen::Vector3d a = f.stalk_path_m[k], b = f.stalk_path_m[k + 1];
+        const double length = (b - a).norm();
+        if (length <= 0.0) continue;
+        Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
+        local.linear() =
+            Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), (b - a) / length)
+                .toRotationMatrix();
+        local.translation() = 0.5 * (a + b);
+        auto* capsule = new btCapsuleShapeZ(btScalar(f.stalk_radius_m), btScalar(length));
+        compound->addChildShape(bt(local), keep(capsule));
+        visuals.push_back(
+            {std::make_shared<TriangleMesh>(make_capsule(f.stalk_radius_m, length, 8, 4)), local,
+             Material::Stalk, fruit.stalk_object, -1, i});
+      }
+      add_static(fruit_shape, at, fruit.fruit_object);
+      fruit.body = statics.back().get();
+      add_static(compound, at, fruit.stalk_object);
+      fruit.stalk = statics.back().get();
+      return;
+    }
     // The stalk as a capsule of its length (smooth, like the fruit).
     auto* stalk_shape =
         new btCapsuleShapeZ(btScalar(f.stalk_radius_m),
@@ -544,8 +601,6 @@ struct World::Impl {
     // Stalk centre in the fruit frame: it leaves the top (z = +length/2) along +z.
     const Eigen::Isometry3d stalk_local(
         Eigen::Translation3d(0, 0, 0.5 * f.length_m + 0.5 * f.stalk_length_m));
-    const Eigen::Isometry3d at = pose(f.position_m, f.orientation);
-    visuals.push_back({mesh, Eigen::Isometry3d::Identity(), material, fruit.fruit_object, -1, i});
     visuals.push_back(
         {std::make_shared<TriangleMesh>(make_stalk(f.stalk_radius_m, f.stalk_length_m)),
          Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.5 * f.length_m)), Material::Stalk,
@@ -630,6 +685,8 @@ struct World::Impl {
       case WorldObject::Kind::Floor:
         c.kind = ContactKind::Floor;
         return true;
+      case WorldObject::Kind::Box:
+        return false;
     }
     return false;
   }
@@ -767,6 +824,10 @@ void World::teleport_arm(std::span<const double> q_rad, double finger_opening_m)
   impl_->teleport(q_rad, finger_opening_m);
 }
 
+void World::teleport_fingers(double finger_opening_m) {
+  impl_->teleport_fingers(finger_opening_m);
+}
+
 void World::step(int substeps) {
   Impl& w = *impl_;
   w.contacts.clear();
@@ -811,6 +872,12 @@ void World::remove_fruit(int fruit) {
 Eigen::Vector3d World::fruit_position(int fruit) const {
   return impl_->fruit_frame(fruit).translation();
 }
+Eigen::Isometry3d World::fruit_pose(int fruit) const {
+  return impl_->fruit_frame(fruit);
+}
+Eigen::Vector3d World::fruit_target_point(int fruit) const {
+  return impl_->fruit_frame(fruit) * impl_->spec.fruits.at(fruit).target_offset_m;
+}
 
 void World::set_target_fruit(int fruit) {
   impl_->target = fruit;
@@ -850,9 +917,11 @@ int World::end_effector_link() const {
 Eigen::Vector3d World::end_effector_point_in_link() const {
   const Impl& w = *impl_;
   if (w.left_finger >= 0 && w.right_finger >= 0) {
+    // The fingers' prismatic travel is symmetric and cancels in the mean.
     const auto& left = w.robot->joints[w.robot->links[w.left_finger].parent_joint];
     const auto& right = w.robot->joints[w.robot->links[w.right_finger].parent_joint];
-    return 0.5 * (left.origin.translation() + right.origin.translation());
+    const Eigen::Vector3d p = w.spec.robot.finger_point_m;
+    return 0.5 * (left.origin * p + right.origin * Eigen::Vector3d(p.x(), -p.y(), p.z()));
   }
   return Eigen::Vector3d::Zero();
 }
@@ -867,9 +936,27 @@ int World::right_finger_link() const {
 Eigen::Vector3d World::end_effector_position() const {
   const Impl& w = *impl_;
   if (w.left_finger >= 0 && w.right_finger >= 0)
-    return 0.5 *
-           (w.link_poses[w.left_finger].translation() + w.link_poses[w.right_finger].translation());
+    return 0.5 * (left_finger_point() + right_finger_point());
   return w.link_poses.back().translation();
+}
+
+Eigen::Vector3d World::left_finger_point() const {
+  const Impl& w = *impl_;
+  if (w.left_finger < 0) return w.link_poses.back().translation();
+  return w.link_poses[w.left_finger] * w.spec.robot.finger_point_m;
+}
+
+Eigen::Vector3d World::right_finger_point() const {
+  const Impl& w = *impl_;
+  if (w.right_finger < 0) return w.link_poses.back().translation();
+  const Eigen::Vector3d p = w.spec.robot.finger_point_m;
+  return w.link_poses[w.right_finger] * Eigen::Vector3d(p.x(), -p.y(), p.z());
+}
+
+bool World::is_hand_link(int link) const {
+  const auto& links = impl_->robot->links;
+  if (link < 0 || link >= static_cast<int>(links.size())) return false;
+  return contains(links[link].name, "hand") || contains(links[link].name, "finger");
 }
 
 Eigen::Quaterniond World::finger_orientation() const {
@@ -881,8 +968,7 @@ Eigen::Quaterniond World::finger_orientation() const {
 double World::finger_height_difference_m() const {
   const Impl& w = *impl_;
   if (w.left_finger < 0 || w.right_finger < 0) return 0.0;
-  return w.link_poses[w.left_finger].translation().z() -
-         w.link_poses[w.right_finger].translation().z();
+  return left_finger_point().z() - right_finger_point().z();
 }
 
 const std::vector<WorldObject>& World::objects() const {

@@ -21,8 +21,9 @@ namespace fragaria::sim {
 
 // What one of the world's bodies is (VisualInstance::object_id indexes World::objects()).
 struct WorldObject {
-  enum class Kind { ArmLink, Fruit, Stalk, Leaf, Ridge, Floor } kind = Kind::Floor;
-  int index = -1;  // ArmLink: RobotModel link; Fruit/Stalk: SceneSpec::fruits; Leaf: leaves
+  enum class Kind { ArmLink, Fruit, Stalk, Leaf, Ridge, Floor, Box } kind = Kind::Floor;
+  int index = -1;  // ArmLink: RobotModel link; Fruit/Stalk: SceneSpec::fruits; Leaf: leaves;
+                   // Box: boxes
 };
 
 class World {
@@ -59,6 +60,8 @@ class World {
   double finger_opening_m() const;  // mean of the two fingers
   // Puts the arm at q (rad) and the fingers at the opening, at rest, targets there.
   void teleport_arm(std::span<const double> q_rad, double finger_opening_m);
+  // Puts only the fingers at the opening, at once (the arm keeps its state).
+  void teleport_fingers(double finger_opening_m);
 
   // --- physics -------------------------------------------------------------------
   // Runs `substeps` physics steps of spec.physics.timestep_s. The contacts of the arm
@@ -73,6 +76,9 @@ class World {
   // Takes the fruit (and its stalk) out of the world: it was picked.
   void remove_fruit(int fruit);
   Eigen::Vector3d fruit_position(int fruit) const;  // centre of the fruit body now
+  Eigen::Isometry3d fruit_pose(int fruit) const;    // the fruit body's frame now
+  // The fruit's target point now (FruitSpec::target_offset_m in its frame).
+  Eigen::Vector3d fruit_target_point(int fruit) const;
   // Which fruit the contacts call TargetFruit (-1: none; every ripe one is OtherRipeFruit).
   void set_target_fruit(int fruit);
   int target_fruit() const;
@@ -93,13 +99,19 @@ class World {
   int left_finger_link() const;  // -1 if the robot has no such link
   int right_finger_link() const;
   // Paper: the end-effector is the mean of the two finger positions (the finger frames
-  // sit at the pad centres in panda.urdf, so this is the TCP); without fingers, the
-  // last link's origin.
+  // sit at the pad centres in panda.urdf, so this is the TCP; RobotSpec::finger_point_m
+  // moves the measured point of each finger); without fingers, the last link's origin.
   Eigen::Vector3d end_effector_position() const;
+  // Each finger's measured point (RobotSpec::finger_point_m in its frame, mirrored in y
+  // for the right finger), world frame; the last link's origin without fingers.
+  Eigen::Vector3d left_finger_point() const;
+  Eigen::Vector3d right_finger_point() const;
+  // Whether a link is the hand or one of its fingers (by its URDF name).
+  bool is_hand_link(int link) const;
   // The finger link's world orientation (q_P of Eq. 1; the left finger, which has the
   // hand's orientation).
   Eigen::Quaterniond finger_orientation() const;
-  // z of the left finger minus z of the right one (the authors' level-gripper term).
+  // z of the left finger's point minus z of the right one's (the authors' level-gripper term).
   double finger_height_difference_m() const;
 
   // --- drawing -------------------------------------------------------------------

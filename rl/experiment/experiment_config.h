@@ -23,6 +23,9 @@ struct TrainParams {
   int checkpoint_every_epochs = 1;
   int threads = 1;             // for the network products
   bool log_contacts = true;    // contacts.csv
+  // epochs.csv's reset_count counts the resets that began an episode in the epoch, as the
+  // authors' logs did (rl/experiment/metrics.h): success_rate can then exceed 1.
+  bool count_resets = false;
 
   std::int64_t total_steps() const {
     return static_cast<std::int64_t>(steps_per_epoch) * epochs;
@@ -32,7 +35,7 @@ struct TrainParams {
   void for_each_field(V&& v) {
     v("scene", scene); v("algo", algo); v("seed", seed); v("steps_per_epoch", steps_per_epoch);
     v("epochs", epochs); v("checkpoint_every_epochs", checkpoint_every_epochs);
-    v("threads", threads); v("log_contacts", log_contacts);
+    v("threads", threads); v("log_contacts", log_contacts); v("count_resets", count_resets);
   }
   void validate() const {
     if (seed < 0) throw std::invalid_argument("seed must be 0 or more");

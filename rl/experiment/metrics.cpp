@@ -8,9 +8,9 @@
 
 namespace fragaria::rl {
 
-void EpochMetrics::on_step(double reward, bool collided, std::span<const double> pick_angle_errors) {
+void EpochMetrics::on_step(double reward, int collisions, std::span<const double> pick_angle_errors) {
   reward_ += reward;
-  collisions_ += collided ? 1 : 0;
+  collisions_ += collisions;
   for (double e : pick_angle_errors) {
     angle_error_sum_ += e;
     ++picks_;
@@ -22,14 +22,18 @@ void EpochMetrics::on_episode_end(bool success, bool truncated, std::int64_t ste
   successes_ += success ? 1 : 0;
   timeouts_ += truncated ? 1 : 0;
   if (success && first_success_ == 0) first_success_ = step;
+  last_end_step_ = step;
 }
 
 EpochRow EpochMetrics::peek(std::int64_t step) const {
   EpochRow r;
   r.epoch = step;
   r.success_count = successes_;
-  r.reset_count = episodes_;
-  r.success_rate = episodes_ > 0 ? static_cast<double>(successes_) / static_cast<double>(episodes_) : 0.0;
+  // Counting resets, episodes_ holds the resets of this epoch so far plus the one that
+  // follows an end at this very step, which is not this epoch's.
+  const std::int64_t resets = episodes_ - (count_resets_ && last_end_step_ == step ? 1 : 0);
+  r.reset_count = resets;
+  r.success_rate = resets > 0 ? static_cast<double>(successes_) / static_cast<double>(resets) : 0.0;
   r.reward = reward_;
   r.collision = collisions_;
   r.timeout = timeouts_;
@@ -41,7 +45,7 @@ EpochRow EpochMetrics::peek(std::int64_t step) const {
 EpochRow EpochMetrics::close_epoch(std::int64_t step) {
   const EpochRow r = peek(step);
   successes_ = 0;
-  episodes_ = 0;
+  episodes_ = episodes_ - r.reset_count;  // counting resets: the one carried into the next
   reward_ = 0.0;
   return r;
 }

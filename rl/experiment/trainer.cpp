@@ -143,7 +143,9 @@ struct Trainer::Impl {
     bound.settings.validate_all();
     const fs::path scene_path = resolve_scene(cfg.train.scene, fs::current_path());
     scene = sim::load_scene(scene_path);
-    env = std::make_unique<sim::PickingEnv>(scene, cfg.env);
+    env = std::make_unique<sim::PickingEnv>(scene, cfg.env,
+                                            static_cast<std::uint64_t>(cfg.train.seed));
+    metrics = EpochMetrics(cfg.train.count_resets);
     const int obs_dim = env->observation_size();
     const int act_dim = env->action_size();
     agents::validate(cfg.agent, act_dim);
@@ -369,7 +371,7 @@ struct Trainer::Impl {
     episode_actions.insert(episode_actions.end(), action.begin(), action.end());
     buffer->add(obs, action, static_cast<float>(r.reward), r.observation, r.terminated);
     ++step;
-    metrics.on_step(r.reward, r.terms.collision != 0.0, r.pick_angle_errors_rad);
+    metrics.on_step(r.reward, r.collision_count, r.pick_angle_errors_rad);
     running.episode_return += r.reward;
     running.r_dis += r.terms.distance;
     running.r_tru += r.terms.truncation;
@@ -806,7 +808,8 @@ std::unique_ptr<LoadedRun> load_run(const fs::path& run_dir, std::uint64_t seed,
   if (!scene_override.empty()) c.train.scene = scene_override;
   agents::apply_variant_flags(c.train.algo, c.agent);
   const sim::SceneSpec scene = sim::load_scene(c.train.scene);
-  run->env = std::make_unique<sim::PickingEnv>(scene, c.env);
+  run->env = std::make_unique<sim::PickingEnv>(scene, c.env,
+                                               static_cast<std::uint64_t>(c.train.seed));
   const int act_dim = run->env->action_size();
   const Eigen::VectorXf high =
       Eigen::VectorXf::Constant(act_dim, static_cast<float>(c.env.action_limit_rad));

@@ -15,10 +15,12 @@ namespace fragaria::rl {
 struct EpochRow {
   std::int64_t epoch = 0;          // environment steps so far
   std::int64_t success_count = 0;  // fully successful episodes ended in this epoch
-  std::int64_t reset_count = 0;    // episodes ended in this epoch
+  std::int64_t reset_count = 0;    // episodes ended in this epoch (or, counting resets as the
+                                   // authors' logs did, resets that began an episode in it)
   double success_rate = 0.0;       // success_count / reset_count (0 when none ended)
   double reward = 0.0;             // sum of step rewards in this epoch
-  std::int64_t collision = 0;      // cumulative steps with a penalised contact
+  std::int64_t collision = 0;      // cumulative collision count (sim::collision_count: steps
+                                   // with a penalised contact, or penalised kinds per step)
   std::int64_t timeout = 0;        // cumulative truncated episodes
   std::int64_t first_success = 0;  // step of the first fully successful episode, 0 until then
   double angle_error = 0.0;        // cumulative mean angle error over all picks (rad)

@@ -50,6 +50,57 @@ TEST(EpochMetrics, EmptyEpochHasZeroRate) {
   EXPECT_EQ(r.angle_error, 0.0);
 }
 
+// authors-world.md: success_rate = successful episodes / episodes reset in the epoch. The
+// run's first reset is not counted, and the reset after an episode that ends on an epoch's
+// last step falls in the next epoch, so a rate can exceed 1.
+TEST(EpochMetrics, CountingResetsAsTheAuthorsLogsDid) {
+  EpochMetrics m(/*count_resets=*/true);
+  // Epoch 1 (steps 1..10): episodes end at steps 4 and 10, both successful.
+  for (int s = 1; s <= 10; ++s) {
+    m.on_step(1.0, 0, {});
+    if (s == 4 || s == 10) m.on_episode_end(true, false, s);
+  }
+  const EpochRow a = m.close_epoch(10);
+  EXPECT_EQ(a.success_count, 2);
+  EXPECT_EQ(a.reset_count, 1);  // the reset after step 4; the one after step 10 is epoch 2's
+  EXPECT_DOUBLE_EQ(a.success_rate, 2.0);
+  // Epoch 2 (11..20): an episode ends at 15 (failed); the one running at 20 goes on.
+  for (int s = 11; s <= 20; ++s) {
+    m.on_step(1.0, 0, {});
+    if (s == 15) m.on_episode_end(false, true, s);
+  }
+  const EpochRow b = m.close_epoch(20);
+  EXPECT_EQ(b.success_count, 0);
+  EXPECT_EQ(b.reset_count, 2);  // after step 10 and after step 15
+  EXPECT_DOUBLE_EQ(b.success_rate, 0.0);
+  EXPECT_EQ(b.timeout, 1);
+  // Epoch 3 (21..30): the episode begun at 15 ends at 25, a success.
+  for (int s = 21; s <= 30; ++s) {
+    m.on_step(1.0, 0, {});
+    if (s == 25) m.on_episode_end(true, false, s);
+  }
+  const EpochRow c = m.close_epoch(30);
+  EXPECT_EQ(c.reset_count, 1);
+  EXPECT_DOUBLE_EQ(c.success_rate, 1.0);
+  // The paper's counting of the same run: episodes ended in the epoch, never above 1.
+  EpochMetrics paper;
+  for (int s = 1; s <= 10; ++s) {
+    paper.on_step(1.0, 0, {});
+    if (s == 4 || s == 10) paper.on_episode_end(true, false, s);
+  }
+  EXPECT_EQ(paper.close_epoch(10).reset_count, 2);
+}
+
+// The collision column adds what each step reports (one per penalised kind in the
+// authors' world).
+TEST(EpochMetrics, CollisionCounterAddsEachStepsCount) {
+  EpochMetrics m;
+  m.on_step(0.0, 3, {});
+  m.on_step(0.0, 0, {});
+  m.on_step(0.0, 2, {});
+  EXPECT_EQ(m.close_epoch(3).collision, 5);
+}
+
 TEST(EpochMetrics, SaveLoadContinuesIdentically) {
   EpochMetrics a;
   a.on_step(-3.0, true, std::vector<double>{0.3});

@@ -15,3 +15,9 @@ fragaria_test(test_robot_model SOURCES test_robot_model.cpp LIBS fragaria_sim)
 fragaria_test(test_world SOURCES test_world.cpp LIBS fragaria_sim)
 fragaria_test(test_picking_env SOURCES test_picking_env.cpp LIBS fragaria_sim)
 fragaria_test(test_scripted_policy SOURCES test_scripted_policy.cpp LIBS fragaria_sim TIMEOUT 120)
+
+# The authors' world: the preset's config (read through the settings, as `train --config`
+# reads it) and scenes against shared/facts/authors-world.md.
+if(TARGET fragaria_rl)
+  fragaria_test(test_authors_world SOURCES test_authors_world.cpp LIBS fragaria_sim fragaria_rl)
+endif()

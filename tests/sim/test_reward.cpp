@@ -64,21 +64,55 @@ TEST(RewardDistance, PaperTermsByHand) {
 }
 
 TEST(RewardDistance, AuthorsLevelGripperVariant) {
-  RewardParams p = RewardParams::authors_code();
+  RewardParams p;
+  p.delta3_on_finger_level = true;
   DistanceInputs in;
   in.distance_m = 0.0;
   in.target_z_m = 0.3;
   in.end_effector_z_m = 0.3;
-  in.angle_error_rad = 1.0;
+  in.angle_error_rad = 0.5;
   in.finger_height_difference_m = 0.05;
-  // -100 (0.3)^2 - 0 - 20 (0.05)^2 - 0.01 (1.0)^2 = -9 - 0.05 - 0.01
-  EXPECT_NEAR(reward_distance(in, p), -9.06, 1e-9);
+  // -100 (0.3)^2 - 0 - 0.01 (0.5)^2 = -9 - 0.0025; the level term apart: -20 (0.05)^2 = -0.05
+  EXPECT_NEAR(reward_distance(in, p), -9.0025, 1e-12);
+  EXPECT_NEAR(reward_finger_level(0.05, p), -0.05, 1e-12);
+  EXPECT_EQ(reward_finger_level(0.05, RewardParams{}), 0.0);  // the paper has no such term
+}
+
+// authors-world.md: r = -(10 (d + 0.3))^2 - 150 max(z_target - max(z_f1, z_f2), 0)
+// - 0.01 theta_error (not squared).
+TEST(RewardDistance, AuthorsFormByHand) {
+  const RewardParams p = RewardParams::authors_code();
+  DistanceInputs in;
+  in.distance_m = 0.05;
+  in.target_z_m = 0.30;
+  in.end_effector_z_m = 0.25;    // the mean of the fingers: 5 cm below the target ...
+  in.highest_finger_z_m = 0.28;  // ... the higher finger only 2 cm
+  in.angle_error_rad = 0.4;
+  // -(10 x 0.35)^2 - 150 x 0.02 - 0.01 x 0.4 = -12.25 - 3 - 0.004
+  EXPECT_NEAR(reward_distance(in, p), -15.254, 1e-12);
+  in.highest_finger_z_m = 0.31;  // above the target: no height term
+  EXPECT_NEAR(reward_distance(in, p), -12.254, 1e-12);
+  // Each switch alone: theta squared again; z_P from the end-effector again.
+  RewardParams q = p;
+  q.theta_error_squared = true;
+  EXPECT_NEAR(reward_distance(in, q), -12.25 - 0.01 * 0.16, 1e-12);
+  q = p;
+  q.height_from_highest_finger = false;
+  EXPECT_NEAR(reward_distance(in, q), -12.254 - 150 * 0.05, 1e-12);
 }
 
 TEST(RewardTruncation, MinusTwoUntilTheEpisodeEnds) {
   const RewardParams p;
   EXPECT_EQ(reward_truncation(false, p), -2.0);
   EXPECT_EQ(reward_truncation(true, p), 0.0);
+}
+
+// authors-world.md: -2 every step, the last one too.
+TEST(RewardTruncation, AuthorsMinusTwoOnEveryStep) {
+  RewardParams p;
+  p.truncation_penalty_on_last_step = true;
+  EXPECT_EQ(reward_truncation(false, p), -2.0);
+  EXPECT_EQ(reward_truncation(true, p), -2.0);
 }
 
 Contact touch(ContactKind kind, int object, int link = 7) {
@@ -126,6 +160,38 @@ TEST(RewardCollision, SumOverDistinctObjects) {
   EXPECT_EQ(reward_collision(contacts, 0, p), -140.0);
 }
 
+// authors-world.md: -100 for each unripe plant, the floor and the ridge, -5 for the leaves
+// all together, -5 for a self collision; the counter adds one per penalised kind.
+TEST(RewardCollision, AuthorsOnePenaltyPerKind) {
+  RewardParams p;
+  p.collision_per_kind = true;
+  const std::vector<Contact> contacts{touch(ContactKind::Leaf, 0),
+                                      touch(ContactKind::Leaf, 1),
+                                      touch(ContactKind::UnripeFruit, 4, 7),
+                                      touch(ContactKind::UnripeFruit, 4, 8),
+                                      touch(ContactKind::UnripeFruit, 5, 8),
+                                      touch(ContactKind::Floor, -1),
+                                      touch(ContactKind::Ridge, -1),
+                                      touch(ContactKind::SelfCollision, 6, 3),
+                                      touch(ContactKind::TargetFruit, 0),
+                                      touch(ContactKind::Stalk, 0)};
+  // 5 (the leaves once) + 100 + 100 (two unripe plants) + 100 (floor) + 100 (ridge) + 5 (self)
+  EXPECT_EQ(reward_collision(contacts, 0, p), -410.0);
+  EXPECT_EQ(collision_count(contacts, 0, p), 6);
+  // Another ripe plant is a kind of its own (the touch pick's -25).
+  const std::vector<Contact> ripe{touch(ContactKind::OtherRipeFruit, 2),
+                                  touch(ContactKind::OtherRipeFruit, 3)};
+  EXPECT_EQ(reward_collision(ripe, 0, p), -25.0);
+  EXPECT_EQ(collision_count(ripe, 0, p), 1);
+  // The target and its own stalk are free and not counted.
+  const std::vector<Contact> free{touch(ContactKind::TargetFruit, 0), touch(ContactKind::Stalk, 0)};
+  EXPECT_EQ(collision_count(free, 0, p), 0);
+  // The paper's counter: one per step with any penalised contact.
+  const RewardParams paper;
+  EXPECT_EQ(collision_count(contacts, 0, paper), 1);
+  EXPECT_EQ(collision_count(free, 0, paper), 0);
+}
+
 TEST(RewardSuccess, GrowingAndConstantSchemes) {
   RewardParams p;
   EXPECT_EQ(success_reward(0, p), 500.0);
@@ -141,8 +207,23 @@ TEST(RewardSuccess, AuthorsHomeDistanceAndTouchBonus) {
   EXPECT_EQ(touch_pick_reward(1, p), 0.0);
   p = RewardParams::authors_code();
   EXPECT_NEAR(home_distance_reward(0.2, p), -4.0, 1e-12);  // -(10 x 0.2)^2
+  // authors-world.md: +100/(i + 1) for each fruit picked so far, the touched one included.
   EXPECT_NEAR(touch_pick_reward(0, p), 100.0, 1e-12);
+  EXPECT_NEAR(touch_pick_reward(1, p), 150.0, 1e-12);
+  EXPECT_NEAR(touch_pick_reward(3, p), 100.0 + 50.0 + 100.0 / 3 + 25.0, 1e-12);
+  p.touch_pick_bonus_sum = false;  // the touched one's term alone
   EXPECT_NEAR(touch_pick_reward(3, p), 25.0, 1e-12);
+}
+
+// authors-world.md: a failed grasp pays -2 / (picked + 1)^3.
+TEST(RewardSuccess, FailedGraspPenalty) {
+  RewardParams p;
+  EXPECT_EQ(failed_grasp_reward(0, p), -2.0);
+  EXPECT_EQ(failed_grasp_reward(3, p), -2.0);
+  p.failed_grasp_penalty_scaled = true;
+  EXPECT_EQ(failed_grasp_reward(0, p), -2.0);
+  EXPECT_EQ(failed_grasp_reward(1, p), -0.25);
+  EXPECT_EQ(failed_grasp_reward(3, p), -2.0 / 64.0);
 }
 
 TEST(RewardTerms, TotalIsTheSum) {
@@ -155,11 +236,11 @@ TEST(TaskParams, ForEachFieldVisitsEveryKey) {
   RewardParams r;
   std::vector<std::string> keys;
   r.for_each_field([&](const char* key, auto&) { keys.emplace_back(key); });
-  EXPECT_EQ(keys.size(), 22u);
+  EXPECT_EQ(keys.size(), 30u);
   const RewardParams& cr = r;
   int n = 0;
   cr.for_each_field([&](const char*, const auto&) { ++n; });
-  EXPECT_EQ(n, 22);
+  EXPECT_EQ(n, 30);
   // Writing through the visitor changes the struct.
   r.for_each_field([](const char* key, auto& value) {
     if constexpr (std::is_same_v<std::decay_t<decltype(value)>, double>) {
@@ -177,7 +258,7 @@ TEST(TaskParams, ForEachFieldVisitsEveryKey) {
       }
     }
   });
-  EXPECT_EQ(n, 7);
+  EXPECT_EQ(n, 8);
 }
 
 }  // namespace

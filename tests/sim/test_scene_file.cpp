@@ -143,6 +143,21 @@ TEST(SceneFile, SavedSpecLoadsBackEqual) {
   spec.reward.delta1 = 123.456789012345;
   spec.grasp.hold_requires_both_pads = false;
   spec.grasp.angle_error_limit_rad = std::numbers::pi;
+  // The authors' world's keys.
+  spec.robot.finger_point_m = {0.0, 0.01, -0.025};
+  spec.robot.self_collision = false;
+  spec.robot.servo_gain_per_s = 12.0;
+  spec.robot.servo_velocity_limited = false;
+  spec.robot.servo_torque_nm = 1000.0;
+  spec.fruits[0].target_offset_m = {0.126, -0.011, 0.196};
+  spec.fruits[0].stalk_path_m = {{0.0, 0.0, 0.02}, {0.1, -0.01, 0.2}, {0.3, 0.0, 0.1}};
+  spec.leaves[1].rigid = true;
+  spec.boxes.push_back(BoxSpec{{-0.05, 0.0, -0.1}, Eigen::Quaterniond::Identity(), {0.4, 0.3, 0.6}});
+  spec.randomisation.layout_keep_apart = false;
+  spec.randomisation.layout_sorted = true;
+  spec.randomisation.offset_keep_apart = false;
+  spec.randomisation.unripe_shared_offset = true;
+  spec.randomisation.reset_orientation = true;
 
   const auto file = dir.path() / "saved.toml";
   save_scene(spec, file);
@@ -542,6 +557,65 @@ position_m = [0.6, 0.1, 0.339]
   EXPECT_NE(p.message.find("overlaps fruits[1]"), std::string::npos);
   p = only_problem_at(problems, "fruits[4].position_m");
   EXPECT_NE(p.message.find("overlaps fruits[3]"), std::string::npos);
+}
+
+TEST(SceneCheck, TheAuthorsWorldsKeys) {
+  TempDir dir;
+  const auto problems = problems_of(dir, R"(
+[robot]
+finger_point_m = [0.0, 0.5, 0.0]
+servo_gain_per_s = 0.0
+servo_torque_nm = -1.0
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+target_offset_m = [3.0, 0.0, 0.0]
+stalk_attachment = "pendulum"
+stalk_path_m = [[0.0, 0.0, 0.02]]
+[[boxes]]
+size_m = [0.1, 0.0, 0.1]
+[randomisation]
+layout_per_run = true
+redraw_layout_y = true
+)");
+  EXPECT_NE(only_problem_at(problems, "robot.finger_point_m").message.find("within 0.2 m"),
+            std::string::npos);
+  EXPECT_EQ(only_problem_at(problems, "robot.servo_gain_per_s").message, "expected a size > 0");
+  EXPECT_NE(only_problem_at(problems, "robot.servo_torque_nm").message.find("[0, 10000]"),
+            std::string::npos);
+  EXPECT_NE(only_problem_at(problems, "fruits[0].target_offset_m").message.find("within 2 m"),
+            std::string::npos);
+  bool two_points = false, fixed = false;
+  for (const auto& p : problems) {
+    if (p.key_path != "fruits[0].stalk_path_m") continue;
+    two_points = two_points || p.message == "expected at least 2 points";
+    fixed = fixed || p.message.find("stalk_attachment = \"fixed\"") != std::string::npos;
+  }
+  EXPECT_TRUE(two_points);
+  EXPECT_TRUE(fixed);
+  EXPECT_EQ(only_problem_at(problems, "boxes[0].size_m").message, "expected a size > 0");
+  EXPECT_NE(only_problem_at(problems, "randomisation.layout_per_run").message.find("at most one"),
+            std::string::npos);
+  // A stalk path that is not a list of points is a type problem.
+  const auto typed = problems_of(dir, std::string(kMinimal) + "stalk_path_m = [1.0, 2.0]\n");
+  EXPECT_NE(only_problem_at(typed, "fruits[0].stalk_path_m").message.find("an array of points"),
+            std::string::npos);
+}
+
+// With a layout drawn per run and not kept apart, the ripe fruit may overlap (the authors'
+// plants do) and their places in the file are not used: no overlap problem for them.
+TEST(SceneCheck, DrawnLayoutsMayOverlap) {
+  TempDir dir;
+  const std::string two = R"(
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+[[fruits]]
+position_m = [0.6, 0.01, 0.3]
+)";
+  EXPECT_FALSE(problems_of(dir, two).empty());
+  EXPECT_TRUE(problems_of(dir, two + "[randomisation]\nlayout_per_run = true\n"
+                                     "layout_keep_apart = false\n")
+                  .empty());
+  EXPECT_FALSE(problems_of(dir, two + "[randomisation]\nlayout_per_run = true\n").empty());
 }
 
 TEST(SceneCheck, NoRipeFruit) {

@@ -143,5 +143,78 @@ TEST(DrawLayout, YWithinTheRangeFruitApartOthersStay) {
   }
 }
 
+// Each of the authors' switches alone.
+TEST(Randomise, OffsetsNotKeptApartWhenSwitchedOff) {
+  SceneSpec spec;
+  for (const double y : {0.0, 0.04}) {
+    FruitSpec f;
+    f.position_m = {0.6, y, 0.3};
+    spec.fruits.push_back(f);
+  }
+  spec.randomisation.fruit_offset_m = {0.0, 0.03, 0.0};
+  spec.randomisation.offset_keep_apart = false;
+  int overlapping = 0;
+  for (std::uint64_t seed = 0; seed < 500; ++seed) {
+    const SceneSpec r = randomise(spec, seed);
+    overlapping += std::abs(r.fruits[1].position_m.y() - r.fruits[0].position_m.y()) < 0.03;
+  }
+  // |0.04 + b - a| < 0.03 for independent a, b ~ U(-0.03, 0.03): b - a < -0.01, a triangle
+  // of area 0.5 x 0.05^2 / 0.06^2 = 0.347 of the draws (173 of 500, sd 11).
+  EXPECT_GT(overlapping, 140);
+  EXPECT_LT(overlapping, 206);
+}
+
+TEST(Randomise, UnripeShareTheLastOfTheirDraws) {
+  SceneSpec spec = three_fruit();
+  FruitSpec green;
+  green.ripe = false;
+  green.position_m = {0.6, 0.4, 0.3};
+  spec.fruits.push_back(green);
+  spec.randomisation.unripe_shared_offset = true;
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    const SceneSpec r = randomise(spec, seed);
+    const Eigen::Vector3d a = r.fruits[1].position_m - spec.fruits[1].position_m;
+    const Eigen::Vector3d b = r.fruits[3].position_m - spec.fruits[3].position_m;
+    ASSERT_LT((a - b).norm(), 1e-15);
+    ASSERT_LE(a.cwiseAbs().maxCoeff(), 0.05);
+    ASSERT_GT((r.fruits[0].position_m - spec.fruits[0].position_m - a).norm(), 0.0);
+  }
+}
+
+TEST(Randomise, UprightAgainAboutTheTargetPoint) {
+  SceneSpec spec = three_fruit();
+  spec.randomisation.fruit_offset_m.setZero();
+  spec.randomisation.reset_orientation = true;
+  FruitSpec& f = spec.fruits[0];
+  f.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()));
+  f.target_offset_m = {0.1, 0.0, 0.2};
+  const Eigen::Vector3d target = f.target_point_m();
+  const SceneSpec r = randomise(spec, 1);
+  EXPECT_TRUE(r.fruits[0].orientation.isApprox(Eigen::Quaterniond::Identity()));
+  EXPECT_LT((r.fruits[0].target_point_m() - target).norm(), 1e-12);
+  EXPECT_LT((r.fruits[0].position_m - (target - Eigen::Vector3d(0.1, 0.0, 0.2))).norm(), 1e-12);
+}
+
+TEST(DrawLayout, SortedNearestTheOriginFirstByTargetPoint) {
+  SceneSpec spec = three_fruit();
+  for (int k = 0; k < 3; ++k) spec.fruits.push_back(spec.fruits[0]);
+  for (FruitSpec& f : spec.fruits) f.target_offset_m = {0.0, 0.01, 0.2};
+  spec.randomisation.layout_sorted = true;
+  spec.randomisation.layout_keep_apart = false;
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    const SceneSpec r = draw_layout(spec, seed);
+    double last = 0.0;
+    for (const FruitSpec& f : r.fruits) {
+      if (!f.ripe) continue;
+      const Eigen::Vector3d t = f.target_point_m();
+      ASSERT_GE(t.norm(), last);  // nearest first, in file order
+      ASSERT_GE(t.y(), -0.25);    // the draw places the target point
+      ASSERT_LE(t.y(), 0.25);
+      ASSERT_NEAR(t.z(), 0.5, 1e-12);
+      last = t.norm();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fragaria::sim

@@ -161,6 +161,104 @@ TEST(World, SwingingFruitMovesWhenPushed) {
   EXPECT_GT((w.fruit_position(0) - f.position_m).norm(), 0.003);
 }
 
+// RobotSpec::finger_point_m: each finger measured at a point of its frame, mirrored in y
+// for the right finger; the end-effector is their mean, and IK's point follows it.
+TEST(World, FingerPointsMoveTheMeasuredEndEffector) {
+  SceneSpec spec = bare_scene();
+  const World pads(spec);
+  spec.robot.finger_point_m = {0.0, 0.01, -0.025};
+  const World w(spec);
+  const Eigen::Isometry3d l = w.link_pose(w.left_finger_link());
+  const Eigen::Isometry3d r = w.link_pose(w.right_finger_link());
+  EXPECT_LT((w.left_finger_point() - l * Eigen::Vector3d(0, 0.01, -0.025)).norm(), 1e-12);
+  EXPECT_LT((w.right_finger_point() - r * Eigen::Vector3d(0, -0.01, -0.025)).norm(), 1e-12);
+  // The points are 2 x (0.04 + 0.01) apart, and their mean 2.5 cm back along the hand's z.
+  EXPECT_NEAR((w.left_finger_point() - w.right_finger_point()).norm(), 0.1, 1e-6);
+  const Eigen::Vector3d hand_z = w.link_pose(w.end_effector_link()).linear().col(2);
+  EXPECT_LT((w.end_effector_position() - (pads.end_effector_position() - 0.025 * hand_z)).norm(),
+            1e-6);
+  EXPECT_LT((w.link_pose(w.end_effector_link()) * w.end_effector_point_in_link() -
+             w.end_effector_position())
+                .norm(),
+            1e-9);
+}
+
+// RobotSpec's servo: without the velocity limit and with the gain of PyBullet's position
+// motors (12/s at 120 Hz), a 0.5 rad step goes 0.5 (1 - 0.9^4) in four physics steps.
+TEST(World, ServoGainAndVelocityLimitFromTheScene) {
+  SceneSpec spec = bare_scene();
+  spec.robot.servo_gain_per_s = 12.0;
+  spec.robot.servo_velocity_limited = false;
+  spec.robot.servo_torque_nm = 1000.0;
+  World w(spec);
+  std::vector<double> target(w.arm_joint_positions().begin(), w.arm_joint_positions().end());
+  const double start = target[0];
+  target[0] += 0.5;
+  w.set_arm_targets(target);
+  w.step(4);
+  EXPECT_NEAR(w.arm_joint_positions()[0] - start, 0.5 * (1.0 - std::pow(0.9, 4)), 0.01);
+  EXPECT_GT(w.arm_joint_positions()[0] - start, 2.175 * 4.0 / 120.0 + 0.05);  // above the limit
+}
+
+// A box stops the arm and is not reported as a contact (it costs nothing); a rigid leaf
+// stops it too and is reported.
+TEST(World, BoxesAndRigidLeavesStopTheFingers) {
+  SceneSpec spec = bare_scene();
+  const Eigen::Vector3d tcp = World(spec).end_effector_position();
+  // A box whose top face is 1 cm below the fingertips' pads, and the fingers pushed down.
+  spec.boxes.push_back(BoxSpec{tcp - Eigen::Vector3d(0, 0, 0.06), Eigen::Quaterniond::Identity(),
+                               Eigen::Vector3d(0.2, 0.2, 0.1)});
+  std::vector<double> down;
+  {
+    World w(spec);
+    down.assign(w.arm_joint_positions().begin(), w.arm_joint_positions().end());
+    down[1] += 0.3;  // shoulder forward: the hand goes down
+    w.set_arm_targets(down);
+    w.step(120);
+    EXPECT_TRUE(w.contacts().empty());
+    EXPECT_GT(w.end_effector_position().z(), tcp.z() - 0.02);  // held up by the box
+  }
+  spec.boxes.clear();
+  LeafSpec leaf;
+  leaf.position_m = tcp - Eigen::Vector3d(0, 0, 0.02);
+  leaf.length_m = 0.3;
+  leaf.width_m = 0.3;
+  leaf.thickness_m = 0.004;
+  spec.leaves = {leaf};
+  {
+    World soft(spec);  // the default leaf bends away
+    soft.set_arm_targets(down);
+    soft.step(120);
+    EXPECT_LT(soft.end_effector_position().z(), tcp.z() - 0.05);
+  }
+  spec.leaves[0].rigid = true;
+  World w(spec);
+  w.set_arm_targets(down);
+  w.step(120);
+  EXPECT_TRUE(has_contact(w, ContactKind::Leaf, -1, 0));
+  EXPECT_GT(w.end_effector_position().z(), tcp.z() - 0.05);
+}
+
+// FruitSpec::stalk_path_m: capsules through the points in the fruit frame; a finger on the
+// path touches the fruit's stalk.
+TEST(World, BentStalkPath) {
+  SceneSpec spec = bare_scene();
+  const World home(spec);
+  FruitSpec f;
+  f.position_m = {0.5, 0.3, 0.2};
+  f.stalk_radius_m = 0.004;
+  // From the fruit's top up to the left finger, then across the jaw to the right one.
+  f.stalk_path_m = {{0.0, 0.0, 0.02}, home.left_finger_point() - f.position_m,
+                    home.right_finger_point() - f.position_m};
+  spec.fruits = {f};
+  World w(spec);
+  w.step(1);
+  EXPECT_TRUE(has_contact(w, ContactKind::Stalk, w.left_finger_link(), 0));
+  int stalk_visuals = 0;
+  for (const auto& v : w.visuals()) stalk_visuals += v.material == Material::Stalk;
+  EXPECT_EQ(stalk_visuals, 2);  // one capsule per segment
+}
+
 TEST(World, SelfCollisionWhenFolded) {
   World w(bare_scene());
   // Arm stretched up with the hand folded down along the forearm (q6 = 0): the
