@@ -179,7 +179,12 @@ TEST(TrainCommand, InterruptCheckpointsAndResumeContinues) {
 
   // Resume it and stop it again: the resume is recorded and checkpointed in turn.
   const pid_t again = spawn({"train", "--resume", out.string()}, log);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Interrupt once the resume is under way (on a loaded machine the restore can take
+  // seconds; a signal before the handler is installed would kill the trainer).
+  const auto resumed_by = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < resumed_by &&
+         slurp(out / "events.jsonl").find("\"type\":\"resume\"") == std::string::npos)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ::kill(again, SIGINT);
   EXPECT_EQ(wait_exit(again), 130) << slurp(log);
   EXPECT_NE(slurp(out / "events.jsonl").find("\"type\":\"resume\""), std::string::npos);
