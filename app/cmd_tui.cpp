@@ -49,7 +49,7 @@ void add_tui_command(CLI::App& cli, Runner& run) {
     run = [args] {
       require_terminal();
       tui::ScreenOptions o;
-      o.request = {args->scene, args->config, args->run, args->algo};
+      o.request = {args->scene, args->config, args->run, args->algo, {}};
       o.start_training = args->watch.empty();
       o.watch_dir = args->watch;
       o.ascii = args->ascii;

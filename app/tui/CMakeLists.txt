@@ -2,7 +2,8 @@
 # editor model, tested without a terminal. fragaria_tui: the ncurses screen and the
 # training session (the real trainer once the picking world and the learners build).
 add_library(fragaria_tui_model STATIC params_panel.cpp charts.cpp canvas.cpp layout.cpp scene_editor.cpp
-            tui_model.cpp views.cpp dashboard_view.cpp dialog_view.cpp editor_view.cpp)
+            tui_model.cpp views.cpp dashboard_view.cpp dialog_view.cpp editor_view.cpp
+            runs_view.cpp)
 target_include_directories(fragaria_tui_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fragaria_tui_model PUBLIC fragaria_sim fragaria_rl fragaria_options)
 

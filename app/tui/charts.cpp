@@ -141,25 +141,49 @@ std::vector<int> epoch_ticks(int epochs_total, int width) {
   return ticks;
 }
 
+namespace {
+
+// A series' value in each plot column (NaN where it has none): the epochs of a column
+// averaged, an epoch repeated over the columns it spans.
+std::vector<double> column_values(const std::vector<double>& values, int total, int width) {
+  std::vector<double> sum(width, 0.0);
+  std::vector<int> count(width, 0);
+  for (int i = 0; i < static_cast<int>(values.size()); ++i) {
+    if (!std::isfinite(values[i])) continue;
+    const ColumnSpan span = epoch_columns(i, total, width);
+    for (int c = span.first; c < span.last && c < width; ++c) {
+      sum[c] += values[i];
+      ++count[c];
+    }
+  }
+  for (int c = 0; c < width; ++c)
+    sum[c] = count[c] ? sum[c] / count[c] : std::numeric_limits<double>::quiet_NaN();
+  return sum;
+}
+
+}  // namespace
+
 void draw_epoch_chart(Canvas& canvas, const Rect& area, const EpochChart& chart) {
   if (area.empty()) return;
   const bool u = chart.unicode;
-  const int n = static_cast<int>(chart.values.size());
+  int n = 0;  // the longest series
+  for (const auto& s : chart.series) n = std::max(n, static_cast<int>(s.values.size()));
   const int total = std::max({chart.epochs_total, n, 1});
   const bool epoch_labels = area.height >= 4;
   const int bar_rows = std::max(1, area.height - (epoch_labels ? 2 : 1));
   const bool smooth = chart.smoothing > 0.0;
-  const std::vector<double> smoothed =
-      smooth ? ema_smooth(chart.values, chart.smoothing) : std::vector<double>{};
+  const bool bars = chart.series.size() == 1 && !chart.points;
 
   double lo = chart.y_min, hi = chart.y_max;
   if (!chart.fixed_range) {
     lo = std::numeric_limits<double>::infinity();
     hi = -lo;
-    for (double v : chart.values) {
-      if (!std::isfinite(v)) continue;
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
+    for (const auto& s : chart.series) {
+      for (double v : s.values) {
+        if (!std::isfinite(v)) continue;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
     }
     if (!std::isfinite(lo)) {
       lo = 0.0;
@@ -202,58 +226,81 @@ void draw_epoch_chart(Canvas& canvas, const Rect& area, const EpochChart& chart)
     }
     for (int r = 0; r < bar_rows; ++r) {
       const bool tick = labelled[bar_rows - 1 - r];
-      canvas.put(area.row + r, plot_col - 1, tick ? glyph(u, kTeeLeft, '+') : glyph(u, kVLine, '|'),
-                 dim);
+      canvas.put(area.row + r, plot_col - 1,
+                 tick ? glyph(u, kTeeLeft, '+') : glyph(u, kVLine, '|'), dim);
     }
     canvas.put(axis_row, plot_col - 1, glyph(u, kBottomLeft, '+'), dim);
   }
 
-  // Column values: epochs averaged into a column, or one epoch over several columns.
-  std::vector<double> raw_sum(plot_w, 0.0), smooth_sum(plot_w, 0.0);
-  std::vector<int> count(plot_w, 0);
-  for (int i = 0; i < n; ++i) {
-    if (!std::isfinite(chart.values[i])) continue;
-    const ColumnSpan span = epoch_columns(i, total, plot_w);
-    for (int c = span.first; c < span.last && c < plot_w; ++c) {
-      raw_sum[c] += chart.values[i];
-      if (smooth) smooth_sum[c] += smoothed[i];
-      ++count[c];
-    }
-  }
-  std::vector<bool> marked(plot_w, false);
-  for (int e : chart.change_epochs) {
-    if (e >= 0 && e < total) {
-      const int c = epoch_columns(e, total, plot_w).first;
-      if (c < plot_w) marked[c] = true;
-    }
-  }
   auto fraction = [&](double v) { return std::clamp((v - lo) / (hi - lo), 0.0, 1.0); };
-  // U+2581..U+2588: one to eight eighths of a cell.
-  static const char32_t kEighths[9] = {U' ',      U'\u2581', U'\u2582', U'\u2583', U'\u2584',
-                                       U'\u2585', U'\u2586', U'\u2587', U'\u2588'};
-  const Style bar_style{Color::Good, smooth ? attr::kDim : std::uint8_t{0}};
-  for (int c = 0; c < plot_w; ++c) {
-    const bool data = count[c] > 0;
-    int eighths = 0;
-    if (data) {
-      eighths = static_cast<int>(std::lround(fraction(raw_sum[c] / count[c]) * bar_rows * 8));
-      eighths = std::max(eighths, 1);  // the lowest value still shows
+  // The row (from the bottom) of the cell a value falls in.
+  auto value_row = [&](double v) {
+    return std::clamp(static_cast<int>(std::ceil(fraction(v) * bar_rows)) - 1, 0, bar_rows - 1);
+  };
+  // Marks: the columns of the epochs in which a live change applied, and whose.
+  std::vector<int> mark_series(plot_w, -1);
+  for (int k = 0; k < static_cast<int>(chart.series.size()); ++k) {
+    for (int e : chart.series[k].change_epochs) {
+      if (e < 0 || e >= total) continue;
+      const int c = epoch_columns(e, total, plot_w).first;
+      if (c < plot_w) mark_series[c] = k;
     }
-    int smooth_row = -1;  // from the bottom
-    if (data && smooth) {
-      const double f = fraction(smooth_sum[c] / count[c]);
-      smooth_row = std::clamp(static_cast<int>(std::ceil(f * bar_rows)) - 1, 0, bar_rows - 1);
+  }
+  auto mark_style = [&](int k, std::uint8_t attrs) {
+    return Style{bars ? Color::Accent : chart.series[k].color, attrs};
+  };
+  for (int c = 0; c < plot_w; ++c) {  // the dotted line above a mark, where nothing else is
+    if (mark_series[c] < 0) continue;
+    for (int r = 0; r < bar_rows; ++r)
+      canvas.put(area.row + r, plot_col + c, glyph(u, U'\u2506', '|'),
+                 mark_style(mark_series[c], attr::kDim));
+  }
+
+  if (bars) {
+    const ChartSeries& series = chart.series.front();
+    const auto raw = column_values(series.values, total, plot_w);
+    const auto ema = smooth ? column_values(ema_smooth(series.values, chart.smoothing), total, plot_w)
+                            : std::vector<double>(plot_w, std::nan(""));
+    // U+2581..U+2588: one to eight eighths of a cell.
+    static const char32_t kEighths[9] = {U' ',      U'\u2581', U'\u2582', U'\u2583', U'\u2584',
+                                         U'\u2585', U'\u2586', U'\u2587', U'\u2588'};
+    const Style bar_style{series.color, smooth ? attr::kDim : std::uint8_t{0}};
+    for (int c = 0; c < plot_w; ++c) {
+      if (!std::isfinite(raw[c])) continue;
+      // Every value shows at least an eighth, so the lowest is not an empty column.
+      const int eighths =
+          std::max(1, static_cast<int>(std::lround(fraction(raw[c]) * bar_rows * 8)));
+      const int smooth_row = std::isfinite(ema[c]) ? value_row(ema[c]) : -1;
+      for (int r = 0; r < bar_rows; ++r) {  // r from the bottom
+        const int row = area.row + bar_rows - 1 - r;
+        const int in_cell = std::clamp(eighths - r * 8, 0, 8);
+        if (r == smooth_row) {
+          canvas.put(row, plot_col + c, glyph(u, U'\u2022', '*'), {Color::Accent, attr::kBold});
+        } else if (in_cell > 0) {
+          const char32_t g = u ? kEighths[in_cell] : in_cell >= 4 ? U'#' : r == 0 ? U'_' : U' ';
+          canvas.put(row, plot_col + c, g, bar_style);
+        }
+      }
     }
-    for (int r = 0; r < bar_rows; ++r) {  // r from the bottom
-      const int row = area.row + bar_rows - 1 - r;
-      const int in_cell = std::clamp(eighths - r * 8, 0, 8);
-      if (r == smooth_row) {
-        canvas.put(row, plot_col + c, glyph(u, U'\u2022', '*'), {Color::Accent, attr::kBold});
-      } else if (in_cell > 0) {
-        const char32_t g = u ? kEighths[in_cell] : in_cell >= 4 ? U'#' : r == 0 ? U'_' : U' ';
-        canvas.put(row, plot_col + c, g, bar_style);
-      } else if (marked[c]) {
-        canvas.put(row, plot_col + c, glyph(u, U'\u2506', '|'), {Color::Accent, attr::kDim});
+  } else {
+    // Points: each series its glyph and colour, the raw values faint under the average
+    // when smoothed; later series are drawn over earlier ones.
+    for (const auto& series : chart.series) {
+      const auto raw = column_values(series.values, total, plot_w);
+      const auto ema = smooth ? column_values(ema_smooth(series.values, chart.smoothing), total,
+                                              plot_w)
+                              : std::vector<double>{};
+      const char32_t g = u ? series.glyph : static_cast<char32_t>(series.ascii);
+      for (int c = 0; c < plot_w; ++c) {
+        if (!std::isfinite(raw[c])) continue;
+        const int row = area.row + bar_rows - 1 - value_row(raw[c]);
+        canvas.put(row, plot_col + c, g,
+                   {series.color, smooth ? attr::kDim : std::uint8_t{attr::kBold}});
+      }
+      for (int c = 0; smooth && c < plot_w; ++c) {
+        if (!std::isfinite(ema[c])) continue;
+        canvas.put(area.row + bar_rows - 1 - value_row(ema[c]), plot_col + c, g,
+                   {series.color, attr::kBold});
       }
     }
   }
@@ -279,11 +326,12 @@ void draw_epoch_chart(Canvas& canvas, const Rect& area, const EpochChart& chart)
     free_from = c + width + 2;
   }
   for (int c = 0; c < plot_w; ++c) {
-    if (marked[c]) {
-      canvas.put(axis_row, plot_col + c, glyph(u, U'\u25b2', '^'), {Color::Accent, attr::kBold});
+    if (mark_series[c] >= 0) {
+      canvas.put(axis_row, plot_col + c, glyph(u, U'\u25b2', '^'),
+                 mark_style(mark_series[c], attr::kBold));
     } else {
-      canvas.put(axis_row, plot_col + c, tick_at[c] ? glyph(u, kTeeUp, '+') : glyph(u, kHLine, '-'),
-                 dim);
+      canvas.put(axis_row, plot_col + c,
+                 tick_at[c] ? glyph(u, kTeeUp, '+') : glyph(u, kHLine, '-'), dim);
     }
   }
   if (!epoch_labels) return;

@@ -20,20 +20,31 @@ namespace fragaria::app::tui {
 // How axis labels read: plain numbers (1.5k, -40k) or fractions as percentages (0%..100%).
 enum class AxisUnit { Plain, Percent };
 
-struct EpochChart {
+struct ChartSeries {
   std::vector<double> values;      // one per finished epoch, the first epoch first
-  int epochs_total = 0;            // the x axis runs to this epoch (at least values.size())
   std::vector<int> change_epochs;  // 0-based epochs in which a live change applied
-  double smoothing = 0.0;          // EMA weight in [0, 1); 0 shows the raw bars only
-  bool fixed_range = false;        // y from y_min to y_max, else a rounded range of the data
+  Color color = Color::Good;
+  char32_t glyph = U'\u2022';  // its points when several series share a chart
+  char ascii = '*';            // the same without Unicode
+};
+
+struct EpochChart {
+  std::vector<ChartSeries> series;  // one: bars; several (runs compared): points
+  bool points = false;              // points even for one series
+  int epochs_total = 0;             // the x axis runs to this epoch (at least the longest)
+  double smoothing = 0.0;           // EMA weight in [0, 1); 0 shows the raw values only
+  bool fixed_range = false;         // y from y_min to y_max, else a rounded range of the data
   double y_min = 0.0, y_max = 1.0;
   AxisUnit unit = AxisUnit::Plain;
   bool unicode = true;
 };
 
 // Draws `chart` into `area`: the scale takes the left columns, the axis and the epoch
-// numbers the bottom two rows (one when the area is three rows or fewer). Every epoch with
-// a value shows at least an eighth of a cell, so the lowest one is never an empty column.
+// numbers the bottom two rows (one when the area is three rows or fewer). A single series
+// is drawn as bars, every epoch with a value at least an eighth of a cell high, so the
+// lowest one is never an empty column; its average, when smoothed, as dots over them.
+// Several series are drawn as points in their glyphs and colours, with their change marks
+// on the axis in their colours.
 void draw_epoch_chart(Canvas& canvas, const Rect& area, const EpochChart& chart);
 
 // TensorBoard's smoothing: an exponential moving average with weight `weight`, debiased

@@ -25,26 +25,16 @@ std::string pick_title(Panel panel, const std::vector<std::string>& titles, int 
   return key + titles.back();
 }
 
-int steps_per_epoch(const rl::TrainerSnapshot& snap) {
-  return snap.progress.epochs > 0
-             ? static_cast<int>(snap.progress.total_steps / snap.progress.epochs)
-             : 1;
-}
-
 void draw_chart_panel(Canvas& cv, const Rect& r, Panel panel, const TuiModel& model,
                       const ViewFacts& facts) {
   if (r.height < 2) return;
   const auto& snap = *facts.snap;
   const bool success = panel == Panel::Success;
   EpochChart chart;
-  for (const auto& e : snap.epochs) chart.values.push_back(success ? e.success_rate : e.reward);
+  chart.series.push_back(epoch_series(snap, success ? EpochMetric::SuccessRate : EpochMetric::Reward));
+  const auto& values = chart.series.front().values;
   chart.epochs_total =
-      std::max(static_cast<int>(snap.progress.epochs), static_cast<int>(chart.values.size()));
-  const int per_epoch = std::max(1, steps_per_epoch(snap));
-  for (auto step : snap.change_steps) {
-    // A change at step t applies within epoch t / steps_per_epoch (0-based).
-    chart.change_epochs.push_back(static_cast<int>(step / per_epoch));
-  }
+      std::max(static_cast<int>(snap.progress.epochs), static_cast<int>(values.size()));
   chart.smoothing = model.smoothing;
   chart.unicode = facts.unicode;
   if (success) {
@@ -54,8 +44,8 @@ void draw_chart_panel(Canvas& cv, const Rect& r, Panel panel, const TuiModel& mo
     chart.unit = AxisUnit::Percent;
   }
   std::string last;
-  if (!chart.values.empty()) {
-    last = success ? fmt("%.0f%%", 100.0 * chart.values.back()) : fmt("%.0f", chart.values.back());
+  if (!values.empty()) {
+    last = success ? fmt("%.0f%%", 100.0 * values.back()) : fmt("%.0f", values.back());
   }
   const std::string ema = model.smoothing > 0 ? "  EMA " + fmt("%.2g", model.smoothing) : "";
   std::string extra;
@@ -205,6 +195,18 @@ void draw_events(Canvas& cv, const Rect& r, const TuiModel& model,
 }
 
 }  // namespace
+
+ChartSeries epoch_series(const rl::TrainerSnapshot& snap, EpochMetric metric) {
+  ChartSeries s;
+  for (const auto& e : snap.epochs)
+    s.values.push_back(metric == EpochMetric::SuccessRate ? e.success_rate : e.reward);
+  const std::int64_t per_epoch =
+      snap.progress.epochs > 0 ? std::max<std::int64_t>(1, snap.progress.total_steps / snap.progress.epochs)
+                               : 1;
+  // A change at step t applies within epoch t / steps_per_epoch (0-based).
+  for (auto step : snap.change_steps) s.change_epochs.push_back(static_cast<int>(step / per_epoch));
+  return s;
+}
 
 std::vector<LogLine> event_log_lines(const rl::TrainerSnapshot& snap, int width) {
   std::vector<LogLine> out;

@@ -2,6 +2,7 @@
 // new-run chooser. Each is sized to its text and kept inside the screen; its last lines
 // (the keys to press) stay visible however small the screen, the rest scrolls.
 #include <algorithm>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -59,7 +60,11 @@ Rect help_dialog(Canvas& cv, const TuiModel& model) {
 Rect quit_dialog(Canvas& cv, const TuiModel& model, const ViewFacts& facts) {
   std::vector<DialogLine> body, footer;
   if (facts.snap && facts.controllable) {
-    body.push_back({"Checkpoint the run before quitting?", kNormal});
+    const int n = static_cast<int>(facts.runs.size());
+    body.push_back({n > 1 ? "Checkpoint the " + std::to_string(n) + " runs before quitting?"
+                          : "Checkpoint the run before quitting?",
+                    kNormal});
+    if (n > 1) body.push_back({"(what follows is said of the run shown)", kDimStyle});
     body.push_back({"", kNormal});
     footer.push_back({"y    checkpoint and quit; resume with", kBoldStyle});
     footer.push_back({"     fragaria tui --run " + facts.snap->run_dir, kNormal});
@@ -87,6 +92,26 @@ Rect quit_dialog(Canvas& cv, const TuiModel& model, const ViewFacts& facts) {
   return text_dialog(cv, "Quit", body, footer, 0);
 }
 
+// "delta1 80, K 8": the kept values that differ from the paper's defaults.
+std::string tuned_summary(const ParamPanel& panel) {
+  const ParamPanel defaults = make_param_panel(panel.hidden_units);
+  std::string out;
+  for (const auto& [key, value] : kept_values(panel)) {
+    for (const auto& d : defaults.fields) {
+      if (d.key != key) continue;
+      // The same number written differently ("100" and "100.0") is not a change.
+      char* end_a = nullptr;
+      char* end_b = nullptr;
+      const double a = std::strtod(d.applied.c_str(), &end_a);
+      const double b = std::strtod(value.c_str(), &end_b);
+      if (d.applied == value || (*end_a == '\0' && *end_b == '\0' && a == b)) continue;
+      const std::string label = d.label.substr(0, d.label.find(" ("));
+      out += (out.empty() ? "" : ", ") + label + " " + value;
+    }
+  }
+  return out.empty() ? "all at the defaults" : out;
+}
+
 Rect new_run_dialog(Canvas& cv, const TuiModel& model, const ViewFacts& facts) {
   std::vector<DialogLine> body, footer;
   const std::string scene = model.new_run_scene.empty() ? facts.scene_file : model.new_run_scene;
@@ -98,11 +123,28 @@ Rect new_run_dialog(Canvas& cv, const TuiModel& model, const ViewFacts& facts) {
         {(chosen ? "> " : "  ") + model.algorithms[i], chosen ? kReverseStyle : kNormal});
   }
   body.push_back({"", kNormal});
-  // The new run's position in the list must stay visible: scroll so that it is.
-  const int scroll = std::max(0, model.new_run_choice + 3 - (cv.height() - 2 - 2 - 3));
-  footer.push_back({"up/down  choose   Enter  start   Esc  cancel", kBoldStyle});
-  if (facts.snap && facts.controllable)
-    footer.push_back({"the current run stops with a checkpoint", kDimStyle});
+  // The options exist when a run is going (not for "train on this scene").
+  const bool options = facts.snap && facts.controllable && model.new_run_scene.empty();
+  if (options) {
+    const auto box = [](bool on) { return std::string(on ? "[x] " : "[ ] "); };
+    body.push_back({box(model.new_run_keep_values) + "v  keep this run's values (" +
+                        tuned_summary(model.params) + ")",
+                    kNormal});
+    body.push_back(
+        {box(model.new_run_keep_running) + "g  keep this run going beside the new one", kNormal});
+    body.push_back({"", kNormal});
+  }
+  // The chosen algorithm must stay visible: scroll so that it is.
+  const int scroll = std::max(0, model.new_run_choice + 3 - (cv.height() - 2 - 2 - 4));
+  footer.push_back({options ? "up/down  choose   v g  options   Enter  start   Esc  cancel"
+                            : "up/down  choose   Enter  start   Esc  cancel",
+                    kBoldStyle});
+  if (options) {
+    footer.push_back({model.new_run_keep_running
+                          ? "this run goes on (one learner thread each); Runs (Tab) lists both"
+                          : "this run stops with a checkpoint once the new one has started",
+                      kDimStyle});
+  }
   return text_dialog(cv, "New run", body, footer, scroll);
 }
 

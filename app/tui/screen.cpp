@@ -40,7 +40,6 @@ void on_interrupt(int) {
   g_interrupted.store(true);
 }
 
-
 using Clock = std::chrono::steady_clock;
 
 enum Pair : short { kRipe = 1, kUnripe, kLeaf, kRidge, kReach, kProblem, kError, kGood, kAccent };
@@ -146,14 +145,26 @@ std::optional<Job> spawn_self(const std::vector<std::string>& args, std::string 
   return job;
 }
 
+// A run the TUI holds. While it is the one shown, its panel, applied changes and pause
+// state live in the model (and `last_event` in the Screen); the others keep theirs here.
+struct HeldRun {
+  std::unique_ptr<TrainingSession> session;
+  rl::TrainerSnapshot snap;
+  ParamPanel params;
+  std::vector<AppliedChange> changes;
+  std::string last_event;
+  bool paused = false;
+};
+
 struct Screen {
   const ScreenOptions& options;
   TuiModel model;
-  std::unique_ptr<TrainingSession> session;
-  rl::TrainerSnapshot snap;
-  std::string config_file;
+  std::vector<HeldRun> runs;           // in the order they started
+  int shown = -1;                      // the run the dashboard and the panel show
+  TrainingSession* session = nullptr;  // runs[shown].session (null: none)
+  rl::TrainerSnapshot snap;            // its latest snapshot
   std::vector<Job> jobs;
-  std::string last_event;  // the newest event line already followed
+  std::string last_event;  // the newest event line of the shown run already followed
   bool unicode = true;
   bool colors = false;
 
@@ -163,24 +174,59 @@ struct Screen {
 
   attr_t color(short pair) const { return colors ? COLOR_PAIR(pair) : A_NORMAL; }
 
-  void attach(std::unique_ptr<TrainingSession> s) {
-    session = std::move(s);
-    model.has_session = session != nullptr;
-    model.paused = false;
-    if (session) {
-      model.params = make_param_panel(session->hidden_units(), session->param_values());
-      snap = session->snapshot();
-      panel_mark_unavailable(model.params, snap.algo, session->has_gfwn(), session->has_dl2());
-    }
+  // The shown run's state back into its slot.
+  void stash() {
+    if (shown < 0) return;
+    HeldRun& r = runs[shown];
+    r.params = model.params;
+    r.changes = model.applied_changes;
+    r.last_event = last_event;
+    r.paused = model.paused;
   }
 
-  void start(const SessionRequest& request) {
-    try {
-      attach(start_session(request));
-      model.status = "training " + snap.algo + " on " + session->scene_file() + " in " +
-                     session->run_dir().string();
-    } catch (const std::exception& e) {
-      model.status = std::string("cannot start a run: ") + e.what();
+  void show(int index) {
+    stash();
+    shown = index;
+    HeldRun& r = runs[index];
+    session = r.session.get();
+    snap = r.snap;
+    model.params = r.params;
+    model.applied_changes = r.changes;
+    last_event = r.last_event;
+    model.paused = r.paused;
+    model.has_session = true;
+    model.current_run = index;
+    model.event_scroll = 0;
+  }
+
+  // Holds a new run and shows it.
+  void attach(std::unique_ptr<TrainingSession> s) {
+    HeldRun r;
+    r.snap = s->snapshot();
+    r.params = make_param_panel(s->hidden_units(), s->param_values());
+    panel_mark_unavailable(r.params, r.snap.algo, s->has_gfwn(), s->has_dl2());
+    r.session = std::move(s);
+    runs.push_back(std::move(r));
+    model.run_count = static_cast<int>(runs.size());
+    show(model.run_count - 1);
+  }
+
+  void stop_all(bool checkpoint) {
+    for (auto& r : runs) r.session->stop(checkpoint);
+  }
+
+  // Every run's snapshot; the shown run's events followed into the model, the others' into
+  // their slots.
+  void refresh() {
+    for (int i = 0; i < static_cast<int>(runs.size()); ++i) {
+      HeldRun& r = runs[i];
+      r.snap = r.session->snapshot();
+      if (i == shown) {
+        snap = r.snap;
+        follow_events(snap, model.params, model.applied_changes, last_event, true);
+      } else {
+        follow_events(r.snap, r.params, r.changes, r.last_event, false);
+      }
     }
   }
 
@@ -189,8 +235,8 @@ struct Screen {
     return model.editor ? model.editor->file : "";
   }
 
-  void launch(const std::vector<std::string>& args, const std::string& what,
-              const std::string& png, const std::string& scratch = "") {
+  void launch(const std::vector<std::string>& args, const std::string& what, const std::string& png,
+              const std::string& scratch = "") {
     std::string error;
     if (auto job = spawn_self(args, what, png, &error)) {
       model.status = what + ": rendering to " + png + " ...";
@@ -236,9 +282,7 @@ struct Screen {
     }
     switch (c.kind) {
       case Kind::Quit:
-        if (session) {
-          session->stop(c.checkpoint);
-        }
+        stop_all(c.checkpoint);
         return false;
       case Kind::TogglePause:
         model.paused = !model.paused;
@@ -276,15 +320,43 @@ struct Screen {
           request.scene_file = c.scene;
         else if (session)
           request.scene_file = session->scene_file();
-        if (session) {
-          session->stop();
-          session.reset();
-          model.has_session = false;
+        request.settings = c.changes;
+        // Side by side, each learner gets one core (the setting is the process's).
+        if (c.keep_running) request.settings.emplace_back("train.threads", "1");
+        const int previous = shown;
+        std::unique_ptr<TrainingSession> started;
+        try {
+          started = start_session(request);  // the current run goes on if this fails
+        } catch (const std::exception& e) {
+          model.status = std::string("cannot start a run: ") + e.what();
+          break;
         }
-        start(request);
+        attach(std::move(started));
+        std::string note;
+        if (previous >= 0 && !c.keep_running && runs[previous].session->controllable()) {
+          runs[previous].session->stop(true);
+          note = "; run " + std::to_string(previous + 1) + " stopped with a checkpoint";
+        } else if (previous >= 0) {
+          note = "; run " + std::to_string(previous + 1) + " goes on (Runs lists both)";
+        }
+        model.status = "training " + snap.algo + " on " + session->scene_file() + " in " +
+                       session->run_dir().string() + note;
         model.tab = Tab::Dashboard;
         break;
       }
+      case Kind::ShowRun:
+        if (c.run >= 0 && c.run < static_cast<int>(runs.size())) {
+          show(c.run);
+          model.status =
+              "showing run " + std::to_string(c.run + 1) + ": " + session->run_dir().string();
+        }
+        break;
+      case Kind::StopRun:
+        if (c.run >= 0 && c.run < static_cast<int>(runs.size())) {
+          runs[c.run].session->stop(true);
+          model.status = "run " + std::to_string(c.run + 1) + " stopped with a checkpoint";
+        }
+        break;
       case Kind::ApplyParams:
         session->apply(c.changes);
         panel_mark_sent(model.params, c.changes);
@@ -316,10 +388,11 @@ struct Screen {
     return true;
   }
 
-  // The panel's applied values follow what the trainer reports it applied (the TUI's own
-  // changes, a schedule's); a refused change is shown on the status line.
-  void follow_events() {
-    const auto& events = snap.recent_events;
+  // A run's panel values follow what its trainer reports it applied (the TUI's own changes,
+  // a schedule's); a refused change of the shown run is shown on the status line.
+  void follow_events(const rl::TrainerSnapshot& s, ParamPanel& params,
+                     std::vector<AppliedChange>& changes, std::string& last_event, bool shown_run) {
+    const auto& events = s.recent_events;
     std::size_t first = 0;
     if (!last_event.empty()) {
       for (std::size_t i = events.size(); i-- > 0;) {
@@ -341,11 +414,12 @@ struct Screen {
         if (k == "step") step = v;
       }
       if (type == "param" && !key.empty()) {
-        panel_sync_applied(model.params, key, value);
-        model.applied_changes.push_back({std::atoll(step.c_str()), key, value, previous});
+        panel_sync_applied(params, key, value);
+        changes.push_back({std::atoll(step.c_str()), key, value, previous});
       }
-      if (type == "error" && !key.empty()) panel_refused(model.params, key);
-      if (type == "error" && i + 1 == events.size()) model.status = "trainer: " + message;
+      if (type == "error" && !key.empty()) panel_refused(params, key);
+      if (type == "error" && i + 1 == events.size() && shown_run)
+        model.status = "trainer: " + message;
     }
     if (!events.empty()) last_event = events.back();
   }
@@ -353,8 +427,8 @@ struct Screen {
   // --- drawing -------------------------------------------------------------------
 
   attr_t style_attr(Style st) const {
-    attr_t a = colors && st.color != Color::Default ? COLOR_PAIR(static_cast<short>(st.color))
-                                                    : A_NORMAL;
+    attr_t a =
+        colors && st.color != Color::Default ? COLOR_PAIR(static_cast<short>(st.color)) : A_NORMAL;
     if (st.attrs & attr::kBold) a |= A_BOLD;
     if (st.attrs & attr::kDim) a |= A_DIM;
     if (st.attrs & attr::kReverse) a |= A_REVERSE;
@@ -504,6 +578,9 @@ struct Screen {
     facts.unicode = unicode;
     facts.scene_file = run_scene();
     if (model.overlay == Overlay::QuitConfirm) facts.checkpoint_step = checkpoint_step();
+    for (int i = 0; i < static_cast<int>(runs.size()); ++i)
+      facts.runs.push_back(
+          {i == shown ? &snap : &runs[i].snap, i == shown, runs[i].session->controllable()});
     if (session) {
       // The event log's length (for scrolling) at the width the dashboard gives it.
       const Rect body = body_rect(canvas);
@@ -524,7 +601,7 @@ struct Screen {
     auto last_snapshot = Clock::now();
     for (;;) {
       if (g_interrupted.load()) {
-        if (session) session->stop(true);
+        stop_all(true);
         interrupted = true;
         return 130;
       }
@@ -535,10 +612,9 @@ struct Screen {
           if (!execute(command)) return 0;
         }
       }
-      if (session && Clock::now() - last_snapshot >= std::chrono::milliseconds(100)) {
-        snap = session->snapshot();
+      if (!runs.empty() && Clock::now() - last_snapshot >= std::chrono::milliseconds(100)) {
+        refresh();
         last_snapshot = Clock::now();
-        follow_events();
       }
       poll_jobs();
       draw();
@@ -617,17 +693,21 @@ int run_screen(const ScreenOptions& options) {
     code = screen.loop();
   } catch (...) {
     endwin();
-    if (screen.session) screen.session->stop();
+    screen.stop_all(true);
     throw;
   }
   endwin();
   for (const int sig : {SIGINT, SIGTERM, SIGHUP}) signal(sig, SIG_DFL);
-  if (screen.interrupted && screen.session && screen.session->controllable()) {
-    std::printf("interrupted: the run stopped with a checkpoint; continue with: fragaria tui "
-                "--run %s\n",
-                screen.session->run_dir().string().c_str());
-  } else if (screen.session) {
-    std::printf("run directory: %s\n", screen.session->run_dir().string().c_str());
+  for (const auto& r : screen.runs) {
+    const std::string dir = r.session->run_dir().string();
+    if (screen.interrupted && r.session->controllable()) {
+      std::printf(
+          "interrupted: the run stopped with a checkpoint; continue with: fragaria tui "
+          "--run %s\n",
+          dir.c_str());
+    } else {
+      std::printf("run directory: %s\n", dir.c_str());
+    }
   }
   return code;
 }

@@ -46,6 +46,9 @@ struct SessionRequest {
   std::string config_file;  // --config, "" = defaults
   std::string run_dir;      // --run: resume it if it holds a run, else create it there
   std::string algo;         // "" = the config's
+  // Settings over the configuration's ("reward.delta1", "80"), as --set gives them; a new
+  // run only (a resumed run keeps its own).
+  std::vector<std::pair<std::string, std::string>> settings;
 };
 
 // Whether this build can train (the trainer and the picking world are linked in).

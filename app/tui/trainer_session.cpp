@@ -122,6 +122,7 @@ std::unique_ptr<TrainingSession> start_session(const SessionRequest& request) {
     if (!request.scene_file.empty())
       bound.settings.set("train.scene", request.scene_file, "--scene");
     if (!request.algo.empty()) bound.settings.set("train.algo", request.algo, "the TUI");
+    for (const auto& [key, value] : request.settings) bound.settings.set(key, value, "the TUI");
     rl::agents::config_for_variant(bound.config.train.algo);  // names the valid variants
     const std::string dir =
         request.run_dir.empty() ? default_run_dir(bound.config.train.algo) : request.run_dir;

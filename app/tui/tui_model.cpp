@@ -13,7 +13,7 @@ namespace {
 using Kind = Command::Kind;
 
 void next_tab(TuiModel& m, int direction) {
-  const int count = m.editor ? 3 : 2;
+  const int count = m.editor ? 4 : 3;
   int index = static_cast<int>(m.tab);
   index = ((index + direction) % count + count) % count;
   m.tab = static_cast<Tab>(index);
@@ -187,7 +187,46 @@ std::vector<Command> dashboard_key(TuiModel& m, int key) {
   }
 }
 
+std::vector<Command> runs_key(TuiModel& m, int key) {
+  const int last = std::max(0, m.run_count - 1);
+  m.run_choice = std::clamp(m.run_choice, 0, last);
+  switch (key) {
+    case key::kUp:
+    case 'k':
+      m.run_choice = std::max(0, m.run_choice - 1);
+      return {};
+    case key::kDown:
+    case 'j':
+      m.run_choice = std::min(last, m.run_choice + 1);
+      return {};
+    case key::kEnter:
+      if (m.run_count == 0) return {};
+      {
+        Command c{Kind::ShowRun};
+        c.run = m.run_choice;
+        return {c};
+      }
+    case 'x':
+      if (m.run_count == 0) return {};
+      {
+        Command c{Kind::StopRun, true};
+        c.run = m.run_choice;
+        return {c};
+      }
+    default:
+      return {};
+  }
+}
+
 }  // namespace
+
+std::vector<std::pair<std::string, std::string>> kept_values(const ParamPanel& panel) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& f : panel.fields) {
+    if (f.unavailable.empty() && !f.applied.empty()) out.emplace_back(f.key, f.applied);
+  }
+  return out;
+}
 
 const char* tab_name(Tab tab) {
   switch (tab) {
@@ -195,6 +234,8 @@ const char* tab_name(Tab tab) {
       return "Dashboard";
     case Tab::Params:
       return "Parameters";
+    case Tab::Runs:
+      return "Runs";
     case Tab::Scene:
       return "Scene editor";
   }
@@ -211,12 +252,17 @@ const std::vector<std::string>& help_lines() {
       "  s          single step (while paused)   c  checkpoint now",
       "  r          render a frame of the run's scene to a PNG",
       "  g          render the grasp plot of the run to a PNG",
-      "  n          new run with another algorithm (same scene)",
+      "  n          new run: any algorithm, this run's values kept or not, this",
+      "             run stopped or going on beside it",
       "",
       "Dashboard",
       "  1-7        a panel full screen (its number; the same key, 0 or Esc: all)",
       "  < >        less / more smoothing of the charts (EMA; raw bars faint)",
       "  up/down, k/j   scroll the event log    Home  back to the newest events",
+      "",
+      "Runs (every run this TUI holds, like htop; their curves overlaid)",
+      "  up/down, k/j   choose a run      Enter  show it on the dashboard",
+      "  x          stop the chosen run (with a checkpoint)",
       "",
       "Parameters",
       "  up/down, k/j   choose a field          Enter  edit it / finish editing",
@@ -267,8 +313,11 @@ std::vector<Command> tui_key(TuiModel& m, int key) {
       return {};
     case Overlay::NewRun: {
       const int n = static_cast<int>(m.algorithms.size());
+      const bool options = m.has_session && m.new_run_scene.empty();  // from a running run
       if (key == key::kUp || key == 'k') m.new_run_choice = std::max(0, m.new_run_choice - 1);
       if (key == key::kDown || key == 'j') m.new_run_choice = std::min(n - 1, m.new_run_choice + 1);
+      if (options && key == 'v') m.new_run_keep_values = !m.new_run_keep_values;
+      if (options && key == 'g') m.new_run_keep_running = !m.new_run_keep_running;
       if (key == key::kEscape || key == 'q') {
         m.overlay = Overlay::None;
         m.new_run_scene.clear();
@@ -277,6 +326,8 @@ std::vector<Command> tui_key(TuiModel& m, int key) {
         m.overlay = Overlay::None;
         Command c{Kind::NewRun, m.has_session, m.algorithms[m.new_run_choice]};
         c.scene = std::exchange(m.new_run_scene, "");
+        if (options && m.new_run_keep_values) c.changes = kept_values(m.params);
+        c.keep_running = m.has_session && m.new_run_keep_running;
         return {c};
       }
       return {};
@@ -335,6 +386,8 @@ std::vector<Command> tui_key(TuiModel& m, int key) {
       return dashboard_key(m, key);
     case Tab::Params:
       return params_key(m, key);
+    case Tab::Runs:
+      return runs_key(m, key);
     case Tab::Scene: {
       if (!m.editor) return {};
       switch (editor_key(*m.editor, key)) {

@@ -14,7 +14,7 @@ void draw_tabs(Canvas& cv, const TuiModel& model) {
   int col = 0;
   cv.text(0, col, " fragaria ", 10, {Color::Accent, attr::kBold});
   col += 11;
-  const int count = model.editor ? 3 : 2;
+  const int count = model.editor ? 4 : 3;
   for (int i = 0; i < count; ++i) {
     const Tab t = static_cast<Tab>(i);
     const std::string name = std::string(" ") + tab_name(t) + " ";
@@ -111,6 +111,9 @@ Rect draw_screen(Canvas& cv, const TuiModel& model, const ViewFacts& facts) {
       break;
     case Tab::Params:
       break;  // drawn by the front end
+    case Tab::Runs:
+      draw_runs(cv, body, model, facts);
+      break;
     case Tab::Scene:
       if (model.editor) draw_editor(cv, body, *model.editor);
       break;

@@ -10,10 +10,18 @@
 #include <vector>
 
 #include "app/tui/canvas.h"
+#include "app/tui/charts.h"
 #include "app/tui/tui_model.h"
 #include "rl/experiment/trainer.h"
 
 namespace fragaria::app::tui {
+
+// One run the TUI holds, for the runs tab.
+struct RunFacts {
+  const rl::TrainerSnapshot* snap = nullptr;
+  bool current = false;       // the one the dashboard shows
+  bool controllable = true;   // false: watched
+};
 
 // What the views know besides the model: the attached run and how it is attached.
 struct ViewFacts {
@@ -24,6 +32,7 @@ struct ViewFacts {
   std::string scene_file;                     // the run's scene (the new-run dialog shows it)
   // The step of the run's newest checkpoint on disk; none: the run cannot be resumed yet.
   std::optional<std::int64_t> checkpoint_step;
+  std::vector<RunFacts> runs;  // every run held, in the order they started
 };
 
 // The screen's regions: tab bar (row 0), header (row 1), body, status line (last row).
@@ -37,6 +46,11 @@ Rect draw_screen(Canvas& canvas, const TuiModel& model, const ViewFacts& facts);
 void draw_dashboard(Canvas& canvas, const Rect& body, const TuiModel& model,
                     const ViewFacts& facts);
 void draw_editor(Canvas& canvas, const Rect& body, const SceneEditor& editor);
+// The runs tab: a list like htop's (run, algorithm, step, epoch, PS, AR, state) and the
+// success rate and reward of every run overlaid, each run in its own glyph and colour.
+void draw_runs(Canvas& canvas, const Rect& body, const TuiModel& model, const ViewFacts& facts);
+// The glyph and colour of the i-th run (0-based) in the overlaid charts.
+ChartSeries run_style(int index);
 // The dialog of model.overlay; returns its rectangle (empty for Overlay::None).
 Rect draw_dialog(Canvas& canvas, const TuiModel& model, const ViewFacts& facts);
 
@@ -47,6 +61,10 @@ struct LogLine {
   bool error = false;  // an "error" event
 };
 std::vector<LogLine> event_log_lines(const rl::TrainerSnapshot& snap, int width);
+
+// A run's epochs as a chart series, with the epochs of its live changes.
+enum class EpochMetric { SuccessRate, Reward };
+ChartSeries epoch_series(const rl::TrainerSnapshot& snap, EpochMetric metric);
 
 // "running", "paused", ...
 const char* run_state_name(rl::RunState state);

@@ -44,8 +44,9 @@ BENCHMARK(BM_SnapshotCopy);
 
 void BM_TwoCharts(benchmark::State& state) {
   app::tui::EpochChart chart;
-  for (int i = 0; i < 111; ++i) chart.values.push_back(i / 111.0);
-  chart.change_epochs = {2, 4, 6};
+  chart.series.resize(1);
+  for (int i = 0; i < 111; ++i) chart.series[0].values.push_back(i / 111.0);
+  chart.series[0].change_epochs = {2, 4, 6};
   chart.smoothing = 0.6;
   app::tui::Canvas canvas(95, 40);
   for (auto _ : state) {

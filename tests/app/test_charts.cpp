@@ -75,8 +75,7 @@ TEST(Charts, EpochColumnsAndTicks) {
 TEST(Charts, EpochChartAscii) {
   Canvas cv(12, 5);
   EpochChart c;
-  c.values = {0.0, 0.5, 1.0};
-  c.change_epochs = {1};
+  c.series = {{{0.0, 0.5, 1.0}, {1}}};
   c.fixed_range = true;
   c.unit = AxisUnit::Percent;
   c.unicode = false;
@@ -94,7 +93,7 @@ TEST(Charts, LowestEpochIsNotAnEmptyColumn) {
   // Rewards -10, -5, 0 on a data range: the worst epoch still has its eighth.
   Canvas cv(20, 6);
   EpochChart c;
-  c.values = {-10.0, -5.0, 0.0};
+  c.series = {{{-10.0, -5.0, 0.0}, {}}};
   draw_epoch_chart(cv, cv.bounds(), c);
   const int plot = static_cast<int>(cv.row_text(4).find("\u2514")) + 1;  // after the corner
   ASSERT_GT(plot, 0) << cv.to_string();
@@ -106,7 +105,7 @@ TEST(Charts, LowestEpochIsNotAnEmptyColumn) {
 TEST(Charts, SmoothingDrawsTheAverageOverFaintBars) {
   Canvas cv(30, 8);
   EpochChart c;
-  c.values = {0.0, 1.0, 0.0, 1.0};
+  c.series = {{{0.0, 1.0, 0.0, 1.0}, {}}};
   c.fixed_range = true;
   c.unit = AxisUnit::Percent;
   c.smoothing = 0.6;
@@ -132,9 +131,31 @@ TEST(Charts, SmoothingDrawsTheAverageOverFaintBars) {
   EXPECT_EQ(cv.at(2, epoch2).glyph, U'\u2022') << cv.to_string();
 }
 
+// Two runs on one chart as points ('*' and '+' in ASCII), each change marked in its colour.
+// 8 x 6: 4 rows of points, a scale "1" wide with its line, so 6 columns, 3 per epoch.
+TEST(Charts, SeveralRunsShareAChartAsPoints) {
+  Canvas cv(8, 6);
+  EpochChart c;
+  c.series = {{{0.0, 1.0}, {0}, Color::Good, U'\u2022', '*'},
+              {{1.0}, {1}, Color::Ripe, U'+', '+'}};
+  c.fixed_range = true;
+  c.unicode = false;
+  draw_epoch_chart(cv, cv.bounds(), c);
+  // Run 2's epoch 1 (100 %) is drawn at the top, run 1's epochs at 0 % and 100 %; the marks'
+  // dotted lines (columns 0 and 3) show where no point is.
+  EXPECT_EQ(cv.row_text(0), "1++++***") << cv.to_string();
+  EXPECT_EQ(cv.row_text(1), " ||  |  ") << cv.to_string();
+  EXPECT_EQ(cv.row_text(3), "0+***|  ") << cv.to_string();
+  EXPECT_EQ(cv.row_text(4), " +^--^--") << cv.to_string();
+  EXPECT_EQ(cv.at(4, 2).style.color, Color::Good);
+  EXPECT_EQ(cv.at(4, 5).style.color, Color::Ripe);
+  EXPECT_EQ(cv.at(0, 3).style.color, Color::Ripe);
+}
+
 TEST(Charts, NoDataSaysSo) {
   Canvas cv(40, 6);
   EpochChart c;
+  c.series.resize(1);
   c.epochs_total = 50;
   draw_epoch_chart(cv, cv.bounds(), c);
   EXPECT_NE(cv.to_string().find("no epoch has finished yet"), std::string::npos) << cv.to_string();

@@ -240,10 +240,12 @@ TEST(TuiEndToEnd, WatchShowsARunDirectory) {
   t.keys("Tab");
   EXPECT_TRUE(t.wait_for("delta1 (distance)    250             250", 5)) << t.screen();
   EXPECT_TRUE(t.wait_for("K (GFWN groups)      8               8", 5)) << t.screen();
+  t.keys("Tab");  // the runs held: this one
+  EXPECT_TRUE(t.wait_for("watching, shown", 5)) << t.screen();
   t.keys("Tab");  // the run's scene in the editor
   EXPECT_TRUE(t.wait_for("Top view", 5)) << t.screen();
   t.keys("BTab");  // shift-Tab goes back
-  EXPECT_TRUE(t.wait_for("Live parameters", 5)) << t.screen();
+  EXPECT_TRUE(t.wait_for("Runs (up/down choose", 5)) << t.screen();
   t.keys("q");
   t.keys("n");
   EXPECT_TRUE(t.wait_exit(10));
@@ -310,6 +312,63 @@ TEST(TuiEndToEnd, TrainingLiveChangesAndSceneEditor) {
       shell(quote(FRAGARIA_BINARY) + " scene check " + quote((dir / "four.toml").string())).code,
       0);
   EXPECT_TRUE(fs::exists(run / "checkpoint"));
+  fs::remove_all(dir);
+}
+
+// `n` with "keep this run going": a second run (another algorithm, the tuned delta1 kept)
+// trains beside the first; the runs tab lists both; quitting checkpoints both.
+TEST(TuiEndToEnd, NewRunBesideTheCurrentOne) {
+  if (const auto why = skip_reason("tui"); !why.empty()) GTEST_SKIP() << why;
+  if (shell(quote(FRAGARIA_BINARY) + " tui --help").out.find("training: available") ==
+      std::string::npos)
+    GTEST_SKIP() << "FRAGARIA_BINARY was built without the trainer";
+  const fs::path dir = scratch_scene("beside");
+  const fs::path run = dir / "run";
+  const fs::path config = dir / "short.toml";
+  std::ofstream(config) << "[train]\nscene = \"" << (dir / "four.toml").string()
+                        << "\"\nalgo = \"drfw-tqc\"\nsteps_per_epoch = 100\nepochs = 50\n";
+  Tmux t;
+  ASSERT_TRUE(t.start("cd " + quote(dir.string()) + " && " + quote(FRAGARIA_BINARY) +
+                          " tui --config " + quote(config.string()) + " --run " +
+                          quote(run.string()),
+                      160, 48));
+  ASSERT_TRUE(t.wait_for("steps/s", 60)) << t.screen();
+  t.keys("Tab");
+  t.keys("8 0 Enter a");  // delta1 = 80
+  ASSERT_TRUE(t.wait_for("sent 1 change(s)", 5)) << t.screen();
+  bool applied = false;  // once the trainer has logged it, the panel's applied value is 80
+  for (int i = 0; i < 600 && !applied; ++i) {
+    applied = read_file(run / "events.jsonl").find("\"reward.delta1\"") != std::string::npos;
+    if (!applied) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(applied) << read_file(run / "events.jsonl");
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  t.keys("n");
+  ASSERT_TRUE(t.wait_for("keep this run going beside the new one", 5)) << t.screen();
+  EXPECT_NE(t.screen().find("keep this run's values (delta1 80"), std::string::npos)
+      << t.screen();
+  t.keys("Down g Enter");  // tqc, this run going on
+  ASSERT_TRUE(t.wait_for("goes on (Runs lists both)", 60)) << t.screen();
+  t.keys("Tab");  // Parameters of the new run: delta1 kept
+  EXPECT_TRUE(t.wait_for("delta1 (distance)    80", 10)) << t.screen();
+  t.keys("Tab");  // Runs
+  ASSERT_TRUE(t.wait_for("running, shown", 10)) << t.screen();
+  const std::string screen = t.screen();
+  EXPECT_NE(screen.find("drfw-tqc"), std::string::npos) << screen;
+  EXPECT_NE(screen.find(" 2  tqc-"), std::string::npos) << screen;
+  t.keys("q");
+  ASSERT_TRUE(t.wait_for("Checkpoint the 2 runs", 5)) << t.screen();
+  t.keys("y");
+  EXPECT_TRUE(t.wait_exit(90)) << t.screen();
+  EXPECT_TRUE(fs::exists(run / "checkpoint"));
+  int tqc_checkpoints = 0;
+  for (const auto& entry : fs::directory_iterator(dir / "runs")) {
+    tqc_checkpoints += fs::exists(entry.path() / "checkpoint");
+    const std::string cfg = read_file(entry.path() / "config.toml");
+    EXPECT_NE(cfg.find("algo = \"tqc\""), std::string::npos) << cfg;
+    EXPECT_NE(cfg.find("delta1 = 80"), std::string::npos) << cfg;
+  }
+  EXPECT_EQ(tqc_checkpoints, 1);
   fs::remove_all(dir);
 }
 

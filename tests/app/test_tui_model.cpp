@@ -30,7 +30,9 @@ TEST(TuiModel, TabCyclesThroughThePanels) {
   tui_key(m, key::kTab);
   EXPECT_EQ(m.tab, Tab::Params);
   tui_key(m, key::kTab);
-  EXPECT_EQ(m.tab, Tab::Dashboard);  // no editor: two panels
+  EXPECT_EQ(m.tab, Tab::Runs);
+  tui_key(m, key::kTab);
+  EXPECT_EQ(m.tab, Tab::Dashboard);  // no editor: three tabs
   m.editor = make_scene_editor(sim::SceneSpec{}, "x.toml");
   tui_key(m, key::kBackTab);
   EXPECT_EQ(m.tab, Tab::Scene);
@@ -127,6 +129,28 @@ TEST(TuiModel, NewRunWithAnotherAlgorithm) {
   EXPECT_TRUE(c[0].checkpoint);
   EXPECT_EQ(c[0].scene, "");
   EXPECT_EQ(m.overlay, Overlay::None);
+}
+
+TEST(TuiModel, NewRunKeepsTheTunedValuesAndTheRun) {
+  TuiModel m = with_session();
+  panel_sync_applied(m.params, "reward.delta1", "80");
+  tui_key(m, 'n');
+  auto c = keys(m, {key::kDown, key::kDown, key::kEnter});  // tqc+dl2, values kept
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].algo, "tqc+dl2");
+  EXPECT_FALSE(c[0].keep_running);
+  ASSERT_FALSE(c[0].changes.empty());
+  EXPECT_EQ(c[0].changes[0], (std::pair<std::string, std::string>{"reward.delta1", "80"}));
+  EXPECT_EQ(c[0].changes.size(), m.params.fields.size());  // every field this run can change
+  // v drops the values, g keeps this run going.
+  tui_key(m, 'n');
+  c = keys(m, {'v', 'g', key::kEnter});
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_TRUE(c[0].changes.empty());
+  EXPECT_TRUE(c[0].keep_running);
+  // Fields the run cannot change (no GFWN: K) are not kept.
+  panel_mark_unavailable(m.params, "sac", false, false);
+  for (const auto& [key, value] : kept_values(m.params)) EXPECT_NE(key, "gfwn.groups");
 }
 
 TEST(TuiModel, TrainOnThisScene) {

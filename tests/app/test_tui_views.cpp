@@ -193,6 +193,56 @@ TEST_P(AtEverySize, SmoothingIsShownAndSaid) {
   EXPECT_DOUBLE_EQ(m.smoothing, 0.0);
 }
 
+TEST_P(AtEverySize, RunsTabListsAndOverlaysEveryRun) {
+  const auto [w, h] = GetParam();
+  auto first = snapshot();
+  auto second = snapshot(false);
+  second.algo = "tqc";
+  second.run_dir = "runs/tqc-b";
+  second.epochs.resize(10);  // ten epochs in
+  second.progress.step = 1000;
+  second.progress.epoch = 10;
+  second.change_steps = {500};
+  ViewFacts facts;
+  facts.snap = &first;
+  facts.runs = {{&first, true, true}, {&second, false, true}};
+  TuiModel m = model_with_run();
+  m.run_count = 2;
+  m.tab = Tab::Runs;
+  tui_key(m, key::kDown);
+  EXPECT_EQ(m.run_choice, 1);
+  Canvas cv(w, h);
+  draw_screen(cv, m, facts);
+  EXPECT_TRUE(contains(cv, " Runs ")) << cv.to_string();
+  // htop's columns: the run, its algorithm, step, epoch, PS, AR, state; the shown one said.
+  EXPECT_TRUE(contains(cv, "r1")) << cv.to_string();
+  EXPECT_TRUE(contains(cv, "drfw-tqc     3050   30/40  1.00     -200  running, shown"))
+      << cv.to_string();
+  // Its tenth epoch: 10 / 25 = 0.40 and -2000 + 60 * 10 = -1400.
+  EXPECT_TRUE(contains(cv, "tqc          1000   10/40  0.40    -1400  running")) << cv.to_string();
+  // Both runs' points on both charts: run 1 as '•', run 2 as '+', each change marked.
+  EXPECT_GT(count_glyph(cv, U'+'), 20) << cv.to_string();
+  EXPECT_GT(count_glyph(cv, U'\u2022'), 20) << cv.to_string();
+  int marks = 0, second_marks = 0;
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      if (cv.at(r, c).glyph != U'\u25b2') continue;
+      ++marks;
+      second_marks += cv.at(r, c).style.color == run_style(1).color;
+    }
+  }
+  EXPECT_GE(marks, 2 * 3) << cv.to_string();  // 2 + 1 changes on each chart (and legends)
+  EXPECT_EQ(second_marks, 2);
+  // Enter shows the chosen run; x stops it.
+  auto c = tui_key(m, key::kEnter);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].kind, Command::Kind::ShowRun);
+  EXPECT_EQ(c[0].run, 1);
+  c = tui_key(m, 'x');
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].kind, Command::Kind::StopRun);
+}
+
 TEST(Views, AnEmptyEventLogTakesTwoRows) {
   const auto snap = snapshot(false);
   Canvas cv(240, 70);
@@ -241,11 +291,17 @@ TEST_P(AtEverySize, DialogsAreOnTopWithTheirKeys) {
     EXPECT_EQ(inside.find("resume starts"), std::string::npos) << inside;
     tui_key(m, key::kEscape);
 
-    // New run: all six algorithms and the keys.
+    // New run: all six algorithms, the options and the keys.
     tui_key(m, 'n');
     Canvas nr(w, h);
     box = draw_screen(nr, m, facts);
     inside = text_in(nr, box);
+    EXPECT_NE(inside.find("[x] v  keep this run's values (all at the defaults)"),
+              std::string::npos)
+        << inside;
+    EXPECT_NE(inside.find("[ ] g  keep this run going beside the new one"), std::string::npos)
+        << inside;
+    EXPECT_NE(inside.find("this run stops with a checkpoint"), std::string::npos) << inside;
     for (const char* a : {"drfw-tqc", "tqc+dl2", "tqc+gfwn", "sac", "ddpg", "  tqc"})
       EXPECT_NE(inside.find(a), std::string::npos) << a << "\n" << inside;
     EXPECT_NE(inside.find("Enter  start"), std::string::npos) << inside;
