@@ -3,6 +3,7 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -27,15 +28,18 @@ namespace {
 struct ReportArgs {
   std::vector<std::string> groups;  // NAME=GLOB
   std::string sweep;                // a sweep directory: its groups (docs/sweeps.md)
+  std::string focus;
   std::string baseline;
+  std::vector<std::string> versus;
   bool all_pairs = false;
   bool transfer = false;
   std::string format = "md";
   std::string out;
 };
 
-// Every path matching `pattern`, sorted; a pattern without wildcards names
-// itself. Throws when nothing matches.
+// The runs of every path matching `pattern`, sorted; a pattern without wildcards names
+// itself, and a folder of run folders (the authors' folder of seeds) stands for them.
+// Throws when nothing matches.
 std::vector<std::filesystem::path> expand(const std::string& group, const std::string& pattern) {
   glob_t matches{};
   const int rc = ::glob(pattern.c_str(), GLOB_NOCHECK | GLOB_TILDE, nullptr, &matches);
@@ -45,15 +49,32 @@ std::vector<std::filesystem::path> expand(const std::string& group, const std::s
   }
   globfree(&matches);
   // GLOB_NOCHECK returns the pattern itself when nothing matched.
-  std::vector<std::filesystem::path> existing;
+  std::vector<std::filesystem::path> runs;
   for (auto& p : paths) {
-    if (std::filesystem::exists(p)) existing.push_back(std::move(p));
+    if (!std::filesystem::exists(p)) continue;
+    for (auto& run : rl::find_runs(p)) runs.push_back(std::move(run));
   }
-  if (existing.empty()) {
+  if (runs.empty()) {
     throw std::invalid_argument("--group " + group + ": '" + pattern +
                                 "' matches no run directory (an empty group)");
   }
-  return existing;
+  return runs;
+}
+
+// Whether a group's name is the paper's method, however written ("DRFW-TQC", "drfw-tqc").
+bool is_drfw_name(const std::string& name) {
+  std::string lower;
+  for (const char c : name) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return lower == "drfw-tqc";
+}
+
+// A finished run through the one epochs reader; what it read as written but noted (the
+// authors' success rates above 1) goes to standard error, once per file.
+rl::EpochsLog read_noted(const std::filesystem::path& run) {
+  rl::EpochsLog log = rl::read_run(run);
+  for (const auto& note : log.notes)
+    std::fprintf(stderr, "fragaria report: note: %s\n", note.c_str());
+  return log;
 }
 
 // The report goes through rl::write_file_atomic (temporary file, flush, rename), so that a
@@ -65,14 +86,14 @@ void write_report(const std::filesystem::path& path, const std::string& text) {
     throw std::invalid_argument("--out " + path.string() + ": the folder " + folder.string() +
                                 " does not exist");
   if (::access(folder.c_str(), W_OK) != 0)
-    throw std::invalid_argument("--out " + path.string() + ": cannot write in " +
-                                folder.string() + " (" + std::strerror(errno) + ")");
+    throw std::invalid_argument("--out " + path.string() + ": cannot write in " + folder.string() +
+                                " (" + std::strerror(errno) + ")");
   rl::write_file_atomic(path, text);
 }
 
-// The groups of a sweep (method and grid value), finished runs only; the
-// baseline defaults to the first drfw-tqc group, else the first group.
-std::vector<rl::RunGroup> sweep_report_groups(const std::string& dir, std::string& baseline) {
+// The groups of a sweep (method and grid value), finished runs only; `drfw` is set to the
+// first drfw-tqc group.
+std::vector<rl::RunGroup> sweep_report_groups(const std::string& dir, std::string& drfw) {
   std::vector<rl::RunGroup> groups;
   for (const auto& g : rl::sweep_groups(dir)) {
     rl::RunGroup group;
@@ -85,18 +106,17 @@ std::vector<rl::RunGroup> sweep_report_groups(const std::string& dir, std::strin
         ++unfinished;
         continue;
       }
-      group.runs.push_back(rl::read_run(run_dir));
+      group.runs.push_back(read_noted(run_dir));
     }
     if (unfinished > 0) {
       std::fprintf(stderr, "fragaria report: %s: %d of %zu runs not finished, left out\n",
                    g.name.c_str(), unfinished, g.run_dirs.size());
     }
     if (group.runs.empty()) continue;
-    if (baseline.empty() && g.method == "drfw-tqc") baseline = g.name;
+    if (drfw.empty() && g.method == "drfw-tqc") drfw = g.name;
     groups.push_back(std::move(group));
   }
   if (groups.empty()) throw std::invalid_argument("--sweep " + dir + ": no finished runs yet");
-  if (baseline.empty()) baseline = groups.front().name;
   return groups;
 }
 
@@ -115,31 +135,35 @@ int run_report(const ReportArgs& args) {
     for (auto& p : expand(name, spec.substr(eq + 1))) paths[name].push_back(std::move(p));
   }
   std::vector<rl::RunGroup> groups;
-  std::string baseline = args.baseline;
-  if (!args.sweep.empty()) groups = sweep_report_groups(args.sweep, baseline);
+  std::string drfw;  // the group the paper's Table 2 is about, if there is one
+  if (!args.sweep.empty()) groups = sweep_report_groups(args.sweep, drfw);
   if (groups.empty() && order.empty()) {
     throw std::invalid_argument("give --group NAME=GLOB (repeatable) or --sweep DIR");
-  }
-  if (baseline.empty()) {
-    // As for a sweep: the group named drfw-tqc if there is one, else the first group.
-    baseline = order.front();
-    for (const auto& name : order)
-      if (name == "drfw-tqc") baseline = name;
-    std::fprintf(stderr, "fragaria report: baseline %s (choose another with --baseline)\n",
-                 baseline.c_str());
   }
   for (const auto& name : order) {
     rl::RunGroup g;
     g.name = name;
     std::set<std::filesystem::path> seen;
     for (const auto& p : paths[name]) {
-      if (seen.insert(std::filesystem::weakly_canonical(p)).second)
-        g.runs.push_back(rl::read_run(p));
+      if (seen.insert(std::filesystem::weakly_canonical(p)).second) g.runs.push_back(read_noted(p));
     }
     groups.push_back(std::move(g));
   }
   rl::ReportOptions options;
-  options.baseline = baseline;
+  options.focus = args.focus;
+  options.baseline = args.baseline;
+  if (options.focus.empty() && options.baseline.empty()) {
+    // The paper's direction: DRFW-TQC against each other group, else the first group.
+    for (const auto& g : groups) {
+      if (drfw.empty() && is_drfw_name(g.name)) drfw = g.name;
+    }
+    options.focus = drfw.empty() ? groups.front().name : drfw;
+    std::fprintf(stderr,
+                 "fragaria report: Table 2 compares %s against each other group (choose with "
+                 "--focus or --baseline)\n",
+                 options.focus.c_str());
+  }
+  options.versus = args.versus;
   options.all_pairs = args.all_pairs;
   options.transfer = args.transfer;
   const std::string text = rl::format_report(rl::make_report(groups, options), format);
@@ -157,21 +181,31 @@ void add_report_command(CLI::App& cli, Runner& run) {
   auto args = std::make_shared<ReportArgs>();
   auto* cmd = cli.add_subcommand(
       "report",
-      "The paper's tables from run directories: Table 1 (mean +- standard error per group), "
-      "Table 2 (each group against the baseline: relative improvement, p-value, Cohen's d, the "
-      "test chosen by the omnibus protocol), or Table 3 with --transfer. A run directory holds "
-      "epochs.csv or the authors' epoch_stats.csv. See docs/statistics.md.");
+      "The paper's tables from run directories: Table 1 (mean ± standard error per group, in "
+      "the order given), Table 2 (the focus group against each other group: relative "
+      "improvement, two-sided Mann-Whitney U p on the pooled last 10 epochs and its "
+      "Bonferroni correction, Cohen's d; the omnibus protocol beside it), or Table 3 with "
+      "--transfer. A run directory holds epochs.csv or the authors' epoch_stats.csv; a folder "
+      "of run folders stands for them all. See docs/statistics.md.");
   cmd->add_option("--group", args->groups,
                   "NAME=GLOB: a group of run directories (quote the glob; repeatable, the same "
                   "NAME again adds more runs)");
   cmd->add_option("--sweep", args->sweep,
                   "a sweep directory: its finished runs grouped by method and grid value");
+  auto* focus = cmd->add_option(
+      "--focus", args->focus,
+      "Table 2 compares this group against each other group (\"DRFW-TQC vs TQC\", the paper's "
+      "direction; default: the drfw-tqc group, else the first group)");
   cmd->add_option("--baseline", args->baseline,
-                  "the group every other group is compared with (default: the drfw-tqc "
-                  "group, else the first group)");
+                  "Table 2 compares each other group against this one instead")
+      ->excludes(focus);
+  cmd->add_option("--versus", args->versus,
+                  "compare with these groups only (NAME,NAME,...; default: every other group): "
+                  "the paper's Table 2 is DRFW-TQC against TQC, SAC and DDPG")
+      ->delimiter(',');
   cmd->add_flag("--all-pairs", args->all_pairs, "also compare every pair of the other groups");
   cmd->add_flag("--transfer", args->transfer,
-                "title the output as the paper's Table 3 (a transfer comparison)");
+                "the paper's Table 3 (a transfer comparison): FS in steps; FS, TO and AE as means");
   cmd->add_option("--format", args->format, "md, csv, json or latex")
       ->check(CLI::IsMember({"md", "csv", "json", "latex"}))
       ->capture_default_str();

@@ -1,11 +1,15 @@
 // fragaria summary: the paper's five metrics of each run (Table 1's per-run values).
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <string>
 
 #include "app/commands.h"
 #include "rl/analysis/run_log.h"
+#include "rl/analysis/table_text.h"
 
 namespace fragaria::app {
 
@@ -13,31 +17,43 @@ void add_summary_command(CLI::App& cli, Runner& run) {
   auto dirs = std::make_shared<std::vector<std::string>>();
   CLI::App* cmd = cli.add_subcommand(
       "summary", "Print AR, PS, AE, FS and TO of each run (the paper's definitions)");
-  cmd->add_option("runs", *dirs, "Run directories (ours, or the authors' epoch_stats.csv)")
+  cmd->add_option("runs", *dirs,
+                  "Run directories (ours, or the authors' epoch_stats.csv); a folder of run "
+                  "folders stands for them all")
       ->required();
   cmd->footer(
       "AR: mean epoch reward of the last 10 epochs. PS: mean success rate of the last 10 "
-      "epochs.\nAE: final cumulative mean angle error (rad). FS: step of the first fully "
-      "successful\nepisode. TO: truncated episodes in the whole run.");
+      "epochs.\nAE: mean of the cumulative mean angle error (rad) of the last 10 epochs. FS: "
+      "step of the\nfirst fully successful episode. TO: truncated episodes in the whole run. "
+      "Values round\nhalf away from zero. See docs/statistics.md.");
   cmd->callback([dirs, &run] {
     run = [dirs]() -> int {
       // Read everything first: a bad run is reported before anything is printed.
+      std::vector<std::string> names;
       std::vector<rl::RunMetrics> metrics;
       std::vector<std::size_t> epochs;
       for (const auto& d : *dirs) {
-        const rl::RunLog log = rl::read_run(d);
-        metrics.push_back(rl::run_metrics(log));
-        epochs.push_back(log.epochs());
+        for (const auto& path : rl::find_runs(d)) {
+          const rl::EpochsLog log = rl::read_run(path);
+          for (const auto& note : log.notes)
+            std::fprintf(stderr, "fragaria summary: note: %s\n", note.c_str());
+          names.push_back(path.string());
+          metrics.push_back(rl::run_metrics(log));
+          epochs.push_back(log.epochs());
+        }
       }
       std::size_t width = 3;
-      for (const auto& d : *dirs) width = std::max(width, d.size());
-      std::printf("%-*s  %6s  %12s  %6s  %8s  %8s  %6s\n", static_cast<int>(width), "run",
-                  "epochs", "AR", "PS", "AE", "FS", "TO");
-      for (std::size_t i = 0; i < dirs->size(); ++i) {
+      for (const auto& n : names) width = std::max(width, n.size());
+      std::printf("%-*s  %6s  %12s  %6s  %8s  %8s  %6s\n", static_cast<int>(width), "run", "epochs",
+                  "AR", "PS", "AE", "FS", "TO");
+      for (std::size_t i = 0; i < names.size(); ++i) {
         const auto& m = metrics[i];
-        std::printf("%-*s  %6zu  %12.1f  %6.3f  %8.4f  %8.0f  %6.0f\n", static_cast<int>(width),
-                    (*dirs)[i].c_str(), epochs[i], m.average_reward, m.picking_success,
-                    m.angle_error_rad, m.first_success_steps, m.timeouts);
+        std::printf("%-*s  %6zu  %12s  %6s  %8s  %8s  %6s\n", static_cast<int>(width),
+                    names[i].c_str(), epochs[i], rl::fixed_half_away(m.average_reward, 1).c_str(),
+                    rl::fixed_half_away(m.picking_success, 3).c_str(),
+                    rl::fixed_half_away(m.angle_error_rad, 4).c_str(),
+                    rl::fixed_half_away(m.first_success_steps, 0).c_str(),
+                    rl::fixed_half_away(m.timeouts, 0).c_str());
       }
       return 0;
     };

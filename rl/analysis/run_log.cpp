@@ -1,8 +1,5 @@
 #include "rl/analysis/run_log.h"
 
-#include <cstdio>
-#include <limits>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -11,29 +8,28 @@
 namespace fragaria::rl {
 namespace {
 
-const std::vector<double>& column_of(const RunLog& log, Metric metric) {
+double value_of(const EpochRow& row, Metric metric) {
   switch (metric) {
     case Metric::FS:
-      return log.first_success;
+      return static_cast<double>(row.first_success);
     case Metric::TO:
-      return log.timeout;
+      return static_cast<double>(row.timeout);
     case Metric::AE:
-      return log.angle_error;
+      return row.angle_error;
     case Metric::AR:
-      return log.reward;
+      return row.reward;
     case Metric::PS:
-      return log.success_rate;
+      return row.success_rate;
   }
   throw std::logic_error("unknown metric");
 }
 
-void require_epochs(const RunLog& log) {
+void require_epochs(const EpochsLog& log) {
   if (log.epochs() < kMetricEpochs) {
-    throw std::invalid_argument(log.file.string() + ": " + std::to_string(log.epochs()) +
-                                (log.epochs() == 1 ? " epoch" : " epochs") + ", at least " +
-                                std::to_string(kMetricEpochs) +
-                                " are needed (the metrics use the last " +
-                                std::to_string(kMetricEpochs) + ")");
+    throw std::invalid_argument(
+        log.file.string() + ": " + std::to_string(log.epochs()) +
+        (log.epochs() == 1 ? " epoch" : " epochs") + ", at least " + std::to_string(kMetricEpochs) +
+        " are needed (the metrics use the last " + std::to_string(kMetricEpochs) + ")");
   }
 }
 
@@ -62,7 +58,7 @@ std::string_view metric_description(Metric metric) {
     case Metric::TO:
       return "truncated episodes (cumulative)";
     case Metric::AE:
-      return "mean angle error of the picks (rad)";
+      return "mean angle error of the picks (rad), last 10 epochs";
     case Metric::AR:
       return "mean epoch reward, last 10 epochs";
     case Metric::PS:
@@ -87,81 +83,38 @@ double RunMetrics::value(Metric metric) const {
   throw std::logic_error("unknown metric");
 }
 
-namespace {
-
-std::string format_cell(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.10g", v);
-  return text;
-}
-
-}  // namespace
-
-RunLog read_run(const std::filesystem::path& dir) {
-  const EpochsLog epochs = read_epochs(find_epochs_file(dir), EpochsReading::kFinished);
-  const std::filesystem::path& file = epochs.file;
-  RunLog log;
-  log.file = file;
-  for (const EpochRow& row : epochs.rows) {
-    log.epoch_steps.push_back(static_cast<double>(row.epoch));
-    log.success_count.push_back(static_cast<double>(row.success_count));
-    log.reset_count.push_back(static_cast<double>(row.reset_count));
-    log.success_rate.push_back(row.success_rate);
-    log.reward.push_back(row.reward);
-    log.collision.push_back(static_cast<double>(row.collision));
-    log.timeout.push_back(static_cast<double>(row.timeout));
-    log.first_success.push_back(static_cast<double>(row.first_success));
-    log.angle_error.push_back(row.angle_error);
-  }
-  // Values no log can hold: a rate outside [0, 1], a negative count or angle.
-  const auto check = [&](const char* name, const std::vector<double>& values, double most,
-                         const char* expected) {
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      if (values[i] < 0.0 || values[i] > most) {
-        throw std::invalid_argument(file.string() + ":" + std::to_string(i + 2) + ": " + name +
-                                    " = " + format_cell(values[i]) + ": expected " + expected);
-      }
-    }
-  };
-  constexpr double kAny = std::numeric_limits<double>::infinity();
-  check("success_rate", log.success_rate, 1.0, "a rate in [0, 1]");
-  check("success_count", log.success_count, kAny, "a count >= 0");
-  check("reset_count", log.reset_count, kAny, "a count >= 0");
-  check("collision", log.collision, kAny, "a count >= 0");
-  check("timeout", log.timeout, kAny, "a count >= 0");
-  check("first_success", log.first_success, kAny, "a step >= 0");
-  check("angle_error", log.angle_error, kAny, "an angle >= 0 (rad)");
+EpochsLog read_run(const std::filesystem::path& dir) {
+  EpochsLog log = read_epochs(find_epochs_file(dir), EpochsReading::kFinished);
   require_epochs(log);
   return log;
 }
 
-RunMetrics run_metrics(const RunLog& log) {
+RunMetrics run_metrics(const EpochsLog& log) {
   require_epochs(log);
-  const auto last_mean = [&](const std::vector<double>& v) {
-    return std::accumulate(v.end() - kMetricEpochs, v.end(), 0.0) /
-           static_cast<double>(kMetricEpochs);
+  const auto last_mean = [&](Metric metric) {
+    double sum = 0.0;
+    for (auto row = log.rows.end() - kMetricEpochs; row != log.rows.end(); ++row)
+      sum += value_of(*row, metric);
+    return sum / static_cast<double>(kMetricEpochs);
   };
   RunMetrics m;
-  m.average_reward = last_mean(log.reward);
-  m.picking_success = last_mean(log.success_rate);
-  m.angle_error_rad = log.angle_error.back();
-  m.first_success_steps = log.first_success.back();
-  m.timeouts = log.timeout.back();
+  m.average_reward = last_mean(Metric::AR);
+  m.picking_success = last_mean(Metric::PS);
+  m.angle_error_rad = last_mean(Metric::AE);
+  m.first_success_steps = value_of(log.rows.back(), Metric::FS);
+  m.timeouts = value_of(log.rows.back(), Metric::TO);
   return m;
 }
 
-std::vector<double> last_epochs(const RunLog& log, Metric metric) {
+std::vector<double> last_epochs(const EpochsLog& log, Metric metric) {
   require_epochs(log);
-  const auto& v = column_of(log, metric);
-  if (v.size() != log.epochs()) {
-    throw std::invalid_argument(log.file.string() + ": column '" +
-                                std::string(metric_name(metric)) +
-                                "' has a different length than 'epoch'");
-  }
-  return {v.end() - kMetricEpochs, v.end()};
+  std::vector<double> values;
+  for (auto row = log.rows.end() - kMetricEpochs; row != log.rows.end(); ++row)
+    values.push_back(value_of(*row, metric));
+  return values;
 }
 
-std::vector<double> pooled_last_epochs(const std::vector<RunLog>& runs, Metric metric) {
+std::vector<double> pooled_last_epochs(const std::vector<EpochsLog>& runs, Metric metric) {
   std::vector<double> pooled;
   pooled.reserve(runs.size() * kMetricEpochs);
   for (const auto& run : runs) {

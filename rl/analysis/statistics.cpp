@@ -107,9 +107,9 @@ double standard_deviation(Sample x, int ddof) {
   return std::sqrt(variance(x, ddof));
 }
 
-double standard_error(Sample x) {
+double standard_error(Sample x, int ddof) {
   if (x.size() < 2) return kNaN;
-  return standard_deviation(x, 1) / std::sqrt(static_cast<double>(x.size()));
+  return standard_deviation(x, ddof) / std::sqrt(static_cast<double>(x.size()));
 }
 
 double median(Sample x) {

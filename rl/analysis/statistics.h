@@ -21,8 +21,9 @@ double mean(Sample x);
 // Sample variance with `ddof` delta degrees of freedom (1: unbiased).
 double variance(Sample x, int ddof = 1);
 double standard_deviation(Sample x, int ddof = 1);
-// Standard error of the mean: sd(ddof = 1) / sqrt(n); NaN for n < 2.
-double standard_error(Sample x);
+// Standard error of the mean: sd(ddof) / sqrt(n); NaN for n < 2 (one value has no spread).
+// scipy.stats.sem uses ddof = 1; the paper's tables use ddof = 0 (docs/statistics.md).
+double standard_error(Sample x, int ddof = 1);
 double median(Sample x);
 // Ranks 1..n with ties given their average rank (scipy.stats.rankdata).
 std::vector<double> average_ranks(Sample x);

@@ -50,9 +50,20 @@ double epoch_value(const EpochRow& row, std::string_view column);
 // row still being written, without its newline, which is left out rather than refused.
 enum class EpochsReading { kFinished, kLive };
 
+// The authors' success_rate exceeds 1 where an episode that ended after an epoch boundary
+// was counted as a success of the next epoch (up to 1.031 in their released logs). Rates
+// above 1 and up to this bound are read as written, with a note; above it, refused.
+inline constexpr double kMostSuccessRate = 1.5;
+// An error lists at most this many of a file's problems, then how many more there are.
+inline constexpr std::size_t kMostListedProblems = 20;
+
 struct EpochsLog {
-  std::filesystem::path file;  // the CSV that was read
-  std::vector<EpochRow> rows;  // in file order
+  std::filesystem::path file;        // the CSV that was read
+  std::vector<EpochRow> rows;        // in file order
+  std::int64_t steps_per_epoch = 0;  // the step between epoch rows (0 without rows)
+  std::vector<std::string> notes;    // what was read as written but is worth saying
+
+  std::size_t epochs() const { return rows.size(); }
 };
 
 // Whether `dir` holds an epochs.csv or an epoch_stats.csv.
@@ -63,11 +74,25 @@ bool has_epochs_file(const std::filesystem::path& dir);
 // when there is none.
 std::filesystem::path find_epochs_file(const std::filesystem::path& path);
 
+// The runs that `path` stands for: itself when it is a file or holds an epochs file, else
+// its sub-folders that hold one, sorted by name (a method's folder of seeds). Throws
+// std::invalid_argument when there is none.
+std::vector<std::filesystem::path> find_runs(const std::filesystem::path& path);
+
 // Reads an epochs.csv or epoch_stats.csv: columns found by name in any order (ours or the
-// authors' spellings). Throws std::invalid_argument naming the file, the line and the
-// column for a file that cannot be read, a missing column, a row with another number of
-// cells than the header, and an empty, non-numeric, NaN or infinite cell, or a count or step
-// that is not a whole number.
+// authors' spellings). Every problem of the file is found (up to kMostListedProblems are
+// listed) and the file refused with std::invalid_argument, each problem naming the file,
+// the line and the column:
+//  - a cell that is empty, not a number, NaN or infinite; a count, step or epoch that is
+//    not a whole number >= 0; a success_rate below 0 or above kMostSuccessRate; a
+//    negative angle_error;
+//  - damage that would shift the last epochs: an epoch row missing or duplicated (the
+//    epoch column must rise by the same step from one row to the next, starting at that
+//    step), a blank line before the last row, a duplicated column name (or ours beside
+//    the authors' spelling), a header line again or a different one in the middle, a row
+//    with another number of cells than the header;
+//  - a missing column, and for a finished file a last row without its line end.
+// A success_rate above 1 is read as written and noted once in `notes`.
 EpochsLog read_epochs(const std::filesystem::path& file, EpochsReading reading);
 
 }  // namespace fragaria::rl

@@ -6,3 +6,8 @@ fragaria_test(analysis_report_command_test SOURCES report_command_test.cpp LIBS 
 if(TARGET fragaria)
   add_dependencies(analysis_report_command_test fragaria)
 endif()
+fragaria_test(analysis_table_text_test SOURCES table_text_test.cpp LIBS fragaria_rl TIMEOUT 60)
+fragaria_test(analysis_authors_report_test SOURCES authors_report_test.cpp LIBS fragaria_rl TIMEOUT 180)
+if(TARGET fragaria)
+  add_dependencies(analysis_authors_report_test fragaria)
+endif()

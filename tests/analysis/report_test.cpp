@@ -4,27 +4,32 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "rl/analysis/statistics.h"
 
 namespace fragaria::rl {
 namespace {
 
 // 12 epochs; `level` moves every column, `wiggle` makes runs differ.
-RunLog log_of(double level, double wiggle) {
-  RunLog log;
+EpochsLog log_of(double level, double wiggle) {
+  EpochsLog log;
   log.file = "hand.csv";
   for (int e = 1; e <= 12; ++e) {
     const double x = e + wiggle * ((e * 7) % 5);
-    log.epoch_steps.push_back(1980.0 * e);
-    log.success_count.push_back(1);
-    log.reset_count.push_back(2);
-    log.success_rate.push_back(0.02 * x * level);
-    log.reward.push_back(100 * x * x * level);  // skewed within a run
-    log.collision.push_back(x);
-    log.timeout.push_back(3 * e + level);
-    log.first_success.push_back(1000 * level + wiggle);
-    log.angle_error.push_back(0.3 / (x * level));
+    EpochRow row;
+    row.epoch = 1980 * e;
+    row.success_count = 1;
+    row.reset_count = 2;
+    row.success_rate = 0.02 * x * level;
+    row.reward = 100 * x * x * level;  // skewed within a run
+    row.collision = e;
+    row.timeout = static_cast<std::int64_t>(3 * e + level);
+    row.first_success = static_cast<std::int64_t>(1000 * level + 10 * wiggle);
+    row.angle_error = 0.3 / (x * level);
+    log.rows.push_back(row);
   }
   return log;
 }
@@ -43,6 +48,14 @@ TEST(Report, BadGroupsAreBadInput) {
   EXPECT_THROW(make_report({group("A", 1, 2), group("A", 2, 2)}, o), std::invalid_argument);
   o.baseline = "Z";
   EXPECT_THROW(make_report({group("A", 1, 2), group("B", 2, 2)}, o), std::invalid_argument);
+  o.baseline = "A";
+  o.focus = "B";  // both directions at once
+  EXPECT_THROW(make_report({group("A", 1, 2), group("B", 2, 2)}, o), std::invalid_argument);
+  o.baseline.clear();
+  o.focus.clear();  // neither
+  EXPECT_THROW(make_report({group("A", 1, 2), group("B", 2, 2)}, o), std::invalid_argument);
+  o.focus = "Z";
+  EXPECT_THROW(make_report({group("A", 1, 2), group("B", 2, 2)}, o), std::invalid_argument);
   EXPECT_THROW(parse_report_format("xml"), std::invalid_argument);
   EXPECT_EQ(parse_report_format("latex"), ReportFormat::kLatex);
 }
@@ -55,9 +68,10 @@ TEST(Report, Table1IsMeanAndStandardErrorOverRuns) {
   // TO: final timeout = 36 + level for every run.
   EXPECT_DOUBLE_EQ(r.table1[0].metrics[1].mean, 37.0);
   EXPECT_DOUBLE_EQ(r.table1[0].metrics[1].standard_error, 0.0);
-  // FS: 1000 + wiggle over wiggles 0.1, 0.2, 0.3: mean 1000.2, SE 0.1 / sqrt(3).
-  EXPECT_NEAR(r.table1[0].metrics[0].mean, 1000.2, 1e-9);
-  EXPECT_NEAR(r.table1[0].metrics[0].standard_error, 0.1 / std::sqrt(3.0), 1e-9);
+  // FS: 1001, 1002, 1003: mean 1002; the population sd sqrt(2/3) over sqrt(3) runs gives
+  // the standard error sqrt(2) / 3 (sample sd would give 1 / sqrt(3)).
+  EXPECT_NEAR(r.table1[0].metrics[0].mean, 1002.0, 1e-9);
+  EXPECT_NEAR(r.table1[0].metrics[0].standard_error, std::sqrt(2.0) / 3.0, 1e-12);
   // The single-run group is in Table 1, not tested, and the report says why.
   EXPECT_TRUE(std::isnan(r.table1[1].metrics[0].standard_error));
   EXPECT_TRUE(r.comparisons.empty());
@@ -65,30 +79,116 @@ TEST(Report, Table1IsMeanAndStandardErrorOverRuns) {
   EXPECT_NE(r.notes[0].find("'B' has a single run"), std::string::npos);
 }
 
+const Comparison& row_of(const Report& r, const std::string& group, const std::string& reference,
+                         Metric metric) {
+  for (const auto& c : r.comparisons)
+    if (c.group == group && c.reference == reference && c.metric == metric) return c;
+  throw std::logic_error("no comparison " + group + " vs " + reference);
+}
+
+const GroupSummary& summary_of(const Report& r, const std::string& name) {
+  for (const auto& g : r.table1)
+    if (g.name == name) return g;
+  throw std::logic_error("no group " + name);
+}
+
 TEST(Report, BaselinePairsAndBonferroni) {
   ReportOptions o;
   o.baseline = "A";
-  const auto r = make_report({group("A", 1, 3), group("B", 1.5, 3), group("C", 2, 3)}, o);
+  const std::vector<RunGroup> groups = {group("A", 1, 3), group("B", 1.5, 3), group("C", 2, 3)};
+  const auto r = make_report(groups, o);
   ASSERT_EQ(r.comparisons.size(), 10u);  // (B vs A, C vs A) x 5 metrics
   ASSERT_EQ(r.omnibus.size(), 5u);
   for (const auto& c : r.comparisons) {
+    SCOPED_TRACE(c.group + " " + std::string(metric_name(c.metric)));
     EXPECT_EQ(c.reference, "A");
     EXPECT_EQ(c.n_group, 30u);
-    EXPECT_NEAR(c.relative_improvement,
-                (c.mean_group - c.mean_reference) / std::abs(c.mean_reference), 1e-12);
-    if (c.test.rfind("Mann-Whitney", 0) == 0) {
-      EXPECT_DOUBLE_EQ(c.p_value, std::min(1.0, 2 * c.p_uncorrected));
-      EXPECT_NE(c.test.find("Bonferroni x2"), std::string::npos);
+    const auto m = static_cast<std::size_t>(
+        std::find(kAllMetrics.begin(), kAllMetrics.end(), c.metric) - kAllMetrics.begin());
+    const double a = summary_of(r, c.group).metrics[m].mean;
+    const double b = summary_of(r, c.reference).metrics[m].mean;
+    EXPECT_NEAR(c.relative_improvement_exact, (a - b) / std::abs(b), 1e-12);
+    // Table 2's p is Mann-Whitney U, uncorrected, whatever the omnibus protocol chose.
+    const auto ga = pooled_last_epochs(groups[c.group == "B" ? 1 : 2].runs, c.metric);
+    const auto gb = pooled_last_epochs(groups[0].runs, c.metric);
+    EXPECT_DOUBLE_EQ(c.p_value, stats::mann_whitney_u(ga, gb).p_value);
+    EXPECT_EQ(c.comparisons, 2u);
+    EXPECT_DOUBLE_EQ(c.p_bonferroni, std::min(1.0, 2 * c.p_value));
+    if (c.protocol_test == "Tukey HSD") {
+      const std::vector<std::vector<double>> all = {pooled_last_epochs(groups[0].runs, c.metric),
+                                                    pooled_last_epochs(groups[1].runs, c.metric),
+                                                    pooled_last_epochs(groups[2].runs, c.metric)};
+      const std::size_t i = c.group == "B" ? 1 : 2;
+      for (const auto& t : stats::tukey_hsd(all))
+        if (t.i == 0 && t.j == i) {
+          EXPECT_DOUBLE_EQ(c.protocol_p, t.p_value);
+        }
     } else {
-      EXPECT_EQ(c.test, "Tukey HSD");
-      EXPECT_DOUBLE_EQ(c.p_value, c.p_uncorrected);
+      EXPECT_EQ(c.protocol_test, "Mann-Whitney U, Bonferroni ×2");
+      EXPECT_DOUBLE_EQ(c.protocol_p, c.p_bonferroni);
     }
   }
+  // FS: C's runs 2001..2003 and A's 1001..1003 print as 2.0 and 1.0 thousand steps, so the
+  // relative improvement on the printed means is exactly +100 %, and 1000 / 1002 exact.
+  EXPECT_DOUBLE_EQ(row_of(r, "C", "A", Metric::FS).relative_improvement, 1.0);
+  EXPECT_DOUBLE_EQ(row_of(r, "C", "A", Metric::FS).relative_improvement_exact, 1000.0 / 1002.0);
+  // As the paper's Table 2 reads: per comparison, its metrics PS, AR, AE, TO, FS.
+  for (std::size_t i = 0; i < 10; ++i) {
+    EXPECT_EQ(r.comparisons[i].group, i < 5 ? "B" : "C");
+    EXPECT_EQ(r.comparisons[i].metric, kTable2Metrics[i % 5]);
+  }
   o.all_pairs = true;
-  const auto all = make_report({group("A", 1, 3), group("B", 1.5, 3), group("C", 2, 3)}, o);
+  const auto all = make_report(groups, o);
   ASSERT_EQ(all.comparisons.size(), 15u);
-  EXPECT_EQ(all.comparisons[2].group, "C");
-  EXPECT_EQ(all.comparisons[2].reference, "B");
+  EXPECT_EQ(all.comparisons[10].group, "C");
+  EXPECT_EQ(all.comparisons[10].reference, "B");
+  EXPECT_EQ(all.comparisons[10].comparisons, 3u);  // the factor follows the comparisons made
+}
+
+TEST(Report, AFocusGroupAgainstEachOther) {
+  ReportOptions o;
+  o.focus = "C";
+  const auto r =
+      make_report({group("A", 1, 3), group("B", 1.5, 3), group("C", 2, 3), group("D", 3, 1)}, o);
+  ASSERT_EQ(r.comparisons.size(), 10u);  // C vs A, C vs B (D has one run) x 5 metrics
+  EXPECT_EQ(r.comparisons[0].group, "C");
+  EXPECT_EQ(r.comparisons[0].reference, "A");
+  EXPECT_EQ(r.comparisons[5].group, "C");
+  EXPECT_EQ(r.comparisons[5].reference, "B");
+  for (const auto& c : r.comparisons) EXPECT_EQ(c.comparisons, 2u);
+  // The direction turns the sign: C vs A on FS is +100 % here, A vs C is -50 %.
+  EXPECT_DOUBLE_EQ(row_of(r, "C", "A", Metric::FS).relative_improvement, 1.0);
+  ReportOptions back;
+  back.baseline = "C";
+  const auto b = make_report({group("A", 1, 3), group("C", 2, 3)}, back);
+  const Comparison& a_vs_c = row_of(b, "A", "C", Metric::FS);
+  EXPECT_DOUBLE_EQ(a_vs_c.relative_improvement, -0.5);
+  EXPECT_EQ(a_vs_c.comparisons, 1u);
+  EXPECT_DOUBLE_EQ(a_vs_c.p_bonferroni, a_vs_c.p_value);
+  // --versus narrows the comparisons, and the Bonferroni factor with them.
+  o.versus = {"B"};
+  const auto narrow =
+      make_report({group("A", 1, 3), group("B", 1.5, 3), group("C", 2, 3), group("D", 3, 1)}, o);
+  ASSERT_EQ(narrow.comparisons.size(), 5u);
+  EXPECT_EQ(narrow.comparisons[0].reference, "B");
+  EXPECT_EQ(narrow.comparisons[0].comparisons, 1u);
+  o.versus = {"C"};
+  EXPECT_THROW(make_report({group("A", 1, 3), group("C", 2, 3)}, o), std::invalid_argument);
+}
+
+TEST(Report, Table3RoundsFsToSteps) {
+  EXPECT_EQ(table_digits(Metric::FS, false).scale, 1e3);
+  EXPECT_EQ(table_digits(Metric::FS, false).decimals, 1);
+  EXPECT_EQ(table_digits(Metric::FS, true).scale, 1.0);
+  EXPECT_EQ(table_digits(Metric::FS, true).decimals, 0);
+  ReportOptions o;
+  o.focus = "C";
+  o.transfer = true;
+  // On steps, FS 2002 vs 1002: +99.8 % (1000 / 1002, to the printed steps).
+  const auto r = make_report({group("A", 1, 3), group("C", 2, 3)}, o);
+  EXPECT_DOUBLE_EQ(row_of(r, "C", "A", Metric::FS).relative_improvement, 1000.0 / 1002.0);
+  const std::string md = format_report(r, ReportFormat::kMarkdown);
+  EXPECT_NE(md.find("| C | 2,002 | 38 |"), std::string::npos) << md;
 }
 
 }  // namespace

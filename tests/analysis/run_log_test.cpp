@@ -17,19 +17,21 @@ namespace {
 
 const std::string kRuns = std::string(FRAGARIA_SOURCE_DIR) + "/tests/data/runs/";
 
-RunLog hand_log(std::size_t epochs) {
-  RunLog log;
+EpochsLog hand_log(std::size_t epochs) {
+  EpochsLog log;
   for (std::size_t e = 1; e <= epochs; ++e) {
-    const double x = static_cast<double>(e);
-    log.epoch_steps.push_back(1980 * x);
-    log.success_count.push_back(e % 3);
-    log.reset_count.push_back(4);
-    log.success_rate.push_back(0.05 * x);  // last 10 of 12: 0.15 .. 0.60, mean 0.375
-    log.reward.push_back(100 * x);         // last 10 of 12: 300 .. 1200, mean 750
-    log.collision.push_back(2 * x);
-    log.timeout.push_back(3 * x);  // final 36
-    log.first_success.push_back(e >= 4 ? 5000 : 0);
-    log.angle_error.push_back(0.5 / x);  // final 0.5 / 12
+    const auto x = static_cast<std::int64_t>(e);
+    EpochRow row;
+    row.epoch = 1980 * x;
+    row.success_count = x % 3;
+    row.reset_count = 4;
+    row.success_rate = 0.05 * static_cast<double>(x);  // last 10 of 12: 0.15 .. 0.60, mean 0.375
+    row.reward = 100.0 * static_cast<double>(x);       // last 10 of 12: 300 .. 1200, mean 750
+    row.collision = 2 * x;
+    row.timeout = 3 * x;  // final 36
+    row.first_success = e >= 4 ? 5000 : 0;
+    row.angle_error = 0.01 * static_cast<double>(x);  // last 10 of 12: 0.03 .. 0.12, mean 0.075
+    log.rows.push_back(row);
   }
   return log;
 }
@@ -38,11 +40,14 @@ TEST(RunMetrics, ByHandOnTwelveEpochs) {
   const auto m = run_metrics(hand_log(12));
   EXPECT_DOUBLE_EQ(m.average_reward, 750.0);
   EXPECT_DOUBLE_EQ(m.picking_success, 0.375);
-  EXPECT_DOUBLE_EQ(m.angle_error_rad, 0.5 / 12);
+  // AE is the mean of the last 10 epochs (the paper: "in the last ten epochs"), not the
+  // final 0.12.
+  EXPECT_DOUBLE_EQ(m.angle_error_rad, 0.075);
   EXPECT_DOUBLE_EQ(m.first_success_steps, 5000.0);
   EXPECT_DOUBLE_EQ(m.timeouts, 36.0);
   EXPECT_DOUBLE_EQ(m.value(Metric::AR), 750.0);
   EXPECT_DOUBLE_EQ(m.value(Metric::TO), 36.0);
+  EXPECT_DOUBLE_EQ(m.value(Metric::AE), 0.075);
 }
 
 TEST(RunMetrics, LastEpochsArePooledInRunOrder) {
@@ -66,18 +71,19 @@ TEST(ReadRun, OursAndTheAuthorsFormat) {
   const auto ours = read_run(kRuns + "tqc-1");
   EXPECT_EQ(ours.file.filename(), "epochs.csv");
   ASSERT_EQ(ours.epochs(), 12u);
-  EXPECT_DOUBLE_EQ(ours.epoch_steps.back(), 12 * 1980.0);
+  EXPECT_EQ(ours.rows.back().epoch, 12 * 1980);
   const auto authors = read_run(kRuns + "drfw-1");
   EXPECT_EQ(authors.file.filename(), "epoch_stats.csv");
   ASSERT_EQ(authors.epochs(), 12u);
   // First and last rows of drfw-1/epoch_stats.csv: collsion and outtime read as collision, timeout.
-  EXPECT_DOUBLE_EQ(authors.collision.front(), 23.0);
-  EXPECT_DOUBLE_EQ(authors.timeout.back(), 19.0);
-  EXPECT_DOUBLE_EQ(authors.reward.back(), 24082.05);
+  EXPECT_EQ(authors.rows.front().collision, 23);
+  EXPECT_EQ(authors.rows.back().timeout, 19);
+  EXPECT_DOUBLE_EQ(authors.rows.back().reward, 24082.05);
   const auto m = run_metrics(authors);
   EXPECT_DOUBLE_EQ(m.timeouts, 19.0);
   EXPECT_DOUBLE_EQ(m.first_success_steps, 1961.0);
-  EXPECT_DOUBLE_EQ(m.angle_error_rad, 0.169455);
+  // The mean of the last 10 angle_error cells (rows 3 to 12), not the final 0.169455.
+  EXPECT_NEAR(m.angle_error_rad, 0.1698848, 1e-12);
   // A CSV file may be named directly.
   EXPECT_EQ(read_run(kRuns + "drfw-1/epoch_stats.csv").epochs(), 12u);
 }
@@ -122,7 +128,8 @@ TEST(ReadRun, ValuesNoLogCanHoldAreRefused) {
     read_run(dir);
     ADD_FAILURE() << "a success rate of 7 must be refused";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("epochs.csv:4: success_rate = 7: expected a rate in [0, 1]"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "epochs.csv:4: column 'success_rate': 7: expected a rate in [0, 1.5]"),
               std::string::npos)
         << e.what();
   }
@@ -131,12 +138,13 @@ TEST(ReadRun, ValuesNoLogCanHoldAreRefused) {
     read_run(dir);
     ADD_FAILURE() << "a negative count must be refused";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("epochs.csv:6: success_count = -1: expected a count >= 0"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "epochs.csv:6: column 'success_count': -1: expected a whole number >= 0"),
               std::string::npos)
         << e.what();
   }
   write(0.5, 1);
-  EXPECT_EQ(read_run(dir).success_rate.size(), 10u);
+  EXPECT_EQ(read_run(dir).rows.size(), 10u);
   std::filesystem::remove_all(dir);
 }
 

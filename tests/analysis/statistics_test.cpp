@@ -339,8 +339,10 @@ TEST(Descriptive, HandComputed) {
   EXPECT_DOUBLE_EQ(variance(x, 0), 4.0);
   EXPECT_DOUBLE_EQ(variance(x, 1), 32.0 / 7.0);
   EXPECT_DOUBLE_EQ(standard_error(x), std::sqrt(32.0 / 7.0 / 8.0));
+  EXPECT_DOUBLE_EQ(standard_error(x, 0), std::sqrt(4.0 / 8.0));  // the tables' ddof 0
   EXPECT_DOUBLE_EQ(median(x), 4.5);
   EXPECT_TRUE(std::isnan(standard_error(std::vector<double>{3.0})));
+  EXPECT_TRUE(std::isnan(standard_error(std::vector<double>{3.0}, 0)));
 }
 
 TEST(Ranks, AverageRanksOfTiesMatchRankdata) {
