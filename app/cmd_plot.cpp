@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <stdexcept>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,6 +18,7 @@
 #include "render/figures.h"
 #include "render/image.h"
 #include "rl/analysis/csv_table.h"
+#include "rl/analysis/table_text.h"
 #include "rl/rundir/epochs.h"
 
 namespace fragaria::app {
@@ -121,10 +122,12 @@ int run_grasp(const GraspArgs& args) {
 
 struct CurvesArgs {
   std::vector<std::string> groups;
-  std::string metric = "success_rate";
+  std::vector<std::string> metrics = {"success_rate", "reward"};
+  std::string x = "epoch";
   std::string out;
-  std::string size = "960x600";
+  std::string size = "800x560";
   std::string title;
+  std::string legend_title;
 };
 
 // NAME=DIR[,DIR...]; a DIR without an epochs file (epochs.csv, or the authors'
@@ -141,21 +144,7 @@ std::pair<std::string, std::vector<fs::path>> parse_group(const std::string& tex
     const std::string dir =
         rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (!dir.empty()) {
-      const fs::path path(dir);
-      if (fs::is_directory(path) && !rl::has_epochs_file(path)) {
-        std::vector<fs::path> inside;
-        for (const auto& entry : fs::directory_iterator(path))
-          if (entry.is_directory() && rl::has_epochs_file(entry.path()))
-            inside.push_back(entry.path());
-        std::sort(inside.begin(), inside.end());
-        if (inside.empty())
-          throw std::invalid_argument("run directory '" + dir +
-                                      "' has no epochs.csv or epoch_stats.csv and no run "
-                                      "folders with one");
-        runs.insert(runs.end(), inside.begin(), inside.end());
-      } else {
-        runs.push_back(path);
-      }
+      for (auto& run : rl::find_runs(dir)) runs.push_back(std::move(run));
     }
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -164,52 +153,115 @@ std::pair<std::string, std::vector<fs::path>> parse_group(const std::string& tex
   return {text.substr(0, equals), runs};
 }
 
+// The y axis of a column, with its unit, and a panel title in the paper's words.
+std::string y_label_of(const std::string& column) {
+  if (column == "success_rate") return "picking success rate (successful / ended episodes)";
+  if (column == "reward") return "cumulative reward per epoch (sum of step rewards)";
+  if (column == "angle_error") return "mean angle error of the picks so far (rad)";
+  if (column == "success_count") return "successful episodes per epoch";
+  if (column == "reset_count") return "ended episodes per epoch";
+  if (column == "collision" || column == "collsion") return "collision steps (cumulative)";
+  if (column == "timeout" || column == "outtime") return "truncated episodes (cumulative)";
+  if (column == "first_success") return "step of the first successful episode";
+  return column;
+}
+std::string panel_title_of(const std::string& column) {
+  if (column == "success_rate") return "picking success rate";
+  if (column == "reward") return "average cumulative reward";
+  if (column == "angle_error") return "angle error";
+  return column;
+}
+
 int run_curves(const CurvesArgs& args) {
   require_png(args.out);
   if (args.groups.empty())
     throw std::invalid_argument("plot curves: give at least one --group NAME=DIR");
-  const std::string column = args.metric;
-  if (column == "epoch") throw std::invalid_argument("--metric epoch: that is the x axis");
-  try {
-    rl::epoch_value(rl::EpochRow{}, column);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("--metric: ") + e.what());
+  if (args.metrics.empty()) throw std::invalid_argument("--metric: give at least one column");
+  for (const auto& column : args.metrics) {
+    if (column == "epoch") throw std::invalid_argument("--metric epoch: that is the x axis");
+    try {
+      rl::epoch_value(rl::EpochRow{}, column);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--metric: ") + e.what());
+    }
   }
-  std::vector<render::CurveSeries> series;
+  if (args.x != "epoch" && args.x != "steps")
+    throw std::invalid_argument("--x '" + args.x + "': expected epoch or steps");
+  const auto [width_px, height_px] = render::parse_image_size(args.size);
+
+  // Every run through the one epochs reader (the checks of summary and report) before
+  // anything is drawn.
+  struct Group {
+    std::string name;
+    std::vector<rl::EpochsLog> runs;
+  };
+  std::vector<Group> groups;
   std::set<std::string> names;
-  for (const auto& group : args.groups) {
-    const auto [name, runs] = parse_group(group);
+  std::set<std::int64_t> steps_per_epoch;
+  for (const auto& text : args.groups) {
+    auto [name, runs] = parse_group(text);
     if (!names.insert(name).second)
-      throw std::invalid_argument("--group '" + group + "': a second group named '" + name +
+      throw std::invalid_argument("--group '" + text + "': a second group named '" + name +
                                   "' (give one group its runs as NAME=DIR,DIR,...)");
-    std::vector<std::vector<double>> xs, ys;
+    Group g{name, {}};
     for (const auto& run : runs) {
-      const rl::EpochsLog log =
-          rl::read_epochs(rl::find_epochs_file(run), rl::EpochsReading::kFinished);
+      rl::EpochsLog log = rl::read_epochs(rl::find_epochs_file(run), rl::EpochsReading::kFinished);
       if (log.rows.empty())
         throw std::invalid_argument(log.file.string() +
                                     ": no rows (the run has not logged any epochs yet)");
-      std::vector<double> x, y;
-      for (const auto& row : log.rows) {
-        x.push_back(static_cast<double>(row.epoch));
-        y.push_back(rl::epoch_value(row, column));
-      }
-      xs.push_back(std::move(x));
-      ys.push_back(std::move(y));
+      for (const auto& note : log.notes)
+        std::fprintf(stderr, "fragaria plot: note: %s\n", note.c_str());
+      steps_per_epoch.insert(log.steps_per_epoch);
+      g.runs.push_back(std::move(log));
     }
-    series.push_back(render::mean_and_standard_error(name, xs, ys));
+    groups.push_back(std::move(g));
+  }
+
+  std::vector<render::CurvePanel> panels;
+  for (std::size_t p = 0; p < args.metrics.size(); ++p) {
+    const std::string& column = args.metrics[p];
+    render::CurvePanel panel;
+    panel.y_label = y_label_of(column);
+    panel.title = "(" + std::string(1, static_cast<char>('a' + p)) + ") " + panel_title_of(column);
+    for (const auto& g : groups) {
+      std::vector<std::vector<double>> xs, ys;
+      for (const auto& log : g.runs) {
+        std::vector<double> x, y;
+        for (std::size_t i = 0; i < log.rows.size(); ++i) {
+          x.push_back(args.x == "epoch" ? static_cast<double>(i + 1)
+                                        : static_cast<double>(log.rows[i].epoch));
+          y.push_back(rl::epoch_value(log.rows[i], column));
+        }
+        xs.push_back(std::move(x));
+        ys.push_back(std::move(y));
+      }
+      const std::string label = g.name + " (" + std::to_string(g.runs.size()) +
+                                (g.runs.size() == 1 ? " seed)" : " seeds)");
+      panel.series.push_back(render::mean_and_standard_error(label, xs, ys));
+    }
+    panels.push_back(std::move(panel));
   }
   render::CurveFigureOptions options;
-  std::tie(options.width_px, options.height_px) = render::parse_image_size(args.size);
+  options.width_px = width_px;
+  options.height_px = height_px;
   options.title = args.title;
-  options.y_label = column == "success_rate"  ? "picking success rate"
-                    : column == "reward"      ? "cumulative reward per epoch"
-                    : column == "angle_error" ? "mean angle error (rad)"
-                                              : column;
-  const render::Image image = render::plot_curves(series, options);
+  options.x_label =
+      args.x == "steps" ? "environment steps"
+      : steps_per_epoch.size() == 1
+          ? "epoch (" + rl::with_thousands(std::to_string(*steps_per_epoch.begin())) + " environment steps each)"
+          : "epoch";
+  options.legend_title = args.legend_title;
+  options.note = "lines: mean over seeds; bands: +/- standard error, sd (ddof 0) / sqrt(n)";
+  // One column is one plot with the figure's title; several are panels (a), (b), ... under it.
+  if (panels.size() == 1) {
+    panels[0].title = args.title;
+    options.title.clear();
+  }
+  const render::Image image = render::plot_curve_panels(panels, options);
   render::write_png(image, args.out);
-  std::printf("wrote %s (%dx%d, %zu group%s)\n", args.out.c_str(), image.width, image.height,
-              series.size(), series.size() == 1 ? "" : "s");
+  std::printf("wrote %s (%dx%d, %zu group%s, %zu panel%s)\n", args.out.c_str(), image.width,
+              image.height, groups.size(), groups.size() == 1 ? "" : "s", panels.size(),
+              panels.size() == 1 ? "" : "s");
   return 0;
 }
 
@@ -274,15 +326,24 @@ void add_plot_command(CLI::App& cli, Runner& run) {
 
   auto curves = std::make_shared<CurvesArgs>();
   CLI::App* c = plot->add_subcommand(
-      "curves", "Figures 6 and 9: mean learning curves with standard-error bands");
+      "curves",
+      "Figures 6 and 9: per epoch, the mean over seeds with a standard-error band (sd with ddof "
+      "0, as the tables), one line per group; (a) success rate and (b) reward by default");
   c->add_option("--group", curves->groups,
-                "NAME=DIR[,DIR...] (a DIR of run folders counts as all of them)")
+                "NAME=DIR[,DIR...]: one line (a method, or a K of Figure 9); a DIR of run "
+                "folders counts as all of them; ours or the authors' logs")
       ->required();
-  c->add_option("--metric", curves->metric,
-                "epochs.csv column: success_rate, reward, angle_error, ...")
+  c->add_option("--metric", curves->metrics,
+                "epochs columns, one panel each ((a), (b), ...): success_rate, reward, "
+                "angle_error, ... (the authors' names too)")
+      ->delimiter(',')
       ->capture_default_str();
-  c->add_option("--size", curves->size, "Image size WIDTHxHEIGHT")->capture_default_str();
+  c->add_option("--x", curves->x, "x axis: epoch or steps (environment steps)")
+      ->capture_default_str();
+  c->add_option("--size", curves->size, "Size of one panel WIDTHxHEIGHT")->capture_default_str();
   c->add_option("--title", curves->title, "Figure title");
+  c->add_option("--legend-title", curves->legend_title,
+                "A heading over the legend, e.g. K for Figure 9's groups");
   c->add_option("--out", curves->out, "Output PNG")->required();
   c->callback([curves, &run] { run = [curves] { return run_curves(*curves); }; });
 

@@ -83,8 +83,9 @@ CurveSeries mean_and_standard_error(std::string name,
         squares += (y_per_run[r][epoch] - mean) * (y_per_run[r][epoch] - mean);
     series.x.push_back(sum_x / n);
     series.mean.push_back(mean);
+    // The population standard deviation, as the paper's tables take it (docs/statistics.md).
     series.standard_error.push_back(
-        n > 1 ? std::sqrt(squares / (n - 1)) / std::sqrt(static_cast<double>(n)) : 0.0);
+        n > 1 ? std::sqrt(squares / n) / std::sqrt(static_cast<double>(n)) : 0.0);
     series.runs.push_back(n);
   }
   return series;
@@ -135,7 +136,49 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
   frame.left_px = 40 + widest_y_label + 12;
   frame.right_px = options.width_px - 36;  // room for half of the last x label
   frame.top_px = title_h;
-  frame.bottom_px = options.height_px - 62;
+  const int note_h = options.note.empty() ? 0 : 20;
+  frame.bottom_px = options.height_px - 62 - note_h;
+
+  // The legend: in the plot corner that no line crosses, else beside the plot, on the right.
+  const int heading = options.legend_title.empty() ? 0 : 24;
+  int names_w = 0;  // an entry: swatch, gap, name
+  for (const auto& s : series) names_w = std::max(names_w, text_width(s.name, 0.55));
+  const int legend_w = std::max(names_w + 56, text_width(options.legend_title, 0.55) + 20);
+  const int legend_h = 12 + heading + 24 * static_cast<int>(series.size());
+  const auto crossings = [&](const cv::Rect& box) {
+    // Points along each line, not only its vertices: a line may cross a corner between two.
+    std::size_t inside = 0;
+    for (const auto& s : series)
+      for (std::size_t i = 0; i < s.x.size(); ++i) {
+        const std::size_t next = std::min(i + 1, s.x.size() - 1);
+        for (int k = 0; k < 8; ++k) {
+          const double t = k / 8.0;
+          const Eigen::Vector2d p = frame.pixel((1 - t) * s.x[i] + t * s.x[next],
+                                                (1 - t) * s.mean[i] + t * s.mean[next]);
+          if (box.contains(cv::Point(static_cast<int>(p.x()), static_cast<int>(p.y())))) ++inside;
+        }
+      }
+    return inside;
+  };
+  const cv::Rect corners[] = {
+      {frame.right_px - legend_w - 10, frame.bottom_px - legend_h - 10, legend_w, legend_h},
+      {frame.left_px + 10, frame.top_px + 10, legend_w, legend_h},
+      {frame.right_px - legend_w - 10, frame.top_px + 10, legend_w, legend_h},
+      {frame.left_px + 10, frame.bottom_px - legend_h - 10, legend_w, legend_h}};
+  cv::Rect legend = corners[0];
+  std::size_t fewest = std::numeric_limits<std::size_t>::max();
+  for (const auto& corner : corners) {
+    const std::size_t inside = crossings(corner);
+    if (inside < fewest) {
+      fewest = inside;
+      legend = corner;
+    }
+  }
+  const bool beside = fewest > 0 && options.width_px - legend_w - 20 > frame.left_px + 200;
+  if (beside) {
+    frame.right_px = options.width_px - legend_w - 24;
+    legend = cv::Rect(frame.right_px + 12, frame.top_px, legend_w, legend_h);
+  }
 
   cv::Mat image(options.height_px, options.width_px, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Scalar grid(228, 228, 228), axis(60, 60, 60), text(30, 30, 30);
@@ -191,8 +234,11 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
   // Axis labels and title.
   cv::putText(image, options.x_label,
               cv::Point((frame.left_px + frame.right_px - text_width(options.x_label, 0.6)) / 2,
-                        options.height_px - 16),
+                        options.height_px - 16 - note_h),
               cv::FONT_HERSHEY_SIMPLEX, 0.6, text, 1, cv::LINE_AA);
+  if (!options.note.empty())
+    cv::putText(image, options.note, cv::Point(frame.left_px, options.height_px - 10),
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(110, 110, 110), 1, cv::LINE_AA);
   if (!options.y_label.empty()) {
     const int w = text_width(options.y_label, 0.6);
     cv::Mat label(28, w + 8, CV_8UC3, cv::Scalar(255, 255, 255));
@@ -210,41 +256,52 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
                 cv::Point((options.width_px - text_width(options.title, 0.75, 2)) / 2, 30),
                 cv::FONT_HERSHEY_SIMPLEX, 0.75, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
 
-  // Legend in the plot corner that the curves cross least.
-  int legend_w = 0;
-  for (const auto& s : series) legend_w = std::max(legend_w, text_width(s.name, 0.55));
-  legend_w += 56;
-  const int legend_h = 12 + 24 * static_cast<int>(series.size());
-  const cv::Rect corners[] = {
-      {frame.right_px - legend_w - 10, frame.bottom_px - legend_h - 10, legend_w, legend_h},
-      {frame.left_px + 10, frame.top_px + 10, legend_w, legend_h},
-      {frame.right_px - legend_w - 10, frame.top_px + 10, legend_w, legend_h},
-      {frame.left_px + 10, frame.bottom_px - legend_h - 10, legend_w, legend_h}};
-  const cv::Rect* best = &corners[0];
-  std::size_t fewest = std::numeric_limits<std::size_t>::max();
-  for (const auto& corner : corners) {
-    std::size_t inside = 0;
-    for (const auto& s : series)
-      for (std::size_t i = 0; i < s.x.size(); ++i) {
-        const Eigen::Vector2d p = frame.pixel(s.x[i], s.mean[i]);
-        if (corner.contains(cv::Point(static_cast<int>(p.x()), static_cast<int>(p.y())))) ++inside;
-      }
-    if (inside < fewest) {
-      fewest = inside;
-      best = &corner;
-    }
-  }
-  cv::rectangle(image, *best, cv::Scalar(255, 255, 255), cv::FILLED);
-  cv::rectangle(image, *best, cv::Scalar(180, 180, 180), 1);
+  cv::rectangle(image, legend, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::rectangle(image, legend, cv::Scalar(180, 180, 180), 1);
+  if (heading > 0)
+    cv::putText(image, options.legend_title, cv::Point(legend.x + 10, legend.y + 24),
+                cv::FONT_HERSHEY_SIMPLEX, 0.55, text, 1, cv::LINE_AA);
   for (std::size_t k = 0; k < series.size(); ++k) {
-    const int y = best->y + 18 + 24 * static_cast<int>(k);
-    cv::line(image, cv::Point(best->x + 10, y), cv::Point(best->x + 40, y),
+    const int y = legend.y + 18 + heading + 24 * static_cast<int>(k);
+    cv::line(image, cv::Point(legend.x + 10, y), cv::Point(legend.x + 40, y),
              scalar(series_colour(k)), 3, cv::LINE_AA);
-    cv::putText(image, series[k].name, cv::Point(best->x + 48, y + 6), cv::FONT_HERSHEY_SIMPLEX,
+    cv::putText(image, series[k].name, cv::Point(legend.x + 48, y + 6), cv::FONT_HERSHEY_SIMPLEX,
                 0.55, text, 1, cv::LINE_AA);
   }
   if (frame_out) *frame_out = frame;
   return to_image(image);
+}
+
+Image plot_curve_panels(const std::vector<CurvePanel>& panels, const CurveFigureOptions& options,
+                        std::vector<PlotFrame>* frames) {
+  if (panels.empty()) throw std::invalid_argument("learning curves: no panel to draw");
+  const int title_h = options.title.empty() ? 0 : 44;
+  const int width = options.width_px * static_cast<int>(panels.size());
+  cv::Mat figure(options.height_px + title_h, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  if (frames) frames->clear();
+  for (std::size_t i = 0; i < panels.size(); ++i) {
+    CurveFigureOptions one = options;
+    one.title = panels[i].title;
+    one.y_label = panels[i].y_label;
+    PlotFrame frame;
+    const Image panel = plot_curves(panels[i].series, one, &frame);
+    const int left = options.width_px * static_cast<int>(i);
+    for (int y = 0; y < panel.height; ++y)
+      std::copy_n(panel.rgb.begin() + static_cast<std::ptrdiff_t>(y) * panel.width * 3,
+                  panel.width * 3, figure.ptr<std::uint8_t>(y + title_h) + left * 3);
+    if (frames) {
+      frame.left_px += left;
+      frame.right_px += left;
+      frame.top_px += title_h;
+      frame.bottom_px += title_h;
+      frames->push_back(frame);
+    }
+  }
+  if (!options.title.empty())
+    cv::putText(figure, options.title,
+                cv::Point((width - text_width(options.title, 0.8, 2)) / 2, 32),
+                cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+  return to_image(figure);
 }
 
 }  // namespace fragaria::render

@@ -73,9 +73,10 @@ inline constexpr Rgb kTargetRegionColour{200, 0, 200};
 
 struct CurveSeries {
   std::string name;
-  std::vector<double> x;               // e.g. environment steps at the end of each epoch
+  std::vector<double> x;               // e.g. the epoch, or environment steps at its end
   std::vector<double> mean;            // mean over runs
-  std::vector<double> standard_error;  // sample standard deviation / sqrt(runs); 0 for one run
+  std::vector<double> standard_error;  // population sd (ddof 0) / sqrt(runs), as the paper's
+                                       // tables; 0 for one run
   std::vector<int> runs;               // how many runs had this epoch
 };
 
@@ -87,11 +88,13 @@ CurveSeries mean_and_standard_error(std::string name,
                                     const std::vector<std::vector<double>>& y_per_run);
 
 struct CurveFigureOptions {
-  int width_px = 960;
+  int width_px = 960;  // of one panel
   int height_px = 600;
   std::string title;
   std::string x_label = "environment steps";
   std::string y_label;
+  std::string legend_title;  // a heading over the legend's entries, e.g. "K" (Figure 9)
+  std::string note;          // a line under the x axis, e.g. what the bands are
 };
 
 // Data -> pixel mapping of a plot's axes.
@@ -108,6 +111,20 @@ Rgb series_colour(std::size_t index);
 // labelled axes. Throws std::invalid_argument when there is no series or no point.
 Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptions& options = {},
                   PlotFrame* frame = nullptr);
+
+// One panel of a figure: its own title ("(a) picking success rate"), y label and series.
+struct CurvePanel {
+  std::string title;
+  std::string y_label;
+  std::vector<CurveSeries> series;
+};
+
+// Panels side by side, each options.width_px x options.height_px and drawn as plot_curves
+// with the panel's title and y label (the paper's Figures 6 and 9: (a) success rate, (b)
+// reward), under options.title when it is set. `frames` receives each panel's frame in
+// figure pixels. Throws std::invalid_argument for no panel.
+Image plot_curve_panels(const std::vector<CurvePanel>& panels, const CurveFigureOptions& options,
+                        std::vector<PlotFrame>* frames = nullptr);
 
 // ---- Figure 8: confusion matrix of picks --------------------------------------------------
 

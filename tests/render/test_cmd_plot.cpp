@@ -74,6 +74,31 @@ TEST_F(CmdPlotTest, CurvesOfGroupsHaveTheRequestedSize) {
   EXPECT_EQ(image.height, 450);
 }
 
+TEST_F(CmdPlotTest, Figure6FromTheAuthorsLogsHasTwoPanels) {
+  // The authors' format (tests/data/authors): a folder of seed folders per method; success
+  // rates above 1 are drawn as written, with a note per file.
+  const std::string authors = std::string(FRAGARIA_SOURCE_DIR) + "/tests/data/authors/table1";
+  const fs::path out = scratch() / "fig6.png";
+  Result r = fragaria("plot curves --group TQC=" + authors + "/TQC --group DRFW-TQC=" + authors +
+                      "/DRFW-TQC --title 'Figure 6' --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("2 groups, 2 panels"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("fragaria plot: note: "), std::string::npos) << r.output;
+  Image image = read_image(out);
+  EXPECT_EQ(image.width, 1600);  // two panels of the default 800x560, under a title strip
+  EXPECT_EQ(image.height, 604);
+  // Our run folders and the authors' in one figure, on environment steps.
+  r = fragaria("plot curves --group TQC=" + kData + "/tqc --group DRFW-TQC=" + authors +
+               "/DRFW-TQC --x steps --metric success_rate --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  image = read_image(out);
+  EXPECT_EQ(image.width, 800);
+  EXPECT_EQ(image.height, 560);
+  r = fragaria("plot curves --group TQC=" + kData + "/tqc --x hours --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--x 'hours'"), std::string::npos) << r.output;
+}
+
 TEST_F(CmdPlotTest, ConfusionCountsTheKnownContacts) {
   // known/contacts.csv: target 0.01 (below), target 0.05 (at: above), non-target 0.02 (below).
   const fs::path out = scratch() / "fig8.png";

@@ -15,21 +15,22 @@ bool near_colour(Rgb a, Rgb b, int tolerance) {
 }
 
 TEST(FigureCurvesTest, MeanAndStandardErrorByHand) {
-  // Epoch 0: y = 1, 3 -> mean 2, sd sqrt(2), se sqrt(2)/sqrt(2) = 1.
-  // Epoch 1: y = 2, 4 -> mean 3, se 1. Epoch 2: only run 0 (y = 3) -> se 0.
+  // The band is the tables' standard error: the population sd (ddof 0) over sqrt(runs).
+  // Epoch 0: y = 1, 3 -> mean 2, sd 1, se 1 / sqrt(2).
+  // Epoch 1: y = 2, 4 -> mean 3, se 1 / sqrt(2). Epoch 2: only run 0 (y = 3) -> se 0.
   const CurveSeries s = mean_and_standard_error("g", {{10, 20, 30}, {10, 20}}, {{1, 2, 3}, {3, 4}});
   ASSERT_EQ(s.mean.size(), 3u);
   EXPECT_DOUBLE_EQ(s.mean[0], 2.0);
   EXPECT_DOUBLE_EQ(s.mean[1], 3.0);
   EXPECT_DOUBLE_EQ(s.mean[2], 3.0);
-  EXPECT_NEAR(s.standard_error[0], 1.0, 1e-12);
-  EXPECT_NEAR(s.standard_error[1], 1.0, 1e-12);
+  EXPECT_NEAR(s.standard_error[0], 1.0 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(s.standard_error[1], 1.0 / std::sqrt(2.0), 1e-12);
   EXPECT_DOUBLE_EQ(s.standard_error[2], 0.0);
   EXPECT_EQ(s.runs, (std::vector<int>{2, 2, 1}));
   EXPECT_DOUBLE_EQ(s.x[2], 30.0);
-  // Three runs 0, 3, 6: sd 3, se 3 / sqrt(3) = sqrt(3).
+  // Three runs 0, 3, 6: variance (9 + 0 + 9) / 3 = 6, se sqrt(6) / sqrt(3) = sqrt(2).
   const CurveSeries t = mean_and_standard_error("h", {{1}, {1}, {1}}, {{0}, {3}, {6}});
-  EXPECT_NEAR(t.standard_error[0], std::sqrt(3.0), 1e-12);
+  EXPECT_NEAR(t.standard_error[0], std::sqrt(2.0), 1e-12);
 }
 
 TEST(FigureCurvesTest, RejectsMismatchedRuns) {
@@ -90,6 +91,63 @@ TEST(FigureCurvesTest, LegendHasASwatchPerSeries) {
         count += near_colour(image.at(x, y), series_colour(k), 20);
     EXPECT_GT(count, 30) << k;
   }
+}
+
+TEST(FigureCurvesTest, PanelsSideBySideUnderTheTitle) {
+  CurveSeries up{"up", {1, 2, 3}, {0.0, 0.5, 1.0}, {0, 0, 0}, {1, 1, 1}};
+  CurveSeries down{"down", {1, 2, 3}, {30.0, 20.0, 10.0}, {0, 0, 0}, {1, 1, 1}};
+  CurveFigureOptions options;
+  options.width_px = 400;
+  options.height_px = 300;
+  std::vector<PlotFrame> frames;
+  Image image = plot_curve_panels({{"(a) up", "rate", {up}}, {"(b) down", "reward", {down}}},
+                                  options, &frames);
+  EXPECT_EQ(image.width, 800);
+  EXPECT_EQ(image.height, 300);
+  options.title = "Figure";
+  image = plot_curve_panels({{"(a) up", "rate", {up}}, {"(b) down", "reward", {down}}}, options,
+                            &frames);
+  EXPECT_EQ(image.height, 344);  // a strip for the figure's title
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_GE(frames[1].left_px, 400);
+  EXPECT_GE(frames[0].top_px, 44);
+  // Each panel's line where its frame says, in figure pixels.
+  const Eigen::Vector2d p = frames[0].pixel(1.5, 0.25), q = frames[1].pixel(2.5, 15.0);
+  bool found_p = false, found_q = false;
+  for (int dy = -1; dy <= 1; ++dy) {
+    found_p |= near_colour(image.at(int(p.x()), int(p.y()) + dy), series_colour(0), 40);
+    found_q |= near_colour(image.at(int(q.x()), int(q.y()) + dy), series_colour(0), 40);
+  }
+  EXPECT_TRUE(found_p) << p.transpose();
+  EXPECT_TRUE(found_q) << q.transpose();
+  EXPECT_THROW(plot_curve_panels({}, options), std::invalid_argument);
+}
+
+TEST(FigureCurvesTest, LegendGoesBesideWhenLinesCrossEveryCorner) {
+  // Two zigzags spanning the whole frame cross all four corners.
+  CurveSeries a{"a", {}, {}, {}, {}}, b{"b", {}, {}, {}, {}};
+  for (int i = 0; i <= 40; ++i) {
+    a.x.push_back(i);
+    a.mean.push_back(i % 2 ? 1.0 : 0.0);
+    b.x.push_back(i);
+    b.mean.push_back(i % 2 ? 0.0 : 1.0);
+  }
+  CurveFigureOptions options;
+  options.width_px = 700;
+  options.height_px = 400;
+  PlotFrame frame;
+  const Image image = plot_curves({a, b}, options, &frame);
+  EXPECT_LT(frame.right_px, 700 - 80);  // the plot made room on its right
+  int swatch = 0;  // series b's colour right of the frame is the legend's swatch
+  for (int y = frame.top_px; y < frame.bottom_px; ++y)
+    for (int x = frame.right_px + 2; x < 700; ++x)
+      swatch += near_colour(image.at(x, y), series_colour(1), 20);
+  EXPECT_GT(swatch, 30);
+  // With a free corner the legend stays inside.
+  CurveSeries flat{"flat", {0, 40}, {0.5, 0.5}, {0, 0}, {1, 1}};
+  PlotFrame inside;
+  plot_curves({flat}, options, &inside);
+  EXPECT_EQ(inside.right_px, 700 - 36);
 }
 
 }  // namespace
