@@ -91,9 +91,9 @@ std::string table1_title(const Report& r) {
 
 std::string table1_caption(const Report& r) {
   return "± is the standard error: the population standard deviation (ddof 0) over the runs "
-         "divided by sqrt(n). PS, AR and AE: each run's mean over its last 10 epochs; FS (steps "
-         "to the first successful episode" +
-         std::string(r.transfer ? ", in steps" : ", in thousands") +
+         "divided by sqrt(n). PS, AR and AE: each run's mean over its last 10 epochs; FS (the "
+         "environment steps to the first successful episode" +
+         std::string(r.transfer ? "" : ", in thousands") +
          ") and TO (truncated episodes): each run's final values. Values round half away from "
          "zero.";
 }
