@@ -19,7 +19,9 @@
 #include "render/image.h"
 #include "rl/analysis/csv_table.h"
 #include "rl/analysis/table_text.h"
+#include "rl/experiment/run_files.h"
 #include "rl/rundir/epochs.h"
+#include "rl/rundir/events.h"
 
 namespace fragaria::app {
 namespace {
@@ -128,7 +130,29 @@ struct CurvesArgs {
   std::string size = "800x560";
   std::string title;
   std::string legend_title;
+  double smooth = 0.0;  // TensorBoard's EMA weight, 0: none
+  bool no_changes = false;
 };
+
+// A run's live changes as marks on the x axis of `group`'s colour, one per change (the
+// seeds of a group that changed alike share one mark).
+void add_change_marks(const fs::path& run, const rl::EpochsLog& log, bool x_in_steps,
+                      std::size_t group, std::vector<render::CurveMark>& marks) {
+  if (log.steps_per_epoch <= 0) return;
+  const fs::path dir = fs::is_regular_file(run) ? run.parent_path() : run;
+  for (const auto& change : rl::read_live_changes(dir)) {
+    render::CurveMark mark;
+    mark.x = x_in_steps
+                 ? static_cast<double>(change.step)
+                 : static_cast<double>(change.step) / static_cast<double>(log.steps_per_epoch);
+    mark.series = group;
+    mark.label = change.key + " = " + change.value;
+    const bool known = std::any_of(marks.begin(), marks.end(), [&](const render::CurveMark& m) {
+      return m.series == mark.series && m.x == mark.x && m.label == mark.label;
+    });
+    if (!known) marks.push_back(std::move(mark));
+  }
+}
 
 // NAME=DIR[,DIR...]; a DIR without an epochs file (epochs.csv, or the authors'
 // epoch_stats.csv) but with run folders inside stands for those runs.
@@ -187,6 +211,9 @@ int run_curves(const CurvesArgs& args) {
   }
   if (args.x != "epoch" && args.x != "steps")
     throw std::invalid_argument("--x '" + args.x + "': expected epoch or steps");
+  if (!(args.smooth >= 0.0 && args.smooth < 1.0))
+    throw std::invalid_argument("--smooth " + rl::format_number(args.smooth) +
+                                ": expected a weight in [0, 1) (0: no smoothing)");
   const auto [width_px, height_px] = render::parse_image_size(args.size);
 
   // Every run through the one epochs reader (the checks of summary and report) before
@@ -198,6 +225,7 @@ int run_curves(const CurvesArgs& args) {
   std::vector<Group> groups;
   std::set<std::string> names;
   std::set<std::int64_t> steps_per_epoch;
+  std::vector<render::CurveMark> marks;
   for (const auto& text : args.groups) {
     auto [name, runs] = parse_group(text);
     if (!names.insert(name).second)
@@ -212,6 +240,7 @@ int run_curves(const CurvesArgs& args) {
       for (const auto& note : log.notes)
         std::fprintf(stderr, "fragaria plot: note: %s\n", note.c_str());
       steps_per_epoch.insert(log.steps_per_epoch);
+      if (!args.no_changes) add_change_marks(run, log, args.x == "steps", groups.size(), marks);
       g.runs.push_back(std::move(log));
     }
     groups.push_back(std::move(g));
@@ -224,7 +253,7 @@ int run_curves(const CurvesArgs& args) {
     panel.y_label = y_label_of(column);
     panel.title = "(" + std::string(1, static_cast<char>('a' + p)) + ") " + panel_title_of(column);
     for (const auto& g : groups) {
-      std::vector<std::vector<double>> xs, ys;
+      std::vector<std::vector<double>> xs, ys, raw_ys;
       for (const auto& log : g.runs) {
         std::vector<double> x, y;
         for (std::size_t i = 0; i < log.rows.size(); ++i) {
@@ -233,11 +262,16 @@ int run_curves(const CurvesArgs& args) {
           y.push_back(rl::epoch_value(log.rows[i], column));
         }
         xs.push_back(std::move(x));
-        ys.push_back(std::move(y));
+        // Each seed smoothed as TensorBoard smooths a run, then the mean and band over seeds.
+        ys.push_back(render::smooth_ema(y, args.smooth));
+        raw_ys.push_back(std::move(y));
       }
       const std::string label = g.name + " (" + std::to_string(g.runs.size()) +
                                 (g.runs.size() == 1 ? " seed)" : " seeds)");
-      panel.series.push_back(render::mean_and_standard_error(label, xs, ys));
+      render::CurveSeries series = render::mean_and_standard_error(label, xs, ys);
+      if (args.smooth > 0.0)
+        series.raw_mean = render::mean_and_standard_error(label, xs, raw_ys).mean;
+      panel.series.push_back(std::move(series));
     }
     panels.push_back(std::move(panel));
   }
@@ -245,13 +279,19 @@ int run_curves(const CurvesArgs& args) {
   options.width_px = width_px;
   options.height_px = height_px;
   options.title = args.title;
-  options.x_label =
-      args.x == "steps" ? "environment steps"
-      : steps_per_epoch.size() == 1
-          ? "epoch (" + rl::with_thousands(std::to_string(*steps_per_epoch.begin())) + " environment steps each)"
-          : "epoch";
+  options.x_label = args.x == "steps" ? "environment steps"
+                    : steps_per_epoch.size() == 1
+                        ? "epoch (" + rl::with_thousands(std::to_string(*steps_per_epoch.begin())) +
+                              " environment steps each)"
+                        : "epoch";
   options.legend_title = args.legend_title;
   options.note = "lines: mean over seeds; bands: +/- standard error, sd (ddof 0) / sqrt(n)";
+  if (args.smooth > 0.0)
+    options.note += "\nsmoothed: each seed's EMA, weight " + rl::format_number(args.smooth) +
+                    " (as TensorBoard); faint: the unsmoothed mean";
+  if (!marks.empty()) options.note += "\ndashed: the runs' live changes (events.jsonl)";
+  const std::size_t marked = marks.size();
+  options.marks = std::move(marks);
   // One column is one plot with the figure's title; several are panels (a), (b), ... under it.
   if (panels.size() == 1) {
     panels[0].title = args.title;
@@ -259,9 +299,10 @@ int run_curves(const CurvesArgs& args) {
   }
   const render::Image image = render::plot_curve_panels(panels, options);
   render::write_png(image, args.out);
-  std::printf("wrote %s (%dx%d, %zu group%s, %zu panel%s)\n", args.out.c_str(), image.width,
-              image.height, groups.size(), groups.size() == 1 ? "" : "s", panels.size(),
-              panels.size() == 1 ? "" : "s");
+  std::printf("wrote %s (%dx%d, %zu group%s, %zu panel%s, %zu live change%s marked)\n",
+              args.out.c_str(), image.width, image.height, groups.size(),
+              groups.size() == 1 ? "" : "s", panels.size(), panels.size() == 1 ? "" : "s", marked,
+              marked == 1 ? "" : "s");
   return 0;
 }
 
@@ -344,6 +385,12 @@ void add_plot_command(CLI::App& cli, Runner& run) {
   c->add_option("--title", curves->title, "Figure title");
   c->add_option("--legend-title", curves->legend_title,
                 "A heading over the legend, e.g. K for Figure 9's groups");
+  c->add_option("--smooth", curves->smooth,
+                "EMA smoothing weight in [0, 1), as TensorBoard's (e.g. 0.6): each seed "
+                "smoothed, the unsmoothed mean drawn faint; 0: none")
+      ->capture_default_str();
+  c->add_flag("--no-changes", curves->no_changes,
+              "do not mark the runs' live changes (events.jsonl) on the x axis");
   c->add_option("--out", curves->out, "Output PNG")->required();
   c->callback([curves, &run] { run = [curves] { return run_curves(*curves); }; });
 

@@ -28,6 +28,56 @@ int text_width(const std::string& text, double scale, int thickness = 1) {
   return cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, thickness, &baseline).width;
 }
 
+constexpr double kRawAlpha = 0.3;  // the unsmoothed curve under a smoothed one
+constexpr int kMarkRowPx = 16;     // a row of mark labels above the plot
+constexpr double kMarkTextScale = 0.42;
+
+// Where a mark's label goes: its row in the strip above the plot, and whether it reads
+// to the left of its line (near the right edge) rather than to the right.
+struct MarkLabel {
+  int row = 0;
+  bool left = false;
+};
+
+std::vector<MarkLabel> lay_out_marks(const std::vector<CurveMark>& marks, const PlotFrame& frame,
+                                     int width_px) {
+  std::vector<std::size_t> order(marks.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return marks[a].x < marks[b].x; });
+  std::vector<MarkLabel> labels(marks.size());
+  std::vector<int> row_end;  // the right end of the last label in each row
+  for (const std::size_t i : order) {
+    const int x = static_cast<int>(frame.pixel(marks[i].x, frame.y_min).x());
+    const int w = text_width(marks[i].label, kMarkTextScale);
+    labels[i].left = x + 4 + w > width_px - 4;
+    const int start = labels[i].left ? x - 4 - w : x + 4;
+    int row = 0;
+    while (row < static_cast<int>(row_end.size()) && row_end[row] + 8 > start) ++row;
+    if (row == static_cast<int>(row_end.size())) row_end.push_back(0);
+    row_end[row] = start + w;
+    labels[i].row = row;
+  }
+  return labels;
+}
+
+// A dashed line in the series' colour from the label's row down to the x axis, a small
+// triangle on the axis and the label.
+void draw_mark(cv::Mat& image, const CurveMark& mark, const MarkLabel& label,
+               const PlotFrame& frame, int strip_top) {
+  const cv::Scalar colour = scalar(series_colour(mark.series));
+  const int x = static_cast<int>(std::lround(frame.pixel(mark.x, frame.y_min).x()));
+  const int text_y = strip_top + kMarkRowPx * label.row + 12;
+  for (int y = text_y - 10; y < frame.bottom_px; y += 8)
+    cv::line(image, cv::Point(x, y), cv::Point(x, std::min(y + 4, frame.bottom_px)), colour, 1);
+  const std::vector<cv::Point> triangle = {
+      {x, frame.bottom_px - 7}, {x - 5, frame.bottom_px}, {x + 5, frame.bottom_px}};
+  cv::fillConvexPoly(image, triangle, colour, cv::LINE_AA);
+  const int w = text_width(mark.label, kMarkTextScale);
+  cv::putText(image, mark.label, cv::Point(label.left ? x - 4 - w : x + 4, text_y),
+              cv::FONT_HERSHEY_SIMPLEX, kMarkTextScale, colour, 1, cv::LINE_AA);
+}
+
 Image to_image(const cv::Mat& mat) {
   Image image(mat.cols, mat.rows);
   for (int y = 0; y < mat.rows; ++y)
@@ -91,6 +141,27 @@ CurveSeries mean_and_standard_error(std::string name,
   return series;
 }
 
+std::vector<double> smooth_ema(const std::vector<double>& values, double weight) {
+  if (!(weight >= 0.0 && weight < 1.0))
+    throw std::invalid_argument("smoothing weight " + std::to_string(weight) +
+                                ": expected a value in [0, 1)");
+  const bool constant =
+      std::all_of(values.begin(), values.end(), [&](double v) { return v == values.front(); });
+  if (constant || weight == 0.0) return values;
+  std::vector<double> smoothed;
+  double average = 0.0, kept = 1.0;  // kept: weight^(values averaged so far)
+  for (const double v : values) {
+    if (!std::isfinite(v)) {
+      smoothed.push_back(v);
+      continue;
+    }
+    average = weight * average + (1.0 - weight) * v;
+    kept *= weight;
+    smoothed.push_back(average / (1.0 - kept));
+  }
+  return smoothed;
+}
+
 Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptions& options,
                   PlotFrame* frame_out) {
   if (series.empty()) throw std::invalid_argument("learning curves: no series to draw");
@@ -100,19 +171,32 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
   for (const auto& s : series) {
     if (s.x.size() != s.mean.size() ||
-        (!s.standard_error.empty() && s.standard_error.size() != s.mean.size()))
+        (!s.standard_error.empty() && s.standard_error.size() != s.mean.size()) ||
+        (!s.raw_mean.empty() && s.raw_mean.size() != s.mean.size()))
       throw std::invalid_argument("learning curves: series '" + s.name +
-                                  "' has x, mean and error of different lengths");
+                                  "' has x, mean, error and raw mean of different lengths");
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       const double e = s.standard_error.empty() ? 0.0 : s.standard_error[i];
       x_lo = std::min(x_lo, s.x[i]);
       x_hi = std::max(x_hi, s.x[i]);
       y_lo = std::min(y_lo, s.mean[i] - e);
       y_hi = std::max(y_hi, s.mean[i] + e);
+      if (!s.raw_mean.empty()) {
+        y_lo = std::min(y_lo, s.raw_mean[i]);
+        y_hi = std::max(y_hi, s.raw_mean[i]);
+      }
     }
   }
   if (!std::isfinite(x_lo))
     throw std::invalid_argument("learning curves: the series hold no points");
+  for (const auto& mark : options.marks) {
+    if (mark.series >= series.size())
+      throw std::invalid_argument("learning curves: mark '" + mark.label + "' of series " +
+                                  std::to_string(mark.series) + ", there are " +
+                                  std::to_string(series.size()));
+    x_lo = std::min(x_lo, mark.x);
+    x_hi = std::max(x_hi, mark.x);
+  }
   if (x_hi == x_lo) x_hi = x_lo + 1.0;
   if (y_hi == y_lo) {
     y_lo -= 0.5;
@@ -135,8 +219,13 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
     widest_y_label = std::max(widest_y_label, text_width(format_tick(t, y_step), 0.5));
   frame.left_px = 40 + widest_y_label + 12;
   frame.right_px = options.width_px - 36;  // room for half of the last x label
-  frame.top_px = title_h;
-  const int note_h = options.note.empty() ? 0 : 20;
+  std::vector<std::string> note_lines;     // the note, a line per '\n'
+  for (std::size_t at = 0; !options.note.empty() && at <= options.note.size();) {
+    const auto end = std::min(options.note.find('\n', at), options.note.size());
+    note_lines.push_back(options.note.substr(at, end - at));
+    at = end + 1;
+  }
+  const int note_h = 20 * static_cast<int>(note_lines.size());
   frame.bottom_px = options.height_px - 62 - note_h;
 
   // The legend: in the plot corner that no line crosses, else beside the plot, on the right.
@@ -144,6 +233,20 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
   int names_w = 0;  // an entry: swatch, gap, name
   for (const auto& s : series) names_w = std::max(names_w, text_width(s.name, 0.55));
   const int legend_w = std::max(names_w + 56, text_width(options.legend_title, 0.55) + 20);
+
+  // The marks' labels in rows of a strip above the plot, laid out on the narrowest plot
+  // (the legend beside it), so that they stay apart on a wider one.
+  PlotFrame narrowest = frame;
+  narrowest.right_px = std::max(frame.left_px + 1, options.width_px - legend_w - 24);
+  const std::vector<MarkLabel> labels = lay_out_marks(options.marks, narrowest, options.width_px);
+  int label_rows = 0;
+  for (const auto& l : labels) label_rows = std::max(label_rows, l.row + 1);
+  frame.top_px = title_h + kMarkRowPx * label_rows;
+  if (frame.bottom_px - frame.top_px < 40)
+    throw std::invalid_argument("learning curves: " + std::to_string(options.marks.size()) +
+                                " marks need " + std::to_string(label_rows) +
+                                " rows of labels, more than a panel " +
+                                std::to_string(options.height_px) + " px high holds");
   const int legend_h = 12 + heading + 24 * static_cast<int>(series.size());
   const auto crossings = [&](const cv::Rect& box) {
     // Points along each line, not only its vertices: a line may cross a corner between two.
@@ -153,8 +256,8 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
         const std::size_t next = std::min(i + 1, s.x.size() - 1);
         for (int k = 0; k < 8; ++k) {
           const double t = k / 8.0;
-          const Eigen::Vector2d p = frame.pixel((1 - t) * s.x[i] + t * s.x[next],
-                                                (1 - t) * s.mean[i] + t * s.mean[next]);
+          const Eigen::Vector2d p =
+              frame.pixel((1 - t) * s.x[i] + t * s.x[next], (1 - t) * s.mean[i] + t * s.mean[next]);
           if (box.contains(cv::Point(static_cast<int>(p.x()), static_cast<int>(p.y())))) ++inside;
         }
       }
@@ -204,7 +307,18 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
                 cv::FONT_HERSHEY_SIMPLEX, 0.5, text, 1, cv::LINE_AA);
   }
 
-  // Bands first (blended), then the mean lines over them.
+  // The unsmoothed means faint, then the bands (blended), then the mean lines over them.
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const auto& s = series[k];
+    if (s.raw_mean.empty()) continue;
+    std::vector<cv::Point> line;
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      line.push_back(to_point(frame.pixel(s.x[i], s.raw_mean[i])));
+    cv::Mat layer = image.clone();
+    cv::polylines(layer, std::vector<std::vector<cv::Point>>{line}, false, scalar(series_colour(k)),
+                  1, cv::LINE_AA, 4);
+    cv::addWeighted(layer, kRawAlpha, image, 1.0 - kRawAlpha, 0.0, image);
+  }
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& s = series[k];
     if (s.standard_error.empty() || s.x.size() < 2) continue;
@@ -230,14 +344,18 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
   }
   cv::rectangle(image, cv::Point(frame.left_px, frame.top_px),
                 cv::Point(frame.right_px, frame.bottom_px), axis, 1);
+  for (std::size_t m = 0; m < options.marks.size(); ++m)
+    draw_mark(image, options.marks[m], labels[m], frame, title_h);
 
   // Axis labels and title.
   cv::putText(image, options.x_label,
               cv::Point((frame.left_px + frame.right_px - text_width(options.x_label, 0.6)) / 2,
                         options.height_px - 16 - note_h),
               cv::FONT_HERSHEY_SIMPLEX, 0.6, text, 1, cv::LINE_AA);
-  if (!options.note.empty())
-    cv::putText(image, options.note, cv::Point(frame.left_px, options.height_px - 10),
+  for (std::size_t i = 0; i < note_lines.size(); ++i)
+    cv::putText(image, note_lines[i],
+                cv::Point(frame.left_px, options.height_px - 10 -
+                                             20 * static_cast<int>(note_lines.size() - 1 - i)),
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(110, 110, 110), 1, cv::LINE_AA);
   if (!options.y_label.empty()) {
     const int w = text_width(options.y_label, 0.6);

@@ -78,6 +78,7 @@ struct CurveSeries {
   std::vector<double> standard_error;  // population sd (ddof 0) / sqrt(runs), as the paper's
                                        // tables; 0 for one run
   std::vector<int> runs;               // how many runs had this epoch
+  std::vector<double> raw_mean;        // when smoothed: the unsmoothed mean, drawn faint
 };
 
 // Epoch by epoch over the runs that reached it: x is the mean x of those runs,
@@ -87,14 +88,30 @@ CurveSeries mean_and_standard_error(std::string name,
                                     const std::vector<std::vector<double>>& x_per_run,
                                     const std::vector<std::vector<double>>& y_per_run);
 
+// TensorBoard's scalar smoothing: an exponential moving average with weight `weight` in
+// [0, 1) (0: none), debiased so that it starts at the first value rather than at 0:
+// s_i = a_i / (1 - weight^(i+1)), a_i = weight * a_(i-1) + (1 - weight) * y_i, a_(-1) = 0.
+// A constant series stays as it is; a non-finite value passes through without entering
+// the average. Throws std::invalid_argument for a weight outside [0, 1).
+std::vector<double> smooth_ema(const std::vector<double>& values, double weight);
+
+// A marked moment on the x axis, e.g. a live change of a run: a dashed line in its
+// series' colour from the axis up, its label in a strip above the plot.
+struct CurveMark {
+  double x = 0;
+  std::size_t series = 0;  // whose colour
+  std::string label;       // e.g. "reward.delta1 = 80"
+};
+
 struct CurveFigureOptions {
   int width_px = 960;  // of one panel
   int height_px = 600;
   std::string title;
   std::string x_label = "environment steps";
   std::string y_label;
-  std::string legend_title;  // a heading over the legend's entries, e.g. "K" (Figure 9)
-  std::string note;          // a line under the x axis, e.g. what the bands are
+  std::string legend_title;      // a heading over the legend's entries, e.g. "K" (Figure 9)
+  std::string note;              // under the x axis, e.g. what the bands are ('\n': lines)
+  std::vector<CurveMark> marks;  // drawn in every panel
 };
 
 // Data -> pixel mapping of a plot's axes.

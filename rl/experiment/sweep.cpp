@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "rl/experiment/run_files.h"
+#include "rl/rundir/events.h"
 
 namespace fragaria::rl {
 namespace fs = std::filesystem;
@@ -68,92 +69,6 @@ std::string toml_value_guess(std::string_view v) {
   const auto r = std::from_chars(v.data(), v.data() + v.size(), d);
   if (!v.empty() && r.ec == std::errc() && r.ptr == v.data() + v.size()) return std::string(v);
   return toml_quote(v);
-}
-
-// ---- a reader for the flat JSON objects of events.jsonl and attempts.jsonl ----
-// Values are kept as text (strings unescaped). Returns false on anything else.
-bool parse_flat_json(std::string_view line, std::map<std::string, std::string>& out) {
-  std::size_t i = 0;
-  auto skip = [&] {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-  };
-  auto read_string = [&](std::string& s) -> bool {
-    if (i >= line.size() || line[i] != '"') return false;
-    ++i;
-    while (i < line.size() && line[i] != '"') {
-      char c = line[i++];
-      if (c == '\\') {
-        if (i >= line.size()) return false;
-        const char e = line[i++];
-        switch (e) {
-          case 'n':
-            c = '\n';
-            break;
-          case 't':
-            c = '\t';
-            break;
-          case 'r':
-            c = '\r';
-            break;
-          case 'b':
-            c = '\b';
-            break;
-          case 'f':
-            c = '\f';
-            break;
-          case 'u': {
-            if (i + 4 > line.size()) return false;
-            unsigned code = 0;
-            std::from_chars(line.data() + i, line.data() + i + 4, code, 16);
-            i += 4;
-            c = code < 0x80 ? static_cast<char>(code) : '?';
-            break;
-          }
-          default:
-            c = e;
-        }
-      }
-      s += c;
-    }
-    if (i >= line.size()) return false;
-    ++i;
-    return true;
-  };
-  skip();
-  if (i >= line.size() || line[i] != '{') return false;
-  ++i;
-  skip();
-  if (i < line.size() && line[i] == '}') return true;
-  while (i < line.size()) {
-    skip();
-    std::string key, value;
-    if (!read_string(key)) return false;
-    skip();
-    if (i >= line.size() || line[i] != ':') return false;
-    ++i;
-    skip();
-    if (i < line.size() && line[i] == '"') {
-      if (!read_string(value)) return false;
-    } else {
-      const std::size_t start = i;
-      int depth = 0;
-      while (i < line.size() && (depth > 0 || (line[i] != ',' && line[i] != '}'))) {
-        if (line[i] == '[' || line[i] == '{') ++depth;
-        if (line[i] == ']' || line[i] == '}') --depth;
-        ++i;
-      }
-      value = std::string(trim(line.substr(start, i - start)));
-    }
-    out[key] = value;
-    skip();
-    if (i < line.size() && line[i] == ',') {
-      ++i;
-      continue;
-    }
-    if (i < line.size() && line[i] == '}') return true;
-    return false;
-  }
-  return false;
 }
 
 std::vector<std::string> read_lines(const fs::path& path) {

@@ -147,5 +147,44 @@ TEST_F(CmdPlotTest, UnknownMetricIsNamed) {
   EXPECT_NE(r.output.find("sucess_rate"), std::string::npos) << r.output;
 }
 
+TEST_F(CmdPlotTest, LiveChangesAreMarkedAndCurvesSmoothed) {
+  // tqc/seed_1 (epochs every 4,000 steps) with a change at step 18,000 (epoch 4.5) and one
+  // undone by a resume from the checkpoint at 24,000; seed_2 changed alike: one mark.
+  for (const char* seed : {"seed_1", "seed_2"}) {
+    const fs::path run = scratch() / "tqc" / seed;
+    fs::create_directories(run);
+    fs::copy_file(kData + "/tqc/" + seed + "/epochs.csv", run / "epochs.csv");
+    std::ofstream(run / "events.jsonl")
+        << "{\"step\":0,\"type\":\"start\"}\n"
+           "{\"step\":18000,\"type\":\"param\",\"key\":\"reward.delta1\",\"value\":80,"
+           "\"previous\":100,\"source\":\"tui\"}\n"
+           "{\"step\":26000,\"type\":\"param\",\"key\":\"reward.delta2\",\"value\":3}\n"
+           "{\"step\":24000,\"type\":\"resume\",\"epoch\":6}\n";
+  }
+  const std::string group = " --group TQC=" + (scratch() / "tqc").string();
+  const fs::path out = scratch() / "marked.png", plain = scratch() / "plain.png";
+  Result r = fragaria("plot curves" + group + " --smooth 0.6 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("1 group, 2 panels, 1 live change marked"), std::string::npos)
+      << r.output;
+  r = fragaria("plot curves" + group + " --smooth 0.6 --no-changes --out " + plain.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("0 live changes marked"), std::string::npos) << r.output;
+  const Image marked = read_image(out), unmarked = read_image(plain);
+  ASSERT_EQ(marked.width, unmarked.width);
+  // The strip of labels above the plots: a 16 px taller title area, so the images differ.
+  EXPECT_NE(marked.rgb, unmarked.rgb);
+  // Out of [0, 1) and a broken log are bad input, the log named by file and line.
+  r = fragaria("plot curves" + group + " --smooth 1 --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--smooth 1: expected a weight in [0, 1)"), std::string::npos)
+      << r.output;
+  std::ofstream(scratch() / "tqc" / "seed_2" / "events.jsonl", std::ios::app) << "{\"step\":\n";
+  r = fragaria("plot curves" + group + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("seed_2/events.jsonl:5: not a flat JSON object"), std::string::npos)
+      << r.output;
+}
+
 }  // namespace
 }  // namespace fragaria::render

@@ -40,8 +40,8 @@ TEST(FigureCurvesTest, RejectsMismatchedRuns) {
 }
 
 TEST(FigureCurvesTest, LinesAtTheirPixelsInTheirColours) {
-  CurveSeries flat{"flat", {0, 5, 10}, {0.5, 0.5, 0.5}, {0, 0, 0}, {1, 1, 1}};
-  CurveSeries rising{"rising", {0, 10}, {0.0, 1.0}, {0.1, 0.1}, {2, 2}};
+  CurveSeries flat{"flat", {0, 5, 10}, {0.5, 0.5, 0.5}, {0, 0, 0}, {1, 1, 1}, {}};
+  CurveSeries rising{"rising", {0, 10}, {0.0, 1.0}, {0.1, 0.1}, {2, 2}, {}};
   CurveFigureOptions options;
   options.width_px = 640;
   options.height_px = 400;
@@ -79,8 +79,8 @@ TEST(FigureCurvesTest, LinesAtTheirPixelsInTheirColours) {
 TEST(FigureCurvesTest, LegendHasASwatchPerSeries) {
   // Both series flat at the top: the legend goes to a bottom corner, where
   // only the legend's swatches carry the colours.
-  CurveSeries a{"a", {0, 10}, {1.0, 1.0}, {0, 0}, {1, 1}};
-  CurveSeries b{"b", {0, 10}, {0.98, 0.98}, {0, 0}, {1, 1}};
+  CurveSeries a{"a", {0, 10}, {1.0, 1.0}, {0, 0}, {1, 1}, {}};
+  CurveSeries b{"b", {0, 10}, {0.98, 0.98}, {0, 0}, {1, 1}, {}};
   PlotFrame frame;
   const Image image = plot_curves({a, b}, {}, &frame);
   const int lower_half = int(frame.pixel(0, 0.5 * (frame.y_min + frame.y_max)).y());
@@ -94,8 +94,8 @@ TEST(FigureCurvesTest, LegendHasASwatchPerSeries) {
 }
 
 TEST(FigureCurvesTest, PanelsSideBySideUnderTheTitle) {
-  CurveSeries up{"up", {1, 2, 3}, {0.0, 0.5, 1.0}, {0, 0, 0}, {1, 1, 1}};
-  CurveSeries down{"down", {1, 2, 3}, {30.0, 20.0, 10.0}, {0, 0, 0}, {1, 1, 1}};
+  CurveSeries up{"up", {1, 2, 3}, {0.0, 0.5, 1.0}, {0, 0, 0}, {1, 1, 1}, {}};
+  CurveSeries down{"down", {1, 2, 3}, {30.0, 20.0, 10.0}, {0, 0, 0}, {1, 1, 1}, {}};
   CurveFigureOptions options;
   options.width_px = 400;
   options.height_px = 300;
@@ -125,7 +125,7 @@ TEST(FigureCurvesTest, PanelsSideBySideUnderTheTitle) {
 
 TEST(FigureCurvesTest, LegendGoesBesideWhenLinesCrossEveryCorner) {
   // Two zigzags spanning the whole frame cross all four corners.
-  CurveSeries a{"a", {}, {}, {}, {}}, b{"b", {}, {}, {}, {}};
+  CurveSeries a{"a", {}, {}, {}, {}, {}}, b{"b", {}, {}, {}, {}, {}};
   for (int i = 0; i <= 40; ++i) {
     a.x.push_back(i);
     a.mean.push_back(i % 2 ? 1.0 : 0.0);
@@ -144,10 +144,100 @@ TEST(FigureCurvesTest, LegendGoesBesideWhenLinesCrossEveryCorner) {
       swatch += near_colour(image.at(x, y), series_colour(1), 20);
   EXPECT_GT(swatch, 30);
   // With a free corner the legend stays inside.
-  CurveSeries flat{"flat", {0, 40}, {0.5, 0.5}, {0, 0}, {1, 1}};
+  CurveSeries flat{"flat", {0, 40}, {0.5, 0.5}, {0, 0}, {1, 1}, {}};
   PlotFrame inside;
   plot_curves({flat}, options, &inside);
   EXPECT_EQ(inside.right_px, 700 - 36);
+}
+
+TEST(FigureCurvesTest, SmoothingIsTensorBoardsDebiasedEma) {
+  // Weight 0.5 on 1, 2, 3, by hand: a = 0.5, 1.25, 2.125; debiased by 1 - 0.5^(i+1) =
+  // 0.5, 0.75, 0.875: 1, 5/3, 17/7.
+  const auto s = smooth_ema({1, 2, 3}, 0.5);
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_DOUBLE_EQ(s[0], 1.0);
+  EXPECT_DOUBLE_EQ(s[1], 5.0 / 3.0);
+  EXPECT_DOUBLE_EQ(s[2], 17.0 / 7.0);
+  // Weight 0.6 on 0, 10: a = 0, 4; debiased by 0.4, 0.64: 0, 6.25.
+  const auto t = smooth_ema({0, 10}, 0.6);
+  EXPECT_DOUBLE_EQ(t[1], 6.25);
+  // A constant stays; weight 0 changes nothing; NaN passes through without entering.
+  EXPECT_EQ(smooth_ema({0.3, 0.3, 0.3}, 0.9), (std::vector<double>{0.3, 0.3, 0.3}));
+  EXPECT_EQ(smooth_ema({4, 1, 7}, 0.0), (std::vector<double>{4, 1, 7}));
+  const auto n = smooth_ema({1, std::nan(""), 3}, 0.5);
+  EXPECT_TRUE(std::isnan(n[1]));
+  EXPECT_DOUBLE_EQ(n[2], 7.0 / 3.0);  // as 1, 3 without it: a = 0.5, 1.75; / 0.75
+  EXPECT_THROW(smooth_ema({1, 2}, 1.0), std::invalid_argument);
+  EXPECT_THROW(smooth_ema({1, 2}, -0.1), std::invalid_argument);
+}
+
+TEST(FigureCurvesTest, TheRawCurveIsFaintUnderTheSmoothedOne) {
+  // Smoothed flat at 0.5, raw flat at 0.9: the raw line is a pale blend of its colour.
+  CurveSeries s{"s", {0, 10}, {0.5, 0.5}, {0, 0}, {1, 1}, {0.9, 0.9}};
+  CurveFigureOptions options;
+  options.width_px = 600;
+  options.height_px = 400;
+  PlotFrame frame;
+  const Image image = plot_curves({s}, options, &frame);
+  EXPECT_GT(frame.y_max, 0.9);  // the raw curve is inside the axes
+  const int x = int(frame.pixel(3.0, 0.5).x());
+  bool strong = false, faint = false;
+  for (int dy = -1; dy <= 1; ++dy) {
+    strong |= near_colour(image.at(x, int(frame.pixel(3.0, 0.5).y()) + dy), series_colour(0), 40);
+    const Rgb raw = image.at(x, int(frame.pixel(3.0, 0.9).y()) + dy);
+    // 0.3 of (0, 114, 178) over white: about (179, 213, 232).
+    faint |= near_colour(raw, Rgb{179, 213, 232}, 30);
+  }
+  EXPECT_TRUE(strong);
+  EXPECT_TRUE(faint);
+  s.raw_mean = {0.9};
+  EXPECT_THROW(plot_curves({s}, options), std::invalid_argument);
+}
+
+TEST(FigureCurvesTest, MarksAreDashedLinesWithTheirLabelsAbove) {
+  CurveSeries a{"a", {1, 2, 3, 4, 5}, {0, 0, 0, 0, 0}, {}, {1, 1, 1, 1, 1}, {}};
+  CurveSeries b{"b", {1, 2, 3, 4, 5}, {1, 1, 1, 1, 1}, {}, {1, 1, 1, 1, 1}, {}};
+  CurveFigureOptions options;
+  options.width_px = 700;
+  options.height_px = 420;
+  PlotFrame plain;
+  plot_curves({a, b}, options, &plain);
+  // Two marks far apart share one row of labels; a third beside the first needs a second.
+  options.marks = {{2.0, 1, "reward.delta1 = 80"}, {4.5, 0, "x = 1"}};
+  PlotFrame one_row;
+  const Image image = plot_curves({a, b}, options, &one_row);
+  EXPECT_EQ(one_row.top_px, plain.top_px + 16);
+  options.marks.push_back({2.1, 0, "reward.delta2 = 3"});
+  PlotFrame two_rows;
+  plot_curves({a, b}, options, &two_rows);
+  EXPECT_EQ(two_rows.top_px, plain.top_px + 32);
+  // The first mark: series 1's colour in dashes down the plot at x = 2 and a triangle on
+  // the axis; away from it, not.
+  const int x = int(std::lround(one_row.pixel(2.0, 0).x()));
+  int dashes = 0, elsewhere = 0;
+  for (int y = one_row.top_px + 1; y < one_row.bottom_px; ++y) {
+    dashes += near_colour(image.at(x, y), series_colour(1), 30);
+    elsewhere += near_colour(image.at(x + 25, y), series_colour(1), 30);
+  }
+  const int span = one_row.bottom_px - one_row.top_px;
+  EXPECT_GT(dashes, span / 3);  // dashes of 4 px every 8 px, minus the curves' own pixels
+  EXPECT_LT(dashes, span);
+  EXPECT_LT(elsewhere, 8);  // only where series b's line itself passes
+  EXPECT_TRUE(near_colour(image.at(x, one_row.bottom_px - 2), series_colour(1), 30));
+  EXPECT_TRUE(near_colour(image.at(x + 3, one_row.bottom_px - 1), series_colour(1), 60));
+  // Its label in the strip above the plot, right of the line.
+  int label = 0;
+  for (int y = one_row.top_px - 16; y < one_row.top_px; ++y)
+    for (int dx = 4; dx < 120; ++dx)
+      label += near_colour(image.at(x + dx, y), series_colour(1), 60);
+  EXPECT_GT(label, 40);
+  // A mark before the data widens the x axis to show it; a mark of no series is refused.
+  options.marks = {{0.2, 0, "early = 1"}};
+  PlotFrame wide;
+  plot_curves({a, b}, options, &wide);
+  EXPECT_DOUBLE_EQ(wide.x_min, 0.2);
+  options.marks = {{2.0, 2, "none"}};
+  EXPECT_THROW(plot_curves({a, b}, options), std::invalid_argument);
 }
 
 }  // namespace
