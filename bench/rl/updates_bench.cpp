@@ -1,21 +1,32 @@
 // Gradient updates per second of each learner with the paper's networks (observation 10,
 // action 7, 4 x 256 hidden, batch 256), on 1 and 2 threads, with the achieved GFLOP/s against
-// the update's FLOP count (2 x multiply-adds, from Agent::macs_per_update). Also the raw
-// 256 x 256 x 256 float GEMM that bounds it. Results: docs/performance.md, "Learners".
+// the update's FLOP count (2 x multiply-adds, from Agent::macs_per_update) and the fraction of
+// this core's FMA peak (measured by BM_FmaPeak's loop at start-up). Also: the variants' extra
+// cost over TQC and two threads against one, each measured by alternating updates in one
+// process (with and without a busy process beside it), the products that bound an update,
+// and one GFWN layer. Results: docs/performance.md, "Learners".
 #include "rl/agents/agent.h"
+#include "rl/nn/gemm.h"
 #include "rl/nn/layers.h"
 
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
 
 #include <chrono>
+#include <csignal>
+#include <ctime>
 #include <memory>
 #include <random>
 #include <string>
 
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 namespace {
 
 using namespace fragaria::rl::agents;
+using Clock = std::chrono::steady_clock;
 
 // 20,000 random transitions (observation 10, action 7, a terminal every 500 steps).
 ReplayBuffer random_buffer() {
@@ -32,24 +43,86 @@ ReplayBuffer random_buffer() {
   return buffer;
 }
 
-std::unique_ptr<Agent> paper_agent(const std::string& variant) {
+std::unique_ptr<Agent> paper_agent(const std::string& variant, int threads) {
+  set_num_threads(threads);
   return make_agent(variant, 10, 7, Eigen::VectorXf::Constant(7, -0.5f),
                     Eigen::VectorXf::Constant(7, 0.5f), config_for_variant(variant), 1);
 }
 
+// Sixteen independent chains of 16-lane fused multiply-adds, in registers: the core's peak
+// (2 FLOP per lane and FMA), in GFLOP/s. Timed in this thread's CPU time, so that a run
+// preempted by other processes still measures the core.
+typedef float Lanes __attribute__((vector_size(64)));
+double thread_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+double fma_loop_seconds(long iterations, float* sink) {
+#define FRAGARIA_CHAINS(X) \
+  X(0) X(1) X(2) X(3) X(4) X(5) X(6) X(7) X(8) X(9) X(10) X(11) X(12) X(13) X(14) X(15)
+#define FRAGARIA_START(i) Lanes acc##i = Lanes{} + static_cast<float>(i);
+#define FRAGARIA_STEP(i) acc##i = acc##i * a + b;
+#define FRAGARIA_SUM(i) total += acc##i;
+  FRAGARIA_CHAINS(FRAGARIA_START)
+  const Lanes a = Lanes{} + 0.999999f, b = Lanes{} + 1e-7f;
+  const double t0 = thread_seconds();
+  for (long i = 0; i < iterations; ++i) {
+    FRAGARIA_CHAINS(FRAGARIA_STEP)
+  }
+  const double seconds = thread_seconds() - t0;
+  Lanes total = Lanes{};
+  FRAGARIA_CHAINS(FRAGARIA_SUM)
+#undef FRAGARIA_SUM
+#undef FRAGARIA_STEP
+#undef FRAGARIA_START
+#undef FRAGARIA_CHAINS
+  *sink = total[0];
+  return seconds;
+}
+
+double fma_peak_gflops() {
+  static const double peak = [] {
+    float sink = 0;
+    double best = 1e9;
+    constexpr long kIterations = 100000;
+    for (int r = 0; r < 50; ++r) best = std::min(best, fma_loop_seconds(kIterations, &sink));
+    benchmark::DoNotOptimize(sink);
+    return 16.0 * 16.0 * 2.0 * static_cast<double>(kIterations) / best / 1e9;
+  }();
+  return peak;
+}
+
+void BM_FmaPeak(benchmark::State& state) {
+  float sink = 0;
+  constexpr long kIterations = 200000;
+  double seconds = 0;
+  for (auto _ : state) seconds += fma_loop_seconds(kIterations, &sink);
+  benchmark::DoNotOptimize(sink);
+  state.counters["GFLOP_per_s"] =
+      16.0 * 16.0 * 2.0 * kIterations * static_cast<double>(state.iterations()) / seconds / 1e9;
+}
+
+void rate_counters(benchmark::State& state, const Agent& agent, double updates, double seconds) {
+  const double flop = 2.0 * static_cast<double>(agent.macs_per_update());
+  const double gflops = flop * updates / seconds / 1e9;
+  state.counters["updates_per_s"] = updates / seconds;
+  state.counters["GFLOP_per_s"] = gflops;
+  state.counters["GFLOP_per_update"] = flop / 1e9;
+  state.counters["of_fma_peak"] = gflops / fma_peak_gflops();
+}
+
 void BM_Update(benchmark::State& state, std::string variant) {
-  set_num_threads(static_cast<int>(state.range(0)));
-  auto agent = paper_agent(variant);
+  auto agent = paper_agent(variant, static_cast<int>(state.range(0)));
   const ReplayBuffer buffer = random_buffer();
   std::int64_t step = 1000;
   agent->update(buffer, step);  // sizes the workspaces
+  fma_peak_gflops();
+  const auto t0 = Clock::now();
   for (auto _ : state) benchmark::DoNotOptimize(agent->update(buffer, ++step));
-  const double flop = 2.0 * static_cast<double>(agent->macs_per_update());
-  state.counters["updates_per_s"] =
-      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["GFLOP_per_s"] = benchmark::Counter(
-      flop * static_cast<double>(state.iterations()) / 1e9, benchmark::Counter::kIsRate);
-  state.counters["GFLOP_per_update"] = flop / 1e9;
+  rate_counters(state, *agent, static_cast<double>(state.iterations()),
+                std::chrono::duration<double>(Clock::now() - t0).count());
 }
 
 // The extra cost of a variant over plain TQC, measured by alternating one update of each in
@@ -57,15 +130,14 @@ void BM_Update(benchmark::State& state, std::string variant) {
 // that two separate runs, minutes apart on a shared machine, cannot give to within a few
 // percent. extra_percent = 100 (t_variant / t_tqc - 1) over all iterations.
 void BM_ExtraOverTqc(benchmark::State& state, std::string variant) {
-  set_num_threads(static_cast<int>(state.range(0)));
-  auto base = paper_agent("tqc");
-  auto other = paper_agent(variant);
+  const int threads = static_cast<int>(state.range(0));
+  auto base = paper_agent("tqc", threads);
+  auto other = paper_agent(variant, threads);
   const ReplayBuffer buffer = random_buffer();
   std::int64_t step = 1000;
   base->update(buffer, step);
   other->update(buffer, step);
   double base_seconds = 0, other_seconds = 0;
-  using Clock = std::chrono::steady_clock;
   for (auto _ : state) {
     ++step;
     const auto t0 = Clock::now();
@@ -82,40 +154,90 @@ void BM_ExtraOverTqc(benchmark::State& state, std::string variant) {
   state.counters["extra_percent"] = 100.0 * (other_seconds / base_seconds - 1.0);
 }
 
-void BM_Gemm(benchmark::State& state) {
-  set_num_threads(static_cast<int>(state.range(0)));
-  const int n = static_cast<int>(state.range(1));
-  Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n), b = Eigen::MatrixXf::Random(n, n), c(n, n);
-  for (auto _ : state) {
-    c.noalias() = a * b;
-    benchmark::DoNotOptimize(c.data());
+// A CPU-bound process beside the benchmark (a child spinning on one core), ended with the
+// benchmark: the machine as a build, a second training or a sweep with --jobs 2 makes it.
+class BusyNeighbour {
+ public:
+  BusyNeighbour() {
+    pid_ = fork();
+    if (pid_ == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGKILL);  // also if the benchmark dies
+      volatile unsigned long spin = 0;
+      for (;;) spin = spin + 1;
+    }
   }
-  state.counters["GFLOP_per_s"] = benchmark::Counter(
-      2.0 * n * n * n * static_cast<double>(state.iterations()) / 1e9, benchmark::Counter::kIsRate);
+  ~BusyNeighbour() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  BusyNeighbour(const BusyNeighbour&) = delete;
+  BusyNeighbour& operator=(const BusyNeighbour&) = delete;
+
+ private:
+  pid_t pid_ = -1;
+};
+
+// Two threads against one on the same variant, alternating one update of each (agents made
+// with 1 and 2 threads); with range(0) = 1, beside a busy process. two_over_one =
+// (updates/s on 2 threads) / (updates/s on 1).
+void BM_TwoThreadsOverOne(benchmark::State& state, std::string variant) {
+  auto one = paper_agent(variant, 1);
+  auto two = paper_agent(variant, 2);
+  const ReplayBuffer buffer = random_buffer();
+  std::int64_t step = 1000;
+  one->update(buffer, step);
+  two->update(buffer, step);
+  std::unique_ptr<BusyNeighbour> neighbour;
+  if (state.range(0) == 1) neighbour = std::make_unique<BusyNeighbour>();
+  double one_seconds = 0, two_seconds = 0;
+  for (auto _ : state) {
+    ++step;
+    const auto t0 = Clock::now();
+    benchmark::DoNotOptimize(one->update(buffer, step));
+    const auto t1 = Clock::now();
+    benchmark::DoNotOptimize(two->update(buffer, step));
+    const auto t2 = Clock::now();
+    one_seconds += std::chrono::duration<double>(t1 - t0).count();
+    two_seconds += std::chrono::duration<double>(t2 - t1).count();
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["one_thread_per_s"] = n / one_seconds;
+  state.counters["two_threads_per_s"] = n / two_seconds;
+  state.counters["two_over_one"] = one_seconds / two_seconds;
 }
 
-// The three product shapes of a Linear layer at batch 256: y = x W^T, dW = dy^T x, dx = dy W.
-void BM_LinearShapes(benchmark::State& state) {
-  set_num_threads(static_cast<int>(state.range(0)));
-  const int which = static_cast<int>(state.range(1));
-  Eigen::MatrixXf x = Eigen::MatrixXf::Random(256, 256), w = Eigen::MatrixXf::Random(256, 256),
-                  dy = Eigen::MatrixXf::Random(256, 256), out(256, 256);
+// Products at 256^3: Eigen's, and rl/nn/gemm.h's in the three shapes of a Linear layer at
+// batch 256 (y = x W^T + b with ReLU, dx = dy W with the ReLU mask, dW = dy^T x from dy^T).
+void BM_Gemm(benchmark::State& state) {
+  const int which = static_cast<int>(state.range(0));
+  const int n = 256;
+  Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n), b = Eigen::MatrixXf::Random(n, n), c(n, n);
+  Eigen::VectorXf bias = Eigen::VectorXf::Random(n);
+  using namespace fragaria::rl::nn;
   for (auto _ : state) {
-    if (which == 0) out.noalias() = x * w.transpose();
-    if (which == 1) out.noalias() = dy.transpose() * x;
-    if (which == 2) out.noalias() = dy * w;
-    benchmark::DoNotOptimize(out.data());
+    if (which == 0) c.noalias() = a * b.transpose();
+    if (which == 1) gemm(n, n, n, a.data(), n, {b.data(), n, 1}, c.data(), n, add_bias_relu(bias.data()));
+    if (which == 2) gemm(n, n, n, a.data(), n, {b.data(), 1, n}, c.data(), n, relu_mask(a.data(), n));
+    if (which == 3) gemm(n, n, n, a.data(), n, {b.data(), 1, n}, c.data(), n, store());
+    if (which == 4) transpose_with_column_sums(n, n, a.data(), n, c.data(), n, bias.data());
+    benchmark::DoNotOptimize(c.data());
   }
-  state.counters["GFLOP_per_s"] =
-      benchmark::Counter(2.0 * 256 * 256 * 256 * static_cast<double>(state.iterations()) / 1e9,
-                         benchmark::Counter::kIsRate);
+  if (which < 4) {
+    state.counters["GFLOP_per_s"] = benchmark::Counter(
+        2.0 * n * n * n * static_cast<double>(state.iterations()) / 1e9,
+        benchmark::Counter::kIsRate);
+    state.counters["of_fma_peak"] = benchmark::Counter(
+        2.0 * n * n * n * static_cast<double>(state.iterations()) / 1e9 / fma_peak_gflops(),
+        benchmark::Counter::kIsRate);
+  }
 }
 
 // One GFWN layer at batch 256 (256 features, K groups), forward only (phase 0) or forward
 // and backward with parameter and input gradients (phase 1), against a Linear(256 -> 256)
 // doing the same (phase 2 and 3): the layer's cost inside an actor update.
 void BM_GfwnLayer(benchmark::State& state) {
-  set_num_threads(1);
   const int groups = static_cast<int>(state.range(0));
   const int phase = static_cast<int>(state.range(1));
   std::mt19937_64 rng(5);
@@ -137,54 +259,22 @@ void BM_GfwnLayer(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_Update, tqc, std::string("tqc"))
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Update, tqc_dl2, std::string("tqc+dl2"))
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Update, tqc_gfwn, std::string("tqc+gfwn"))
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Update, drfw_tqc, std::string("drfw-tqc"))
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Update, sac, std::string("sac"))
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Update, ddpg, std::string("ddpg"))
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_ExtraOverTqc, tqc, std::string("tqc"))
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_ExtraOverTqc, tqc_dl2, std::string("tqc+dl2"))
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_ExtraOverTqc, tqc_gfwn, std::string("tqc+gfwn"))
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_Gemm)->Args({1, 256})->Args({2, 256})->Args({1, 512})->UseRealTime();
-BENCHMARK(BM_LinearShapes)->Args({1, 0})->Args({1, 1})->Args({1, 2})->UseRealTime();
+#define FRAGARIA_VARIANTS(BM, ...)                                                      \
+  BENCHMARK_CAPTURE(BM, tqc, std::string("tqc")) __VA_ARGS__;                           \
+  BENCHMARK_CAPTURE(BM, tqc_dl2, std::string("tqc+dl2")) __VA_ARGS__;                   \
+  BENCHMARK_CAPTURE(BM, tqc_gfwn, std::string("tqc+gfwn")) __VA_ARGS__;                 \
+  BENCHMARK_CAPTURE(BM, drfw_tqc, std::string("drfw-tqc")) __VA_ARGS__;                 \
+  BENCHMARK_CAPTURE(BM, sac, std::string("sac")) __VA_ARGS__;                           \
+  BENCHMARK_CAPTURE(BM, ddpg, std::string("ddpg")) __VA_ARGS__
 
+FRAGARIA_VARIANTS(BM_Update, ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime());
+FRAGARIA_VARIANTS(BM_ExtraOverTqc, ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime());
+// range(0): 0 on its own, 1 beside a busy process.
+FRAGARIA_VARIANTS(BM_TwoThreadsOverOne,
+                  ->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime());
+BENCHMARK(BM_FmaPeak)->Unit(benchmark::kMicrosecond)->UseRealTime();
+// 0: Eigen x W^T; 1: y = x W^T + b, ReLU; 2: dx = dy W, mask; 3: dW = dy^T x; 4: dy^T, db.
+BENCHMARK(BM_Gemm)->DenseRange(0, 4)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_GfwnLayer)
     ->ArgsProduct({{4}, {0, 1, 2, 3}})
     ->Args({8, 1})

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -131,14 +132,18 @@ std::unique_ptr<Agent> make_agent(std::string_view variant, int obs_dim, int act
   return std::make_unique<TqcAgent>(name, obs_dim, act_dim, box, c, seed);
 }
 
+namespace {
+std::atomic<int> g_threads{1};
+}  // namespace
+
 void set_num_threads(int threads) {
   if (threads < 1)
     throw std::invalid_argument("threads = " + std::to_string(threads) + ": expected at least 1");
-  Eigen::setNbThreads(threads);
+  g_threads.store(threads);
 }
 
 int num_threads() {
-  return Eigen::nbThreads();
+  return g_threads.load();
 }
 
 }  // namespace fragaria::rl::agents

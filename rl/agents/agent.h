@@ -114,7 +114,9 @@ std::unique_ptr<Agent> make_agent(std::string_view variant, int obs_dim, int act
                                   const Eigen::VectorXf& action_high, const AgentConfig& config,
                                   std::uint64_t seed);
 
-/// Threads used by the network products (Eigen with OpenMP): 1 or 2 on this machine.
+/// Threads of the updates of the agents made after the call (the calling thread and
+/// threads - 1 helpers, see rl/nn/workers.h); 1 until set. Results do not depend on it.
+/// Throws std::invalid_argument for threads < 1.
 void set_num_threads(int threads);
 int num_threads();
 

@@ -117,9 +117,17 @@ void squashed_gaussian_forward(const MatrixT<Scalar>& mean, const MatrixT<Scalar
   const Eigen::Index batch = mean.rows(), dims = mean.cols();
   if (a.rows() != batch || a.cols() != dims) a.resize(batch, dims);
   if (log_prob.rows() != batch || log_prob.cols() != 1) log_prob.resize(batch, 1);
-  log_prob.setZero();
+  squashed_gaussian_forward(mean, raw_log_std, eps, a, log_prob, nn::Rows{0, batch});
+}
+
+template <class Scalar>
+void squashed_gaussian_forward(const MatrixT<Scalar>& mean, const MatrixT<Scalar>& raw_log_std,
+                               const MatrixT<Scalar>& eps, MatrixT<Scalar>& a,
+                               MatrixT<Scalar>& log_prob, nn::Rows rows) {
+  const Eigen::Index dims = mean.cols();
+  log_prob.middleRows(rows.begin, rows.size()).setZero();
   for (Eigen::Index j = 0; j < dims; ++j)
-    for (Eigen::Index b = 0; b < batch; ++b) {
+    for (Eigen::Index b = rows.begin; b < rows.end; ++b) {
       const Scalar log_std = std::clamp(raw_log_std(b, j), Scalar(kLogStdMin), Scalar(kLogStdMax));
       const Scalar e = eps(b, j);
       const Scalar u = mean(b, j) + std::exp(log_std) * e;
@@ -140,8 +148,18 @@ void squashed_gaussian_backward(const MatrixT<Scalar>& mean, const MatrixT<Scala
   if (grad_mean.rows() != batch || grad_mean.cols() != dims) grad_mean.resize(batch, dims);
   if (grad_raw_log_std.rows() != batch || grad_raw_log_std.cols() != dims)
     grad_raw_log_std.resize(batch, dims);
+  squashed_gaussian_backward(mean, raw_log_std, eps, grad_a, grad_log_prob, grad_mean,
+                             grad_raw_log_std, nn::Rows{0, batch});
+}
+
+template <class Scalar>
+void squashed_gaussian_backward(const MatrixT<Scalar>& mean, const MatrixT<Scalar>& raw_log_std,
+                                const MatrixT<Scalar>& eps, const MatrixT<Scalar>& grad_a,
+                                const MatrixT<Scalar>& grad_log_prob, MatrixT<Scalar>& grad_mean,
+                                MatrixT<Scalar>& grad_raw_log_std, nn::Rows rows) {
+  const Eigen::Index dims = mean.cols();
   for (Eigen::Index j = 0; j < dims; ++j)
-    for (Eigen::Index b = 0; b < batch; ++b) {
+    for (Eigen::Index b = rows.begin; b < rows.end; ++b) {
       const Scalar raw = raw_log_std(b, j);
       const Scalar log_std = std::clamp(raw, Scalar(kLogStdMin), Scalar(kLogStdMax));
       const Scalar std_dev = std::exp(log_std);
@@ -168,7 +186,14 @@ void squashed_gaussian_backward(const MatrixT<Scalar>& mean, const MatrixT<Scala
                                              const MatrixT<S>&, MatrixT<S>&, MatrixT<S>&); \
   template void squashed_gaussian_backward<S>(const MatrixT<S>&, const MatrixT<S>&,        \
                                               const MatrixT<S>&, const MatrixT<S>&,        \
-                                              const MatrixT<S>&, MatrixT<S>&, MatrixT<S>&);
+                                              const MatrixT<S>&, MatrixT<S>&, MatrixT<S>&); \
+  template void squashed_gaussian_forward<S>(const MatrixT<S>&, const MatrixT<S>&,         \
+                                             const MatrixT<S>&, MatrixT<S>&, MatrixT<S>&,  \
+                                             nn::Rows);                                    \
+  template void squashed_gaussian_backward<S>(const MatrixT<S>&, const MatrixT<S>&,        \
+                                              const MatrixT<S>&, const MatrixT<S>&,        \
+                                              const MatrixT<S>&, MatrixT<S>&, MatrixT<S>&, \
+                                              nn::Rows);
 FRAGARIA_INSTANTIATE(float)
 FRAGARIA_INSTANTIATE(double)
 #undef FRAGARIA_INSTANTIATE

@@ -3,8 +3,6 @@
 
 #include <algorithm>
 
-#include <Eigen/Core>
-
 namespace fragaria::rl::agents {
 
 namespace {
@@ -51,25 +49,60 @@ ActorTrunk& ActorTrunk::operator=(const ActorTrunk& other) {
   return *this;
 }
 
-const Matrix& ActorTrunk::forward(const Matrix& obs) {
-  const Matrix& mid = first_.forward(obs);
-  if (!gfwn_) {
-    output_ = &second_.forward(mid);
+void ActorTrunk::set_input(const Matrix& obs) {
+  first_.set_input(obs);
+  if (gfwn_) {
+    gfwn_->resize(first_.output(), gfwn_out_);
+    second_.set_input(gfwn_out_);
   } else {
-    gfwn_->forward(mid, gfwn_out_);
-    output_ = &second_.forward(gfwn_out_);
+    second_.set_input(first_.output());
   }
-  return *output_;
+}
+
+void ActorTrunk::forward_rows(Rows rows) {
+  first_.forward_rows(rows);
+  if (gfwn_) gfwn_->forward_rows(first_.output(), gfwn_out_, rows);
+  second_.forward_rows(rows);
+}
+
+const Matrix& ActorTrunk::forward(const Matrix& obs) {
+  set_input(obs);
+  forward_rows({0, obs.rows()});
+  return forward_output();
+}
+
+void ActorTrunk::prepare_backward() {
+  second_.prepare_backward(&grad_mid_);
+  if (gfwn_ && (grad_gfwn_in_.rows() != grad_mid_.rows() || grad_gfwn_in_.cols() != grad_mid_.cols()))
+    grad_gfwn_in_.resize(grad_mid_.rows(), grad_mid_.cols());
+  first_.prepare_backward(nullptr);
+}
+
+void ActorTrunk::backward_rows(const Matrix& grad_features, Rows rows, int slot) {
+  second_.backward_rows(grad_features, &grad_mid_, true, rows, slot);
+  if (gfwn_) {
+    gfwn_->backward_rows(grad_mid_, &grad_gfwn_in_, true, rows, slot);
+    first_.backward_rows(grad_gfwn_in_, nullptr, true, rows, slot);
+  } else {
+    first_.backward_rows(grad_mid_, nullptr, true, rows, slot);
+  }
 }
 
 void ActorTrunk::backward(const Matrix& grad_features) {
-  second_.backward(grad_features, &grad_mid_, true);
-  if (gfwn_) {
-    gfwn_->backward(grad_mid_, &grad_gfwn_in_, true);
-    first_.backward(grad_gfwn_in_, nullptr, true);
-  } else {
-    first_.backward(grad_mid_, nullptr, true);
-  }
+  prepare_backward();
+  backward_rows(grad_features, {0, grad_features.rows()}, 0);
+}
+
+void ActorTrunk::set_gradient_slots(int slots) {
+  first_.set_gradient_slots(slots);
+  if (gfwn_) gfwn_->set_gradient_slots(slots);
+  second_.set_gradient_slots(slots);
+}
+
+void ActorTrunk::add_gradient_slots() {
+  first_.add_gradient_slots();
+  if (gfwn_) gfwn_->add_gradient_slots();
+  second_.add_gradient_slots();
 }
 
 void ActorTrunk::collect(std::vector<ParamView>& out) {
@@ -101,19 +134,60 @@ GaussianActor::GaussianActor(int obs_dim, int act_dim, const OffPolicyParams& co
       mean_head_(trunk_.features(), act_dim, rng),
       log_std_head_(trunk_.features(), act_dim, rng) {}
 
+void GaussianActor::set_input(const Matrix& obs) {
+  trunk_.set_input(obs);
+  if (mean_.rows() != obs.rows() || mean_.cols() != mean_head_.out_features()) {
+    mean_.resize(obs.rows(), mean_head_.out_features());
+    log_std_.resize(obs.rows(), log_std_head_.out_features());
+  }
+}
+
+void GaussianActor::forward_rows(Rows rows) {
+  trunk_.forward_rows(rows);
+  const Matrix& features = trunk_.forward_output();
+  mean_head_.forward_rows(features, mean_, rows, false);
+  log_std_head_.forward_rows(features, log_std_, rows, false);
+}
+
 void GaussianActor::forward(const Matrix& obs) {
-  const Matrix& features = trunk_.forward(obs);
-  mean_head_.forward(features, mean_);
-  log_std_head_.forward(features, log_std_);
+  set_input(obs);
+  forward_rows({0, obs.rows()});
+}
+
+void GaussianActor::prepare_backward() {
+  trunk_.prepare_backward();
+  const Matrix& features = trunk_.forward_output();
+  if (grad_features_.rows() != features.rows() || grad_features_.cols() != features.cols()) {
+    grad_features_.resize(features.rows(), features.cols());
+    grad_part_.resize(features.rows(), features.cols());
+  }
+}
+
+void GaussianActor::backward_rows(const Matrix& grad_mean, const Matrix& grad_log_std, Rows rows,
+                                  int slot) {
+  // The heads read the trunk's output, which is still the last forward's.
+  const Matrix& features = trunk_.forward_output();
+  mean_head_.backward_rows(features, grad_mean, &grad_features_, nullptr, true, rows, slot);
+  log_std_head_.backward_rows(features, grad_log_std, &grad_part_, nullptr, true, rows, slot);
+  grad_features_.middleRows(rows.begin, rows.size()) += grad_part_.middleRows(rows.begin, rows.size());
+  trunk_.backward_rows(grad_features_, rows, slot);
 }
 
 void GaussianActor::backward(const Matrix& grad_mean, const Matrix& grad_log_std) {
-  // The heads read the trunk's output, which is still the last forward's.
-  const Matrix& features = trunk_.forward_output();
-  mean_head_.backward(features, grad_mean, &grad_features_, true);
-  log_std_head_.backward(features, grad_log_std, &grad_part_, true);
-  grad_features_ += grad_part_;
-  trunk_.backward(grad_features_);
+  prepare_backward();
+  backward_rows(grad_mean, grad_log_std, {0, grad_mean.rows()}, 0);
+}
+
+void GaussianActor::set_gradient_slots(int slots) {
+  trunk_.set_gradient_slots(slots);
+  mean_head_.set_gradient_slots(slots);
+  log_std_head_.set_gradient_slots(slots);
+}
+
+void GaussianActor::add_gradient_slots() {
+  trunk_.add_gradient_slots();
+  mean_head_.add_gradient_slots();
+  log_std_head_.add_gradient_slots();
 }
 
 std::vector<ParamView> GaussianActor::params() {
@@ -170,45 +244,62 @@ CriticEnsemble::CriticEnsemble(int obs_dim, int act_dim, int n_critics, int outp
       layer_sizes(obs_dim + act_dim, common.hidden_layers, common.hidden_units);
   sizes.push_back(outputs);
   for (int n = 0; n < n_critics; ++n) critics_.emplace_back(sizes, false, rng);
-  outputs_.assign(critics_.size(), nullptr);
   grad_inputs_.resize(critics_.size());
 }
 
-void CriticEnsemble::forward(const Matrix& obs, const Matrix& actions) {
-  if (input_.rows() != obs.rows() || input_.cols() != obs_dim_ + act_dim_)
-    input_.resize(obs.rows(), obs_dim_ + act_dim_);
-  input_.leftCols(obs_dim_) = obs;
-  input_.rightCols(act_dim_) = actions;
-  const int count = size(), threads = worker_threads();
-  // The critics are independent: with two threads each runs on its own core (Eigen's products
-  // inside an OpenMP region stay single-threaded), which scales better than splitting every
-  // product. Each critic's arithmetic is the same as on one thread.
-#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
-  for (int n = 0; n < count; ++n) outputs_[n] = &critics_[n].forward(input_);
+void CriticEnsemble::fill_inputs(const Eigen::Ref<const Matrix>& obs,
+                                 const Eigen::Ref<const Matrix>& actions, int slot) {
+  Matrix& input = inputs_[slot];
+  if (input.rows() != obs.rows() || input.cols() != obs_dim_ + act_dim_)
+    input.resize(obs.rows(), obs_dim_ + act_dim_);
+  input.leftCols(obs_dim_) = obs;
+  input.rightCols(act_dim_) = actions;
 }
 
-int CriticEnsemble::worker_threads() const {
-  return std::max(1, std::min(Eigen::nbThreads(), size()));
+void CriticEnsemble::set_inputs(const Eigen::Ref<const Matrix>& obs,
+                                const Eigen::Ref<const Matrix>& actions) {
+  fill_inputs(obs, actions, 0);
+  for (auto& critic : critics_) critic.set_input(inputs_[0]);
+}
+
+void CriticEnsemble::forward(const Matrix& obs, const Matrix& actions) {
+  set_inputs(obs, actions);
+  for (int n = 0; n < size(); ++n) forward_rows(n, {0, obs.rows()});
+}
+
+void CriticEnsemble::backward(int n, const Matrix& grad_output) {
+  critics_[n].backward(grad_output, nullptr, true);
 }
 
 void CriticEnsemble::backward(const std::vector<Matrix>& grad_outputs) {
-  const int count = size(), threads = worker_threads();
-#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
-  for (int n = 0; n < count; ++n) critics_[n].backward(grad_outputs[n], nullptr, true);
+  for (int n = 0; n < size(); ++n) backward(n, grad_outputs[n]);
 }
 
-void CriticEnsemble::backward_to_actions(const std::vector<Matrix>& grad_outputs,
-                                         Matrix& grad_actions) {
-  const int count = size(), threads = worker_threads();
-#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
-  for (int n = 0; n < count; ++n) critics_[n].backward(grad_outputs[n], &grad_inputs_[n], false);
+void CriticEnsemble::backward_to_actions(int n, const Matrix& grad_output) {
+  critics_[n].backward(grad_output, &grad_inputs_[n], false);
+}
+
+void CriticEnsemble::sum_action_gradients(Eigen::Ref<Matrix> grad_actions) const {
   // Summed in critic order, whatever the thread count.
-  for (int n = 0; n < count; ++n) {
+  for (int n = 0; n < size(); ++n) {
     if (n == 0)
       grad_actions = grad_inputs_[n].rightCols(act_dim_);
     else
       grad_actions += grad_inputs_[n].rightCols(act_dim_);
   }
+}
+
+void CriticEnsemble::backward_to_actions(const std::vector<Matrix>& grad_outputs,
+                                         Matrix& grad_actions) {
+  for (int n = 0; n < size(); ++n) backward_to_actions(n, grad_outputs[n]);
+  if (grad_actions.rows() != grad_inputs_[0].rows() || grad_actions.cols() != act_dim_)
+    grad_actions.resize(grad_inputs_[0].rows(), act_dim_);
+  sum_action_gradients(grad_actions);
+}
+
+std::pair<std::size_t, std::size_t> CriticEnsemble::parameter_range(int n) const {
+  const std::size_t per_critic = 2 * critics_.front().layers().size();
+  return {per_critic * static_cast<std::size_t>(n), per_critic * static_cast<std::size_t>(n + 1)};
 }
 
 std::vector<ParamView> CriticEnsemble::params() {

@@ -14,6 +14,13 @@ namespace fragaria::rl::agents {
 
 using nn::Matrix;
 using nn::ParamView;
+using nn::Rows;
+
+// Every network computes a batch in parts when asked: set_input (or set_inputs) sizes the
+// activations for the whole batch, then forward_rows computes any range of rows (parts may
+// run on different threads at the same time); prepare_backward sizes the gradient buffers
+// and backward_rows does a range of rows, its parameter gradients into a gradient slot (see
+// rl/nn/layers.h). forward and backward do the whole batch in one part.
 
 /// obs -> hidden features: L hidden layers of H units with ReLU, and GFWN after the second
 /// one when enabled (after the last one when L < 2).
@@ -24,10 +31,16 @@ class ActorTrunk {
              std::mt19937_64& rng);
 
   const Matrix& forward(const Matrix& obs);
+  void set_input(const Matrix& obs);
+  void forward_rows(Rows rows);
   /// The output of the last forward.
-  const Matrix& forward_output() const { return *output_; }
+  const Matrix& forward_output() const { return second_.output(); }
   /// Overwrites the parameter gradients from dL/d(features).
   void backward(const Matrix& grad_features);
+  void prepare_backward();
+  void backward_rows(const Matrix& grad_features, Rows rows, int slot);
+  void set_gradient_slots(int slots);
+  void add_gradient_slots();
   void collect(std::vector<ParamView>& out);
 
   bool has_gfwn() const { return gfwn_ != nullptr; }
@@ -49,7 +62,6 @@ class ActorTrunk {
   int features_ = 0;
   nn::Mlp first_, second_;
   std::unique_ptr<nn::Gfwn> gfwn_;
-  const Matrix* output_ = nullptr;
   Matrix gfwn_out_, grad_mid_, grad_gfwn_in_;
 };
 
@@ -62,10 +74,16 @@ class GaussianActor {
 
   /// Fills mean() and raw_log_std() for the batch.
   void forward(const Matrix& obs);
+  void set_input(const Matrix& obs);
+  void forward_rows(Rows rows);
   const Matrix& mean() const { return mean_; }
   const Matrix& raw_log_std() const { return log_std_; }
   /// Overwrites the parameter gradients from dL/dmean and dL/draw_log_std.
   void backward(const Matrix& grad_mean, const Matrix& grad_log_std);
+  void prepare_backward();
+  void backward_rows(const Matrix& grad_mean, const Matrix& grad_log_std, Rows rows, int slot);
+  void set_gradient_slots(int slots);
+  void add_gradient_slots();
   std::vector<ParamView> params();
   ActorTrunk& trunk() { return trunk_; }
   const ActorTrunk& trunk() const { return trunk_; }
@@ -106,22 +124,37 @@ class CriticEnsemble {
 
   /// Forward of every critic; output(n) is (batch x outputs).
   void forward(const Matrix& obs, const Matrix& actions);
-  const Matrix& output(int n) const { return *outputs_[n]; }
+  /// The input [obs, actions] of every critic (before forward_rows), in input slot 0.
+  void set_inputs(const Eigen::Ref<const Matrix>& obs, const Eigen::Ref<const Matrix>& actions);
+  /// Another input in slot `slot` (0 or 1), read by a critic after use_inputs(n, slot): the
+  /// critics can then take the two inputs at different times, in different threads.
+  void fill_inputs(const Eigen::Ref<const Matrix>& obs, const Eigen::Ref<const Matrix>& actions,
+                   int slot);
+  void use_inputs(int n, int slot) { critics_[n].set_input(inputs_[slot]); }
+  /// Rows of critic n.
+  void forward_rows(int n, Rows rows) { critics_[n].forward_rows(rows); }
+  const Matrix& output(int n) const { return critics_[n].output(); }
   int size() const { return static_cast<int>(critics_.size()); }
   /// Parameter gradients from dL/d(output n) for each critic.
   void backward(const std::vector<Matrix>& grad_outputs);
+  /// Critic n alone, the whole batch.
+  void backward(int n, const Matrix& grad_output);
   /// dL/d(actions) only (parameter gradients untouched): the actor's path.
   void backward_to_actions(const std::vector<Matrix>& grad_outputs, Matrix& grad_actions);
+  /// Critic n's part of it, into its own buffer (see sum_action_gradients).
+  void backward_to_actions(int n, const Matrix& grad_output);
+  /// grad_actions (batch x act_dim) = the sum over critics of their dL/d(actions), in critic
+  /// order.
+  void sum_action_gradients(Eigen::Ref<Matrix> grad_actions) const;
+  /// Critic n's parameters: the range [first, last) of params().
+  std::pair<std::size_t, std::size_t> parameter_range(int n) const;
   std::vector<ParamView> params();
   std::int64_t macs_per_sample() const;  // all critics, forward
 
  private:
-  int worker_threads() const;
-
   int obs_dim_ = 0, act_dim_ = 0;
   std::vector<nn::Mlp> critics_;
-  std::vector<const Matrix*> outputs_;
-  Matrix input_;
+  Matrix inputs_[2];
   std::vector<Matrix> grad_inputs_;  // per critic, dL/d[obs, action]
 };
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <iterator>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 
@@ -69,6 +70,7 @@ SoftAgentBase::SoftAgentBase(std::string variant, int obs_dim, int act_dim, cons
       init_rng_(split_seed(seed, 0)),
       explore_rng_(split_seed(seed, 1)),
       update_rng_(split_seed(seed, 2)),
+      threads_(num_threads()),
       actor_(obs_dim, act_dim, config.common, config.gfwn, init_rng_),
       policy_(actor_),
       actor_opt_(config.common.learning_rate),
@@ -82,8 +84,10 @@ SoftAgentBase::SoftAgentBase(std::string variant, int obs_dim, int act_dim, cons
 }
 
 void SoftAgentBase::rebind_actor() {
+  actor_.set_gradient_slots(2);
   actor_params_ = actor_.params();
   actor_opt_.bind(actor_params_);
+  actor_split_ = nn::balanced_split(actor_params_);
   policy_ = actor_;
   policy_params_ = policy_.params();
   policy_stale_ = true;
@@ -96,6 +100,9 @@ void SoftAgentBase::init_critics(int n_critics, int outputs) {
   target_params_ = target_critics_.params();
   critic_opt_.bind(critic_params_);
   grad_outputs_.assign(n_critics, Matrix());
+  critic_losses_.assign(n_critics, 0.0);
+  critic_spreads_.assign(n_critics, 0.0);
+  critic_values_.assign(n_critics, Matrix());
 }
 
 void SoftAgentBase::act(std::span<const float> obs, std::span<float> action, bool deterministic) {
@@ -125,58 +132,109 @@ void SoftAgentBase::random_action(std::span<float> action) {
   }
 }
 
-UpdateStats SoftAgentBase::update(const ReplayBuffer& buffer, std::int64_t env_step) {
-  UpdateStats stats;
+nn::Workers& team_for(std::unique_ptr<nn::Workers>& workers, int threads) {
+  if (!workers) workers = std::make_unique<nn::Workers>(threads);
+  return *workers;
+}
+
+void SoftAgentBase::sample(const ReplayBuffer& buffer) {
   const int batch = config_.common.batch_size;
   buffer.sample(batch, batch_);
   box_.normalise(batch_.actions, actions_);
-
-  // Next actions for the target (no gradient), then the current policy's actions, whose
-  // activations stay in the actor until its backward pass below.
+  ensure_shape(stacked_obs_, 2 * batch, obs_dim_);
+  stacked_obs_.topRows(batch) = batch_.next_obs;
+  stacked_obs_.bottomRows(batch) = batch_.obs;
+  // The noise of a' (for s') first, then of a~ (for s).
   ensure_shape(eps_, batch, act_dim_);
+  ensure_shape(stacked_eps_, 2 * batch, act_dim_);
   fill_standard_normal(eps_, update_rng_);
-  actor_.forward(batch_.next_obs);
-  squashed_gaussian_forward(actor_.mean(), actor_.raw_log_std(), eps_, next_actions_,
-                            next_log_prob_);
+  stacked_eps_.topRows(batch) = eps_;
   fill_standard_normal(eps_, update_rng_);
-  actor_.forward(batch_.obs);
-  squashed_gaussian_forward(actor_.mean(), actor_.raw_log_std(), eps_, pi_actions_, log_prob_);
+  stacked_eps_.bottomRows(batch) = eps_;
+}
 
-  // Eq. 7: J(alpha) = E[-log(alpha) (log pi + H_T)], stepped on log(alpha). Every loss of
-  // this update uses alpha from before the step.
+void SoftAgentBase::forward_policy_and_critics(nn::Workers& workers) {
+  const Eigen::Index batch = batch_rows();
+  actor_.set_input(stacked_obs_);
+  ensure_shape(policy_actions_, 2 * batch, act_dim_);
+  ensure_shape(policy_log_prob_, 2 * batch, 1);
+  critics_.set_inputs(batch_.obs, actions_);
+  constexpr int kPolicyParts = 4, kCriticParts = 2;
+  workers.run(kPolicyParts + critics_.size() * kCriticParts, [&](int task) {
+    if (task < kPolicyParts) {
+      const Rows rows = nn::split_rows(2 * batch, task, kPolicyParts);
+      actor_.forward_rows(rows);
+      squashed_gaussian_forward(actor_.mean(), actor_.raw_log_std(), stacked_eps_,
+                                policy_actions_, policy_log_prob_, rows);
+    } else {
+      const int part = task - kPolicyParts;
+      critics_.forward_rows(part / kCriticParts,
+                            nn::split_rows(batch, part % kCriticParts, kCriticParts));
+    }
+  });
+}
+
+float SoftAgentBase::entropy_step(UpdateStats& stats) {
   const float log_alpha = log_alpha_(0, 0);
   const float alpha = std::exp(log_alpha);
   stats.alpha = alpha;
-  const double mean_entropy_gap = log_prob_.array().mean() + target_entropy_;
+  const double mean_entropy_gap = policy_log_prob().mean() + target_entropy_;
   stats.alpha_loss = -static_cast<double>(log_alpha) * mean_entropy_gap;
   grad_log_alpha_(0, 0) = static_cast<float>(-mean_entropy_gap);
   alpha_opt_.step();
+  return alpha;
+}
 
-  critic_update(batch_, actions_, next_actions_, next_log_prob_, alpha, env_step, stats);
+void SoftAgentBase::critic_step(int n) {
+  critics_.backward(n, grad_outputs_[n]);
+  const auto [first, last] = critics_.parameter_range(n);
+  critic_opt_.step(first, last);
+  const std::span<const ParamView> critic(critic_params_), target(target_params_);
+  nn::polyak_update(critic.subspan(first, last - first), target.subspan(first, last - first),
+                    config_.common.tau);
+}
 
-  // Eq. 10: J(pi) = E[alpha log pi(a|s) - Q(s, a)], a reparameterised, the critics just
-  // updated.
-  critics_.forward(batch_.obs, pi_actions_);
-  ensure_shape(value_, batch, 1);
-  actor_value(value_, grad_outputs_);
-  stats.actor_loss = (alpha * log_prob_.array() - value_.array()).mean();
-  const float inv_batch = 1.0f / static_cast<float>(batch);
-  for (auto& g : grad_outputs_) g *= -inv_batch;
-  critics_.backward_to_actions(grad_outputs_, grad_actions_);
-  ensure_shape(grad_log_prob_, batch, 1);
-  grad_log_prob_.setConstant(alpha * inv_batch);
-  squashed_gaussian_backward(actor_.mean(), actor_.raw_log_std(), eps_, grad_actions_,
-                             grad_log_prob_, grad_mean_, grad_log_std_);
-  actor_.backward(grad_mean_, grad_log_std_);
-  actor_opt_.step();
+void SoftAgentBase::forward_critic_on_policy(int n) {
+  critics_.use_inputs(n, 1);
+  critics_.forward_rows(n, {0, batch_rows()});
+}
+
+void SoftAgentBase::actor_step(nn::Workers& workers, float alpha) {
+  // J(pi) = E[alpha log pi(a~|s) - Q(s, a~)]: dJ/da~ from the critics (their output gradients
+  // already carry the -1/B of the mean), dJ/dlog pi = alpha/B, then the squashing.
+  const Eigen::Index batch = batch_rows();
+  const Rows rows = current_rows();
+  ensure_shape(grad_actions_, 2 * batch, act_dim_);
+  ensure_shape(grad_log_prob_, 2 * batch, 1);
+  ensure_shape(grad_mean_, 2 * batch, act_dim_);
+  ensure_shape(grad_log_std_, 2 * batch, act_dim_);
+  critics_.sum_action_gradients(grad_actions_.bottomRows(batch));
+  grad_log_prob_.bottomRows(batch).setConstant(alpha * (1.0f / static_cast<float>(batch)));
+  squashed_gaussian_backward(actor_.mean(), actor_.raw_log_std(), stacked_eps_, grad_actions_,
+                             grad_log_prob_, grad_mean_, grad_log_std_, rows);
+  // The actor's backward pass over the rows of s in two parts (gradient slots 0 and 1, added
+  // in that order), then its optimiser step in two ranges of parameters.
+  actor_.prepare_backward();
+  workers.run(2, [&](int part) {
+    const Rows half = nn::split_rows(batch, part, 2);
+    actor_.backward_rows(grad_mean_, grad_log_std_, {rows.begin + half.begin, rows.begin + half.end},
+                         part);
+  });
+  actor_.add_gradient_slots();
+  workers.run(2, [&](int part) {
+    if (part == 0)
+      actor_opt_.step(0, actor_split_);
+    else
+      actor_opt_.step(actor_split_, actor_params_.size());
+  });
   policy_stale_ = true;
+}
 
-  nn::polyak_update(critic_params_, target_params_, config_.common.tau);
+void SoftAgentBase::finish_update(UpdateStats& stats) {
   ++updates_;
   stats.finite = std::isfinite(stats.critic_loss) && std::isfinite(stats.actor_loss) &&
                  std::isfinite(stats.alpha_loss) && std::isfinite(stats.dl2_term) &&
                  std::isfinite(static_cast<double>(log_alpha_(0, 0)));
-  return stats;
 }
 
 bool SoftAgentBase::parameters_finite() const {

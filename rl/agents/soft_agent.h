@@ -1,12 +1,23 @@
 // What TQC and SAC share (internal to rl/agents): the squashed Gaussian actor, the learned
-// entropy coefficient (Eq. 7), acting, the update skeleton in stable-baselines3's order, and
-// saving. The derived classes supply the critics' target and loss (tqc.cpp, sac.cpp).
+// entropy coefficient (Eq. 7), acting, saving, and the steps of an update that both take
+// (sampling, the policy's forward pass, the entropy step, a critic's optimiser step, the
+// actor's step). tqc.cpp and sac.cpp each write their update top to bottom from these.
+//
+// Threads: an update is a few phases of independent tasks (rl/nn/workers.h), coarse enough
+// that two threads synchronise about five times per update: the policy's forward pass on
+// [s'; s] in four parts beside the critics' forward passes on (s, a) in two parts each; the
+// target critics in two parts of the batch; one task per critic for its loss, backward pass,
+// optimiser step, target average and its pass on the policy's actions; the actor's backward
+// pass in two parts of the batch, and its optimiser step in two parts. The parts are the same
+// whatever the thread count, so the results are too.
 #pragma once
 
 #include "rl/agents/agent.h"
 #include "rl/agents/networks.h"
 #include "rl/nn/optim.h"
+#include "rl/nn/workers.h"
 
+#include <memory>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -51,6 +62,10 @@ inline bool gfwn_fits(const GfwnParams& gfwn, int hidden_units) {
          (hidden_units / gfwn.groups) % gfwn.effective_norm_groups() == 0;
 }
 
+/// The threads' team of an agent, made at its first update with the thread count the agent
+/// was built with.
+nn::Workers& team_for(std::unique_ptr<nn::Workers>& workers, int threads);
+
 class SoftAgentBase : public Agent {
  public:
   SoftAgentBase(std::string variant, int obs_dim, int act_dim, const ActionBox& box,
@@ -63,7 +78,6 @@ class SoftAgentBase : public Agent {
   const AgentConfig& config() const override { return config_; }
   void act(std::span<const float> obs, std::span<float> action, bool deterministic) override;
   void random_action(std::span<float> action) override;
-  UpdateStats update(const ReplayBuffer& buffer, std::int64_t env_step) override;
   std::int64_t update_count() const override { return updates_; }
   bool parameters_finite() const override;
   void save(std::ostream& out) const override;
@@ -83,26 +97,47 @@ class SoftAgentBase : public Agent {
  protected:
   /// Builds the critics and their targets (called by the derived constructor).
   void init_critics(int n_critics, int outputs);
-  /// Critic step: from next actions/log-probs (normalised), compute the target, the loss and
-  /// its gradient, step the critic optimiser. Fills the loss fields of stats.
-  virtual void critic_update(const Batch& batch, const Matrix& actions, const Matrix& next_actions,
-                             const Matrix& next_log_prob, float alpha, std::int64_t env_step,
-                             UpdateStats& stats) = 0;
-  /// From the critics' outputs on (obs, pi actions): the value term Q(s, a) per sample
-  /// (batch x 1) and its gradient d(sum_b value_b)/d(output n) into grad_outputs.
-  virtual void actor_value(Matrix& value, std::vector<Matrix>& grad_outputs) = 0;
-  /// Extra multiply-adds of the critic loss (none for the networks themselves).
-  virtual std::int64_t critic_output_count() const = 0;
   /// The target entropy H_T that `config` sets for this algorithm (its own section).
   virtual double configured_target_entropy(const AgentConfig& config) const = 0;
   /// apply_live's check of the algorithm's own settings that cannot change (logic_error).
   virtual void require_same_algorithm(const AgentConfig& next) const = 0;
+
+  // The shared steps of an update, in the order the updates take them.
+  /// The minibatch (s, a, r, done, s'), its actions normalised, [s'; s] stacked and the
+  /// policy's noise for both (eps for s' drawn first).
+  void sample(const ReplayBuffer& buffer);
+  /// The policy on [s'; s], reparameterised: a' and a~ with their log-probabilities; beside
+  /// it, the critics on the sampled (s, a). One phase.
+  void forward_policy_and_critics(nn::Workers& workers);
+  /// Eq. 7: J(alpha) = E[-log(alpha) (log pi(a~|s) + H_T)], one step on log(alpha). Returns
+  /// alpha from before the step, which every loss of the update uses.
+  float entropy_step(UpdateStats& stats);
+  /// Critic n's backward pass and optimiser step from the loss gradient in grad_outputs_[n],
+  /// then its target's Polyak average (tau).
+  void critic_step(int n);
+  /// Critic n on (s, a~) with its updated parameters (for Eq. 10).
+  void forward_critic_on_policy(int n);
+  /// Eq. 10's actor step, from every critic's dQ/da~ (critics_.backward_to_actions done):
+  /// through the squashing, the actor's backward pass in two parts, its optimiser step.
+  void actor_step(nn::Workers& workers, float alpha);
+
+  /// The rows of s' and of s in the stacked policy batch.
+  Rows next_rows() const { return {0, batch_rows()}; }
+  Rows current_rows() const { return {batch_rows(), 2 * batch_rows()}; }
+  Eigen::Index batch_rows() const { return config_.common.batch_size; }
+  auto next_actions() const { return policy_actions_.topRows(batch_rows()); }
+  auto next_log_prob() const { return policy_log_prob_.topRows(batch_rows()); }
+  auto policy_actions() const { return policy_actions_.bottomRows(batch_rows()); }
+  auto policy_log_prob() const { return policy_log_prob_.bottomRows(batch_rows()); }
+  void finish_update(UpdateStats& stats);
 
   std::string variant_;
   int obs_dim_, act_dim_;
   ActionBox box_;
   AgentConfig config_;
   std::mt19937_64 init_rng_, explore_rng_, update_rng_;
+  int threads_;  // num_threads() when the agent was made
+  std::unique_ptr<nn::Workers> workers_;
 
   GaussianActor actor_, policy_;  // policy_: a copy for one-observation acting
   std::vector<ParamView> actor_params_, policy_params_;
@@ -114,12 +149,15 @@ class SoftAgentBase : public Agent {
   double target_entropy_;
   std::int64_t updates_ = 0;
 
-  // Workspaces, sized at the first update.
+  // Workspaces, sized at the first update. The policy's rows are [s'; s] (2 batch rows).
   Batch batch_;
-  Matrix actions_, eps_, next_actions_, next_log_prob_, pi_actions_, log_prob_;
-  Matrix value_, grad_actions_, grad_log_prob_, grad_mean_, grad_log_std_;
-  std::vector<Matrix> grad_outputs_;
+  Matrix actions_, stacked_obs_, eps_, stacked_eps_, policy_actions_, policy_log_prob_;
+  Matrix grad_actions_, grad_log_prob_, grad_mean_, grad_log_std_;
+  std::vector<Matrix> grad_outputs_, critic_values_;  // per critic
+  std::vector<double> critic_losses_, critic_spreads_;  // per critic
+  Matrix value_;
   Matrix obs1_, eps1_, action1_, log_prob1_;
+  std::size_t actor_split_ = 0;  // the actor's parameters [0, split) and [split, end)
 
  private:
   void write(nn::BinaryWriter& out) const;

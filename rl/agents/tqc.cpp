@@ -1,6 +1,6 @@
 // Truncated Quantile Critics (Kuznetsov et al. 2020) with the paper's Dynamic L2 term
-// (Section 2.4.3). The actor, the entropy coefficient and the update order are in
-// soft_agent.cpp; this file holds the distributional critic step.
+// (Section 2.4.3): the update, top to bottom in the paper's order. The actor, the entropy
+// coefficient and the steps TQC shares with SAC are in soft_agent.cpp.
 #include "rl/agents/tqc.h"
 
 #include "rl/agents/losses.h"
@@ -10,6 +10,32 @@
 
 namespace fragaria::rl::agents {
 
+namespace {
+
+// Eqs. 8 and 9 for the rows `rows`: per sample, the N M quantiles of the target critics
+// pooled, the d N largest dropped (a partial selection: the G kept come out in no particular
+// order, which the loss does not depend on), and y_i = r + gamma (1 - done) (z_i - alpha
+// log pi(a'|s')).
+void truncated_targets(const CriticEnsemble& target_critics, const Batch& batch,
+                       const Eigen::Ref<const Matrix>& next_log_prob, float alpha, float gamma,
+                       int kept, Rows rows, std::vector<float>& pooled, Matrix& target) {
+  const int n_critics = target_critics.size();
+  const int quantiles = static_cast<int>(target_critics.output(0).cols());
+  for (Eigen::Index b = rows.begin; b < rows.end; ++b) {
+    for (int n = 0; n < n_critics; ++n)
+      for (int m = 0; m < quantiles; ++m)
+        pooled[static_cast<std::size_t>(n * quantiles + m)] = target_critics.output(n)(b, m);
+    if (kept < static_cast<int>(pooled.size()))
+      std::nth_element(pooled.begin(), pooled.begin() + kept, pooled.end());
+    const float bootstrap = gamma * (1.0f - batch.terminated(b, 0));
+    const float entropy = alpha * next_log_prob(b, 0);
+    for (int i = 0; i < kept; ++i)
+      target(b, i) = batch.rewards(b, 0) + bootstrap * (pooled[static_cast<std::size_t>(i)] - entropy);
+  }
+}
+
+}  // namespace
+
 TqcAgent::TqcAgent(std::string variant, int obs_dim, int act_dim, const ActionBox& box,
                    const AgentConfig& config, std::uint64_t seed)
     : SoftAgentBase(std::move(variant), obs_dim, act_dim, box, config, seed,
@@ -18,73 +44,74 @@ TqcAgent::TqcAgent(std::string variant, int obs_dim, int act_dim, const ActionBo
   init_critics(config.tqc.n_critics, config.tqc.n_quantiles);
   const int pooled = config.tqc.n_critics * config.tqc.n_quantiles;
   kept_ = pooled - config.tqc.drop_per_critic * config.tqc.n_critics;
-  pooled_.resize(static_cast<std::size_t>(pooled));
+  for (auto& p : pooled_) p.resize(static_cast<std::size_t>(pooled));
 }
 
-void TqcAgent::critic_update(const Batch& batch, const Matrix& actions, const Matrix& next_actions,
-                             const Matrix& next_log_prob, float alpha, std::int64_t env_step,
-                             UpdateStats& stats) {
-  const int n_critics = config_.tqc.n_critics, quantiles = config_.tqc.n_quantiles;
-  const Eigen::Index rows = batch.obs.rows();
+UpdateStats TqcAgent::update(const ReplayBuffer& buffer, std::int64_t env_step) {
+  UpdateStats stats;
+  nn::Workers& workers = team_for(workers_, threads_);
+  const int n_critics = critics_.size(), quantiles = config_.tqc.n_quantiles;
+  const Eigen::Index rows = batch_rows();
+  const float inv_batch = 1.0f / static_cast<float>(rows);
+  sample(buffer);
+
+  // The policy's a' ~ pi(.|s') and a~ ~ pi(.|s), and the critics' quantiles of (s, a).
+  forward_policy_and_critics(workers);
+
+  // Eq. 7, the entropy coefficient's step (alpha from before it serves every loss below).
+  const float alpha = entropy_step(stats);
+
+  // Eqs. 8 and 9: the truncated target, from the target critics on (s', a').
   const float gamma = static_cast<float>(config_.common.gamma);
-
-  // Eqs. 8 and 9: pool the target critics' quantiles of (s', a'), sort, drop the top d per
-  // critic, and y_i = r + gamma (1 - done) (z_(i) - alpha log pi(a'|s')).
-  target_critics_.forward(batch.next_obs, next_actions);
   if (target_.rows() != rows || target_.cols() != kept_) target_.resize(rows, kept_);
-  for (Eigen::Index b = 0; b < rows; ++b) {
-    for (int n = 0; n < n_critics; ++n)
-      for (int m = 0; m < quantiles; ++m)
-        pooled_[n * quantiles + m] = target_critics_.output(n)(b, m);
-    std::partial_sort(pooled_.begin(), pooled_.begin() + kept_, pooled_.end());
-    const float bootstrap = gamma * (1.0f - batch.terminated(b, 0));
-    const float entropy = alpha * next_log_prob(b, 0);
-    for (int i = 0; i < kept_; ++i)
-      target_(b, i) = batch.rewards(b, 0) + bootstrap * (pooled_[i] - entropy);
-  }
+  target_critics_.set_inputs(batch_.next_obs, next_actions());
+  workers.run(kTargetParts, [&](int part) {
+    const Rows part_rows = nn::split_rows(rows, part, kTargetParts);
+    for (int n = 0; n < n_critics; ++n) target_critics_.forward_rows(n, part_rows);
+    truncated_targets(target_critics_, batch_, next_log_prob(), alpha, gamma, kept_, part_rows,
+                      pooled_[part], target_);
+  });
 
-  // Eqs. 13 to 15 per critic, averaged over the critics; Eqs. 16 to 18 when DL2 is on.
-  critics_.forward(batch.obs, actions);
+  // Per critic: Eqs. 13 to 15, averaged over the critics, plus Eqs. 16 to 18 with DL2; the
+  // critic's step and its target's average; then the updated critic on (s, a~) for Eq. 10,
+  // which takes the mean of all N M quantiles, untruncated (a constant gradient).
   const double inv_critics = 1.0 / n_critics;
   const double lambda = config_.dl2.enabled
                             ? dl2_lambda(config_.dl2.lambda0, config_.dl2.horizon_steps, env_step)
                             : 0.0;
+  const float weight = 1.0f / static_cast<float>(n_critics * quantiles);
+  critics_.fill_inputs(batch_.obs, policy_actions(), 1);
+  workers.run(n_critics, [&](int n) {
+    Matrix& grad = grad_outputs_[n];
+    critic_losses_[n] =
+        quantile_huber_loss(critics_.output(n), target_, config_.tqc.huber_kappa, &grad, inv_critics);
+    critic_spreads_[n] = config_.dl2.enabled
+                             ? dl2_spread(critics_.output(n), lambda > 0 ? &grad : nullptr,
+                                          lambda * inv_critics)
+                             : 0.0;
+    critic_step(n);
+    forward_critic_on_policy(n);
+    critic_values_[n].noalias() = critics_.output(n).rowwise().sum() * weight;
+    grad.setConstant(weight * -inv_batch);
+    critics_.backward_to_actions(n, grad);
+  });
   double loss = 0.0, spread = 0.0;
   for (int n = 0; n < n_critics; ++n) {
-    loss += quantile_huber_loss(critics_.output(n), target_, config_.tqc.huber_kappa,
-                                &grad_outputs_[n], inv_critics);
-    if (config_.dl2.enabled)
-      spread += dl2_spread(critics_.output(n), lambda > 0 ? &grad_outputs_[n] : nullptr,
-                           lambda * inv_critics);
+    loss += critic_losses_[n];
+    spread += critic_spreads_[n];
   }
-  critics_.backward(grad_outputs_);
-  critic_opt_.step();
   stats.critic_loss = loss * inv_critics;
   stats.dl2_term = spread * inv_critics;
   stats.lambda = lambda;
+
+  // Eq. 10: J(pi) = E[alpha log pi(a~|s) - mean_{n,m} theta_nm(s, a~)], and the actor's step.
+  value_ = critic_values_[0];
+  for (int n = 1; n < n_critics; ++n) value_ += critic_values_[n];
+  stats.actor_loss = (alpha * policy_log_prob().array() - value_.array()).mean();
+  actor_step(workers, alpha);
+  finish_update(stats);
+  return stats;
 }
-
-void TqcAgent::actor_value(Matrix& value, std::vector<Matrix>& grad_outputs) {
-  // Eq. 10 uses the mean of all N x M quantiles, untruncated.
-  const int n_critics = critics_.size();
-  const float weight = 1.0f / static_cast<float>(n_critics * config_.tqc.n_quantiles);
-  value.setZero();
-  for (int n = 0; n < n_critics; ++n) {
-    const Matrix& out = critics_.output(n);
-    value += out.rowwise().sum() * weight;
-    if (grad_outputs[n].rows() != out.rows() || grad_outputs[n].cols() != out.cols())
-      grad_outputs[n].resize(out.rows(), out.cols());
-    grad_outputs[n].setConstant(weight);
-  }
-}
-
-std::int64_t TqcAgent::critic_output_count() const {
-  return static_cast<std::int64_t>(config_.tqc.n_critics) * config_.tqc.n_quantiles;
-}
-
-}  // namespace fragaria::rl::agents
-
-namespace fragaria::rl::agents {
 
 double TqcAgent::configured_target_entropy(const AgentConfig& config) const {
   return config.tqc.auto_target_entropy ? -static_cast<double>(act_dim_)

@@ -11,18 +11,16 @@ class TqcAgent final : public SoftAgentBase {
   TqcAgent(std::string variant, int obs_dim, int act_dim, const ActionBox& box,
            const AgentConfig& config, std::uint64_t seed);
 
+  UpdateStats update(const ReplayBuffer& buffer, std::int64_t env_step) override;
+
  private:
-  void critic_update(const Batch& batch, const Matrix& actions, const Matrix& next_actions,
-                     const Matrix& next_log_prob, float alpha, std::int64_t env_step,
-                     UpdateStats& stats) override;
-  void actor_value(Matrix& value, std::vector<Matrix>& grad_outputs) override;
-  std::int64_t critic_output_count() const override;
   double configured_target_entropy(const AgentConfig& config) const override;
   void require_same_algorithm(const AgentConfig& next) const override;
 
-  int kept_ = 0;               // G = N M - d N atoms in the target
-  std::vector<float> pooled_;  // one sample's N M target quantiles
-  Matrix target_;              // (batch x G)
+  static constexpr int kTargetParts = 2;
+  int kept_ = 0;                            // G = N M - d N atoms in the target
+  std::vector<float> pooled_[kTargetParts];  // one sample's N M target quantiles, per part
+  Matrix target_;                           // (batch x G)
 };
 
 }  // namespace fragaria::rl::agents

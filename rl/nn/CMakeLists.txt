@@ -1,12 +1,16 @@
-target_sources(fragaria_rl PRIVATE layers.cpp optim.cpp serialize.cpp)
+target_sources(fragaria_rl PRIVATE gemm.cpp layers.cpp optim.cpp serialize.cpp workers.cpp)
 
-# Eigen's parallel products need OpenMP (Eigen::setNbThreads is a no-op without it).
-find_package(OpenMP REQUIRED COMPONENTS CXX)
-target_link_libraries(fragaria_rl PUBLIC OpenMP::OpenMP_CXX)
+# The update's threads are rl/nn/workers.h's (std::thread); Eigen runs single-threaded.
+find_package(Threads REQUIRED)
+target_link_libraries(fragaria_rl PUBLIC Threads::Threads)
 # GCC 12 reports false maybe-uninitialized warnings inside its own AVX-512 intrinsics when
 # Eigen's packet code is inlined (not in our code).
-set_property(SOURCE layers.cpp optim.cpp serialize.cpp TARGET_DIRECTORY fragaria_rl APPEND PROPERTY COMPILE_OPTIONS
+set_property(SOURCE gemm.cpp layers.cpp optim.cpp serialize.cpp workers.cpp TARGET_DIRECTORY fragaria_rl APPEND PROPERTY COMPILE_OPTIONS
              -Wno-maybe-uninitialized)
+# GCC 12's _mm512_max_ps passes _mm512_undefined_ps() as its unused source operand, which
+# -Wuninitialized reports.
+set_property(SOURCE gemm.cpp TARGET_DIRECTORY fragaria_rl APPEND PROPERTY COMPILE_OPTIONS
+             -Wno-uninitialized)
 # Eigen's matrix products put their packed blocks (up to 256 KiB at our sizes) on the stack
 # below this limit and on the heap above it; 1 MiB keeps every single-threaded update free of
 # allocations (tests/rl/no_allocation_test.cpp).

@@ -1,10 +1,13 @@
 // Forward and backward passes of the network layers (see layers.h).
 #include "rl/nn/layers.h"
 
+#include "rl/nn/gemm.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace fragaria::rl::nn {
 
@@ -15,7 +18,16 @@ void resize_if_needed(MatrixT<Scalar>& m, Eigen::Index rows, Eigen::Index cols) 
   if (m.rows() != rows || m.cols() != cols) m.resize(rows, cols);
 }
 
+template <class Scalar>
+constexpr bool kFloat = std::is_same_v<Scalar, float>;
+
 }  // namespace
+
+Rows split_rows(Eigen::Index rows, int part, int parts) {
+  const Eigen::Index base = rows / parts, extra = rows % parts;
+  const Eigen::Index begin = part * base + std::min<Eigen::Index>(part, extra);
+  return {begin, begin + base + (part < extra ? 1 : 0)};
+}
 
 // ---------------------------------------------------------------------------------------
 // Linear
@@ -34,27 +46,90 @@ LinearT<Scalar>::LinearT(int in_features, int out_features, std::mt19937_64& rng
   for (Eigen::Index c = 0; c < bias.cols(); ++c) bias(0, c) = static_cast<Scalar>(uniform(rng));
   grad_weight.setZero(out_features, in_features);
   grad_bias.setZero(1, out_features);
+  transposed_.resize(1);
 }
 
 template <class Scalar>
 void LinearT<Scalar>::forward(const MatrixT<Scalar>& x, MatrixT<Scalar>& y) const {
   resize_if_needed(y, x.rows(), weight.rows());
-  // Bias first, then accumulate the product: Eigen's "=" would clear y and then add anyway,
-  // so this saves one pass over y.
-  y.rowwise() = bias.row(0);
-  y.noalias() += x * weight.transpose();
+  forward_rows(x, y, {0, x.rows()}, false);
+}
+
+template <class Scalar>
+void LinearT<Scalar>::forward_rows(const MatrixT<Scalar>& x, MatrixT<Scalar>& y, Rows rows,
+                                   bool relu) const {
+  const Eigen::Index n = rows.size();
+  if (n <= 0) return;
+  if constexpr (kFloat<Scalar>) {
+    gemm(n, weight.rows(), weight.cols(), x.data() + rows.begin, x.rows(),
+         {weight.data(), weight.rows(), 1}, y.data() + rows.begin, y.rows(),
+         relu ? add_bias_relu(bias.data()) : add_bias(bias.data()));
+  } else {
+    auto part = y.middleRows(rows.begin, n);
+    part.noalias() = x.middleRows(rows.begin, n) * weight.transpose();
+    part.rowwise() += bias.row(0);
+    if (relu) part = part.cwiseMax(Scalar(0));
+  }
 }
 
 template <class Scalar>
 void LinearT<Scalar>::backward(const MatrixT<Scalar>& x, const MatrixT<Scalar>& dy,
                                MatrixT<Scalar>* dx, bool param_grads) {
-  if (param_grads) {
-    grad_weight.noalias() = dy.transpose() * x;
-    grad_bias = dy.colwise().sum();
+  if (dx != nullptr) resize_if_needed(*dx, dy.rows(), weight.cols());
+  backward_rows(x, dy, dx, nullptr, param_grads, {0, dy.rows()}, 0);
+}
+
+template <class Scalar>
+void LinearT<Scalar>::backward_rows(const MatrixT<Scalar>& x, const MatrixT<Scalar>& dy,
+                                    MatrixT<Scalar>* dx, const MatrixT<Scalar>* relu_input,
+                                    bool param_grads, Rows rows, int slot) {
+  const Eigen::Index n = rows.size(), out = weight.rows(), in = weight.cols();
+  if constexpr (kFloat<Scalar>) {
+    if (param_grads) {
+      // dW = dy^T x over the rows, with dy^T made once (its row sums are db).
+      MatrixT<Scalar>& t = transposed_[static_cast<std::size_t>(slot)];
+      resize_if_needed(t, out, n);
+      transpose_with_column_sums(n, out, dy.data() + rows.begin, dy.rows(), t.data(), out,
+                                 slot_bias(slot).data());
+      gemm(out, in, n, t.data(), out, {x.data() + rows.begin, 1, x.rows()},
+           slot_weight(slot).data(), out, store());
+    }
+    if (dx != nullptr && n > 0)
+      gemm(n, in, out, dy.data() + rows.begin, dy.rows(), {weight.data(), 1, out},
+           dx->data() + rows.begin, dx->rows(),
+           relu_input != nullptr ? relu_mask(relu_input->data() + rows.begin, relu_input->rows())
+                                 : store());
+  } else {
+    const auto dy_part = dy.middleRows(rows.begin, n);
+    if (param_grads) {
+      slot_weight(slot).noalias() = dy_part.transpose() * x.middleRows(rows.begin, n);
+      slot_bias(slot) = dy_part.colwise().sum();
+    }
+    if (dx != nullptr) {
+      auto dx_part = dx->middleRows(rows.begin, n);
+      dx_part.noalias() = dy_part * weight;
+      if (relu_input != nullptr)
+        dx_part = (relu_input->middleRows(rows.begin, n).array() > Scalar(0))
+                      .select(dx_part, Scalar(0));
+    }
   }
-  if (dx != nullptr) {
-    resize_if_needed(*dx, dy.rows(), weight.cols());
-    dx->noalias() = dy * weight;
+}
+
+template <class Scalar>
+void LinearT<Scalar>::set_gradient_slots(int slots) {
+  slots_.resize(static_cast<std::size_t>(std::max(0, slots - 1)));
+  for (auto& s : slots_) {
+    resize_if_needed(s.weight, weight.rows(), weight.cols());
+    resize_if_needed(s.bias, 1, weight.rows());
+  }
+  transposed_.resize(static_cast<std::size_t>(std::max(1, slots)));
+}
+
+template <class Scalar>
+void LinearT<Scalar>::add_gradient_slots() {
+  for (const auto& s : slots_) {
+    grad_weight += s.weight;
+    grad_bias += s.bias;
   }
 }
 
@@ -228,6 +303,7 @@ GfwnT<Scalar>::GfwnT(int features, int groups, int norm_groups, std::mt19937_64&
   branches_ = LinearT<Scalar>(c, 2 * c, rng);
   gamma.setOnes(1, 1);
   grad_gamma.setZero(1, 1);
+  set_gradient_slots(1);
 }
 
 template <class Scalar>
@@ -240,22 +316,26 @@ void GfwnT<Scalar>::set_norm_groups(int norm_groups) {
 }
 
 template <class Scalar>
-int GfwnT<Scalar>::group_threads() const {
-  return std::max(1, std::min(Eigen::nbThreads(), groups_));
-}
-
-template <class Scalar>
-void GfwnT<Scalar>::forward(const MatrixT<Scalar>& x, MatrixT<Scalar>& y) {
+void GfwnT<Scalar>::resize(const MatrixT<Scalar>& x, MatrixT<Scalar>& y) {
   const Eigen::Index batch = x.rows();
   resize_if_needed(normalised_, batch, features_);
   resize_if_needed(norm_out_, batch, features_);
   resize_if_needed(inv_std_, batch, groups_ * norm_groups_);
   resize_if_needed(weights_, batch, 2 * features_);
+  resize_if_needed(d_norm_out_, batch, features_);
+  resize_if_needed(d_z_, batch, 2 * features_);
   resize_if_needed(y, batch, features_);
-  // Groups are independent; inside the parallel region Eigen's products stay single-threaded.
-  const int threads = group_threads();
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
-  for (int k = 0; k < groups_; ++k) forward_group(k, x, y);
+}
+
+template <class Scalar>
+void GfwnT<Scalar>::forward(const MatrixT<Scalar>& x, MatrixT<Scalar>& y) {
+  resize(x, y);
+  forward_rows(x, y, {0, x.rows()});
+}
+
+template <class Scalar>
+void GfwnT<Scalar>::forward_rows(const MatrixT<Scalar>& x, MatrixT<Scalar>& y, Rows range) {
+  for (int k = 0; k < groups_; ++k) forward_group(k, x, y, range);
 }
 
 // The row blocks of GFWN's fused passes. A full block has a size known at compile time, so
@@ -265,21 +345,22 @@ template <class Scalar, int N>
 using RowStat = Eigen::Array<Scalar, N, 1, Eigen::ColMajor, kGfwnRowChunk, 1>;
 
 template <class Body>
-void for_row_blocks(Eigen::Index rows, Body&& body) {
-  Eigen::Index r0 = 0;
-  for (; r0 + kGfwnRowChunk <= rows; r0 += kGfwnRowChunk)
+void for_row_blocks(Rows range, Body&& body) {
+  Eigen::Index r0 = range.begin;
+  for (; r0 + kGfwnRowChunk <= range.end; r0 += kGfwnRowChunk)
     body.template operator()<static_cast<int>(kGfwnRowChunk)>(r0, kGfwnRowChunk);
-  if (r0 < rows) body.template operator()<Eigen::Dynamic>(r0, rows - r0);
+  if (r0 < range.end) body.template operator()<Eigen::Dynamic>(r0, range.end - r0);
 }
 
 template <class Scalar>
-void GfwnT<Scalar>::forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scalar>& y) {
-  const Eigen::Index batch = x.rows();
+void GfwnT<Scalar>::forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scalar>& y,
+                                  Rows range) {
   const int c = channels(), per_norm = c / norm_groups_, col0 = k * c, zcol0 = 2 * k * c;
   const Scalar inv_per_norm = Scalar(1) / Scalar(per_norm);
+  if (range.size() <= 0) return;
 
   // GroupNorm of this group's channels.
-  for_row_blocks(batch, [&]<int N>(Eigen::Index r0, Eigen::Index n) {
+  for_row_blocks(range, [&]<int N>(Eigen::Index r0, Eigen::Index n) {
     auto rows = [&](auto& m, int col) { return m.col(col).template segment<N>(r0, n); };
     for (int g = 0; g < norm_groups_; ++g) {
       const int first = col0 + g * per_norm;
@@ -300,14 +381,21 @@ void GfwnT<Scalar>::forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scala
     }
   });
 
-  // Both branches in one product: z_k = n_k W^T + b.
-  auto zk = weights_.middleCols(zcol0, 2 * c);  // softmaxed in place below
-  zk.rowwise() = branches_.bias.row(0);
-  zk.noalias() += norm_out_.middleCols(col0, c) * branches_.weight.transpose();
+  // Both branches in one product: z_k = n_k W^T + b (softmaxed in place below).
+  const Eigen::Index batch = x.rows(), n = range.size();
+  if constexpr (kFloat<Scalar>) {
+    gemm(n, 2 * c, c, norm_out_.data() + range.begin + col0 * batch, batch,
+         {branches_.weight.data(), 2 * c, 1}, weights_.data() + range.begin + zcol0 * batch, batch,
+         add_bias(branches_.bias.data()));
+  } else {
+    auto zk = weights_.block(range.begin, zcol0, n, 2 * c);
+    zk.rowwise() = branches_.bias.row(0);
+    zk.noalias() += norm_out_.block(range.begin, col0, n, c) * branches_.weight.transpose();
+  }
 
   // Softmax of each branch over the group's channels, then y = gamma (w1 + w2) n.
   const Scalar scale = gamma(0, 0);
-  for_row_blocks(batch, [&]<int N>(Eigen::Index r0, Eigen::Index n) {
+  for_row_blocks(range, [&]<int N>(Eigen::Index r0, Eigen::Index n) {
     auto rows = [&](auto& m, int col) { return m.col(col).template segment<N>(r0, n); };
     RowStat<Scalar, N> inv_sum[2];
     for (int half = 0; half < 2; ++half) {
@@ -333,44 +421,83 @@ void GfwnT<Scalar>::forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scala
 }
 
 template <class Scalar>
-void GfwnT<Scalar>::backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, bool param_grads) {
-  const Eigen::Index batch = dy.rows();
+void GfwnT<Scalar>::set_gradient_slots(int slots) {
   const int c = channels();
-  resize_if_needed(d_norm_out_, batch, features_);
-  resize_if_needed(d_z_, batch, 2 * features_);
-  if (dx != nullptr) resize_if_needed(*dx, batch, features_);
-  if (param_grads) {
-    grad_branch_weight_parts_.resize(groups_);
-    for (auto& part : grad_branch_weight_parts_) resize_if_needed(part, 2 * c, c);
-    resize_if_needed(grad_branch_bias_parts_, groups_, 2 * c);
-    resize_if_needed(grad_norm_weight_parts_, groups_, c);
-    resize_if_needed(grad_norm_bias_parts_, groups_, c);
-    resize_if_needed(grad_gamma_parts_, groups_, 1);
+  slots_.resize(static_cast<std::size_t>(std::max(1, slots)));
+  for (std::size_t i = 0; i < slots_.size(); ++i) {
+    Slot& s = slots_[i];
+    s.branch_weight_parts.resize(static_cast<std::size_t>(groups_));
+    for (auto& part : s.branch_weight_parts) resize_if_needed(part, 2 * c, c);
+    resize_if_needed(s.branch_bias_parts, 2 * c, groups_);
+    resize_if_needed(s.norm_weight_parts, c, groups_);
+    resize_if_needed(s.norm_bias_parts, c, groups_);
+    resize_if_needed(s.gamma_parts, groups_, 1);
+    if (i == 0) continue;
+    resize_if_needed(s.norm_weight, 1, c);
+    resize_if_needed(s.norm_bias, 1, c);
+    resize_if_needed(s.branch_weight, 2 * c, c);
+    resize_if_needed(s.branch_bias, 1, 2 * c);
+    resize_if_needed(s.gamma, 1, 1);
   }
-  const int threads = group_threads();
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
-  for (int k = 0; k < groups_; ++k) backward_group(k, dy, dx, param_grads);
+}
+
+template <class Scalar>
+void GfwnT<Scalar>::add_gradient_slots() {
+  for (std::size_t i = 1; i < slots_.size(); ++i) {
+    const Slot& s = slots_[i];
+    grad_norm_weight_ += s.norm_weight;
+    grad_norm_bias_ += s.norm_bias;
+    branches_.grad_weight += s.branch_weight;
+    branches_.grad_bias += s.branch_bias;
+    grad_gamma += s.gamma;
+  }
+}
+
+template <class Scalar>
+void GfwnT<Scalar>::backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, bool param_grads) {
+  if (dx != nullptr) resize_if_needed(*dx, dy.rows(), features_);
+  if (slots_.empty()) set_gradient_slots(1);
+  backward_rows(dy, dx, param_grads, {0, dy.rows()}, 0);
+}
+
+template <class Scalar>
+void GfwnT<Scalar>::backward_rows(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx,
+                                  bool param_grads, Rows range, int slot) {
+  for (int k = 0; k < groups_; ++k) backward_group(k, dy, dx, param_grads, range, slot);
   if (!param_grads) return;
-  // The shared parameters' gradients, summed in group order.
-  branches_.grad_weight = grad_branch_weight_parts_[0];
-  for (int k = 1; k < groups_; ++k) branches_.grad_weight += grad_branch_weight_parts_[k];
-  branches_.grad_bias = grad_branch_bias_parts_.colwise().sum();
-  grad_norm_weight_ = grad_norm_weight_parts_.colwise().sum();
-  grad_norm_bias_ = grad_norm_bias_parts_.colwise().sum();
-  grad_gamma(0, 0) = grad_gamma_parts_.sum();
+  // The shared parameters' gradients of these rows, summed in group order.
+  Slot& s = slots_[static_cast<std::size_t>(slot)];
+  MatrixT<Scalar>& w = slot == 0 ? branches_.grad_weight : s.branch_weight;
+  MatrixT<Scalar>& b = slot == 0 ? branches_.grad_bias : s.branch_bias;
+  MatrixT<Scalar>& nw = slot == 0 ? grad_norm_weight_ : s.norm_weight;
+  MatrixT<Scalar>& nb = slot == 0 ? grad_norm_bias_ : s.norm_bias;
+  MatrixT<Scalar>& g = slot == 0 ? grad_gamma : s.gamma;
+  w = s.branch_weight_parts[0];
+  b = s.branch_bias_parts.col(0).transpose();
+  nw = s.norm_weight_parts.col(0).transpose();
+  nb = s.norm_bias_parts.col(0).transpose();
+  g(0, 0) = s.gamma_parts(0, 0);
+  for (int k = 1; k < groups_; ++k) {
+    w += s.branch_weight_parts[static_cast<std::size_t>(k)];
+    b += s.branch_bias_parts.col(k).transpose();
+    nw += s.norm_weight_parts.col(k).transpose();
+    nb += s.norm_bias_parts.col(k).transpose();
+    g(0, 0) += s.gamma_parts(k, 0);
+  }
 }
 
 template <class Scalar>
 void GfwnT<Scalar>::backward_group(int k, const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx,
-                                   bool param_grads) {
-  const Eigen::Index batch = dy.rows();
+                                   bool param_grads, Rows range, int slot) {
+  const Eigen::Index batch = dy.rows(), n = range.size();
   const int c = channels(), per_norm = c / norm_groups_, col0 = k * c, zcol0 = 2 * k * c;
   const Scalar scale = gamma(0, 0), inv_per_norm = Scalar(1) / Scalar(per_norm);
+  Slot& s = slots_[static_cast<std::size_t>(slot)];
 
   // out = g (w1 + w2) n. dL/dg = sum(dy (w1 + w2) n); dL/dw1 = dL/dw2 = g dy n; the direct
   // part of dL/dn is g dy (w1 + w2). Then each softmax's backward: dz = w (dw - sum(dw w)).
   Scalar grad_scale = 0;
-  for_row_blocks(batch, [&]<int N>(Eigen::Index r0, Eigen::Index n) {
+  for_row_blocks(range, [&]<int N>(Eigen::Index r0, Eigen::Index n) {
     auto rows = [&](auto& m, int col) { return m.col(col).template segment<N>(r0, n); };
     RowStat<Scalar, N> dot_1 = RowStat<Scalar, N>::Zero(n), dot_2 = RowStat<Scalar, N>::Zero(n);
     RowStat<Scalar, N> scale_part = RowStat<Scalar, N>::Zero(n);
@@ -395,25 +522,44 @@ void GfwnT<Scalar>::backward_group(int k, const MatrixT<Scalar>& dy, MatrixT<Sca
   });
 
   // Through the branches: dW_k = dz_k^T n_k, db_k = colsum dz_k, dn_k += dz_k W.
-  const auto dzk = d_z_.middleCols(zcol0, 2 * c);
-  const auto nk = norm_out_.middleCols(col0, c);
-  auto dnk = d_norm_out_.middleCols(col0, c);
-  if (param_grads) {
-    grad_gamma_parts_(k, 0) = grad_scale;
-    grad_branch_weight_parts_[k].noalias() = dzk.transpose() * nk;
-    grad_branch_bias_parts_.row(k) = dzk.colwise().sum();
+  auto dnk = d_norm_out_.block(range.begin, col0, n, c);
+  if (param_grads) s.gamma_parts(k, 0) = grad_scale;
+  if constexpr (kFloat<Scalar>) {
+    if (param_grads) {
+      resize_if_needed(s.dz_transposed, 2 * c, n);
+      transpose_with_column_sums(n, 2 * c, d_z_.data() + range.begin + zcol0 * batch, batch,
+                                 s.dz_transposed.data(), 2 * c,
+                                 s.branch_bias_parts.col(k).data());
+      gemm(2 * c, c, n, s.dz_transposed.data(), 2 * c,
+           {norm_out_.data() + range.begin + col0 * batch, 1, batch},
+           s.branch_weight_parts[static_cast<std::size_t>(k)].data(), 2 * c, store());
+    }
+    if (n > 0)
+      gemm(n, c, 2 * c, d_z_.data() + range.begin + zcol0 * batch, batch,
+           {branches_.weight.data(), 1, 2 * c}, d_norm_out_.data() + range.begin + col0 * batch,
+           batch, accumulate());
+  } else {
+    const auto dzk = d_z_.block(range.begin, zcol0, n, 2 * c);
+    if (param_grads) {
+      s.branch_weight_parts[static_cast<std::size_t>(k)].noalias() =
+          dzk.transpose() * norm_out_.block(range.begin, col0, n, c);
+      s.branch_bias_parts.col(k) = dzk.colwise().sum().transpose();
+    }
+    dnk.noalias() += dzk * branches_.weight;
   }
-  dnk.noalias() += dzk * branches_.weight;
 
   if (param_grads) {
-    grad_norm_weight_parts_.row(k) =
-        (dnk.array() * normalised_.middleCols(col0, c).array()).colwise().sum();
-    grad_norm_bias_parts_.row(k) = dnk.colwise().sum();
+    s.norm_weight_parts.col(k) =
+        (dnk.array() * normalised_.block(range.begin, col0, n, c).array())
+            .colwise()
+            .sum()
+            .transpose();
+    s.norm_bias_parts.col(k) = dnk.colwise().sum().transpose();
   }
   if (dx == nullptr) return;
   // GroupNorm backward: dx = inv_std (dn^ - mean(dn^) - n^ mean(dn^ n^)), dn^ = dn * weight,
   // within each (sample, statistic).
-  for_row_blocks(batch, [&]<int N>(Eigen::Index r0, Eigen::Index n) {
+  for_row_blocks(range, [&]<int N>(Eigen::Index r0, Eigen::Index n) {
     auto rows = [&](auto& m, int col) { return m.col(col).template segment<N>(r0, n); };
     for (int g = 0; g < norm_groups_; ++g) {
       const int first = col0 + g * per_norm;
@@ -465,41 +611,81 @@ int MlpT<Scalar>::out_features() const {
 }
 
 template <class Scalar>
-const MatrixT<Scalar>& MlpT<Scalar>::forward(const MatrixT<Scalar>& x) {
+void MlpT<Scalar>::set_input(const MatrixT<Scalar>& x) {
   input_ = &x;
-  if (layers_.empty()) return x;
-  const MatrixT<Scalar>* current = &x;
+  for (std::size_t i = 0; i < layers_.size(); ++i)
+    resize_if_needed(outputs_[i], x.rows(), layers_[i].out_features());
+}
+
+template <class Scalar>
+void MlpT<Scalar>::forward_rows(Rows rows) {
+  const MatrixT<Scalar>* current = input_;
   for (std::size_t i = 0; i < layers_.size(); ++i) {
-    layers_[i].forward(*current, outputs_[i]);
-    if (i + 1 < layers_.size() || relu_on_output_) relu_inplace(outputs_[i]);
+    layers_[i].forward_rows(*current, outputs_[i], rows, i + 1 < layers_.size() || relu_on_output_);
     current = &outputs_[i];
   }
-  return outputs_.back();
+}
+
+template <class Scalar>
+const MatrixT<Scalar>& MlpT<Scalar>::output() const {
+  return layers_.empty() ? *input_ : outputs_.back();
+}
+
+template <class Scalar>
+const MatrixT<Scalar>& MlpT<Scalar>::forward(const MatrixT<Scalar>& x) {
+  set_input(x);
+  forward_rows({0, x.rows()});
+  return output();
+}
+
+template <class Scalar>
+void MlpT<Scalar>::prepare_backward(MatrixT<Scalar>* dx) {
+  const Eigen::Index batch = input_->rows();
+  for (std::size_t j = 1; j < layers_.size(); ++j)
+    resize_if_needed(grad_inputs_[j], batch, layers_[j].in_features());
+  if (relu_on_output_) resize_if_needed(grad_output_, batch, out_features());
+  if (dx != nullptr) resize_if_needed(*dx, batch, in_features_);
 }
 
 template <class Scalar>
 void MlpT<Scalar>::backward(const MatrixT<Scalar>& dout, MatrixT<Scalar>* dx, bool param_grads) {
+  prepare_backward(dx);
+  backward_rows(dout, dx, param_grads, {0, dout.rows()}, 0);
+}
+
+template <class Scalar>
+void MlpT<Scalar>::backward_rows(const MatrixT<Scalar>& dout, MatrixT<Scalar>* dx,
+                                 bool param_grads, Rows rows, int slot) {
+  const Eigen::Index n = rows.size();
   if (layers_.empty()) {
-    if (dx != nullptr) *dx = dout;
+    if (dx != nullptr) dx->middleRows(rows.begin, n) = dout.middleRows(rows.begin, n);
     return;
   }
-  // One gradient buffer per layer input, so that no buffer changes shape between calls.
   const MatrixT<Scalar>* grad = &dout;
   if (relu_on_output_) {
-    resize_if_needed(grad_output_, dout.rows(), dout.cols());
-    grad_output_ = dout;
-    relu_backward_inplace(outputs_.back(), grad_output_);
+    grad_output_.middleRows(rows.begin, n) =
+        (outputs_.back().middleRows(rows.begin, n).array() > Scalar(0))
+            .select(dout.middleRows(rows.begin, n), Scalar(0));
     grad = &grad_output_;
   }
+  // Each inner layer's input went through a ReLU: its mask is applied as dL/dx is computed.
   for (std::size_t j = layers_.size(); j-- > 0;) {
     const MatrixT<Scalar>& layer_input = j == 0 ? *input_ : outputs_[j - 1];
     MatrixT<Scalar>* layer_dx = j == 0 ? dx : &grad_inputs_[j];
-    layers_[j].backward(layer_input, *grad, layer_dx, param_grads);
-    if (j > 0) {
-      relu_backward_inplace(outputs_[j - 1], grad_inputs_[j]);  // every inner layer has ReLU
-      grad = &grad_inputs_[j];
-    }
+    layers_[j].backward_rows(layer_input, *grad, layer_dx, j == 0 ? nullptr : &layer_input,
+                             param_grads, rows, slot);
+    if (j > 0) grad = &grad_inputs_[j];
   }
+}
+
+template <class Scalar>
+void MlpT<Scalar>::set_gradient_slots(int slots) {
+  for (auto& layer : layers_) layer.set_gradient_slots(slots);
+}
+
+template <class Scalar>
+void MlpT<Scalar>::add_gradient_slots() {
+  for (auto& layer : layers_) layer.add_gradient_slots();
 }
 
 template <class Scalar>

@@ -10,6 +10,16 @@
 //
 // Workspaces: each layer keeps the buffers its backward pass needs and resizes them only when
 // the batch size changes, so repeated forward/backward calls at one batch size do not allocate.
+//
+// Parts of a batch: the *_rows functions compute a range of batch rows, so that several
+// threads can share one pass (each row of a forward pass and of dL/dx depends only on the
+// same row of the input; through Linear and Mlp it comes out the same however the batch is
+// cut, through GFWN's fused passes, whose vectorised exp and rsqrt can round the last bit of
+// a row by where it falls in its block of 128 rows, when the cuts fall on those blocks). Parameter
+// gradients are sums over the rows: a part writes its rows' sums into its own gradient slot
+// (slot 0 is the parameters' `grad`), and add_gradient_slots() adds slots 1, 2, ... into slot
+// 0 in that order. In float, the products run in rl/nn/gemm.h with the bias, the ReLU and
+// the ReLU's backward mask applied in the product's final step.
 #pragma once
 
 #include <Eigen/Core>
@@ -23,6 +33,14 @@ namespace fragaria::rl::nn {
 
 template <class Scalar>
 using MatrixT = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+
+/// The batch rows [begin, end).
+struct Rows {
+  Eigen::Index begin = 0, end = 0;
+  Eigen::Index size() const { return end - begin; }
+};
+/// Part `part` of `parts` near-equal ranges of `rows` rows (the first ones one longer).
+Rows split_rows(Eigen::Index rows, int part, int parts);
 using Matrix = MatrixT<float>;
 using MatrixD = MatrixT<double>;
 
@@ -49,14 +67,34 @@ class LinearT {
 
   /// y (batch x out) = x (batch x in) W^T + b.
   void forward(const MatrixT<Scalar>& x, MatrixT<Scalar>& y) const;
+  /// The rows `rows` of y = x W^T + b, with ReLU when `relu`; y is already (batch x out).
+  void forward_rows(const MatrixT<Scalar>& x, MatrixT<Scalar>& y, Rows rows, bool relu) const;
   /// Given dL/dy, writes dL/dW, dL/db into the gradients (overwriting them) when
   /// `param_grads`, and dL/dx into *dx when dx is not null.
   void backward(const MatrixT<Scalar>& x, const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx,
                 bool param_grads);
+  /// The same for the rows `rows`: their sums into gradient slot `slot`, their dL/dx rows into
+  /// *dx (already batch x in), set to 0 where relu_input (the ReLU output this layer read, x
+  /// itself) is not positive when relu_input is not null.
+  void backward_rows(const MatrixT<Scalar>& x, const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx,
+                     const MatrixT<Scalar>* relu_input, bool param_grads, Rows rows, int slot);
+  /// Makes slots 1 .. slots - 1 (and the workspaces of concurrent parts).
+  void set_gradient_slots(int slots);
+  /// grad += slot 1 + slot 2 + ... (in this order).
+  void add_gradient_slots();
   void collect(const std::string& prefix, std::vector<ParamViewT<Scalar>>& out);
 
   MatrixT<Scalar> weight, bias;            // (out x in), (1 x out)
   MatrixT<Scalar> grad_weight, grad_bias;  // same shapes
+
+ private:
+  MatrixT<Scalar>& slot_weight(int slot) { return slot == 0 ? grad_weight : slots_[slot - 1].weight; }
+  MatrixT<Scalar>& slot_bias(int slot) { return slot == 0 ? grad_bias : slots_[slot - 1].bias; }
+  struct Slot {
+    MatrixT<Scalar> weight, bias;
+  };
+  std::vector<Slot> slots_;                   // gradient slots 1, 2, ...
+  std::vector<MatrixT<Scalar>> transposed_;   // per slot: dy^T of the part's rows (out x rows)
 };
 
 /// In-place ReLU and its backward (dy masked where the forward output was not positive).
@@ -139,6 +177,15 @@ class GfwnT {
   /// Uses the activations of the last forward. Overwrites the parameter gradients when
   /// `param_grads`; writes dL/dx into *dx if not null.
   void backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, bool param_grads);
+  /// Sizes the activations and y for x's batch (before forward_rows).
+  void resize(const MatrixT<Scalar>& x, MatrixT<Scalar>& y);
+  void forward_rows(const MatrixT<Scalar>& x, MatrixT<Scalar>& y, Rows rows);
+  /// The rows' parameter gradients into gradient slot `slot`, their dL/dx rows into *dx
+  /// (already batch x features) when not null.
+  void backward_rows(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, bool param_grads, Rows rows,
+                     int slot);
+  void set_gradient_slots(int slots);
+  void add_gradient_slots();
   /// Parameters, in this order: norm.weight, norm.bias (1 x c), branches.weight (2c x c: rows
   /// 0..c-1 branch 1, c..2c-1 branch 2), branches.bias (1 x 2c), gamma (1 x 1).
   void collect(const std::string& prefix, std::vector<ParamViewT<Scalar>>& out);
@@ -146,9 +193,9 @@ class GfwnT {
   MatrixT<Scalar> gamma, grad_gamma;  // (1 x 1), the learnable scale
 
  private:
-  void forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scalar>& y);
-  void backward_group(int k, const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, bool param_grads);
-  int group_threads() const;
+  void forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scalar>& y, Rows rows);
+  void backward_group(int k, const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, bool param_grads,
+                      Rows rows, int slot);
 
   int features_ = 0, groups_ = 1, norm_groups_ = 1;
   Scalar eps_ = Scalar(1e-5);
@@ -159,10 +206,15 @@ class GfwnT {
   // weights_ holds the branches' outputs z_k = n_k W^T + b, then their softmaxes in place.
   MatrixT<Scalar> normalised_, norm_out_, inv_std_, weights_;
   MatrixT<Scalar> d_norm_out_, d_z_;
-  // Per-group parts of the shared parameters' gradients (row or matrix k for group k).
-  std::vector<MatrixT<Scalar>> grad_branch_weight_parts_;
-  MatrixT<Scalar> grad_branch_bias_parts_, grad_norm_weight_parts_, grad_norm_bias_parts_,
-      grad_gamma_parts_;
+  // Per gradient slot: the groups' parts of the shared parameters' gradients (row or matrix k
+  // for group k), summed in group order into the slot, and dz_k^T of the part's rows.
+  struct Slot {
+    std::vector<MatrixT<Scalar>> branch_weight_parts;
+    MatrixT<Scalar> branch_bias_parts, norm_weight_parts, norm_bias_parts, gamma_parts;
+    MatrixT<Scalar> dz_transposed;
+    MatrixT<Scalar> norm_weight, norm_bias, branch_weight, branch_bias, gamma;  // slots >= 1
+  };
+  std::vector<Slot> slots_;
 };
 
 /// A stack of Linear layers with ReLU between them, optionally also after the last one.
@@ -182,12 +234,25 @@ class MlpT {
   const MatrixT<Scalar>& forward(const MatrixT<Scalar>& x);
   /// dL/d(output) -> parameter gradients (overwritten) when `param_grads`, dL/dx into *dx.
   void backward(const MatrixT<Scalar>& dout, MatrixT<Scalar>* dx, bool param_grads);
+  /// Remembers x and sizes the activations for its batch (before forward_rows).
+  void set_input(const MatrixT<Scalar>& x);
+  void forward_rows(Rows rows);
+  /// The output of the last forward (batch x out).
+  const MatrixT<Scalar>& output() const;
+  /// Sizes the gradient buffers for the batch of the last set_input (before backward_rows).
+  void prepare_backward(MatrixT<Scalar>* dx);
+  /// The rows' parameter gradients into gradient slot `slot`, their dL/dx rows into *dx.
+  void backward_rows(const MatrixT<Scalar>& dout, MatrixT<Scalar>* dx, bool param_grads,
+                     Rows rows, int slot);
+  void set_gradient_slots(int slots);
+  void add_gradient_slots();
   void collect(const std::string& prefix, std::vector<ParamViewT<Scalar>>& out);
   /// Multiply-adds of one forward pass per sample (a backward with parameter gradients costs
   /// twice that, without them once).
   std::int64_t macs_per_sample() const;
 
   std::vector<LinearT<Scalar>>& layers() { return layers_; }
+  const std::vector<LinearT<Scalar>>& layers() const { return layers_; }
 
  private:
   int in_features_ = 0;

@@ -3,6 +3,7 @@
 
 #include "rl/nn/serialize.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -34,8 +35,12 @@ void Adam::bind(const std::vector<ParamView>& params) {
 }
 
 void Adam::step() {
+  step(0, params_.size());
+}
+
+void Adam::step(std::size_t first, std::size_t last) {
   const float b1 = static_cast<float>(beta1_), b2 = static_cast<float>(beta2_);
-  for (std::size_t i = 0; i < params_.size(); ++i) {
+  for (std::size_t i = first; i < last; ++i) {
     State& s = state_[i];
     const Matrix& g = *params_[i].grad;
     ++s.step;
@@ -45,10 +50,20 @@ void Adam::step() {
     const float step_size = static_cast<float>(learning_rate_ / bias_correction1);
     const float inv_sqrt_bc2 = static_cast<float>(1.0 / std::sqrt(bias_correction2));
     const float eps = static_cast<float>(eps_);
-    s.m.array() = b1 * s.m.array() + (1.0f - b1) * g.array();
-    s.v.array() = b2 * s.v.array() + (1.0f - b2) * g.array().square();
-    params_[i].value->array() -=
-        step_size * s.m.array() / (s.v.array().sqrt() * inv_sqrt_bc2 + eps);
+    // The parameter, its gradient and both moments in chunks that stay in the L1 cache
+    // across the three vectorised statements.
+    constexpr Eigen::Index kChunk = 1024;
+    const Eigen::Index size = g.size();
+    for (Eigen::Index at = 0; at < size; at += kChunk) {
+      const Eigen::Index n = std::min(kChunk, size - at);
+      auto gc = Eigen::Map<const Eigen::ArrayXf>(g.data() + at, n);
+      auto mc = Eigen::Map<Eigen::ArrayXf>(s.m.data() + at, n);
+      auto vc = Eigen::Map<Eigen::ArrayXf>(s.v.data() + at, n);
+      auto pc = Eigen::Map<Eigen::ArrayXf>(params_[i].value->data() + at, n);
+      mc = b1 * mc + (1.0f - b1) * gc;
+      vc = b2 * vc + (1.0f - b2) * gc.square();
+      pc -= step_size * mc / (vc.sqrt() * inv_sqrt_bc2 + eps);
+    }
   }
 }
 
@@ -75,7 +90,7 @@ void Adam::load(BinaryReader& in, const std::string& prefix) {
   }
 }
 
-void polyak_update(const std::vector<ParamView>& source, const std::vector<ParamView>& target,
+void polyak_update(std::span<const ParamView> source, std::span<const ParamView> target,
                    double tau) {
   const float t = static_cast<float>(tau), keep = static_cast<float>(1.0 - tau);
   for (std::size_t i = 0; i < source.size(); ++i)
@@ -84,6 +99,22 @@ void polyak_update(const std::vector<ParamView>& source, const std::vector<Param
 
 void copy_parameters(const std::vector<ParamView>& source, const std::vector<ParamView>& target) {
   for (std::size_t i = 0; i < source.size(); ++i) *target[i].value = *source[i].value;
+}
+
+std::size_t balanced_split(std::span<const ParamView> params) {
+  Eigen::Index total = 0;
+  for (const auto& p : params) total += p.value->size();
+  std::size_t best = 0;
+  Eigen::Index left = 0, best_gap = total;
+  for (std::size_t i = 0; i <= params.size(); ++i) {
+    const Eigen::Index gap = std::abs(total - 2 * left);
+    if (gap < best_gap) {
+      best_gap = gap;
+      best = i;
+    }
+    if (i < params.size()) left += params[i].value->size();
+  }
+  return best;
 }
 
 bool all_finite(const std::vector<ParamView>& params) {

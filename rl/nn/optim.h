@@ -3,7 +3,9 @@
 
 #include "rl/nn/layers.h"
 
+#include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace fragaria::rl::nn {
@@ -26,6 +28,9 @@ class Adam {
   void bind(const std::vector<ParamView>& params);
   /// One step using the gradients currently stored in the bound parameters.
   void step();
+  /// The same step for the bound parameters first .. last - 1 only (each parameter's step is
+  /// independent of the others', so ranges may be stepped in any order or concurrently).
+  void step(std::size_t first, std::size_t last);
 
   double learning_rate() const { return learning_rate_; }
   void set_learning_rate(double lr) { learning_rate_ = lr; }
@@ -49,10 +54,12 @@ class Adam {
 };
 
 /// target = (1 - tau) target + tau source, parameter by parameter (shapes must match).
-void polyak_update(const std::vector<ParamView>& source, const std::vector<ParamView>& target,
+void polyak_update(std::span<const ParamView> source, std::span<const ParamView> target,
                    double tau);
 /// target = source, parameter by parameter.
 void copy_parameters(const std::vector<ParamView>& source, const std::vector<ParamView>& target);
+/// The index i that cuts params into [0, i) and [i, end) of element counts closest to equal.
+std::size_t balanced_split(std::span<const ParamView> params);
 /// True when no parameter holds a NaN or infinity.
 bool all_finite(const std::vector<ParamView>& params);
 

@@ -116,6 +116,26 @@ TEST(Agent, SameSeedSameResultsDifferentSeedDifferent) {
   }
 }
 
+TEST(Agent, ResultsDoNotDependOnTheThreadCount) {
+  // The paper's batch (256): the parts of every phase are full-sized, and two threads share
+  // them; the results must be the same bits as on one thread.
+  for (const auto& variant : variant_names()) {
+    AgentConfig c = small(variant);
+    c.common.batch_size = 256;
+    std::string logs[2], states[2];
+    for (int threads : {1, 2}) {
+      set_num_threads(threads);
+      ReplayBuffer buffer = filled_buffer(300, 31);
+      auto agent = make(variant, c, 32);
+      logs[threads - 1] = run(*agent, buffer, 6, 1000);
+      states[threads - 1] = bytes(*agent);
+    }
+    set_num_threads(1);
+    EXPECT_EQ(logs[0], logs[1]) << variant;
+    EXPECT_TRUE(states[0] == states[1]) << variant;
+  }
+}
+
 TEST(Agent, SaveLoadContinuesBitIdentically) {
   set_num_threads(1);
   for (const auto& variant : variant_names()) {

@@ -231,11 +231,10 @@ struct ComposedGfwn {
   }
 };
 
-TEST(Gfwn, FusedLayerEqualsItsPartsComposedOnAnyThreadCount) {
+TEST(Gfwn, FusedLayerEqualsItsPartsComposed) {
   // 300 rows: two full row blocks of the fused passes and a partial one. K = 4 groups of 16
   // channels, GroupNorm with 2 statistics per group, random affine and gamma.
-  for (int threads : {1, 2}) {
-    Eigen::setNbThreads(threads);
+  {
     std::mt19937_64 rng(21);
     GfwnT<double> gfwn(64, 4, 2, rng);
     std::vector<ParamViewT<double>> params;
@@ -249,36 +248,119 @@ TEST(Gfwn, FusedLayerEqualsItsPartsComposedOnAnyThreadCount) {
     MatrixD y, dx;
     gfwn.forward(x, y);
     const MatrixD y_ref = reference.forward(x);
-    EXPECT_LT((y - y_ref).cwiseAbs().maxCoeff(), 1e-12) << threads << " threads";
+    EXPECT_LT((y - y_ref).cwiseAbs().maxCoeff(), 1e-12);
     gfwn.backward(dy, &dx, true);
     const std::vector<MatrixD> grads = reference.backward(dy);
-    EXPECT_LT((dx - grads[0]).cwiseAbs().maxCoeff(), 1e-12) << threads << " threads";
+    EXPECT_LT((dx - grads[0]).cwiseAbs().maxCoeff(), 1e-12);
     for (std::size_t i = 0; i < params.size(); ++i)
-      EXPECT_LT((*params[i].grad - grads[i + 1]).cwiseAbs().maxCoeff(), 1e-10)
-          << params[i].name << ", " << threads << " threads";
+      EXPECT_LT((*params[i].grad - grads[i + 1]).cwiseAbs().maxCoeff(), 1e-10) << params[i].name;
   }
-  Eigen::setNbThreads(1);
 }
 
-TEST(Gfwn, FloatResultsDoNotDependOnTheThreadCount) {
-  std::mt19937_64 data_rng(22);
-  const Matrix x = random_matrix(256, 256, data_rng).cast<float>();
-  const Matrix dy = random_matrix(256, 256, data_rng).cast<float>();
-  Matrix y[2], dx[2], grad_w[2];
-  for (int threads : {1, 2}) {
-    Eigen::setNbThreads(threads);
-    std::mt19937_64 rng(23);
-    Gfwn gfwn(256, 4, 4, rng);
-    gfwn.forward(x, y[threads - 1]);
-    gfwn.backward(dy, &dx[threads - 1], true);
-    std::vector<ParamView> params;
-    gfwn.collect("", params);
-    grad_w[threads - 1] = *params[2].grad;
+// The float layers (products in rl/nn/gemm.h, fused epilogues) against the same layers in
+// double (Eigen's products), and a batch cut in parts against the whole: forward rows and
+// dL/dx bit for bit, parameter gradients (sums of the parts' slots) to float rounding.
+template <class Layer>
+std::vector<ParamViewT<float>> float_params(Layer& layer) {
+  std::vector<ParamViewT<float>> out;
+  layer.collect("", out);
+  return out;
+}
+
+TEST(Mlp, FloatMatchesDoubleAndPartsMatchTheWholeBatch) {
+  std::mt19937_64 rng(24);
+  // 70 rows: two full tiles of 32 and a partial one; 13 outputs: a full tile of 12 and one.
+  MlpT<double> reference({17, 40, 33, 13}, true, rng);
+  Mlp mlp({17, 40, 33, 13}, true, rng);
+  std::vector<ParamViewT<double>> pd;
+  reference.collect("", pd);
+  auto pf = float_params(mlp);
+  for (std::size_t i = 0; i < pd.size(); ++i) *pf[i].value = pd[i].value->cast<float>();
+  const MatrixD x = random_matrix(70, 17, rng), dy = random_matrix(70, 13, rng);
+  const Matrix xf = x.cast<float>(), dyf = dy.cast<float>();
+  MatrixD dx;
+  const MatrixD y = reference.forward(x);
+  reference.backward(dy, &dx, true);
+  Matrix dxf;
+  const Matrix yf = mlp.forward(xf);
+  mlp.backward(dyf, &dxf, true);
+  EXPECT_LT((yf.cast<double>() - y).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_LT((dxf.cast<double>() - dx).cwiseAbs().maxCoeff(), 1e-5);
+  for (std::size_t i = 0; i < pd.size(); ++i)
+    EXPECT_LT((pf[i].grad->cast<double>() - *pd[i].grad).cwiseAbs().maxCoeff(), 1e-4) << pf[i].name;
+
+  // Three parts of 23, 23 and 24 rows into slots 0, 1, 2.
+  const Matrix whole_y = yf, whole_dx = dxf;
+  std::vector<Matrix> whole_grads;
+  for (auto& p : pf) whole_grads.push_back(*p.grad);
+  mlp.set_gradient_slots(3);
+  mlp.set_input(xf);
+  for (int part = 0; part < 3; ++part) mlp.forward_rows(split_rows(70, part, 3));
+  EXPECT_EQ(mlp.output(), whole_y);
+  Matrix parts_dx;
+  mlp.prepare_backward(&parts_dx);
+  for (int part = 2; part >= 0; --part)
+    mlp.backward_rows(dyf, &parts_dx, true, split_rows(70, part, 3), part);
+  mlp.add_gradient_slots();
+  EXPECT_EQ(parts_dx, whole_dx);
+  for (std::size_t i = 0; i < pf.size(); ++i)
+    EXPECT_LT((*pf[i].grad - whole_grads[i]).cwiseAbs().maxCoeff(), 1e-5) << pf[i].name;
+}
+
+TEST(Gfwn, FloatMatchesDoubleAndPartsMatchTheWholeBatch) {
+  std::mt19937_64 rng(25);
+  GfwnT<double> reference(64, 4, 2, rng);
+  Gfwn gfwn(64, 4, 2, rng);
+  std::vector<ParamViewT<double>> pd;
+  reference.collect("", pd);
+  *pd[0].value = random_matrix(1, 16, rng);
+  *pd[1].value = random_matrix(1, 16, rng, 0.3);
+  reference.gamma(0, 0) = 0.8;
+  auto pf = float_params(gfwn);
+  for (std::size_t i = 0; i < pd.size(); ++i) *pf[i].value = pd[i].value->cast<float>();
+  const MatrixD x = random_matrix(300, 64, rng, 2.0), dy = random_matrix(300, 64, rng);
+  const Matrix xf = x.cast<float>(), dyf = dy.cast<float>();
+  MatrixD y, dx;
+  reference.forward(x, y);
+  reference.backward(dy, &dx, true);
+  Matrix yf, dxf;
+  gfwn.forward(xf, yf);
+  gfwn.backward(dyf, &dxf, true);
+  EXPECT_LT((yf.cast<double>() - y).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_LT((dxf.cast<double>() - dx).cwiseAbs().maxCoeff(), 1e-4);
+  for (std::size_t i = 0; i < pd.size(); ++i)
+    EXPECT_LT((pf[i].grad->cast<double>() - *pd[i].grad).cwiseAbs().maxCoeff(), 2e-3)
+        << pf[i].name;
+
+  // Cut in two at row 150: the fused passes' vectorised exp and rsqrt may round a row's last
+  // bit differently where it falls elsewhere in its block of rows, so the parts agree to float
+  // rounding; cut at row 128 of 256 (the agents' cuts fall on the blocks), bit for bit.
+  for (const Eigen::Index rows : {300, 256}) {
+    const Matrix x_part = xf.topRows(rows), dy_part = dyf.topRows(rows);
+    Matrix whole_y, whole_dx;
+    gfwn.forward(x_part, whole_y);
+    gfwn.backward(dy_part, &whole_dx, true);
+    std::vector<Matrix> whole_grads;
+    for (auto& p : pf) whole_grads.push_back(*p.grad);
+    gfwn.set_gradient_slots(2);
+    Matrix parts_y, parts_dx(rows, 64);
+    gfwn.resize(x_part, parts_y);
+    for (int part = 0; part < 2; ++part)
+      gfwn.forward_rows(x_part, parts_y, split_rows(rows, part, 2));
+    for (int part = 0; part < 2; ++part)
+      gfwn.backward_rows(dy_part, &parts_dx, true, split_rows(rows, part, 2), part);
+    gfwn.add_gradient_slots();
+    if (rows == 256) {
+      EXPECT_EQ(parts_y, whole_y);
+      EXPECT_EQ(parts_dx, whole_dx);
+    }
+    EXPECT_LT((parts_y - whole_y).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_LT((parts_dx - whole_dx).cwiseAbs().maxCoeff(), 1e-6);
+    for (std::size_t i = 0; i < pf.size(); ++i)
+      EXPECT_LT((*pf[i].grad - whole_grads[i]).cwiseAbs().maxCoeff(),
+                1e-5 * std::max(1.0f, whole_grads[i].cwiseAbs().maxCoeff()))
+          << pf[i].name << ", " << rows << " rows";
   }
-  Eigen::setNbThreads(1);
-  EXPECT_EQ(y[0], y[1]);
-  EXPECT_EQ(dx[0], dx[1]);
-  EXPECT_EQ(grad_w[0], grad_w[1]);
 }
 
 TEST(Gfwn, OutputWithUniformWeightsIsTwiceGammaTimesNormalised) {

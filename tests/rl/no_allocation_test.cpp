@@ -1,6 +1,7 @@
 // "No allocation inside an update after the first one": every malloc of this process is
 // counted (glibc lets the executable interpose malloc), and updates and single-observation
-// actions after the first must not call it. One thread: OpenMP's team is not involved.
+// actions after the first must not call it, on one thread and on two (the helper thread is
+// made at the first update).
 #include "rl/agents/agent.h"
 
 #include <gtest/gtest.h>
@@ -33,8 +34,9 @@ namespace fragaria::rl::agents {
 namespace {
 
 TEST(NoAllocation, UpdatesAndActionsAfterTheFirst) {
-  set_num_threads(1);
+  for (int threads : {1, 2})
   for (const auto& variant : variant_names()) {
+    set_num_threads(threads);
     AgentConfig c = config_for_variant(variant);  // the paper's networks and batch
     c.ddpg.noise = "ou";
     auto agent = make_agent(variant, 10, 7, Eigen::VectorXf::Constant(7, -0.5f),
@@ -54,7 +56,7 @@ TEST(NoAllocation, UpdatesAndActionsAfterTheFirst) {
       agent->act(obs, action, false);
       agent->act(obs, action, true);
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << variant;
+    EXPECT_EQ(g_allocations.load() - before, 0) << variant << ", " << threads << " threads";
   }
 }
 

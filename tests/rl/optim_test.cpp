@@ -50,7 +50,8 @@ TEST(Polyak, AveragesTowardSource) {
   Matrix s(1, 2), t(1, 2), unused;
   s << 1.0f, -2.0f;
   t << 0.0f, 2.0f;
-  polyak_update({{"x", &s, &unused}}, {{"x", &t, &unused}}, 0.005);
+  const std::vector<ParamView> source{{"x", &s, &unused}}, target{{"x", &t, &unused}};
+  polyak_update(source, target, 0.005);
   EXPECT_NEAR(t(0, 0), 0.005f, 1e-7f);
   EXPECT_NEAR(t(0, 1), 0.995f * 2.0f - 0.005f * 2.0f, 1e-6f);
   EXPECT_TRUE(all_finite({{"x", &t, &unused}}));
