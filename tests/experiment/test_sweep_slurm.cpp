@@ -325,7 +325,9 @@ void submit_kill_requeue(const TrainerChoice& t, int runs, double timeout_s) {
 }  // namespace
 
 TEST(SweepSlurmE2E, FakeTrainerTaskKilledAndRequeuedResumes) {
-  submit_kill_requeue(fake_trainer(kFake, 8, 400), 3, 60);
+  // 30 epochs of 300 ms: after the second epoch the task runs about 8 s more, time enough
+  // for the status check and the kill on a loaded machine (3 s was not).
+  submit_kill_requeue(fake_trainer(kFake, 30, 300), 3, 120);
 }
 
 TEST(SweepSlurmE2E, RealTrainerTaskKilledAndRequeuedResumes) {
