@@ -20,6 +20,7 @@ namespace {
 const char* const kSceneVertex = R"(#version 330 core
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
+layout(location = 2) in vec3 colour;
 uniform mat4 model;
 uniform mat3 normal_matrix;
 uniform mat4 view_projection;
@@ -27,9 +28,11 @@ uniform mat4 light_view_projection;
 out vec3 world_position;
 out vec3 world_normal;
 out vec4 light_clip;
+out vec3 vertex_colour;
 void main() {
   vec4 world = model * vec4(position, 1.0);
   world_position = world.xyz;
+  vertex_colour = colour;
   world_normal = normal_matrix * normal;
   light_clip = light_view_projection * world;
   gl_Position = view_projection * world;
@@ -40,6 +43,7 @@ const char* const kSceneFragment = R"(#version 330 core
 in vec3 world_position;
 in vec3 world_normal;
 in vec4 light_clip;
+in vec3 vertex_colour;
 uniform vec3 albedo_linear;
 uniform vec3 to_sun;
 uniform vec3 camera_position;
@@ -79,7 +83,9 @@ void main() {
   vec3 view = normalize(camera_position - world_position);
   vec3 half_vector = normalize(to_sun + view);
   float specular = n_dot_l > 0.0 ? pow(max(dot(n, half_vector), 0.0), shininess) : 0.0;
-  vec3 linear = albedo_linear * (ambient + 1.05 * n_dot_l * lit * vec3(1.0, 0.97, 0.92)) +
+  // A mesh file's own colour (sRGB) where it has one, else the material's.
+  vec3 albedo = vertex_colour.r < 0.0 ? albedo_linear : vertex_colour * vertex_colour;
+  vec3 linear = albedo * (ambient + 1.05 * n_dot_l * lit * vec3(1.0, 0.97, 0.92)) +
                 specular_strength * specular * lit;
   // Display gamma 2 (sqrt) rather than 2.2: indistinguishable here and much
   // cheaper than pow() per fragment on the software rasteriser.
@@ -254,12 +260,19 @@ struct SceneRenderer::Impl {
                                     " vertices");
     GpuMesh gpu;
     gpu.owner = mesh;
+    if (!mesh->colours.empty() && mesh->colours.size() != mesh->vertices.size())
+      throw std::invalid_argument("TriangleMesh: " + std::to_string(mesh->colours.size()) +
+                                  " colours for " + std::to_string(mesh->vertices.size()) +
+                                  " vertices; expected none or one per vertex");
+    // Position, normal, colour (a negative red: the material's colour).
     std::vector<float> interleaved;
-    interleaved.reserve(mesh->vertices.size() * 6);
+    interleaved.reserve(mesh->vertices.size() * 9);
     for (std::size_t i = 0; i < mesh->vertices.size(); ++i) {
       gpu.local_bounds.extend(mesh->vertices[i]);
       for (int k = 0; k < 3; ++k) interleaved.push_back(mesh->vertices[i][k]);
       for (int k = 0; k < 3; ++k) interleaved.push_back(mesh->normals[i][k]);
+      for (int k = 0; k < 3; ++k)
+        interleaved.push_back(mesh->colours.empty() ? -1.0f : mesh->colours[i][k]);
     }
     glGenVertexArrays(1, &gpu.vao);
     glBindVertexArray(gpu.vao);
@@ -268,10 +281,13 @@ struct SceneRenderer::Impl {
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)),
                  interleaved.data(), GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 9 * sizeof(float), nullptr);
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 9 * sizeof(float),
                           reinterpret_cast<const void*>(3 * sizeof(float)));
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 9 * sizeof(float),
+                          reinterpret_cast<const void*>(6 * sizeof(float)));
     glGenBuffers(1, &gpu.ebo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.ebo);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER,

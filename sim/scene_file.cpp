@@ -5,6 +5,8 @@
 
 #include "sim/mesh_file.h"
 #include "sim/robot_model.h"
+#include "sim/scene_geometry_check.h"
+#include "sim/scene_text.h"
 
 #include <toml++/toml.h>
 
@@ -30,25 +32,6 @@ namespace fs = std::filesystem;
 
 // ---------------------------------------------------------------------------------------
 // Formatting of values, for messages and for writing scene files.
-
-// Shortest text that reads back to the same double, always with a '.' or an exponent so
-// that TOML reads it as a float.
-std::string format_double(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::array<char, 64> buf{};
-  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  std::string s(buf.data(), res.ptr);
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
-}
-
-// For messages: 4 significant digits.
-std::string format_short(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
 
 std::string format_string(const std::string& s) {
   std::string out = "\"";
@@ -398,6 +381,31 @@ void Parser::read_mesh(TableReader& parent, const char* key, std::optional<MeshR
   }
   r.vec3("scale", mesh.scale);
   r.vec3("origin_m", mesh.origin_m);
+  r.quaternion("orientation", mesh.orientation);
+  std::string units = "file";
+  r.string("units", units);
+  if (auto u = mesh_units_from(units)) {
+    mesh.units = *u;
+  } else {
+    problem(path + ".units", format_string(units), "expected \"file\", \"m\", \"cm\" or \"mm\"");
+  }
+  std::string up = "file";
+  r.string("up_axis", up);
+  if (auto a = mesh_up_from(up)) {
+    mesh.up = *a;
+  } else {
+    problem(path + ".up_axis", format_string(up),
+            "expected \"file\", \"x\", \"y\", \"z\", \"-x\", \"-y\" or \"-z\"");
+  }
+  if (r.raw("colour")) {
+    Eigen::Vector3d colour = Eigen::Vector3d::Constant(-1.0);
+    r.vec3("colour", colour);
+    if (colour.minCoeff() >= 0.0 && colour.maxCoeff() <= 1.0) {
+      mesh.colour = colour;
+    } else if (colour != Eigen::Vector3d::Constant(-1.0)) {
+      problem(path + ".colour", format_vec(colour), "expected [r, g, b], each in [0, 1]");
+    }
+  }
   r.finish();
   out = mesh;
 }
@@ -454,6 +462,7 @@ SceneSpec Parser::parse(const toml::table& root) {
     TableReader r(*this, *t, "floor");
     r.boolean("enabled", spec.floor.enabled);
     r.number("height_m", spec.floor.height_m);
+    read_mesh(r, "mesh", spec.floor.mesh);
     r.finish();
   }
   if (const toml::table* t = top.table("ridge")) {
@@ -492,6 +501,7 @@ SceneSpec Parser::parse(const toml::table& root) {
                 "expected \"fixed\" or \"pendulum\"");
       }
       r.vec3_list("stalk_path_m", f.stalk_path_m);
+      read_mesh(r, "stalk_mesh", f.stalk_mesh);
       r.vec3("target_offset_m", f.target_offset_m);
       read_mesh(r, "mesh", f.mesh);
       r.finish();
@@ -550,15 +560,6 @@ SceneSpec Parser::parse(const toml::table& root) {
 
 // ---------------------------------------------------------------------------------------
 // Checking.
-
-std::string format_vec(const Eigen::Vector3d& v) {
-  return "[" + format_double(v.x()) + ", " + format_double(v.y()) + ", " + format_double(v.z()) +
-         "]";
-}
-std::string format_quat(const Eigen::Quaterniond& q) {
-  return "[" + format_double(q.w()) + ", " + format_double(q.x()) + ", " + format_double(q.y()) +
-         ", " + format_double(q.z()) + "]";
-}
 
 constexpr double kUnitQuaternionTolerance = 1e-6;
 
@@ -622,53 +623,7 @@ class Checker {
       problem(key + ".scale", format_vec(m->scale), "expected non-zero finite scales");
     }
     finite(key + ".origin_m", m->origin_m);
-  }
-
-  // Largest signed distance of a point from the ridge's faces (> 0: outside by that much).
-  double ridge_clearance(const Eigen::Vector3d& world) const {
-    const RidgeSpec& r = spec_.ridge;
-    const Eigen::Vector3d p = r.orientation.normalized().conjugate() * (world - r.center_m);
-    const double b = 0.5 * r.bottom_width_m, t = 0.5 * r.top_width_m, h = 0.5 * r.height_m;
-    double d = std::max({-h - p.z(), p.z() - h, std::abs(p.y()) - 0.5 * r.length_m});
-    // Flanks through (+-b, -h) and (+-t, h); outward normal (h, b - t) / |.| in (|x|, z).
-    const double norm = std::hypot(2.0 * h, b - t);
-    d = std::max(d, (2.0 * h * (std::abs(p.x()) - b) + (b - t) * (p.z() + h)) / norm);
-    return d;
-  }
-
-  // Extent of a fruit body along the unit direction u (an ellipsoid of its size).
-  static double extent_along(const FruitSpec& f, const Eigen::Vector3d& u) {
-    const Eigen::Vector3d local = f.orientation.normalized().conjugate() * u;
-    const Eigen::Vector3d semi(0.5 * f.diameter_m, 0.5 * f.diameter_m, 0.5 * f.length_m);
-    return semi.cwiseProduct(local).norm();
-  }
-
-  // Whether the ripe fruit's places come from a layout draw instead of the file.
-  bool layout_drawn() const {
-    return spec_.randomisation.redraw_layout_y || spec_.randomisation.layout_per_run;
-  }
-
-  // The corners of the box of places a fruit's centre can be moved to by a reset (a layout
-  // draw places its target point's y in the layout range).
-  std::vector<Eigen::Vector3d> reset_corners(const FruitSpec& f) const {
-    const RandomisationSpec& z = spec_.randomisation;
-    std::vector<double> ys{f.position_m.y() - z.fruit_offset_m.y(),
-                           f.position_m.y() + z.fruit_offset_m.y()};
-    if (layout_drawn() && f.ripe) {
-      const double aim_y = (f.orientation.normalized() * f.target_offset_m).y();
-      ys = {z.layout_y_min_m - z.fruit_offset_m.y() - aim_y,
-            z.layout_y_max_m + z.fruit_offset_m.y() - aim_y};
-    }
-    std::vector<Eigen::Vector3d> corners;
-    for (int sx = -1; sx <= 1; sx += 2) {
-      for (const double y : ys) {
-        for (int sz = -1; sz <= 1; sz += 2) {
-          corners.push_back({f.position_m.x() + sx * z.fruit_offset_m.x(), y,
-                             f.position_m.z() + sz * z.fruit_offset_m.z()});
-        }
-      }
-    }
-    return corners;
+    unit(key + ".orientation", m->orientation);
   }
 
   std::vector<SceneProblem> run();
@@ -737,9 +692,7 @@ std::vector<SceneProblem> Checker::run() {
   positive("ridge.top_width_m", rg.top_width_m);
   positive("ridge.height_m", rg.height_m);
   mesh("ridge.mesh", rg.mesh);
-  const bool ridge_sane = rg.enabled && rg.length_m > 0 && rg.bottom_width_m > 0 &&
-                          rg.top_width_m > 0 && rg.height_m > 0 && rg.center_m.allFinite() &&
-                          rg.orientation.coeffs().norm() > 0;
+  mesh("floor.mesh", spec_.floor.mesh);
 
   const RandomisationSpec& rz = spec_.randomisation;
   non_negative("randomisation.fruit_offset_m", rz.fruit_offset_m);
@@ -762,9 +715,6 @@ std::vector<SceneProblem> Checker::run() {
     problem("fruits", std::to_string(spec_.fruits.size()) + " fruit",
             "expected at least one ripe fruit (the picking targets)");
   }
-  const Eigen::Vector3d shoulder =
-      rb.base_position_m +
-      rb.base_orientation.normalized() * Eigen::Vector3d(0.0, 0.0, kPandaShoulderHeightM);
   for (std::size_t i = 0; i < spec_.fruits.size(); ++i) {
     const FruitSpec& f = spec_.fruits[i];
     const std::string key = "fruits[" + std::to_string(i) + "]";
@@ -797,69 +747,15 @@ std::vector<SceneProblem> Checker::run() {
               "expected a target point within 2 m of the fruit");
     }
     mesh(key + ".mesh", f.mesh);
-    if (!f.position_m.allFinite()) continue;
-    const double radius = f.bounding_radius_m();
-    if (ridge_sane) {
-      const double clearance = ridge_clearance(f.position_m);
-      if (clearance < radius) {
-        problem(key + ".position_m", format_vec(f.position_m),
-                clearance <= 0.0
-                    ? "the fruit is inside the ridge (its centre " + format_short(-clearance) +
-                          " m deep)"
-                    : "the fruit is inside the ridge (its centre is " + format_short(clearance) +
-                          " m from the ridge's faces, its body reaches " + format_short(radius) +
-                          " m)");
-      } else {
-        for (const auto& c : reset_corners(f)) {
-          if (ridge_clearance(c) < radius) {
-            problem(key + ".position_m", format_vec(f.position_m),
-                    "randomisation can move the fruit into the ridge (to " + format_vec(c) + ")");
-            break;
-          }
-        }
-      }
-    }
-    if (f.ripe) {
-      // The arm must reach the target point (the fruit's centre unless target_offset_m).
-      const Eigen::Vector3d aim = f.orientation.normalized() * f.target_offset_m;
-      const double reach = (f.position_m + aim - shoulder).norm();
-      const std::string what = f.target_offset_m.isZero() ? "" : "'s target point";
-      if (reach > kPandaReachM) {
-        problem(key + ".position_m", format_vec(f.position_m),
-                "out of the arm's reach: " + (what.empty() ? "" : "the fruit" + what + " is ") +
-                    format_short(reach) + " m from the shoulder at " + format_vec(shoulder) +
-                    ", the Panda reaches " + format_double(kPandaReachM) + " m");
-      } else {
-        for (const auto& corner : reset_corners(f)) {
-          const Eigen::Vector3d c = corner + aim;
-          if ((c - shoulder).norm() > kPandaReachM) {
-            problem(key + ".position_m", format_vec(f.position_m),
-                    "randomisation can move the fruit" + what + " out of the arm's reach (to " +
-                        format_vec(c) + ", " + format_short((c - shoulder).norm()) +
-                        " m from the shoulder)");
-            break;
-          }
-        }
-      }
-    }
-    // A layout drawn without keeping the ripe fruit apart lets them overlap by design; the
-    // file's places of the ripe fruit are then not used.
-    const bool overlaps_allowed = layout_drawn() && !spec_.randomisation.layout_keep_apart;
-    for (std::size_t j = 0; j < i; ++j) {
-      const FruitSpec& g = spec_.fruits[j];
-      if (overlaps_allowed && (f.ripe || g.ripe)) continue;
-      const Eigen::Vector3d between = f.position_m - g.position_m;
-      const double distance = between.norm();
-      if (!std::isfinite(distance)) continue;
-      const Eigen::Vector3d u =
-          distance > 0 ? Eigen::Vector3d(between / distance) : Eigen::Vector3d::UnitX();
-      if (distance < extent_along(f, u) + extent_along(g, u)) {
-        problem(
-            key + ".position_m", format_vec(f.position_m),
-            "the fruit overlaps fruits[" + std::to_string(j) + "] at " + format_vec(g.position_m));
-      }
+    mesh(key + ".stalk_mesh", f.stalk_mesh);
+    if (f.stalk_mesh && !f.stalk_path_m.empty()) {
+      problem(key + ".stalk_mesh", format_string(f.stalk_mesh->path),
+              "expected at most one of stalk_mesh and stalk_path_m");
     }
   }
+  // The bodies as placed (those with mesh files are measured by scene_file_problems).
+  for (auto& g : geometry_problems(spec_, nullptr))
+    problem(std::move(g.key_path), std::move(g.value), std::move(g.message));
   for (std::size_t i = 0; i < spec_.leaves.size(); ++i) {
     const LeafSpec& l = spec_.leaves[i];
     const std::string key = "leaves[" + std::to_string(i) + "]";
@@ -914,10 +810,14 @@ class Writer {
   void quaternion(const std::string& key, const Eigen::Quaterniond& q) {
     line(key, format_quat(q));
   }
-  void mesh(const std::optional<MeshRef>& m) {
+  void mesh(const std::optional<MeshRef>& m, const char* key = "mesh") {
     if (!m) return;
-    line("mesh", "{ path = " + format_string(m->path) + ", scale = " + format_vec(m->scale) +
-                     ", origin_m = " + format_vec(m->origin_m) + " }");
+    std::string t = "{ path = " + format_string(m->path) + ", scale = " + format_vec(m->scale) +
+                    ", origin_m = " + format_vec(m->origin_m) +
+                    ", orientation = " + format_quat(m->orientation) + ", units = \"" +
+                    mesh_units_name(m->units) + "\", up_axis = \"" + mesh_up_name(m->up) + "\"";
+    if (m->colour) t += ", colour = " + format_vec(*m->colour);
+    line(key, t + " }");
   }
   void raw(const std::string& text) { out_ << text; }
   template <class Params>
@@ -956,7 +856,9 @@ bool same(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
 bool same(const std::optional<MeshRef>& a, const std::optional<MeshRef>& b) {
   if (a.has_value() != b.has_value()) return false;
   if (!a) return true;
-  return a->path == b->path && a->scale == b->scale && a->origin_m == b->origin_m;
+  return a->path == b->path && a->scale == b->scale && a->origin_m == b->origin_m &&
+         same(a->orientation, b->orientation) && a->units == b->units && a->up == b->up &&
+         a->colour == b->colour;
 }
 
 }  // namespace
@@ -1087,17 +989,33 @@ std::vector<SceneProblem> scene_file_problems(const std::filesystem::path& file)
       files.problem(key, format_string(value), e.what());
     }
   };
-  const fs::path urdf = fs::path(spec.robot.urdf).is_absolute() ? fs::path(spec.robot.urdf)
-                                                                 : dir / spec.robot.urdf;
+  const fs::path urdf =
+      fs::path(spec.robot.urdf).is_absolute() ? fs::path(spec.robot.urdf) : dir / spec.robot.urdf;
   attempt("robot.urdf", spec.robot.urdf, [&] { load_urdf(urdf.string()); });
+  MeshCache meshes(dir);
+  bool meshes_read = true;
   auto mesh = [&](const std::string& key, const std::optional<MeshRef>& m) {
-    if (m) attempt(key + ".path", m->path, [&] { load_mesh(*m, dir); });
+    if (!m) return;
+    bool ok = false;
+    attempt(key + ".path", m->path, [&] {
+      meshes.get(*m);
+      ok = true;
+    });
+    meshes_read = meshes_read && ok;
   };
+  mesh("floor.mesh", spec.floor.mesh);
   mesh("ridge.mesh", spec.ridge.mesh);
-  for (std::size_t i = 0; i < spec.fruits.size(); ++i)
+  for (std::size_t i = 0; i < spec.fruits.size(); ++i) {
     mesh("fruits[" + std::to_string(i) + "].mesh", spec.fruits[i].mesh);
+    mesh("fruits[" + std::to_string(i) + "].stalk_mesh", spec.fruits[i].stalk_mesh);
+  }
   for (std::size_t i = 0; i < spec.leaves.size(); ++i)
     mesh("leaves[" + std::to_string(i) + "].mesh", spec.leaves[i].mesh);
+  // The meshes as loaded, placed: the checks of their real geometry.
+  if (meshes_read) {
+    for (auto& g : geometry_problems(spec, &meshes))
+      files.problem(std::move(g.key_path), std::move(g.value), std::move(g.message));
+  }
   problems = files.run_files_only();
   sort_by_line(problems);
   return problems;
@@ -1136,6 +1054,7 @@ std::string scene_to_toml(const SceneSpec& spec) {
   w.raw("\n[floor]\n");
   w.boolean("enabled", spec.floor.enabled);
   w.number("height_m", spec.floor.height_m);
+  w.mesh(spec.floor.mesh);
   w.raw("\n[ridge]\n");
   w.boolean("enabled", spec.ridge.enabled);
   w.vec3("center_m", spec.ridge.center_m);
@@ -1164,6 +1083,7 @@ std::string scene_to_toml(const SceneSpec& spec) {
       w.line("stalk_path_m", points + "]");
     }
     w.vec3("target_offset_m", f.target_offset_m);
+    w.mesh(f.stalk_mesh, "stalk_mesh");
     w.mesh(f.mesh);
   }
   for (const LeafSpec& l : spec.leaves) {
@@ -1240,7 +1160,9 @@ bool scene_specs_equal(const SceneSpec& a, const SceneSpec& b) {
       ra.servo_torque_nm != rb.servo_torque_nm) {
     return false;
   }
-  if (a.floor.enabled != b.floor.enabled || a.floor.height_m != b.floor.height_m) return false;
+  if (a.floor.enabled != b.floor.enabled || a.floor.height_m != b.floor.height_m ||
+      !same(a.floor.mesh, b.floor.mesh))
+    return false;
   const RidgeSpec &ga = a.ridge, &gb = b.ridge;
   if (ga.enabled != gb.enabled || ga.center_m != gb.center_m ||
       !same(ga.orientation, gb.orientation) || ga.length_m != gb.length_m ||
@@ -1256,7 +1178,8 @@ bool scene_specs_equal(const SceneSpec& a, const SceneSpec& b) {
         fa.length_m != fb.length_m || fa.mass_kg != fb.mass_kg ||
         fa.stalk_length_m != fb.stalk_length_m || fa.stalk_radius_m != fb.stalk_radius_m ||
         fa.stalk_attachment != fb.stalk_attachment || fa.stalk_path_m != fb.stalk_path_m ||
-        fa.target_offset_m != fb.target_offset_m || !same(fa.mesh, fb.mesh)) {
+        fa.target_offset_m != fb.target_offset_m || !same(fa.stalk_mesh, fb.stalk_mesh) ||
+        !same(fa.mesh, fb.mesh)) {
       return false;
     }
   }

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,12 +15,28 @@
 
 namespace fragaria::sim {
 
-// A mesh file (STL, OBJ, FBX, glTF...) used instead of procedural geometry.
+// The length unit of a mesh file's coordinates. File: what the file says (FBX's unit scale,
+// COLLADA's unit; glTF is in metres), metres for formats that do not say (STL, OBJ, PLY).
+enum class MeshUnits : std::uint8_t { File, Metre, Centimetre, Millimetre };
+
+// Which of a mesh file's axes points up (becomes the body's +z). File: what the file says
+// (FBX's axis system; glTF and COLLADA are y up), z for formats that do not say.
+enum class MeshUp : std::uint8_t { File, PlusX, MinusX, PlusY, MinusY, PlusZ, MinusZ };
+
+// A mesh file (STL, OBJ, FBX, glTF...) used instead of procedural geometry. A vertex v of the
+// file is placed in the body's frame as origin_m + orientation * (scale .* (U A v)), with U
+// the unit's metres and A the rotation taking the file's up axis to +z.
 struct MeshRef {
   std::string path;                                 // relative to the scene file
-  Eigen::Vector3d scale = Eigen::Vector3d::Ones();  // per axis, applied first
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();  // per axis, after units and up axis
   Eigen::Vector3d origin_m =
       Eigen::Vector3d::Zero();  // offset of the mesh origin in the body frame
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // within the body
+  MeshUnits units = MeshUnits::File;
+  MeshUp up = MeshUp::File;
+  // One colour (sRGB, 0..1) for the whole mesh, over the file's own materials and vertex
+  // colours; none: the file's colours, or the body's kind colour where the file has none.
+  std::optional<Eigen::Vector3d> colour = std::nullopt;
 };
 
 struct PhysicsSpec {
@@ -53,6 +70,9 @@ struct RobotSpec {
 struct FloorSpec {
   bool enabled = true;
   double height_m = 0.0;
+  // A ground mesh instead of the infinite plane (placed with its origin at z = height_m);
+  // it collides as its triangles.
+  std::optional<MeshRef> mesh;
 };
 
 // The soil ridge: a prism of trapezoid cross-section running along its local y, the
@@ -91,6 +111,9 @@ struct FruitSpec {
   // stalk_radius_m through these points (fruit frame, at least two); the first usually
   // where it leaves the fruit. Empty: the straight stalk of stalk_length_m.
   std::vector<Eigen::Vector3d> stalk_path_m;
+  // A mesh for the stalk or branch instead of the procedural one, in the fruit frame; it
+  // collides as its triangles (fixed) or its convex hull (pendulum).
+  std::optional<MeshRef> stalk_mesh;
   // The point the task aims at (the target point: observation, distances, grasp), in the
   // fruit frame relative to position_m. Zero: the fruit's centre. The authors' plants aim
   // at their branch point, 0.2 m above the fruit.

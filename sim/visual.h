@@ -30,6 +30,9 @@ struct TriangleMesh {
   std::vector<Eigen::Vector3f> vertices;
   std::vector<Eigen::Vector3f> normals;  // same count as vertices, unit length
   std::vector<std::uint32_t> indices;    // three per triangle, counter-clockwise
+  // Per-vertex colours (sRGB, 0..1) from a mesh file's materials or vertex colours; empty,
+  // or a negative red, where the body's material colour applies.
+  std::vector<Eigen::Vector3f> colours;
 };
 
 // One drawn object: mesh (shared between instances), world pose, per-axis scale.

@@ -94,6 +94,9 @@ struct World::Impl {
     btTypedConstraint* hinge = nullptr;
     bool present = true;
     int fruit_object = -1, stalk_object = -1;
+    // Fruit frame z of the body's top (where the stalk leaves it): half the length, or a
+    // fruit mesh's highest point as loaded.
+    double top_z_m = 0.0;
   };
   std::vector<Fruit> fruits;
   int target = -1;
@@ -431,7 +434,14 @@ struct World::Impl {
     const double dt = spec.physics.timestep_s;
     (void)dt;
     // Floor.
-    if (spec.floor.enabled) {
+    if (spec.floor.enabled && spec.floor.mesh) {
+      // A ground mesh: its triangles, its origin at the floor's height.
+      const int object = add_object(WorldObject::Kind::Floor, -1);
+      auto mesh = std::make_shared<TriangleMesh>(load_mesh(*spec.floor.mesh, scene_dir));
+      const Eigen::Isometry3d at(Eigen::Translation3d(0.0, 0.0, spec.floor.height_m));
+      add_static(triangle_mesh(mesh), at, object);
+      visuals.push_back({mesh, at, Material::Floor, object, -1, -1});
+    } else if (spec.floor.enabled) {
       const int object = add_object(WorldObject::Kind::Floor, -1);
       add_static(keep(new btStaticPlaneShape(btVector3(0, 0, 1), btScalar(spec.floor.height_m))),
                  Eigen::Isometry3d::Identity(), object);
@@ -448,9 +458,9 @@ struct World::Impl {
     if (pedestal_m > 0.01 && spec.boxes.empty()) {
       Visual v;
       v.mesh = std::make_shared<TriangleMesh>(make_cylinder(0.11, pedestal_m, 24));
-      v.local = Eigen::Isometry3d(Eigen::Translation3d(
-          spec.robot.base_position_m.x(), spec.robot.base_position_m.y(),
-          spec.floor.height_m + 0.5 * pedestal_m));
+      v.local = Eigen::Isometry3d(Eigen::Translation3d(spec.robot.base_position_m.x(),
+                                                       spec.robot.base_position_m.y(),
+                                                       spec.floor.height_m + 0.5 * pedestal_m));
       v.material = Material::Other;
       for (std::size_t i = 0; i < objects.size(); ++i) {  // it belongs to the arm's base
         if (objects[i].kind == WorldObject::Kind::ArmLink && objects[i].index == 0) {
@@ -538,9 +548,11 @@ struct World::Impl {
     const Material material = f.ripe ? Material::RipeFruit : Material::UnripeFruit;
     std::shared_ptr<const TriangleMesh> mesh;
     TriangleMesh hull_source;
+    fruit.top_z_m = 0.5 * f.length_m;
     if (f.mesh) {
       auto loaded = std::make_shared<TriangleMesh>(load_mesh(*f.mesh, scene_dir));
       hull_source = *loaded;
+      fruit.top_z_m = mesh_bounds(*loaded).max().z();
       mesh = loaded;
     } else {
       mesh = std::make_shared<TriangleMesh>(make_strawberry(f.diameter_m, f.length_m));
@@ -568,6 +580,17 @@ struct World::Impl {
     }
     const Eigen::Isometry3d at = pose(f.position_m, f.orientation);
     visuals.push_back({mesh, Eigen::Isometry3d::Identity(), material, fruit.fruit_object, -1, i});
+    if (f.stalk_mesh && f.stalk_attachment == StalkAttachment::Fixed) {
+      // A stalk or branch mesh in the fruit frame: static, so it collides as its triangles.
+      auto stalk = std::make_shared<TriangleMesh>(load_mesh(*f.stalk_mesh, scene_dir));
+      add_static(fruit_shape, at, fruit.fruit_object);
+      fruit.body = statics.back().get();
+      add_static(triangle_mesh(stalk), at, fruit.stalk_object);
+      fruit.stalk = statics.back().get();
+      visuals.push_back(
+          {stalk, Eigen::Isometry3d::Identity(), Material::Stalk, fruit.stalk_object, -1, i});
+      return;
+    }
     if (!f.stalk_path_m.empty()) {
       // A bent stalk or branch: one capsule per segment of the path, in the fruit frame.
       auto* compound = new btCompoundShape(true, static_cast<int>(f.stalk_path_m.size()));
@@ -593,18 +616,31 @@ struct World::Impl {
       fruit.stalk = statics.back().get();
       return;
     }
-    // The stalk as a capsule of its length (smooth, like the fruit).
-    auto* stalk_shape =
-        new btCapsuleShapeZ(btScalar(f.stalk_radius_m),
-                            btScalar(std::max(0.0, f.stalk_length_m - 2 * f.stalk_radius_m)));
-    keep(stalk_shape);
-    // Stalk centre in the fruit frame: it leaves the top (z = +length/2) along +z.
-    const Eigen::Isometry3d stalk_local(
-        Eigen::Translation3d(0, 0, 0.5 * f.length_m + 0.5 * f.stalk_length_m));
-    visuals.push_back(
-        {std::make_shared<TriangleMesh>(make_stalk(f.stalk_radius_m, f.stalk_length_m)),
-         Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.5 * f.length_m)), Material::Stalk,
-         fruit.stalk_object, -1, i});
+    // The stalk as a capsule of its length (smooth, like the fruit), or a swinging stalk
+    // mesh's convex hull.
+    btCollisionShape* stalk_shape = nullptr;
+    Eigen::Isometry3d stalk_local = Eigen::Isometry3d::Identity();
+    // The ball joint of a swinging fruit: the stalk's upper end.
+    Eigen::Vector3d pivot(0.0, 0.0, fruit.top_z_m + f.stalk_length_m);
+    if (f.stalk_mesh) {
+      auto stalk = std::make_shared<TriangleMesh>(load_mesh(*f.stalk_mesh, scene_dir));
+      stalk_shape = convex_hull(*stalk);
+      const Eigen::AlignedBox3f b = mesh_bounds(*stalk);
+      pivot = Eigen::Vector3d(b.center().x(), b.center().y(), b.max().z());
+      visuals.push_back(
+          {stalk, Eigen::Isometry3d::Identity(), Material::Stalk, fruit.stalk_object, -1, i});
+    } else {
+      stalk_shape = keep(
+          new btCapsuleShapeZ(btScalar(f.stalk_radius_m),
+                              btScalar(std::max(0.0, f.stalk_length_m - 2 * f.stalk_radius_m))));
+      // Stalk centre in the fruit frame: it leaves the top along +z.
+      stalk_local =
+          Eigen::Isometry3d(Eigen::Translation3d(0, 0, fruit.top_z_m + 0.5 * f.stalk_length_m));
+      visuals.push_back(
+          {std::make_shared<TriangleMesh>(make_stalk(f.stalk_radius_m, f.stalk_length_m)),
+           Eigen::Isometry3d(Eigen::Translation3d(0, 0, fruit.top_z_m)), Material::Stalk,
+           fruit.stalk_object, -1, i});
+    }
 
     if (f.stalk_attachment == StalkAttachment::Fixed) {
       add_static(fruit_shape, at, fruit.fruit_object);
@@ -630,8 +666,7 @@ struct World::Impl {
     body->setUserIndex(fruit.fruit_object);
     body->setActivationState(DISABLE_DEACTIVATION);
     world->addRigidBody(body.get());
-    const btVector3 pivot(0, 0, btScalar(0.5 * f.length_m + f.stalk_length_m));
-    auto hinge = std::make_unique<btPoint2PointConstraint>(*body, pivot);
+    auto hinge = std::make_unique<btPoint2PointConstraint>(*body, bt(pivot));
     world->addConstraint(hinge.get(), true);
     fruit.body = body.get();
     fruit.rigid = body.get();
@@ -662,7 +697,7 @@ struct World::Impl {
       case WorldObject::Kind::Fruit: {
         const FruitSpec& f = spec.fruits[o.index];
         c.object_index = o.index;
-        if (fruits[o.index].rigid && local_point.z() > 0.5 * f.length_m) {
+        if (fruits[o.index].rigid && local_point.z() > fruits[o.index].top_z_m) {
           c.kind = ContactKind::Stalk;  // the stalk part of a swinging fruit's body
         } else if (o.index == target) {
           c.kind = ContactKind::TargetFruit;

@@ -12,6 +12,7 @@
 
 #include "sim/geometry.h"
 #include "sim/scene_random.h"
+#include "tests/sim/mesh_test_files.h"
 #include "tests/sim/scene_test_util.h"
 
 namespace fragaria::sim {
@@ -152,7 +153,8 @@ TEST(SceneFile, SavedSpecLoadsBackEqual) {
   spec.fruits[0].target_offset_m = {0.126, -0.011, 0.196};
   spec.fruits[0].stalk_path_m = {{0.0, 0.0, 0.02}, {0.1, -0.01, 0.2}, {0.3, 0.0, 0.1}};
   spec.leaves[1].rigid = true;
-  spec.boxes.push_back(BoxSpec{{-0.05, 0.0, -0.1}, Eigen::Quaterniond::Identity(), {0.4, 0.3, 0.6}});
+  spec.boxes.push_back(
+      BoxSpec{{-0.05, 0.0, -0.1}, Eigen::Quaterniond::Identity(), {0.4, 0.3, 0.6}});
   spec.randomisation.layout_keep_apart = false;
   spec.randomisation.layout_sorted = true;
   spec.randomisation.offset_keep_apart = false;
@@ -343,7 +345,8 @@ TEST(SceneFile, TheCheckReadsTheFilesTheSceneNames) {
   TempDir dir;
   dir.write("robots/broken.urdf", "garbage");
   dir.write("meshes/bad.obj", "garbage binary ###\n");
-  const auto file = dir.write("scene.toml", std::string(kMinimal) + R"(mesh = { path = "meshes/bad.obj" }
+  const auto file =
+      dir.write("scene.toml", std::string(kMinimal) + R"(mesh = { path = "meshes/bad.obj" }
 [robot]
 urdf = "robots/broken.urdf"
 )");
@@ -450,8 +453,9 @@ position_m = [0.6, 0.3, 0.1]
 }
 
 TEST(SceneCheck, RidgeFlankIsWhereTheRidgeMeshPutsIt) {
-  // A 2 mm fruit just outside / just inside the middle of the near flank of the default ridge
-  // as make_ridge builds it, placed at the ridge's centre.
+  // A 6 mm fruit (the smallest plausible berry is 5 mm) just outside / just inside the
+  // middle of the near flank of the default ridge as make_ridge builds it, placed at the
+  // ridge's centre.
   const RidgeSpec ridge;
   const TriangleMesh mesh =
       make_ridge(ridge.bottom_width_m, ridge.top_width_m, ridge.height_m, ridge.length_m);
@@ -466,17 +470,17 @@ TEST(SceneCheck, RidgeFlankIsWhereTheRidgeMeshPutsIt) {
   const Eigen::Vector3d along = (top_near - bottom_near).normalized();
   const Eigen::Vector3d outward = Eigen::Vector3d(-along.z(), 0, along.x()).normalized();
   ASSERT_LT(outward.x(), 0.0);  // the near flank faces the robot
-  for (const double distance : {0.0015, 0.0005}) {
+  for (const double distance : {0.0035, 0.0025}) {
     SceneSpec spec;
     spec.source_path = "flank";
     spec.robot.urdf = "";
     spec.randomisation.fruit_offset_m.setZero();
     FruitSpec f;
-    f.diameter_m = f.length_m = 0.002;
+    f.diameter_m = f.length_m = 0.006;
     f.position_m = middle + distance * outward;
     spec.fruits.push_back(f);
     const auto problems = check_scene(spec);
-    if (distance > 0.001) {
+    if (distance > 0.003) {
       EXPECT_TRUE(problems.empty()) << problems.front().to_string();
     } else {
       ASSERT_EQ(problems.size(), 1u);
@@ -616,6 +620,216 @@ position_m = [0.6, 0.01, 0.3]
                                      "layout_keep_apart = false\n")
                   .empty());
   EXPECT_FALSE(problems_of(dir, two + "[randomisation]\nlayout_per_run = true\n").empty());
+}
+
+// ---- The check of meshes as loaded ---------------------------------------------------
+
+// A box mesh [lo, hi] (metres, z up) written as OBJ.
+std::string box_obj(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  std::string out;
+  for (const auto& c : testing::box_corners({lo, hi}))
+    out += "v " + testing::number(c.x()) + " " + testing::number(c.y()) + " " +
+           testing::number(c.z()) + "\n";
+  for (const auto& t : testing::box_triangles())
+    out += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " +
+           std::to_string(t[2] + 1) + "\n";
+  return out;
+}
+
+std::vector<SceneProblem> file_problems(const TempDir& dir, const std::string& text) {
+  return scene_file_problems(dir.write("scene.toml", text));
+}
+
+std::string all_of(const std::vector<SceneProblem>& problems) {
+  std::string s;
+  for (const auto& p : problems) s += p.to_string() + "\n";
+  return s;
+}
+
+// A ridge mesh is measured as loaded: a flat block behind the fruit is fine where the
+// default prism's numbers would hold the fruit, and a block around the fruit is not.
+TEST(SceneCheckMeshes, RidgeMeshInsideAndOutside) {
+  TempDir dir;
+  // A ridge block from x = 0.7 to 1.0, z from 0 to 0.28, centred at the ridge's centre.
+  dir.write("meshes/ridge.obj", box_obj({-0.15, -0.7, -0.14}, {0.15, 0.7, 0.14}));
+  const std::string scene = R"(
+[ridge]
+center_m = [0.85, 0.2, 0.14]
+bottom_width_m = 1.0
+top_width_m = 1.0
+mesh = { path = "meshes/ridge.obj" }
+[[fruits]]
+position_m = [0.6, 0.0, 0.2]
+)";
+  EXPECT_TRUE(file_problems(dir, scene).empty()) << all_of(file_problems(dir, scene));
+  // The same block around the fruit swallows every one: each centre is in the ridge's mesh
+  // (the prism's keys, 0.3 m wide at x = 0.6, would not hold the one at x = 0.72).
+  const auto problems = file_problems(dir, R"(
+[ridge]
+center_m = [0.6, 0.0, 0.2]
+mesh = { path = "meshes/ridge.obj" }
+[randomisation]
+fruit_offset_m = [0.0, 0.0, 0.0]
+[[fruits]]
+position_m = [0.6, 0.0, 0.2]
+[[fruits]]
+position_m = [0.72, 0.3, 0.25]
+[[fruits]]
+ripe = false
+position_m = [0.55, -0.4, 0.15]
+)");
+  ASSERT_EQ(problems.size(), 3u) << all_of(problems);
+  for (int i = 0; i < 3; ++i) {
+    const auto p = only_problem_at(problems, "fruits[" + std::to_string(i) + "].position_m");
+    EXPECT_NE(p.message.find("inside the ridge: its centre is in the ridge's mesh"),
+              std::string::npos)
+        << p.message;
+  }
+  // Just touching: the fruit's body reaches 1.5 cm into the block (its centre outside).
+  const auto touching = file_problems(dir, R"(
+[ridge]
+center_m = [0.85, 0.2, 0.14]
+mesh = { path = "meshes/ridge.obj" }
+[randomisation]
+fruit_offset_m = [0.0, 0.0, 0.0]
+[[fruits]]
+position_m = [0.695, 0.0, 0.2]
+)");
+  ASSERT_EQ(touching.size(), 1u) << all_of(touching);
+  EXPECT_NE(touching[0].message.find("reaches into"), std::string::npos);
+  // And the randomisation can move a fruit 4 cm in front of the block into it.
+  const auto moves = file_problems(dir, R"(
+[ridge]
+center_m = [0.85, 0.2, 0.14]
+mesh = { path = "meshes/ridge.obj" }
+[[fruits]]
+position_m = [0.66, 0.0, 0.2]
+)");
+  ASSERT_EQ(moves.size(), 1u) << all_of(moves);
+  EXPECT_NE(moves[0].message.find("randomisation can move the fruit into the ridge"),
+            std::string::npos);
+}
+
+// A fruit mesh 5 m under the floor, a 20 cm berry, a mesh far from its target point.
+TEST(SceneCheckMeshes, UndergroundOversizedAndMisplacedFruit) {
+  TempDir dir;
+  dir.write("meshes/berry.obj", box_obj({-0.015, -0.015, -0.02}, {0.015, 0.015, 0.02}));
+  dir.write("meshes/big.obj", box_obj({-0.1, -0.1, -0.1}, {0.1, 0.1, 0.1}));
+  const auto deep = file_problems(dir, R"(
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+[[fruits]]
+ripe = false
+position_m = [0.6, 0.3, 0.3]
+mesh = { path = "meshes/berry.obj", origin_m = [0.0, 0.0, -5.3] }
+)");
+  bool underground = false;
+  for (const auto& p : deep)
+    underground = underground || p.message.find("underground") != std::string::npos;
+  EXPECT_TRUE(underground) << all_of(deep);
+  const auto big = file_problems(dir, R"(
+[randomisation]
+fruit_offset_m = [0.0, 0.0, 0.0]
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+mesh = { path = "meshes/big.obj" }
+)");
+  ASSERT_EQ(big.size(), 1u) << all_of(big);
+  EXPECT_EQ(big[0].key_path, "fruits[0].mesh.scale");
+  EXPECT_NE(big[0].message.find("a fruit 0.2 m across"), std::string::npos) << big[0].message;
+  // The same mesh read in millimetres is a 0.2 mm speck: also refused.
+  const auto speck = file_problems(dir, R"(
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+mesh = { path = "meshes/big.obj", units = "mm" }
+)");
+  ASSERT_EQ(speck.size(), 1u) << all_of(speck);
+  EXPECT_NE(speck[0].message.find("0.0002 m across"), std::string::npos) << speck[0].message;
+  const auto far = file_problems(dir, R"(
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+mesh = { path = "meshes/berry.obj", origin_m = [0.0, 0.8, 0.0] }
+)");
+  bool misplaced = false;
+  for (const auto& p : far)
+    misplaced = misplaced || p.message.find("from the fruit's target point") != std::string::npos;
+  EXPECT_TRUE(misplaced) << all_of(far);
+  // A well placed berry mesh passes.
+  EXPECT_TRUE(file_problems(dir, R"(
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+mesh = { path = "meshes/berry.obj" }
+)")
+                  .empty());
+}
+
+// Overlaps stay linear in the number of fruit: grouped per fruit (three named, "and more"),
+// the first 20 fruit listed and the rest counted in one line.
+TEST(SceneCheckMeshes, ThousandsOfOverlappingFruitAreReportedInAFewLines) {
+  TempDir dir;
+  dir.write("meshes/berry.obj", box_obj({-0.015, -0.015, -0.02}, {0.015, 0.015, 0.02}));
+  std::string text = "[randomisation]\nfruit_offset_m = [0.0, 0.0, 0.0]\n";
+  for (int i = 0; i < 2000; ++i)
+    text += "[[fruits]]\nposition_m = [0.6, " + testing::number(0.0001 * (i % 7)) +
+            ", 0.3]\nmesh = { path = \"meshes/berry.obj\" }\n";
+  const auto problems = file_problems(dir, text);
+  ASSERT_EQ(problems.size(), 21u) << all_of(problems);
+  EXPECT_NE(problems[1].message.find("overlaps fruits[0]"), std::string::npos);
+  EXPECT_NE(problems[5].message.find(" and more"), std::string::npos) << problems[5].message;
+  EXPECT_EQ(problems.back().key_path, "fruits[21].mesh");
+  EXPECT_NE(problems.back().message.find("and 1979 more fruit from this one on overlap"),
+            std::string::npos)
+      << problems.back().message;
+  // 20,000 procedural fruit, all in one place, through the check without mesh files.
+  SceneSpec spec;
+  spec.source_path = "many";
+  spec.randomisation.fruit_offset_m.setZero();
+  spec.fruits.assign(20000, FruitSpec{});
+  const auto many = check_scene(spec);
+  EXPECT_EQ(many.size(), 21u);
+  EXPECT_NE(many.back().message.find("and 19979 more"), std::string::npos);
+}
+
+TEST(SceneCheckMeshes, MeshKeysParseAndWriteBack) {
+  TempDir dir;
+  dir.write("meshes/berry.obj", box_obj({-0.015, -0.015, -0.02}, {0.015, 0.015, 0.02}));
+  const auto problems = problems_of(dir, R"(
+[floor]
+mesh = { path = "meshes/berry.obj", units = "inch", up_axis = "w" }
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+stalk_mesh = { path = "meshes/berry.obj", colour = [1.5, 0.0, 0.0] }
+)");
+  EXPECT_NE(only_problem_at(problems, "floor.mesh.units").message.find("\"cm\""),
+            std::string::npos);
+  EXPECT_NE(only_problem_at(problems, "floor.mesh.up_axis").message.find("\"-z\""),
+            std::string::npos);
+  EXPECT_NE(only_problem_at(problems, "fruits[0].stalk_mesh.colour").message.find("[0, 1]"),
+            std::string::npos);
+  // A rotation within the body must be a unit quaternion (checked once the file parses).
+  const auto turned = problems_of(dir, R"(
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+stalk_mesh = { path = "meshes/berry.obj", orientation = [2.0, 0.0, 0.0, 0.0] }
+)");
+  EXPECT_NE(only_problem_at(turned, "fruits[0].stalk_mesh.orientation").message.find("unit"),
+            std::string::npos);
+  // Every key round trips.
+  SceneSpec spec = load_scene(dir.write("ok.toml", R"(
+[floor]
+mesh = { path = "meshes/berry.obj", units = "cm", up_axis = "y", orientation = [0.0, 0.0, 0.0, 1.0] }
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+stalk_mesh = { path = "meshes/berry.obj", colour = [0.2, 0.6, 0.1], up_axis = "-x" }
+mesh = { path = "meshes/berry.obj", units = "mm", scale = [10.0, 10.0, 10.0] }
+)"));
+  EXPECT_EQ(spec.floor.mesh->units, MeshUnits::Centimetre);
+  EXPECT_EQ(spec.floor.mesh->up, MeshUp::PlusY);
+  EXPECT_EQ(spec.fruits[0].stalk_mesh->up, MeshUp::MinusX);
+  ASSERT_TRUE(spec.fruits[0].stalk_mesh->colour.has_value());
+  const auto saved = dir.path() / "saved.toml";
+  save_scene(spec, saved);
+  EXPECT_TRUE(scene_specs_equal(spec, load_scene(saved))) << scene_to_toml(spec);
 }
 
 TEST(SceneCheck, NoRipeFruit) {
