@@ -737,6 +737,16 @@ mesh = { path = "meshes/big.obj" }
   ASSERT_EQ(big.size(), 1u) << all_of(big);
   EXPECT_EQ(big[0].key_path, "fruits[0].mesh.scale");
   EXPECT_NE(big[0].message.find("a fruit 0.2 m across"), std::string::npos) << big[0].message;
+  // A procedural berry of 20 cm is refused as well, by its keys.
+  const auto wide = problems_of(dir, R"(
+[randomisation]
+fruit_offset_m = [0.0, 0.0, 0.0]
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+diameter_m = 0.2
+)");
+  EXPECT_NE(only_problem_at(wide, "fruits[0].diameter_m").message.find("a fruit 0.2 m across"),
+            std::string::npos);
   // The same mesh read in millimetres is a 0.2 mm speck: also refused.
   const auto speck = file_problems(dir, R"(
 [[fruits]]
