@@ -148,8 +148,9 @@ void add_train_command(CLI::App& cli, Runner& run) {
       "below that), or with --epochs, that many epochs sharing the steps");
   o->epochs_given = cmd->add_option("--epochs", o->epochs, "Number of epochs");
   o->threads_given = cmd->add_option(
-      "--threads", o->threads, "Threads for the network products, 1 to 64 (default 1; more "
-      "threads than cores is slower)");
+      "--threads", o->threads, "Learner threads, 1 to 64 (default: train.threads, 0 = automatic: the "
+      "cores this process may use, at most 2; `sweep run` gives each of its runs the cores over "
+      "its jobs)");
   cmd->add_option("--config", o->config_file, "TOML file with any of the settings");
   cmd->add_option("--set", o->sets, "Override one setting: section.key=value (repeatable)");
   cmd->add_option("--schedule", o->schedule_file,

@@ -21,7 +21,9 @@ struct TrainParams {
   int steps_per_epoch = 1980;  // 200,000 / 101
   int epochs = 111;            // 219,780 steps
   int checkpoint_every_epochs = 1;
-  int threads = 1;             // for the network products
+  // Learner threads: 0 picks automatic_threads() (below) when the run starts;
+  // results do not depend on it.
+  int threads = 0;
   bool log_contacts = true;    // contacts.csv
   // epochs.csv's reset_count counts the resets that began an episode in the epoch, as the
   // authors' logs did (rl/experiment/metrics.h): success_rate can then exceed 1.
@@ -44,9 +46,18 @@ struct TrainParams {
     if (checkpoint_every_epochs < 0) {
       throw std::invalid_argument("checkpoint_every_epochs must be >= 0 (0: only at the end)");
     }
-    if (threads < 1 || threads > 64) throw std::invalid_argument("threads must be 1 to 64");
+    if (threads < 0 || threads > 64)
+      throw std::invalid_argument("threads must be 0 (automatic) or 1 to 64");
   }
 };
+
+/// The learner threads of train.threads = 0: FRAGARIA_THREADS_PER_RUN when it is set (`sweep run`
+/// sets it for its trainers: the cores over the jobs, at least 1), else the processors this
+/// process may run on (its CPU affinity: a Slurm allocation, taskset), at most 2: after its first
+/// phase, an update's phases have two tasks each (rl/agents/soft_agent.h), so a third thread
+/// would wait. Measurements: docs/performance.md, "Thread defaults". Throws
+/// std::invalid_argument for a FRAGARIA_THREADS_PER_RUN that is not 1 to 64.
+int automatic_threads();
 
 struct ExperimentConfig {
   TrainParams train;

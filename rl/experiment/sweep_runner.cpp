@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -354,6 +355,9 @@ int run_sweep_local(const fs::path& sweep_dir, const LocalRunOptions& opt) {
   const fs::path exe = train_executable();
   const int jobs =
       opt.jobs > 0 ? opt.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  // Trainers left at train.threads = 0 share the cores (automatic_threads).
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  ::setenv("FRAGARIA_THREADS_PER_RUN", std::to_string(std::max(1, cores / jobs)).c_str(), 1);
   std::FILE* out = opt.out ? opt.out : stdout;
   const std::size_t n = m.runs.size();
   std::error_code ec;

@@ -151,7 +151,7 @@ struct Trainer::Impl {
     agents::validate(cfg.agent, act_dim);
     const Eigen::VectorXf high =
         Eigen::VectorXf::Constant(act_dim, static_cast<float>(cfg.env.action_limit_rad));
-    agents::set_num_threads(cfg.train.threads);
+    agents::set_num_threads(cfg.train.threads > 0 ? cfg.train.threads : automatic_threads());
     const auto seed = static_cast<std::uint64_t>(cfg.train.seed);
     agent = agents::make_agent(cfg.train.algo, obs_dim, act_dim, -high, high, cfg.agent, seed);
     buffer = std::make_unique<agents::ReplayBuffer>(

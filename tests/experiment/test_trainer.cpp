@@ -5,8 +5,10 @@
 #include "rl/experiment/trainer.h"
 
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -203,6 +205,40 @@ TEST(Trainer, RefusesExistingOutputAndMissingRun) {
   EXPECT_THROW(Trainer::create(small_config("tqc++", 50, 1), scratch("bad")), std::invalid_argument);
   EXPECT_FALSE(fs::exists(scratch("bad")));  // nothing written for bad input
   fs::remove_all(dir);
+}
+
+
+// train.threads = 0: the processors the process may use, at most 2, unless the sweep runner's
+// FRAGARIA_THREADS_PER_RUN says how many; a malformed value is refused by name.
+TEST(Trainer, AutomaticThreadsFollowTheAffinityAndTheSweep) {
+  ::unsetenv("FRAGARIA_THREADS_PER_RUN");
+  cpu_set_t before, one;
+  ASSERT_EQ(sched_getaffinity(0, sizeof(before), &before), 0);
+  CPU_ZERO(&one);
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &before)) {
+      CPU_SET(c, &one);
+      break;
+    }
+  ASSERT_EQ(sched_setaffinity(0, sizeof(one), &one), 0);
+  EXPECT_EQ(automatic_threads(), 1);
+  ASSERT_EQ(sched_setaffinity(0, sizeof(before), &before), 0);
+  EXPECT_EQ(automatic_threads(), CPU_COUNT(&before) >= 2 ? 2 : 1);
+
+  ::setenv("FRAGARIA_THREADS_PER_RUN", "3", 1);
+  EXPECT_EQ(automatic_threads(), 3);
+  for (const char* bad : {"0", "65", "2x", ""}) {
+    ::setenv("FRAGARIA_THREADS_PER_RUN", bad, 1);
+    try {
+      automatic_threads();
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("FRAGARIA_THREADS_PER_RUN = '") + bad + "'"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  ::unsetenv("FRAGARIA_THREADS_PER_RUN");
 }
 
 }  // namespace
