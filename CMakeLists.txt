@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(fragaria VERSION 0.1.0 LANGUAGES CXX)
 
 # A workbench for robotic strawberry picking with reinforcement learning:
-# sim/ (Bullet picking world), rl/ (learners, experiments, statistics),
+# input/ (settings schema, input errors and files), sim/ (Bullet picking world), rl/ (learners, experiments, statistics),
 # render/ (OSMesa frames and figures), app/ (the fragaria command and TUI).
 
 option(FRAGARIA_NATIVE "Optimise for this machine's vector units (-march=native)" ON)
@@ -41,9 +41,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # One folder, one library. Each folder's CMakeLists.txt finds its own heavy dependencies.
-foreach(folder sim rl render app)
+foreach(folder input sim rl render app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
     add_subdirectory(${folder})
   endif()

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "input/input_error.h"
 #include "render/figures.h"
 #include "render/image.h"
 #include "rl/analysis/csv_table.h"
@@ -30,18 +31,18 @@ namespace fs = std::filesystem;
 
 // A run directory's CSV with at least one data row; errors name the folder and file.
 rl::CsvTable read_run_table(const fs::path& run, const std::string& file, const char* what) {
-  if (run.empty()) throw std::invalid_argument("run directory: empty path");
+  if (run.empty()) throw InputError("run directory: empty path");
   if (!fs::exists(run))
-    throw std::invalid_argument("run directory '" + run.string() + "' does not exist");
+    throw InputError("run directory '" + run.string() + "' does not exist");
   if (!fs::is_directory(run))
-    throw std::invalid_argument("run directory '" + run.string() + "' is not a directory");
+    throw InputError("run directory '" + run.string() + "' is not a directory");
   const fs::path path = run / file;
   if (!fs::exists(path))
-    throw std::invalid_argument("run directory '" + run.string() + "' has no " + file + " (" +
+    throw InputError("run directory '" + run.string() + "' has no " + file + " (" +
                                 what + ")");
   rl::CsvTable table = rl::read_csv(path);
   if (table.rows.empty())
-    throw std::invalid_argument(path.string() + ": no rows (the run has not logged any " + what +
+    throw InputError(path.string() + ": no rows (the run has not logged any " + what +
                                 " yet)");
   return table;
 }
@@ -51,7 +52,7 @@ void require_png(const std::string& out) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
-  if (ext != ".png") throw std::invalid_argument("--out '" + out + "': expected a .png file");
+  if (ext != ".png") throw InputError("--out '" + out + "': expected a .png file");
 }
 
 std::string run_name(const fs::path& run) {
@@ -76,13 +77,13 @@ int run_grasp(const GraspArgs& args) {
   require_png(args.out);
   std::vector<std::string> runs = args.runs;
   if (!args.run.empty()) runs.insert(runs.begin(), args.run);
-  if (runs.empty()) throw std::invalid_argument("plot grasp: give --run DIR or --runs DIR...");
-  if (runs.size() > 26) throw std::invalid_argument("plot grasp: at most 26 panels");
+  if (runs.empty()) throw InputError("plot grasp: give --run DIR or --runs DIR...");
+  if (runs.size() > 26) throw InputError("plot grasp: at most 26 panels");
   if (!args.titles.empty() && args.titles.size() != runs.size())
-    throw std::invalid_argument("plot grasp: " + std::to_string(args.titles.size()) +
+    throw InputError("plot grasp: " + std::to_string(args.titles.size()) +
                                 " titles for " + std::to_string(runs.size()) + " runs");
   if (!(args.target_margin_m >= 0.0))
-    throw std::invalid_argument("--target-margin: expected >= 0 m");
+    throw InputError("--target-margin: expected >= 0 m");
   std::vector<render::GraspPanel> panels;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const rl::CsvTable table = read_run_table(runs[i], "episodes.csv", "episodes");
@@ -112,7 +113,7 @@ int run_grasp(const GraspArgs& args) {
       render::parse_image_size(args.panel_size);
   options.columns = args.columns;
   if (args.columns < 1)
-    throw std::invalid_argument("--columns " + std::to_string(args.columns) + ": expected >= 1");
+    throw InputError("--columns " + std::to_string(args.columns) + ": expected >= 1");
   const render::Image image = render::plot_grasp_scatter(panels, options);
   render::write_png(image, args.out);
   std::printf("wrote %s (%dx%d, %zu panel%s)\n", args.out.c_str(), image.width, image.height,
@@ -159,7 +160,7 @@ void add_change_marks(const fs::path& run, const rl::EpochsLog& log, bool x_in_s
 std::pair<std::string, std::vector<fs::path>> parse_group(const std::string& text) {
   const auto equals = text.find('=');
   if (equals == std::string::npos || equals == 0 || equals + 1 == text.size())
-    throw std::invalid_argument("--group '" + text + "': expected NAME=DIR[,DIR...]");
+    throw InputError("--group '" + text + "': expected NAME=DIR[,DIR...]");
   std::vector<fs::path> runs;
   std::string rest = text.substr(equals + 1);
   std::size_t start = 0;
@@ -173,7 +174,7 @@ std::pair<std::string, std::vector<fs::path>> parse_group(const std::string& tex
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
-  if (runs.empty()) throw std::invalid_argument("--group '" + text + "': no run directories");
+  if (runs.empty()) throw InputError("--group '" + text + "': no run directories");
   return {text.substr(0, equals), runs};
 }
 
@@ -199,20 +200,20 @@ std::string panel_title_of(const std::string& column) {
 int run_curves(const CurvesArgs& args) {
   require_png(args.out);
   if (args.groups.empty())
-    throw std::invalid_argument("plot curves: give at least one --group NAME=DIR");
-  if (args.metrics.empty()) throw std::invalid_argument("--metric: give at least one column");
+    throw InputError("plot curves: give at least one --group NAME=DIR");
+  if (args.metrics.empty()) throw InputError("--metric: give at least one column");
   for (const auto& column : args.metrics) {
-    if (column == "epoch") throw std::invalid_argument("--metric epoch: that is the x axis");
+    if (column == "epoch") throw InputError("--metric epoch: that is the x axis");
     try {
       rl::epoch_value(rl::EpochRow{}, column);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("--metric: ") + e.what());
+      throw InputError(std::string("--metric: ") + e.what());
     }
   }
   if (args.x != "epoch" && args.x != "steps")
-    throw std::invalid_argument("--x '" + args.x + "': expected epoch or steps");
+    throw InputError("--x '" + args.x + "': expected epoch or steps");
   if (!(args.smooth >= 0.0 && args.smooth < 1.0))
-    throw std::invalid_argument("--smooth " + rl::format_number(args.smooth) +
+    throw InputError("--smooth " + rl::format_number(args.smooth) +
                                 ": expected a weight in [0, 1) (0: no smoothing)");
   const auto [width_px, height_px] = render::parse_image_size(args.size);
 
@@ -229,13 +230,13 @@ int run_curves(const CurvesArgs& args) {
   for (const auto& text : args.groups) {
     auto [name, runs] = parse_group(text);
     if (!names.insert(name).second)
-      throw std::invalid_argument("--group '" + text + "': a second group named '" + name +
+      throw InputError("--group '" + text + "': a second group named '" + name +
                                   "' (give one group its runs as NAME=DIR,DIR,...)");
     Group g{name, {}};
     for (const auto& run : runs) {
       rl::EpochsLog log = rl::read_epochs(rl::find_epochs_file(run), rl::EpochsReading::kFinished);
       if (log.rows.empty())
-        throw std::invalid_argument(log.file.string() +
+        throw InputError(log.file.string() +
                                     ": no rows (the run has not logged any epochs yet)");
       for (const auto& note : log.notes)
         std::fprintf(stderr, "fragaria plot: note: %s\n", note.c_str());
@@ -320,7 +321,7 @@ struct ConfusionArgs {
 int run_confusion(const ConfusionArgs& args) {
   require_png(args.out);
   if (!(args.threshold_rad > 0.0))
-    throw std::invalid_argument("--threshold: expected a positive angle (rad)");
+    throw InputError("--threshold: expected a positive angle (rad)");
   const rl::CsvTable table = read_run_table(args.run, "contacts.csv", "contacts");
   const auto target = table.numbers("target"), picked = table.numbers("picked");
   const auto error = table.numbers("angle_error");

@@ -31,6 +31,7 @@
 #include "sim/scene_file.h"
 #include "sim/scene_random.h"
 #include "sim/world.h"
+#include "input/input_error.h"
 
 namespace fragaria::app {
 namespace {
@@ -58,11 +59,11 @@ struct RenderArgs {
 
 Eigen::Vector3f vector3(const std::vector<double>& v, const char* option) {
   if (v.size() != 3)
-    throw std::invalid_argument(std::string(option) + ": expected three numbers x y z (m), got " +
+    throw InputError(std::string(option) + ": expected three numbers x y z (m), got " +
                                 std::to_string(v.size()));
   for (const double x : v)
     if (!std::isfinite(x) || std::abs(x) > 1000.0)
-      throw std::invalid_argument(std::string(option) + " " + std::to_string(x) +
+      throw InputError(std::string(option) + " " + std::to_string(x) +
                                   ": expected a finite coordinate within 1000 m");
   return Eigen::Vector3d(v[0], v[1], v[2]).cast<float>();
 }
@@ -102,7 +103,7 @@ std::vector<sim::VisualInstance> problem_pins(const std::vector<Eigen::Vector3d>
 // The scene file as written, its problems listed and its items with problems pinned.
 std::vector<sim::VisualInstance> scene_with_problems_marked(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::invalid_argument(file + ": cannot open the scene file");
+  if (!in) throw InputError(file + ": cannot open the scene file");
   std::ostringstream text;
   text << in.rdbuf();
   const sim::SceneSpec spec = sim::parse_scene(text.str(), file);  // syntax: still an error
@@ -116,7 +117,7 @@ std::vector<sim::VisualInstance> scene_with_problems_marked(const std::string& f
   try {
     scene = sim::World(spec).visuals();
   } catch (const std::exception& e) {
-    throw std::invalid_argument(file + ": the layout cannot be built to draw it: " + e.what());
+    throw InputError(file + ": the layout cannot be built to draw it: " + e.what());
   }
   for (auto& pin : problem_pins(marked)) scene.push_back(std::move(pin));
   std::printf("%zu problem(s), %zu item(s) marked\n", problems.size(), marked.size());
@@ -127,29 +128,29 @@ int run_render(const RenderArgs& args) {
   const int sources = (args.demo ? 1 : 0) + (args.scene_file.empty() ? 0 : 1) +
                       (args.run_dir.empty() ? 0 : 1);
   if (sources != 1)
-    throw std::invalid_argument("render: give exactly one of --scene FILE, --run DIR and --demo");
+    throw InputError("render: give exactly one of --scene FILE, --run DIR and --demo");
   if (args.mark_problems && args.scene_file.empty())
-    throw std::invalid_argument("render --mark-problems: give --scene FILE");
+    throw InputError("render --mark-problems: give --scene FILE");
   if (!args.run_dir.empty() && args.episode < 0)
-    throw std::invalid_argument("render --run: give --episode N (a row of the run's episodes.csv)");
+    throw InputError("render --run: give --episode N (a row of the run's episodes.csv)");
   const auto [width, height] = render::parse_image_size(args.size);
   if (args.samples < 1 || args.samples > 16)
-    throw std::invalid_argument("--samples " + std::to_string(args.samples) + ": expected 1..16");
+    throw InputError("--samples " + std::to_string(args.samples) + ": expected 1..16");
   render::Camera camera = render::camera_preset(render::parse_camera_preset(args.camera));
   if (!args.camera_position.empty())
     camera.position = vector3(args.camera_position, "--camera-position");
   if (!args.camera_target.empty()) camera.target = vector3(args.camera_target, "--camera-target");
   if (args.orbit_given && args.orbit_frames < 1)
-    throw std::invalid_argument("--orbit " + std::to_string(args.orbit_frames) +
+    throw InputError("--orbit " + std::to_string(args.orbit_frames) +
                                 ": expected 1 or more frames");
   if (args.fov_given) {
     if (!(args.fov_deg >= 1.0 && args.fov_deg <= 170.0))
-      throw std::invalid_argument("--fov " + std::to_string(args.fov_deg) +
+      throw InputError("--fov " + std::to_string(args.fov_deg) +
                                   ": expected 1..170 degrees");
     camera.fov_y_deg = static_cast<float>(args.fov_deg);
   }
   if ((camera.position - camera.target).norm() < 1e-6f)
-    throw std::invalid_argument("camera position and target coincide");
+    throw InputError("camera position and target coincide");
 
   render::RenderOptions options;
   options.width_px = width;
@@ -159,7 +160,7 @@ int run_render(const RenderArgs& args) {
   render::SceneRenderer renderer(options);
   if (!args.run_dir.empty()) {
     if (args.out.ends_with(".png"))
-      throw std::invalid_argument("--out '" + args.out +
+      throw InputError("--out '" + args.out +
                                   "': an episode is a video (e.g. ep.mp4) or a DIR/ of frames");
     render::VideoSink sink(args.out, width, height, args.fps);
     const rl::EpisodeRecord e = rl::replay_episode(
@@ -188,7 +189,7 @@ int run_render(const RenderArgs& args) {
 
   const bool sequence = args.orbit_frames > 0 || args.out.ends_with('/');
   if (!sequence && !args.out.ends_with(".png"))
-    throw std::invalid_argument("--out '" + args.out +
+    throw InputError("--out '" + args.out +
                                 "': one frame is written as .png; give --orbit N for a video or a DIR/ of frames");
   if (!sequence) {
     render::write_png(renderer.render(scene, camera), args.out);

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "input/input_error.h"
 #include "app/commands.h"
 #include "rl/analysis/report.h"
 #include "rl/experiment/run_files.h"
@@ -55,7 +56,7 @@ std::vector<std::filesystem::path> expand(const std::string& group, const std::s
     for (auto& run : rl::find_runs(p)) runs.push_back(std::move(run));
   }
   if (runs.empty()) {
-    throw std::invalid_argument("--group " + group + ": '" + pattern +
+    throw InputError("--group " + group + ": '" + pattern +
                                 "' matches no run directory (an empty group)");
   }
   return runs;
@@ -83,10 +84,10 @@ rl::EpochsLog read_noted(const std::filesystem::path& run) {
 void write_report(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
   if (!std::filesystem::is_directory(folder))
-    throw std::invalid_argument("--out " + path.string() + ": the folder " + folder.string() +
+    throw InputError("--out " + path.string() + ": the folder " + folder.string() +
                                 " does not exist");
   if (::access(folder.c_str(), W_OK) != 0)
-    throw std::invalid_argument("--out " + path.string() + ": cannot write in " + folder.string() +
+    throw InputError("--out " + path.string() + ": cannot write in " + folder.string() +
                                 " (" + std::strerror(errno) + ")");
   rl::write_file_atomic(path, text);
 }
@@ -116,7 +117,7 @@ std::vector<rl::RunGroup> sweep_report_groups(const std::string& dir, std::strin
     if (drfw.empty() && g.method == "drfw-tqc") drfw = g.name;
     groups.push_back(std::move(group));
   }
-  if (groups.empty()) throw std::invalid_argument("--sweep " + dir + ": no finished runs yet");
+  if (groups.empty()) throw InputError("--sweep " + dir + ": no finished runs yet");
   return groups;
 }
 
@@ -128,7 +129,7 @@ int run_report(const ReportArgs& args) {
   for (const auto& spec : args.groups) {
     const auto eq = spec.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size()) {
-      throw std::invalid_argument("--group '" + spec + "': expected NAME=GLOB");
+      throw InputError("--group '" + spec + "': expected NAME=GLOB");
     }
     const std::string name = spec.substr(0, eq);
     if (!paths.count(name)) order.push_back(name);
@@ -138,7 +139,7 @@ int run_report(const ReportArgs& args) {
   std::string drfw;  // the group the paper's Table 2 is about, if there is one
   if (!args.sweep.empty()) groups = sweep_report_groups(args.sweep, drfw);
   if (groups.empty() && order.empty()) {
-    throw std::invalid_argument("give --group NAME=GLOB (repeatable) or --sweep DIR");
+    throw InputError("give --group NAME=GLOB (repeatable) or --sweep DIR");
   }
   for (const auto& name : order) {
     rl::RunGroup g;

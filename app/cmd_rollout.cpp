@@ -49,7 +49,8 @@ std::string number(double v) {
 
 int run_rollout(const RolloutOptions& o) {
   const sim::SceneSpec spec = sim::load_scene(o.scene);
-  sim::PickingEnv env(spec, sim::EnvParams{});
+  // The scene's [reward] and [grasp] over the defaults, as a run on the scene starts.
+  sim::PickingEnv env(spec, sim::scene_env_params(spec));
   sim::ScriptedPolicy scripted(env);
   std::mt19937_64 rng(o.seed);  // the random policy's own generator
   const float limit = static_cast<float>(env.params().action_limit_rad);

@@ -19,10 +19,8 @@
 #include "rl/experiment/sweep_runner.h"
 
 #ifdef FRAGARIA_HAS_TRAINER
-#include "rl/agents/config.h"
 #include "rl/experiment/experiment_config.h"
-#include "sim/picking_env.h"
-#include "sim/scene_file.h"
+#include "input/input_error.h"
 #endif
 
 namespace fragaria::app {
@@ -50,41 +48,30 @@ void on_stop_signal(int) {
   g_stop_requests.fetch_add(1);
 }
 
-// The configuration of one run, resolved the way `fragaria train --config`
-// would: defaults, then each override, every value checked, and the scene loaded and
-// checked (once per scene file: `action_sizes` remembers them).
-rl::ResolvedConfig resolve_overrides(const std::vector<rl::Override>& overrides,
-                                     std::map<std::string, int>& action_sizes) {
+// The configuration of one run, resolved the way `fragaria train` would: defaults, the
+// scene's task sections, then each override, every value and rule checked.
+rl::ResolvedConfig resolve_overrides(const std::vector<rl::Override>& overrides) {
 #ifdef FRAGARIA_HAS_TRAINER
-  rl::BoundConfig b;
-  for (const auto& o : overrides) b.settings.set(o.key, o.value, o.origin);
-  rl::agents::config_for_variant(b.config.train.algo);  // names the valid variants
-  // What the trainer will run: the variant's flags (gfwn/dl2) on, as it sets them.
-  rl::agents::apply_variant_flags(b.config.train.algo, b.config.agent);
-  b.settings.validate_all();
-  // The runs start in the planning folder, so the scene path is read from here.
-  auto [known, fresh] = action_sizes.try_emplace(b.config.train.scene, 0);
-  if (fresh) {
-    const sim::SceneSpec scene = sim::load_scene(b.config.train.scene);
-    known->second = sim::PickingEnv(scene, b.config.env).action_size();
-  }
-  rl::agents::validate(b.config.agent, known->second);
+  // The same resolution and checks as `fragaria train` (the scene's task sections
+  // included); the runs start in the planning folder, so the scene path is read from here.
+  rl::ConfigSources sources;
+  sources.assignments = overrides;
+  const rl::BoundConfig b(rl::resolve_config(sources));
   return {b.settings.to_toml(), b.config.train.epochs, b.config.train.steps_per_epoch};
 #else
-  (void)action_sizes;
   return rl::overrides_only_config(overrides);
 #endif
 }
 
 int plan(const SweepOptions& o) {
-  if (o.out.empty()) throw std::invalid_argument("sweep plan: --out DIR is required");
+  if (o.out.empty()) throw InputError("sweep plan: --out DIR is required");
   rl::SweepPlanRequest req;
   req.methods = rl::parse_name_list(o.methods, "--methods");
   req.seeds = rl::parse_seed_list(o.seeds, "--seeds");
   if (!o.scene.empty()) {
     std::error_code ec;
     if (!fs::is_regular_file(o.scene, ec)) {
-      throw std::invalid_argument("--scene " + o.scene + ": no such file");
+      throw InputError("--scene " + o.scene + ": no such file");
     }
     req.scene = fs::absolute(o.scene).lexically_normal().string();  // runs may start elsewhere
   }
@@ -93,11 +80,8 @@ int plan(const SweepOptions& o) {
   for (const auto& g : o.grids) req.grid.push_back(rl::parse_grid_axis(g, "--grid"));
   std::optional<rl::SweepManifest> source;
   if (!o.transfer_from.empty()) source = rl::read_manifest(o.transfer_from);
-  std::map<std::string, int> action_sizes;
-  const auto resolve = [&action_sizes](const std::vector<rl::Override>& overrides) {
-    return resolve_overrides(overrides, action_sizes);
-  };
-  rl::SweepManifest m = rl::plan_sweep(req, resolve, source ? &*source : nullptr, o.transfer_from);
+  rl::SweepManifest m =
+      rl::plan_sweep(req, resolve_overrides, source ? &*source : nullptr, o.transfer_from);
 #ifndef FRAGARIA_HAS_TRAINER
   m.configs_resolved = false;
   std::fprintf(stderr,
@@ -120,7 +104,7 @@ int plan(const SweepOptions& o) {
 int run_local(const SweepOptions& o) {
   rl::read_manifest(o.dir);  // bad directory: exit 2 before anything starts
   if (o.jobs < 0)
-    throw std::invalid_argument("--jobs " + std::to_string(o.jobs) + ": expected 1 or more");
+    throw InputError("--jobs " + std::to_string(o.jobs) + ": expected 1 or more");
   struct sigaction sa {};
   sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);
@@ -190,7 +174,7 @@ void add_sweep_command(CLI::App& cli, Runner& run) {
   s->callback([o, &run] {
     run = [o] {
       if (o->sbatch.cpus_per_task < 1)
-        throw std::invalid_argument("--cpus-per-task: expected 1 or more");
+        throw InputError("--cpus-per-task: expected 1 or more");
       const rl::SubmitResult res = rl::submit_sweep(o->dir, o->sbatch, o->dry_run, o->retry_failed);
       if (res.indices.empty()) {
         std::printf(

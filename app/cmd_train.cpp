@@ -10,7 +10,8 @@
 #include <memory>
 
 #include "app/commands.h"
-#include "rl/agents/agent.h"
+#include "input/input_error.h"
+#include "input/settings.h"
 #include "rl/experiment/experiment_config.h"
 #include "rl/experiment/live_params.h"
 #include "rl/experiment/trainer.h"
@@ -34,7 +35,7 @@ struct TrainOptions {
 // messages print the type's limits, so these are checked here.
 void check_numbers(const TrainOptions& o) {
   auto bad = [](const std::string& option, long long value, const char* expected) {
-    throw std::invalid_argument(option + " " + std::to_string(value) + ": expected " + expected);
+    throw InputError(option + " " + std::to_string(value) + ": expected " + expected);
   };
   if (o.seed_given->count() > 0 && o.seed < 0) bad("--seed", o.seed, "0 or more");
   if (o.steps_given->count() > 0 && o.steps < 1) bad("--steps", o.steps, "1 or more steps");
@@ -42,7 +43,7 @@ void check_numbers(const TrainOptions& o) {
   if (o.threads_given->count() > 0 && (o.threads < 1 || o.threads > 64))
     bad("--threads", o.threads, "1 to 64");
   if (o.steps_given->count() > 0 && o.epochs_given->count() > 0 && o.steps % o.epochs != 0) {
-    throw std::invalid_argument("--steps " + std::to_string(o.steps) + " --epochs " +
+    throw InputError("--steps " + std::to_string(o.steps) + " --epochs " +
                                 std::to_string(o.epochs) +
                                 ": --steps must be a multiple of --epochs (each epoch has "
                                 "the same number of steps)");
@@ -56,38 +57,41 @@ void on_interrupt(int) {
   if (rl::RunControl* c = g_interrupt_target.load()) c->stop.store(true);
 }
 
-// Builds the resolved configuration text: defaults, --config, the named
-// options, then every --set in order.
-std::string resolve_config(const TrainOptions& o) {
-  rl::BoundConfig b;
-  if (!o.config_file.empty()) b.settings.load_toml_file(o.config_file);
-  if (!o.scene.empty()) b.settings.set("train.scene", o.scene, "--scene");
-  if (!o.algo.empty()) b.settings.set("train.algo", o.algo, "--algo");
-  if (o.seed_given->count() > 0) b.settings.set("train.seed", std::to_string(o.seed), "--seed");
+// The resolved configuration (rl::resolve_config: defaults < the scene's task sections <
+// --config < the named options and every --set, in order), then --steps.
+rl::ExperimentConfig resolve(const TrainOptions& o) {
+  rl::ConfigSources sources;
+  sources.config_file = o.config_file;
+  auto& a = sources.assignments;
+  if (!o.scene.empty()) a.push_back({"train.scene", o.scene, "--scene"});
+  if (!o.algo.empty()) a.push_back({"train.algo", o.algo, "--algo"});
+  if (o.seed_given->count() > 0) a.push_back({"train.seed", std::to_string(o.seed), "--seed"});
   if (o.epochs_given->count() > 0)
-    b.settings.set("train.epochs", std::to_string(o.epochs), "--epochs");
+    a.push_back({"train.epochs", std::to_string(o.epochs), "--epochs"});
   if (o.threads_given->count() > 0)
-    b.settings.set("train.threads", std::to_string(o.threads), "--threads");
+    a.push_back({"train.threads", std::to_string(o.threads), "--threads"});
   for (const auto& s : o.sets) {
-    auto [key, value] = rl::split_assignment(s, "--set");
-    b.settings.set(key, value, "--set");
+    auto [key, value] = input::split_assignment(s, "--set");
+    a.push_back({key, value, "--set"});
   }
+  rl::BoundConfig b(rl::resolve_config(sources));
   if (o.steps_given->count() > 0) {
-    auto& t = b.config.train;
+    const auto& t = b.config.train;
+    std::int64_t steps_per_epoch = t.steps_per_epoch, epochs = t.epochs;
     if (o.epochs_given->count() > 0) {
       // Both: that many epochs sharing the steps.
-      b.settings.set("train.steps_per_epoch", std::to_string(o.steps / o.epochs), "--steps");
+      steps_per_epoch = o.steps / o.epochs;
     } else if (o.steps < t.steps_per_epoch) {
       // Total steps: whole epochs of steps_per_epoch; a shorter run is one epoch.
-      t.steps_per_epoch = static_cast<int>(o.steps);
-      t.epochs = 1;
+      steps_per_epoch = o.steps;
+      epochs = 1;
     } else {
-      t.epochs = static_cast<int>((o.steps + t.steps_per_epoch - 1) / t.steps_per_epoch);
+      epochs = (o.steps + t.steps_per_epoch - 1) / t.steps_per_epoch;
     }
+    b.settings.set("train.steps_per_epoch", std::to_string(steps_per_epoch), "--steps");
+    b.settings.set("train.epochs", std::to_string(epochs), "--steps");
   }
-  // Check the variant name now, with the list of valid ones.
-  rl::agents::config_for_variant(b.config.train.algo);
-  return b.settings.to_toml();
+  return b.config;
 }
 
 int run_training(rl::Trainer& trainer) {
@@ -159,12 +163,12 @@ void add_train_command(CLI::App& cli, Runner& run) {
   cmd->add_option("--transfer-from", o->transfer_from,
                   "Start from a finished run's networks and replay buffer");
   cmd->add_option("--transfer", o->transfer, "What to transfer: networks,buffer (or one)");
-  cmd->add_flag("--list-settings", o->list_settings, "Print every setting with its default and exit");
+  cmd->add_flag("--list-settings", o->list_settings,
+                "Print every setting (default, range, unit, live, applies to) and exit");
   cmd->callback([o, &run] {
     run = [o]() -> int {
       if (o->list_settings) {
-        rl::BoundConfig b;
-        std::cout << b.settings.to_toml();
+        std::cout << rl::settings_reference();
         return 0;
       }
       check_numbers(*o);
@@ -177,14 +181,14 @@ void add_train_command(CLI::App& cli, Runner& run) {
                            o->seed_given->count() > 0 || o->steps_given->count() > 0 ||
                            o->epochs_given->count() > 0 || o->threads_given->count() > 0;
         if (other) {
-          throw std::invalid_argument(
+          throw InputError(
               "--resume continues a run with its own configuration; --out, --scene, --algo, "
               "--seed, --steps, --epochs, --threads, --config, --set and --transfer-from do not "
               "apply (--schedule does)");
         }
         trainer = rl::Trainer::resume(o->resume, std::move(schedule));
       } else {
-        if (o->out.empty()) throw std::invalid_argument("--out DIR is required for a new run");
+        if (o->out.empty()) throw InputError("--out DIR is required for a new run");
         rl::TransferOptions transfer;
         if (!o->transfer_from.empty()) {
           transfer.from = o->transfer_from;
@@ -192,12 +196,12 @@ void add_train_command(CLI::App& cli, Runner& run) {
           transfer.buffer = o->transfer.find("buffer") != std::string::npos;
           for (const auto& part : CLI::detail::split(o->transfer, ',')) {
             if (part != "networks" && part != "buffer") {
-              throw std::invalid_argument("--transfer '" + o->transfer +
+              throw InputError("--transfer '" + o->transfer +
                                           "': expected networks, buffer or networks,buffer");
             }
           }
         }
-        trainer = rl::Trainer::create(resolve_config(*o), o->out, transfer, std::move(schedule));
+        trainer = rl::Trainer::create(resolve(*o), o->out, transfer, std::move(schedule));
       }
       return run_training(*trainer);
     };

@@ -13,6 +13,7 @@
 
 #include "app/commands.h"
 #include "app/tui/screen.h"
+#include "input/input_error.h"
 
 namespace fragaria::app {
 namespace {
@@ -24,7 +25,7 @@ struct TuiArgs {
 
 void require_terminal() {
   if (!::isatty(STDIN_FILENO) || !::isatty(STDOUT_FILENO)) {
-    throw std::invalid_argument("the TUI needs a terminal (stdin and stdout are not one)");
+    throw InputError("the TUI needs a terminal (stdin and stdout are not one)");
   }
 }
 

@@ -1,5 +1,7 @@
 // fragaria: the one executable. Parses the command line, runs the chosen
-// subcommand, and maps failures to exit codes (0 ok, 2 bad input, 1 other).
+// subcommand, and maps failures to exit codes: 0 ok, 2 bad input (fragaria::InputError, a
+// command-line parse error, a path the user gave that cannot be used), 1 anything else
+// (an internal fault: std::invalid_argument from an invariant is one too).
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -10,6 +12,7 @@
 
 #include "app/commands.h"
 #include "app/suggest.h"
+#include "input/input_error.h"
 
 int main(int argc, char** argv) {
   CLI::App cli{"fragaria: a workbench for robotic strawberry picking with reinforcement learning"};
@@ -43,7 +46,8 @@ int main(int argc, char** argv) {
   if (!run) return 0;
   try {
     return run();
-  } catch (const std::invalid_argument& e) {
+  } catch (const fragaria::InputError& e) {
+    // Bad input, stopped where it entered: the message names the file, key and value.
     std::fprintf(stderr, "fragaria: %s\n", e.what());
     return 2;
   } catch (const std::filesystem::filesystem_error& e) {

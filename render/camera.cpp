@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include "input/input_error.h"
 
 namespace fragaria::render {
 
@@ -46,7 +47,7 @@ CameraPreset parse_camera_preset(std::string_view name) {
   if (name == "top") return CameraPreset::Top;
   if (name == "three-quarter" || name == "three_quarter" || name == "threequarter")
     return CameraPreset::ThreeQuarter;
-  throw std::invalid_argument("camera preset '" + std::string(name) +
+  throw InputError("camera preset '" + std::string(name) +
                               "': expected front, side, top or three-quarter");
 }
 

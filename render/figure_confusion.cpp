@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "render/figures.h"
+#include "input/input_error.h"
 
 namespace fragaria::render {
 namespace {
@@ -45,7 +46,7 @@ double ConfusionCounts::percent(int row, int column) const {
 ConfusionCounts count_confusion(const std::vector<bool>& is_target,
                                 const std::vector<double>& angle_error_rad, double threshold_rad) {
   if (is_target.size() != angle_error_rad.size())
-    throw std::invalid_argument("confusion matrix: " + std::to_string(is_target.size()) +
+    throw InputError("confusion matrix: " + std::to_string(is_target.size()) +
                                 " target flags but " + std::to_string(angle_error_rad.size()) +
                                 " angle errors");
   ConfusionCounts counts;
@@ -72,7 +73,7 @@ Rgb confusion_shade(double share) {
 Image plot_confusion(const ConfusionCounts& counts, const ConfusionFigureOptions& options,
                      ConfusionLayout* layout) {
   if (options.width_px < 360 || options.height_px < 300)
-    throw std::invalid_argument("confusion matrix: size " + std::to_string(options.width_px) + "x" +
+    throw InputError("confusion matrix: size " + std::to_string(options.width_px) + "x" +
                                 std::to_string(options.height_px) + ": expected at least 360x300");
   cv::Mat image(options.height_px, options.width_px, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Scalar text(30, 30, 30);

@@ -9,6 +9,7 @@
 
 #include "render/figures.h"
 #include "render/plot_ticks.h"
+#include "input/input_error.h"
 
 namespace fragaria::render {
 namespace {
@@ -104,13 +105,13 @@ CurveSeries mean_and_standard_error(std::string name,
                                     const std::vector<std::vector<double>>& x_per_run,
                                     const std::vector<std::vector<double>>& y_per_run) {
   if (x_per_run.empty() || x_per_run.size() != y_per_run.size())
-    throw std::invalid_argument("curve '" + name + "': " + std::to_string(x_per_run.size()) +
+    throw InputError("curve '" + name + "': " + std::to_string(x_per_run.size()) +
                                 " x series and " + std::to_string(y_per_run.size()) +
                                 " y series; expected the same number, at least one");
   std::size_t longest = 0;
   for (std::size_t r = 0; r < x_per_run.size(); ++r) {
     if (x_per_run[r].size() != y_per_run[r].size())
-      throw std::invalid_argument("curve '" + name + "', run " + std::to_string(r) + ": " +
+      throw InputError("curve '" + name + "', run " + std::to_string(r) + ": " +
                                   std::to_string(x_per_run[r].size()) + " x values and " +
                                   std::to_string(y_per_run[r].size()) + " y values");
     longest = std::max(longest, x_per_run[r].size());
@@ -143,7 +144,7 @@ CurveSeries mean_and_standard_error(std::string name,
 
 std::vector<double> smooth_ema(const std::vector<double>& values, double weight) {
   if (!(weight >= 0.0 && weight < 1.0))
-    throw std::invalid_argument("smoothing weight " + std::to_string(weight) +
+    throw InputError("smoothing weight " + std::to_string(weight) +
                                 ": expected a value in [0, 1)");
   const bool constant =
       std::all_of(values.begin(), values.end(), [&](double v) { return v == values.front(); });
@@ -164,16 +165,16 @@ std::vector<double> smooth_ema(const std::vector<double>& values, double weight)
 
 Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptions& options,
                   PlotFrame* frame_out) {
-  if (series.empty()) throw std::invalid_argument("learning curves: no series to draw");
+  if (series.empty()) throw InputError("learning curves: no series to draw");
   if (options.width_px < 200 || options.height_px < 150)
-    throw std::invalid_argument("learning curves: size " + std::to_string(options.width_px) + "x" +
+    throw InputError("learning curves: size " + std::to_string(options.width_px) + "x" +
                                 std::to_string(options.height_px) + ": expected at least 200x150");
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
   for (const auto& s : series) {
     if (s.x.size() != s.mean.size() ||
         (!s.standard_error.empty() && s.standard_error.size() != s.mean.size()) ||
         (!s.raw_mean.empty() && s.raw_mean.size() != s.mean.size()))
-      throw std::invalid_argument("learning curves: series '" + s.name +
+      throw InputError("learning curves: series '" + s.name +
                                   "' has x, mean, error and raw mean of different lengths");
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       const double e = s.standard_error.empty() ? 0.0 : s.standard_error[i];
@@ -188,10 +189,10 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
     }
   }
   if (!std::isfinite(x_lo))
-    throw std::invalid_argument("learning curves: the series hold no points");
+    throw InputError("learning curves: the series hold no points");
   for (const auto& mark : options.marks) {
     if (mark.series >= series.size())
-      throw std::invalid_argument("learning curves: mark '" + mark.label + "' of series " +
+      throw InputError("learning curves: mark '" + mark.label + "' of series " +
                                   std::to_string(mark.series) + ", there are " +
                                   std::to_string(series.size()));
     x_lo = std::min(x_lo, mark.x);
@@ -243,7 +244,7 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
   for (const auto& l : labels) label_rows = std::max(label_rows, l.row + 1);
   frame.top_px = title_h + kMarkRowPx * label_rows;
   if (frame.bottom_px - frame.top_px < 40)
-    throw std::invalid_argument("learning curves: " + std::to_string(options.marks.size()) +
+    throw InputError("learning curves: " + std::to_string(options.marks.size()) +
                                 " marks need " + std::to_string(label_rows) +
                                 " rows of labels, more than a panel " +
                                 std::to_string(options.height_px) + " px high holds");
@@ -392,7 +393,7 @@ Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptio
 
 Image plot_curve_panels(const std::vector<CurvePanel>& panels, const CurveFigureOptions& options,
                         std::vector<PlotFrame>* frames) {
-  if (panels.empty()) throw std::invalid_argument("learning curves: no panel to draw");
+  if (panels.empty()) throw InputError("learning curves: no panel to draw");
   const int title_h = options.title.empty() ? 0 : 44;
   const int width = options.width_px * static_cast<int>(panels.size());
   cv::Mat figure(options.height_px + title_h, width, CV_8UC3, cv::Scalar(255, 255, 255));

@@ -18,6 +18,7 @@
 #include "render/figures.h"
 #include "render/gl_context.h"
 #include "render/plot_ticks.h"
+#include "input/input_error.h"
 
 namespace fragaria::render {
 namespace {
@@ -434,14 +435,14 @@ Eigen::Vector2d GraspPanelView::pixel(const Eigen::Vector3d& world_m) const {
 
 Image plot_grasp_scatter(const std::vector<GraspPanel>& panels, const GraspFigureOptions& options,
                          std::vector<GraspPanelView>* views) {
-  if (panels.empty()) throw std::invalid_argument("grasp scatter: no panels to draw");
+  if (panels.empty()) throw InputError("grasp scatter: no panels to draw");
   if (options.panel_width_px < 200 || options.panel_height_px < 200)
-    throw std::invalid_argument(
+    throw InputError(
         "grasp scatter: panel size " + std::to_string(options.panel_width_px) + "x" +
         std::to_string(options.panel_height_px) + ": expected at least 200x200");
   const Eigen::AlignedBox3d bounds = options.bounds ? *options.bounds : default_bounds(panels);
   if ((bounds.sizes().array() <= 0.0).any())
-    throw std::invalid_argument("grasp scatter: the axis ranges must have positive extent");
+    throw InputError("grasp scatter: the axis ranges must have positive extent");
   const int columns = std::clamp(options.columns, 1, static_cast<int>(panels.size()));
   const int rows = (static_cast<int>(panels.size()) + columns - 1) / columns;
   const int plot_h = options.panel_height_px - kTitleHeightPx;

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include "input/input_error.h"
 
 namespace fragaria::render {
 
@@ -64,7 +65,7 @@ void write_png(const Image& image, const std::filesystem::path& path) {
 
 std::pair<int, int> parse_image_size(const std::string& text) {
   const auto bad = [&] {
-    return std::invalid_argument("image size '" + text +
+    return InputError("image size '" + text +
                                  "': expected WIDTHxHEIGHT, e.g. 1280x720, each 16..8192");
   };
   const auto x = text.find_first_of("xX");
@@ -85,7 +86,7 @@ std::pair<int, int> parse_image_size(const std::string& text) {
 
 Image read_image(const std::filesystem::path& path) {
   const cv::Mat bgr = cv::imread(path.string(), cv::IMREAD_COLOR);
-  if (bgr.empty()) throw std::invalid_argument(path.string() + ": missing or not an image");
+  if (bgr.empty()) throw InputError(path.string() + ": missing or not an image");
   cv::Mat rgb;
   cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
   Image image(rgb.cols, rgb.rows);

@@ -14,7 +14,7 @@ add_library(fragaria_sim STATIC)
 target_include_directories(fragaria_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(fragaria_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIR} ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(fragaria_sim
-  PUBLIC Eigen3::Eigen fragaria_options
+  PUBLIC Eigen3::Eigen fragaria_input fragaria_options
   PRIVATE ${BULLET_LIBRARIES} ${urdfdom_LIBRARIES} assimp::assimp PkgConfig::TOMLPP)
 
 # Sources, grouped by stage of the pipeline.

@@ -1,6 +1,8 @@
 // Mesh files (STL, OBJ, FBX, glTF, anything assimp reads) as one sim::TriangleMesh.
 #pragma once
 
+#include "input/input_error.h"
+
 #include <Eigen/Core>
 #include <filesystem>
 #include <optional>
@@ -13,9 +15,9 @@
 namespace fragaria::sim {
 
 // A mesh file that cannot be read or holds no triangles; the message names the file.
-class MeshFileError : public std::invalid_argument {
+class MeshFileError : public InputError {
  public:
-  using std::invalid_argument::invalid_argument;
+  using InputError::InputError;
 };
 
 // A scene mesh's `units` and `up_axis` as scene files spell them: "file", "m", "cm", "mm";

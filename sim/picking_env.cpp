@@ -9,27 +9,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "input/settings.h"
 #include "sim/inverse_kinematics.h"
 #include "sim/scene_random.h"
 
 namespace fragaria::sim {
 namespace {
-
-struct ParamError : std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
-};
-
-template <class T>
-void require(bool ok, const char* section, const char* key, T value, const char* expected) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "[" << section << "] " << key << " = " << value << ": expected " << expected;
-  throw ParamError(msg.str());
-}
-
-bool finite_nonneg(double v) {
-  return std::isfinite(v) && v >= 0.0;
-}
 
 // Damping of the reach-in's IK steps (m): keeps the steps bounded near singularities.
 constexpr double kReachInDamping = 0.05;
@@ -41,58 +26,37 @@ constexpr double kPreGraspM = 0.06;
 
 }  // namespace
 
+namespace {
+
+// The environment's parameters reach it checked by whoever read them (the settings' one
+// validator); a value out of its declared range here is a fault of the caller.
+template <class Params>
+void require_valid(const char* section, const Params& p) {
+  const auto problems = input::section_problems(section, p);
+  if (!problems.empty()) throw std::invalid_argument(problems.front().message());
+}
+
+}  // namespace
+
+EnvParams scene_env_params(const SceneSpec& spec) {
+  EnvParams p;
+  p.reward = spec.reward;
+  p.grasp = spec.grasp;
+  return p;
+}
+
 void validate(const EnvParams& p) {
-  require(std::isfinite(p.action_limit_rad) && p.action_limit_rad > 0, kEnvSection,
-          "action_limit_rad", p.action_limit_rad, "> 0");
-  require(p.max_steps >= 1, kEnvSection, "max_steps", p.max_steps, ">= 1");
-  require(finite_nonneg(p.reach_in_duration_s), kEnvSection, "reach_in_duration_s",
-          p.reach_in_duration_s, ">= 0");
-  require(finite_nonneg(p.reach_in_tolerance_m), kEnvSection, "reach_in_tolerance_m",
-          p.reach_in_tolerance_m, ">= 0");
+  require_valid(kEnvSection, p);
   validate(p.reward);
   validate(p.grasp);
 }
 
 void validate(const RewardParams& p) {
-  bool ok = true;
-  const char* bad = nullptr;
-  double value = 0;
-  p.for_each_field([&](const char* key, const auto& v) {
-    using V = std::decay_t<decltype(v)>;
-    if constexpr (std::is_same_v<V, double>) {
-      if (ok && !std::isfinite(v)) {
-        ok = false;
-        bad = key;
-        value = v;
-      }
-    }
-  });
-  require(ok, kRewardSection, bad ? bad : "", value, "a finite number");
-  require(finite_nonneg(p.d_phi_m), kRewardSection, "d_phi_m", p.d_phi_m, ">= 0");
-  require(finite_nonneg(p.truncation_penalty), kRewardSection, "truncation_penalty",
-          p.truncation_penalty, ">= 0");
-  require(finite_nonneg(p.failed_grasp_penalty), kRewardSection, "failed_grasp_penalty",
-          p.failed_grasp_penalty, ">= 0");
-  require(finite_nonneg(p.stalk_touch_by_arm_penalty), kRewardSection,
-          "stalk_touch_by_arm_penalty", p.stalk_touch_by_arm_penalty, ">= 0");
-  require(!(p.collision_per_kind && p.collision_sum_over_objects), kRewardSection,
-          "collision_per_kind", "true",
-          "false while collision_sum_over_objects is true (one collision rule at a time)");
+  require_valid(kRewardSection, p);
 }
 
 void validate(const GraspParams& p) {
-  require(std::isfinite(p.grasp_radius_m) && p.grasp_radius_m > 0, kGraspSection, "grasp_radius_m",
-          p.grasp_radius_m, "> 0");
-  require(std::isfinite(p.angle_error_limit_rad) && p.angle_error_limit_rad > 0, kGraspSection,
-          "angle_error_limit_rad", p.angle_error_limit_rad, "> 0");
-  require(std::isfinite(p.finger_close_speed_mps) && p.finger_close_speed_mps > 0, kGraspSection,
-          "finger_close_speed_mps", p.finger_close_speed_mps, "> 0");
-  require(std::isfinite(p.finger_force_n) && p.finger_force_n > 0, kGraspSection, "finger_force_n",
-          p.finger_force_n, "> 0");
-  require(std::isfinite(p.close_duration_s) && p.close_duration_s > 0, kGraspSection,
-          "close_duration_s", p.close_duration_s, "> 0");
-  require(std::isfinite(p.hold_radius_m) && p.hold_radius_m > 0, kGraspSection, "hold_radius_m",
-          p.hold_radius_m, "> 0");
+  require_valid(kGraspSection, p);
 }
 
 struct PickingEnv::Impl {

@@ -63,37 +63,53 @@ struct EnvParams {
   RewardParams reward;
   GraspParams grasp;
 
-  template <class Visitor>
-  void for_each_field(Visitor&& v) {
+  template <class V>
+  void for_each_field(V& v) {
     fields(*this, v);
   }
-  template <class Visitor>
-  void for_each_field(Visitor&& v) const {
+  template <class V>
+  void for_each_field(V& v) const {
     fields(*this, v);
   }
 
  private:
-  template <class Self, class Visitor>
-  static void fields(Self& s, Visitor& v) {
-    v("action_limit_rad", s.action_limit_rad);
-    v("max_steps", s.max_steps);
-    v("reach_in_duration_s", s.reach_in_duration_s);
-    v("reach_in_tolerance_m", s.reach_in_tolerance_m);
-    v("fixed_pick_order", s.fixed_pick_order);
-    v("finger_distance_mean", s.finger_distance_mean);
-    v("truncation_returns_early", s.truncation_returns_early);
-    v("truncation_terminates", s.truncation_terminates);
-    v("contacts_last_substep", s.contacts_last_substep);
-    v("stalk_part_of_fruit", s.stalk_part_of_fruit);
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v.field("action_limit_rad", s.action_limit_rad).above(0.0).max(3.1416).unit("rad")
+        .label("action limit").doc("each joint increment is clipped to +-this");
+    v.field("max_steps", s.max_steps).range(1, 1e6).unit("steps")
+        .label("max steps").doc("an episode is truncated after this many steps");
+    v.field("reach_in_duration_s", s.reach_in_duration_s).range(0.0, 10.0).unit("s")
+        .label("reach-in duration")
+        .doc("physics time to carry the end-effector onto the fruit before closing (0: none)");
+    v.field("reach_in_tolerance_m", s.reach_in_tolerance_m).range(0.0, 1.0).unit("m")
+        .label("reach-in tolerance").doc("the reach-in stops this close to the fruit centre");
+    v.field("fixed_pick_order", s.fixed_pick_order).label("fixed pick order")
+        .doc("targets in the scene's order of ripe fruit, not the nearest remaining (authors')");
+    v.field("finger_distance_mean", s.finger_distance_mean).label("finger distance mean")
+        .doc("d_t is the mean of the fingers' distances, not the distance of their mean (authors')");
+    v.field("truncation_returns_early", s.truncation_returns_early).label("truncation returns early")
+        .doc("the truncating step pays r_dis and r_tru only, nothing else judged (authors')");
+    v.field("truncation_terminates", s.truncation_terminates).label("truncation terminates")
+        .doc("the truncating step is also stored as terminal (the authors' environment)");
+    v.field("contacts_last_substep", s.contacts_last_substep).label("contacts last substep")
+        .doc("only the contacts of the action's last physics step count (PyBullet's way)");
+    v.field("stalk_part_of_fruit", s.stalk_part_of_fruit).label("stalk part of fruit")
+        .doc("touching a fruit's stalk counts as touching the fruit (the authors' plants)");
   }
 };
 inline constexpr const char* kEnvSection = "env";
 
-// Throws std::invalid_argument naming the section, key and value when a parameter is
-// out of range (negative limits, max_steps < 1, ...).
+// Throws std::invalid_argument naming the section, key and value when a parameter is outside
+// its declared range. Input is checked where it enters (input/settings.h); a value that gets
+// this far out of range is a fault of the caller, not the user's.
 void validate(const EnvParams& p);
 void validate(const RewardParams& p);
 void validate(const GraspParams& p);
+
+// The environment's parameters for a scene: the defaults with the scene's [reward] and
+// [grasp] sections (the layer a run's configuration starts from, docs/settings.md).
+EnvParams scene_env_params(const SceneSpec& spec);
 
 // Everything one step reports. Vectors keep their capacity between steps.
 struct StepResult {

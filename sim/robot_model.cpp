@@ -1,6 +1,8 @@
 // Reading a URDF with urdfdom into a RobotModel, and the model's kinematics.
 #include "sim/robot_model.h"
 
+#include "input/input_error.h"
+
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -18,8 +20,8 @@
 namespace fragaria::sim {
 namespace {
 
-struct UrdfError : std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
+struct UrdfError : InputError {
+  using InputError::InputError;
 };
 
 [[noreturn]] void fail(const std::string& source, const std::string& what) {

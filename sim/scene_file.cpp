@@ -3,6 +3,8 @@
 // key it does not know) instead of stopping at the first, and throws them all at the end.
 #include "sim/scene_file.h"
 
+#include "input/settings.h"
+#include "input/text_file.h"
 #include "sim/mesh_file.h"
 #include "sim/robot_model.h"
 #include "sim/scene_geometry_check.h"
@@ -167,15 +169,17 @@ class TableReader {
 
 class Parser {
  public:
-  Parser(std::string file_label, fs::path base_dir)
-      : file_(std::move(file_label)), base_dir_(std::move(base_dir)) {}
+  Parser(std::string file_label, fs::path base_dir, std::string_view text)
+      : file_(std::move(file_label)), base_dir_(std::move(base_dir)), text_(text) {}
 
+  // `keeps_spec`: the spec is still complete (a file that does not exist, a task setting
+  // refused and left at its default), so the semantic check still runs.
   void problem(std::string key_path, std::string value, std::string message,
-               bool missing_file = false) {
+               bool keeps_spec = false) {
     const auto at = lines_.find(key_path);
     const int line = at == lines_.end() ? 0 : at->second;
     problems_.push_back({file_, std::move(key_path), std::move(value), std::move(message), line});
-    only_missing_files_ = only_missing_files_ && missing_file;
+    only_missing_files_ = only_missing_files_ && keeps_spec;
   }
   void note_line(const std::string& key_path, int line) { lines_[key_path] = line; }
   const std::map<std::string, int>& lines() const { return lines_; }
@@ -201,11 +205,11 @@ class Parser {
 
  private:
   void read_mesh(TableReader& parent, const char* key, std::optional<MeshRef>& out);
-  template <class Params>
-  void read_params(TableReader& root, const char* section, Params& params);
+  void read_task_sections(TableReader& top, SceneSpec& spec);
 
   std::string file_;
   fs::path base_dir_;
+  std::string_view text_;
   std::vector<SceneProblem> problems_;
   std::map<std::string, int> lines_;  // key path -> line, of every key read
   bool only_missing_files_ = true;
@@ -410,24 +414,20 @@ void Parser::read_mesh(TableReader& parent, const char* key, std::optional<MeshR
   out = mesh;
 }
 
-// The keys of a parameter struct, read through its for_each_field.
-template <class Params>
-void Parser::read_params(TableReader& root, const char* section, Params& params) {
-  const toml::table* t = root.table(section);
-  if (!t) return;
-  TableReader r(*this, *t, section);
-  params.for_each_field([&](const char* key, auto& value) {
-    using T = std::decay_t<decltype(value)>;
-    if constexpr (std::is_same_v<T, double>)
-      r.number(key, value);
-    else if constexpr (std::is_same_v<T, int>)
-      r.integer(key, value);
-    else if constexpr (std::is_same_v<T, bool>)
-      r.boolean(key, value);
-    else if constexpr (std::is_same_v<T, std::string>)
-      r.string(key, value);
-  });
-  r.finish();
+// [reward] and [grasp]: read through the settings' one validator (input/settings.h), the
+// same that reads them in a configuration, so a value refused there is refused here with the
+// same message. A refused value keeps its default and does not stop the scene's own check.
+void Parser::read_task_sections(TableReader& top, SceneSpec& spec) {
+  top.raw(kRewardSection);
+  top.raw(kGraspSection);
+  input::Settings settings;
+  settings.section(kRewardSection, spec.reward);
+  settings.section(kGraspSection, spec.grasp);
+  for (const auto& p :
+       settings.load_toml_sections(text_, file_, {kRewardSection, kGraspSection})) {
+    note_line(p.key, p.line);
+    problem(p.key, p.value, p.expected, true);
+  }
 }
 
 SceneSpec Parser::parse(const toml::table& root) {
@@ -552,8 +552,7 @@ SceneSpec Parser::parse(const toml::table& root) {
     r.boolean("reset_orientation", z.reset_orientation);
     r.finish();
   }
-  read_params(top, kRewardSection, spec.reward);
-  read_params(top, kGraspSection, spec.grasp);
+  read_task_sections(top, spec);
   top.finish();
   return spec;
 }
@@ -774,23 +773,13 @@ std::vector<SceneProblem> Checker::run() {
     for (int k = 0; k < 3; ++k) positive(key + ".size_m", b.size_m[k]);
   }
 
-  // Task parameters: finite, and the few with a hard range.
-  spec_.reward.for_each_field([&](const char* k, const auto& v) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, double>) {
-      if (!std::isfinite(v))
-        problem(std::string("reward.") + k, format_double(v), "expected a finite number");
-    }
-  });
-  const GraspParams& g = spec_.grasp;
-  positive("grasp.grasp_radius_m", g.grasp_radius_m);
-  if (!(g.angle_error_limit_rad > 0.0 && g.angle_error_limit_rad <= std::numbers::pi + 1e-9)) {
-    problem("grasp.angle_error_limit_rad", format_double(g.angle_error_limit_rad),
-            "expected an angle in (0, pi]");
+  // Task parameters: each within its declared range (the settings' one validator).
+  for (const auto& p : input::section_problems(kRewardSection, spec_.reward)) {
+    problem(p.key, p.value, p.expected);
   }
-  positive("grasp.finger_close_speed_mps", g.finger_close_speed_mps);
-  positive("grasp.finger_force_n", g.finger_force_n);
-  positive("grasp.close_duration_s", g.close_duration_s);
-  positive("grasp.hold_radius_m", g.hold_radius_m);
+  for (const auto& p : input::section_problems(kGraspSection, spec_.grasp)) {
+    problem(p.key, p.value, p.expected);
+  }
   return std::move(problems_);
 }
 
@@ -822,33 +811,13 @@ class Writer {
   void raw(const std::string& text) { out_ << text; }
   template <class Params>
   void params(const char* section, const Params& p) {
-    out_ << "\n[" << section << "]\n";
-    p.for_each_field([&](const char* key, const auto& v) {
-      using T = std::decay_t<decltype(v)>;
-      if constexpr (std::is_same_v<T, double>)
-        number(key, v);
-      else if constexpr (std::is_same_v<T, int>)
-        integer(key, v);
-      else if constexpr (std::is_same_v<T, bool>)
-        boolean(key, v);
-      else if constexpr (std::is_same_v<T, std::string>)
-        string(key, v);
-    });
+    out_ << "\n" << input::section_toml(section, p);
   }
   std::string str() const { return out_.str(); }
 
  private:
   std::ostringstream out_;
 };
-
-// All the fields of a parameter struct as comparable values.
-using FieldValue = std::variant<double, int, bool, std::string>;
-template <class Params>
-std::vector<std::pair<std::string, FieldValue>> field_values(const Params& p) {
-  std::vector<std::pair<std::string, FieldValue>> out;
-  p.for_each_field([&](const char* key, const auto& v) { out.emplace_back(key, FieldValue(v)); });
-  return out;
-}
 
 bool same(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   return a.coeffs() == b.coeffs();
@@ -887,7 +856,7 @@ std::string join_problems(const std::vector<SceneProblem>& problems) {
 }  // namespace
 
 SceneFileError::SceneFileError(std::vector<SceneProblem> problems)
-    : std::invalid_argument(join_problems(problems)), problems_(std::move(problems)) {}
+    : InputError(join_problems(problems)), problems_(std::move(problems)) {}
 
 namespace {
 
@@ -902,6 +871,13 @@ struct ParseOutcome {
 ParseOutcome parse_collecting(std::string_view toml_text, const fs::path& file) {
   ParseOutcome out;
   const std::string label = file.string();
+  if (const auto at = input::non_ascii_outside_strings(toml_text)) {
+    out.problems.push_back(
+        {label + ":" + std::to_string(at->line) + ":" + std::to_string(at->column), "", "",
+         "TOML syntax: a character outside ASCII outside a string or comment (TOML allows them "
+         "only there)"});
+    return out;
+  }
   toml::table root;
   try {
     root = toml::parse(toml_text, label);
@@ -914,7 +890,7 @@ ParseOutcome parse_collecting(std::string_view toml_text, const fs::path& file) 
   }
   fs::path base = file.parent_path();
   if (base.empty()) base = ".";
-  Parser parser(label, base);
+  Parser parser(label, base, toml_text);
   out.spec = parser.parse(root);
   out.problems = std::move(parser.problems());
   out.complete = parser.only_missing_files();
@@ -923,21 +899,18 @@ ParseOutcome parse_collecting(std::string_view toml_text, const fs::path& file) 
 }
 
 ParseOutcome read_collecting(const fs::path& file) {
-  std::error_code ec;
-  if (fs::is_directory(file, ec)) {
+  std::string text;
+  try {
+    text = input::read_input_file(file, "scene file");
+  } catch (const InputError& e) {
     ParseOutcome out;
-    out.problems.push_back({file.string(), "", "", "is a directory, not a scene file"});
+    std::string reason = e.what();
+    const std::string prefix = file.string() + ": ";
+    if (reason.rfind(prefix, 0) == 0) reason.erase(0, prefix.size());
+    out.problems.push_back({file.string(), "", "", reason});
     return out;
   }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    ParseOutcome out;
-    out.problems.push_back({file.string(), "", "", "cannot open the scene file"});
-    return out;
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_collecting(text.str(), file);
+  return parse_collecting(text, file);
 }
 
 // Problems in the order of the file; those without a line (whole-spec ones) last.
@@ -1208,8 +1181,10 @@ bool scene_specs_equal(const SceneSpec& a, const SceneSpec& b) {
       za.reset_orientation != zb.reset_orientation) {
     return false;
   }
-  return field_values(a.reward) == field_values(b.reward) &&
-         field_values(a.grasp) == field_values(b.grasp);
+  return input::section_toml(kRewardSection, a.reward) ==
+             input::section_toml(kRewardSection, b.reward) &&
+         input::section_toml(kGraspSection, a.grasp) ==
+             input::section_toml(kGraspSection, b.grasp);
 }
 
 }  // namespace fragaria::sim

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "input/input_error.h"
 #include "sim/scene_spec.h"
 
 namespace fragaria::sim {
@@ -25,7 +26,7 @@ struct SceneProblem {
 };
 
 // Bad scene input: every problem found, what() lists them one per line.
-class SceneFileError : public std::invalid_argument {
+class SceneFileError : public InputError {
  public:
   explicit SceneFileError(std::vector<SceneProblem> problems);
   const std::vector<SceneProblem>& problems() const { return problems_; }

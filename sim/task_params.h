@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <string>
 
 namespace fragaria::sim {
 
@@ -91,48 +92,101 @@ struct RewardParams {
     return p;
   }
 
-  template <class Visitor>
-  void for_each_field(Visitor&& v) {
+  // Each setting declared once (input/setting.h): key, label, unit, range, live, doc.
+  template <class V>
+  void for_each_field(V& v) {
     fields(*this, v);
   }
-  template <class Visitor>
-  void for_each_field(Visitor&& v) const {
+  template <class V>
+  void for_each_field(V& v) const {
     fields(*this, v);
   }
 
  private:
-  template <class Self, class Visitor>
-  static void fields(Self& s, Visitor& v) {
-    v("delta1", s.delta1);
-    v("delta2", s.delta2);
-    v("delta3", s.delta3);
-    v("d_phi_m", s.d_phi_m);
-    v("delta3_on_finger_level", s.delta3_on_finger_level);
-    v("theta_error_weight", s.theta_error_weight);
-    v("theta_error_squared", s.theta_error_squared);
-    v("height_from_highest_finger", s.height_from_highest_finger);
-    v("truncation_penalty", s.truncation_penalty);
-    v("truncation_penalty_on_last_step", s.truncation_penalty_on_last_step);
-    v("penalty_other_ripe", s.penalty_other_ripe);
-    v("risk_unripe", s.risk_unripe);
-    v("risk_floor", s.risk_floor);
-    v("risk_ridge", s.risk_ridge);
-    v("risk_leaf", s.risk_leaf);
-    v("risk_self_collision", s.risk_self_collision);
-    v("risk_stalk", s.risk_stalk);
-    v("collision_sum_over_objects", s.collision_sum_over_objects);
-    v("collision_per_kind", s.collision_per_kind);
-    v("stalk_touch_by_arm_penalty", s.stalk_touch_by_arm_penalty);
-    v("success_reward", s.success_reward);
-    v("success_reward_grows", s.success_reward_grows);
-    v("home_distance_penalty", s.home_distance_penalty);
-    v("home_distance_weight", s.home_distance_weight);
-    v("touch_picks_ripe", s.touch_picks_ripe);
-    v("touch_pick_bonus", s.touch_pick_bonus);
-    v("touch_pick_first_only", s.touch_pick_first_only);
-    v("touch_pick_bonus_sum", s.touch_pick_bonus_sum);
-    v("failed_grasp_penalty", s.failed_grasp_penalty);
-    v("failed_grasp_penalty_scaled", s.failed_grasp_penalty_scaled);
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v.field("delta1", s.delta1).range(0.0, 1e4).live()
+        .label("delta1 (distance)").doc("weight of the squared distance (d_t + d_phi)^2 (Eq. 2)");
+    v.field("delta2", s.delta2).range(0.0, 1e4).live()
+        .label("delta2 (height)").doc("weight of the height shortfall max(z_T - z_P, 0) (Eq. 2)");
+    v.field("delta3", s.delta3).range(0.0, 1e4).live()
+        .label("delta3 (angle)")
+        .doc("weight of theta_error^2 (Eq. 2); of the finger level with delta3_on_finger_level");
+    v.field("d_phi_m", s.d_phi_m).range(0.0, 10.0).unit("m").live()
+        .label("d_phi").doc("offset added to the distance before squaring (Eq. 2)");
+    v.field("delta3_on_finger_level", s.delta3_on_finger_level).live()
+        .label("delta3 finger level")
+        .doc("authors' code: delta3 weighs the squared height difference of the two fingers");
+    v.field("theta_error_weight", s.theta_error_weight).range(0.0, 1e4).live()
+        .applies_if(s.delta3_on_finger_level).label("theta_error weight")
+        .doc("weight of the theta_error term when delta3 is on the finger level");
+    v.field("theta_error_squared", s.theta_error_squared).live()
+        .label("theta_error squared")
+        .doc("the theta_error term squared (Eq. 2; false: theta_error itself, the authors' code)");
+    v.field("height_from_highest_finger", s.height_from_highest_finger).live()
+        .label("z_P highest finger")
+        .doc("z_P of Eq. 2 is the higher finger's point, not the end-effector's (authors' code)");
+    v.field("truncation_penalty", s.truncation_penalty).range(0.0, 1e4).live()
+        .label("truncation penalty").doc("r_tru per step before the episode ends (Eq. 3)");
+    v.field("truncation_penalty_on_last_step", s.truncation_penalty_on_last_step).live()
+        .label("truncation on last step")
+        .doc("r_tru also on the step that ends the episode (the authors' code)");
+    v.field("penalty_other_ripe", s.penalty_other_ripe).range(0.0, 1e4).live()
+        .label("other ripe fruit").doc("r_col for touching a ripe fruit that is not the target (Eq. 4)");
+    v.field("risk_unripe", s.risk_unripe).range(0.0, 1e4).live()
+        .label("risk unripe").doc("r_col for touching an unripe fruit (Eq. 4)");
+    v.field("risk_floor", s.risk_floor).range(0.0, 1e4).live()
+        .label("risk floor").doc("r_col for touching the floor (Eq. 4)");
+    v.field("risk_ridge", s.risk_ridge).range(0.0, 1e4).live()
+        .label("risk ridge").doc("r_col for touching the soil ridge (Eq. 4)");
+    v.field("risk_leaf", s.risk_leaf).range(0.0, 1e4).live()
+        .label("risk leaf").doc("r_col for touching a leaf (Eq. 4)");
+    v.field("risk_self_collision", s.risk_self_collision).range(0.0, 1e4).live()
+        .label("risk self-collision").doc("r_col for the arm touching itself (Eq. 4)");
+    v.field("risk_stalk", s.risk_stalk).range(0.0, 1e4).live()
+        .label("risk stalk").doc("r_col for touching another fruit's stalk (not in the paper)");
+    v.field("collision_sum_over_objects", s.collision_sum_over_objects).live()
+        .label("sum collisions")
+        .doc("r_col sums over the objects touched (false: the most severe one, as the paper)");
+    v.field("collision_per_kind", s.collision_per_kind).live()
+        .label("collision per kind")
+        .doc("authors' code: one penalty per kind touched (each unripe fruit, the leaves, ...)");
+    v.rule({"collision_per_kind", "collision_sum_over_objects"}, [&s] {
+      return s.collision_per_kind && s.collision_sum_over_objects
+                 ? std::string("expected collision_per_kind and collision_sum_over_objects not "
+                               "both true (one collision rule at a time)")
+                 : std::string();
+    });
+    v.field("stalk_touch_by_arm_penalty", s.stalk_touch_by_arm_penalty).range(0.0, 1e4).live()
+        .label("stalk touched by arm")
+        .doc("authors' code: a stalk touched by an arm link other than the hand (0: none)");
+    v.field("success_reward", s.success_reward).range(0.0, 1e6).live()
+        .label("success reward").doc("R_i of the pick with index i (r_suc)");
+    v.field("success_reward_grows", s.success_reward_grows).live()
+        .label("success grows").doc("R_i = success_reward x (i + 1) (false: success_reward)");
+    v.field("home_distance_penalty", s.home_distance_penalty).live()
+        .label("home dist. penalty")
+        .doc("authors' code: once after a pick, -(weight x |home - next target|)^2");
+    v.field("home_distance_weight", s.home_distance_weight).range(0.0, 1e4).live()
+        .applies_if(s.home_distance_penalty).label("home distance weight")
+        .doc("weight of the home-to-next-target distance");
+    v.field("touch_picks_ripe", s.touch_picks_ripe).live()
+        .label("touch picks ripe")
+        .doc("authors' code: touching another ripe fruit takes it away as picked");
+    v.field("touch_pick_bonus", s.touch_pick_bonus).range(0.0, 1e6).live()
+        .applies_if(s.touch_picks_ripe).label("touch-pick bonus")
+        .doc("bonus / (i + 1) added for a fruit picked by touch");
+    v.field("touch_pick_first_only", s.touch_pick_first_only).live()
+        .applies_if(s.touch_picks_ripe).label("touch picks first only")
+        .doc("authors' code: only the first other ripe fruit found touching is taken in a step");
+    v.field("touch_pick_bonus_sum", s.touch_pick_bonus_sum).live()
+        .applies_if(s.touch_picks_ripe).label("touch bonus sum")
+        .doc("authors' code: the bonus sums bonus / (i + 1) over every fruit picked so far");
+    v.field("failed_grasp_penalty", s.failed_grasp_penalty).range(0.0, 1e4).live()
+        .label("failed grasp penalty").doc("penalty of a closing that holds nothing (ends the episode)");
+    v.field("failed_grasp_penalty_scaled", s.failed_grasp_penalty_scaled).live()
+        .label("failed grasp scaled")
+        .doc("authors' code: the failed-grasp penalty divided by (picked so far + 1)^3");
   }
 };
 
@@ -160,26 +214,39 @@ struct GraspParams {
   bool hold_requires_both_pads = true;
   double hold_radius_m = 0.08;
 
-  template <class Visitor>
-  void for_each_field(Visitor&& v) {
+  template <class V>
+  void for_each_field(V& v) {
     fields(*this, v);
   }
-  template <class Visitor>
-  void for_each_field(Visitor&& v) const {
+  template <class V>
+  void for_each_field(V& v) const {
     fields(*this, v);
   }
 
  private:
-  template <class Self, class Visitor>
-  static void fields(Self& s, Visitor& v) {
-    v("grasp_radius_m", s.grasp_radius_m);
-    v("angle_error_limit_rad", s.angle_error_limit_rad);
-    v("instant", s.instant);
-    v("finger_close_speed_mps", s.finger_close_speed_mps);
-    v("finger_force_n", s.finger_force_n);
-    v("close_duration_s", s.close_duration_s);
-    v("hold_requires_both_pads", s.hold_requires_both_pads);
-    v("hold_radius_m", s.hold_radius_m);
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v.field("grasp_radius_m", s.grasp_radius_m).above(0.0).max(1.0).unit("m").live()
+        .label("grasp radius").doc("the jaws close when d_t is below this radius");
+    v.field("angle_error_limit_rad", s.angle_error_limit_rad).above(0.0).max(3.1416).unit("rad")
+        .live().label("angle error limit")
+        .doc("... and the angle error (Eq. 1) below this limit (pi: distance only)");
+    v.field("instant", s.instant).live().label("instant grasp")
+        .doc("authors' grasp: fingers set shut at once, the distance measured again");
+    v.field("finger_close_speed_mps", s.finger_close_speed_mps).above(0.0).max(10.0).unit("m/s")
+        .live().applies_unless(s.instant).label("finger speed").doc("speed of each finger while closing");
+    v.field("finger_force_n", s.finger_force_n).above(0.0).max(1000.0).unit("N").live()
+        .applies_unless(s.instant)
+        .label("finger force").doc("force limit of each finger while closing");
+    v.field("close_duration_s", s.close_duration_s).above(0.0).max(10.0).unit("s").live()
+        .applies_unless(s.instant)
+        .label("close duration").doc("physics time of the closing before the hold is judged");
+    v.field("hold_requires_both_pads", s.hold_requires_both_pads).live()
+        .applies_unless(s.instant)
+        .label("hold needs both pads")
+        .doc("a hold needs both finger pads on the target fruit or its stalk");
+    v.field("hold_radius_m", s.hold_radius_m).above(0.0).max(1.0).unit("m").live()
+        .label("hold radius").doc("a held fruit is within this distance of the end-effector");
   }
 };
 

@@ -11,7 +11,7 @@ set(CURSES_NEED_WIDE TRUE)
 find_package(Curses REQUIRED)
 add_library(fragaria_tui STATIC screen.cpp watch_session.cpp)
 target_include_directories(fragaria_tui PRIVATE ${CURSES_INCLUDE_DIRS})
-target_link_libraries(fragaria_tui PUBLIC fragaria_tui_model PRIVATE ${CURSES_LIBRARIES})
+target_link_libraries(fragaria_tui PUBLIC fragaria_tui_model PRIVATE ${CURSES_LIBRARIES} nlohmann_json::nlohmann_json)
 # The trainer needs the picking environment (sim/picking_env.h) and the learners.
 if(EXISTS ${PROJECT_SOURCE_DIR}/sim/picking_env.h AND EXISTS ${PROJECT_SOURCE_DIR}/rl/agents/config.h
    AND TARGET fragaria_rl)

@@ -1,129 +1,50 @@
 #include "app/tui/params_panel.h"
 
 #include <algorithm>
-#include <charconv>
-#include <cmath>
-#include <cstdlib>
-#include <sstream>
 
 #include "app/tui/keys.h"
+#include "input/number_text.h"
 
 namespace fragaria::app::tui {
 namespace {
 
-// Whole-text decimal number parse: "1e-3" yes, "1e-", "12x", "0x10" or "inf" no.
-std::optional<double> parse_number(const std::string& text) {
-  if (text.empty() || text.find_first_not_of("0123456789.+-eE") != std::string::npos)
-    return std::nullopt;
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  const double value = std::strtod(begin, &end);
-  if (end != begin + text.size() || !std::isfinite(value)) return std::nullopt;
-  return value;
+void recheck(const ParamPanel& panel, ParamField& f) {
+  f.error = panel.check && f.pending() ? panel.check(f.key, f.text) : "";
 }
 
-std::optional<long long> parse_integer(const std::string& text) {
-  long long value = 0;
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || ptr != text.data() + text.size()) return std::nullopt;
-  return value;
-}
-
-ParamField field(std::string key, std::string label, std::string value) {
-  ParamField f;
-  f.key = std::move(key);
-  f.label = std::move(label);
-  f.text = value;
-  f.applied = std::move(value);
-  return f;
+void fill(ParamField& f, const input::SettingState& s) {
+  f.label = s.label;
+  f.unit = s.unit;
+  f.range = s.range;
+  f.choices = s.choices;
+  f.unavailable = s.not_applicable.empty() ? "" : "n/a: " + s.not_applicable;
 }
 
 }  // namespace
 
-std::vector<int> divisors(int n) {
-  std::vector<int> out;
-  for (int d = 1; d <= n; ++d) {
-    if (n % d == 0) out.push_back(d);
-  }
-  return out;
-}
-
-std::string validate_param(const std::string& key, const std::string& text, int hidden_units) {
-  if (key == "gfwn.groups") {
-    const auto k = parse_integer(text);
-    if (!k) return "a whole number is expected";
-    if (*k < 1 || *k > hidden_units || hidden_units % *k != 0) {
-      std::ostringstream msg;
-      msg << "K must divide the layer width " << hidden_units << " (";
-      const auto ds = divisors(hidden_units);
-      for (std::size_t i = 0; i < ds.size(); ++i) msg << (i ? ", " : "") << ds[i];
-      msg << ")";
-      return msg.str();
-    }
-    return "";
-  }
-  if (key == "dl2.horizon_steps") {
-    // A whole number of steps, however written ("100000", "1e+05" as the run's settings
-    // print it).
-    const auto t = parse_number(text);
-    if (!t || *t != std::floor(*t)) return "T is a whole number of steps";
-    return *t >= 1 && *t <= 1e9 ? "" : "T must be 1 to 1e9 steps";
-  }
-  const auto value = parse_number(text);
-  if (!value) {
-    const bool digits_only = !text.empty() &&
-                             text.find_first_not_of("0123456789.+-eE") == std::string::npos &&
-                             std::isinf(std::strtod(text.c_str(), nullptr));
-    return digits_only ? "out of range" : "a number is expected";
-  }
-  if (key == "agent.learning_rate") {
-    return *value > 0 && *value <= 1 ? "" : "the learning rate must be in (0, 1]";
-  }
-  // reward.delta1..3, reward.d_phi_m, dl2.lambda0: weights and offsets, never negative,
-  // and bounded well above any sensible value so that a slip of the keyboard is caught.
-  if (*value < 0) return "must be >= 0";
-  const double most = key == "dl2.lambda0" ? 1.0 : key == "reward.d_phi_m" ? 10.0 : 1e6;
-  if (*value > most) {
-    std::ostringstream msg;
-    msg << "must be <= " << most;
-    return msg.str();
-  }
-  return "";
-}
-
-void panel_mark_unavailable(ParamPanel& panel, const std::string& algo, bool gfwn, bool dl2) {
-  for (auto& f : panel.fields) {
-    f.unavailable.clear();
-    if (f.key == "gfwn.groups" && !gfwn) f.unavailable = "n/a: " + algo + " has no GFWN layer";
-    if (f.key.rfind("dl2.", 0) == 0 && !dl2) f.unavailable = "n/a: " + algo + " has no DL2 term";
-  }
-}
-
-ParamPanel make_param_panel(int hidden_units,
-                            const std::vector<std::pair<std::string, std::string>>& initial) {
+ParamPanel make_param_panel(const std::vector<input::SettingState>& settings, ParamCheck check) {
   ParamPanel panel;
-  panel.hidden_units = hidden_units;
-  // Defaults: sim/task_params.h (RewardParams) and rl/agents/config.h (the paper's values).
-  panel.fields = {
-      field("reward.delta1", "delta1 (distance)", "100"),
-      field("reward.delta2", "delta2 (height)", "150"),
-      field("reward.delta3", "delta3 (angle)", "20"),
-      field("reward.d_phi_m", "d_phi (m)", "0.3"),
-      field("gfwn.groups", "K (GFWN groups)", "4"),
-      field("dl2.lambda0", "lambda0 (DL2)", "0.001"),
-      field("dl2.horizon_steps", "T (DL2 steps)", "100000"),
-      field("agent.learning_rate", "learning rate", "0.0003"),
-  };
-  for (const auto& d : divisors(hidden_units)) {
-    panel.fields[4].choices.push_back(std::to_string(d));
+  panel.check = std::move(check);
+  for (const auto& s : settings) {
+    if (!s.live) continue;
+    ParamField f;
+    f.key = s.key;
+    fill(f, s);
+    f.text = f.applied = s.value;
+    panel.fields.push_back(std::move(f));
   }
-  for (const auto& [key, value] : initial) {
+  return panel;
+}
+
+void panel_update(ParamPanel& panel, const std::vector<input::SettingState>& settings) {
+  for (const auto& s : settings) {
     for (auto& f : panel.fields) {
-      if (f.key == key) f.text = f.applied = value;
+      if (f.key != s.key) continue;
+      fill(f, s);
+      if (f.applied != s.value) panel_sync_applied(panel, s.key, s.value);
+      recheck(panel, f);
     }
   }
-  for (auto& f : panel.fields) f.error = validate_param(f.key, f.text, hidden_units);
-  return panel;
 }
 
 void panel_type(ParamPanel& panel, int key) {
@@ -137,7 +58,15 @@ void panel_type(ParamPanel& panel, int key) {
   } else {
     return;
   }
-  f.error = validate_param(f.key, f.text, panel.hidden_units);
+  recheck(panel, f);
+}
+
+void panel_set_text(ParamPanel& panel, const std::string& key, const std::string& text) {
+  for (auto& f : panel.fields) {
+    if (f.key != key) continue;
+    f.text = text;
+    recheck(panel, f);
+  }
 }
 
 void panel_cycle_choice(ParamPanel& panel, int direction) {
@@ -151,7 +80,7 @@ void panel_cycle_choice(ParamPanel& panel, int direction) {
   const int n = static_cast<int>(f.choices.size());
   index = index < 0 ? 0 : std::clamp(index + direction, 0, n - 1);
   f.text = f.choices[index];
-  f.error = validate_param(f.key, f.text, panel.hidden_units);
+  recheck(panel, f);
 }
 
 std::vector<std::pair<std::string, std::string>> panel_pending_changes(const ParamPanel& panel,
@@ -169,28 +98,17 @@ std::vector<std::pair<std::string, std::string>> panel_pending_changes(const Par
   return out;
 }
 
-void panel_mark_applied(ParamPanel& panel,
-                        const std::vector<std::pair<std::string, std::string>>& changes) {
-  for (const auto& [key, value] : changes) {
-    for (auto& f : panel.fields) {
-      if (f.key == key) f.applied = value;
-    }
-  }
-}
-
 void panel_sync_applied(ParamPanel& panel, const std::string& key, const std::string& value) {
   for (auto& f : panel.fields) {
     if (f.key != key) continue;
-    const auto typed = parse_number(f.text);
-    const auto reported = parse_number(value);
+    const auto typed = input::parse_real(f.text);
+    const auto reported = input::parse_real(value);
     const bool same_number = typed && reported && *typed == *reported;
     const bool clean = !f.pending();
     f.applied = value;
     f.sent.clear();
-    if (clean || same_number) {
-      f.text = value;
-      f.error = validate_param(f.key, f.text, panel.hidden_units);
-    }
+    if (clean || same_number) f.text = value;
+    recheck(panel, f);
   }
 }
 
@@ -212,18 +130,23 @@ void panel_refused(ParamPanel& panel, const std::string& key) {
 void panel_revert(ParamPanel& panel) {
   for (auto& f : panel.fields) {
     f.text = f.applied;
-    f.error = validate_param(f.key, f.text, panel.hidden_units);
+    f.error.clear();
   }
   panel.editing = false;
 }
 
 std::optional<double> panel_value(const ParamPanel& panel, const std::string& key, bool typed) {
+  const ParamField* f = panel_field(panel, key);
+  if (!f) return std::nullopt;
+  if (typed && f->error.empty()) return input::parse_real(f->text);
+  return input::parse_real(f->applied);
+}
+
+const ParamField* panel_field(const ParamPanel& panel, const std::string& key) {
   for (const auto& f : panel.fields) {
-    if (f.key != key) continue;
-    if (typed && f.error.empty()) return parse_number(f.text);
-    return parse_number(f.applied);
+    if (f.key == key) return &f;
   }
-  return std::nullopt;
+  return nullptr;
 }
 
 double dl2_lambda(double lambda0, double horizon_steps, double step) {

@@ -26,6 +26,7 @@
 #include "app/tui/tui_model.h"
 #include "app/tui/views.h"
 #include "sim/scene_file.h"
+#include "input/input_error.h"
 
 extern char** environ;
 
@@ -203,8 +204,11 @@ struct Screen {
   void attach(std::unique_ptr<TrainingSession> s) {
     HeldRun r;
     r.snap = s->snapshot();
-    r.params = make_param_panel(s->hidden_units(), s->param_values());
-    panel_mark_unavailable(r.params, r.snap.algo, s->has_gfwn(), s->has_dl2());
+    TrainingSession* checker = s.get();  // the panel checks with its own run's trainer
+    r.params = make_param_panel(r.snap.settings, [checker](const std::string& key,
+                                                           const std::string& text) {
+      return checker->check_change(key, text);
+    });
     r.session = std::move(s);
     runs.push_back(std::move(r));
     model.run_count = static_cast<int>(runs.size());
@@ -223,8 +227,10 @@ struct Screen {
       r.snap = r.session->snapshot();
       if (i == shown) {
         snap = r.snap;
+        panel_update(model.params, snap.settings);
         follow_events(snap, model.params, model.applied_changes, last_event, true);
       } else {
+        panel_update(r.params, r.snap.settings);
         follow_events(r.snap, r.params, r.changes, r.last_event, false);
       }
     }
@@ -404,7 +410,7 @@ struct Screen {
     }
     for (std::size_t i = first; i < events.size(); ++i) {
       const auto fields = event_fields(events[i]);
-      std::string type, key, value, message, previous, step;
+      std::string type, key, value, message, previous, step, effect;
       for (const auto& [k, v] : fields) {
         if (k == "type") type = v;
         if (k == "key") key = v;
@@ -412,11 +418,15 @@ struct Screen {
         if (k == "message") message = v;
         if (k == "previous") previous = v;
         if (k == "step") step = v;
+        if (k == "note") effect = v;
       }
       if (type == "param" && !key.empty()) {
         panel_sync_applied(params, key, value);
         changes.push_back({std::atoll(step.c_str()), key, value, previous});
       }
+      // A change that did more than take a value (K re-initialises the GFWN layer) says so.
+      if (type == "param" && !effect.empty() && shown_run)
+        model.status = "trainer: " + key + " = " + value + ": " + effect;
       if (type == "error" && !key.empty()) panel_refused(params, key);
       if (type == "error" && i + 1 == events.size() && shown_run)
         model.status = "trainer: " + message;
@@ -512,16 +522,24 @@ struct Screen {
     const auto& p = model.params;
     int row = top;
     box_title(row++, 0, COLS, "Live parameters (Enter edit, a apply, u revert)");
-    text(row++, 2, "parameter            typed           applied         ", COLS - 4, A_DIM);
-    for (int i = 0; i < static_cast<int>(p.fields.size()); ++i) {
+    text(row++, 2, "parameter            typed        applied", COLS - 4, A_DIM);
+    // The DL2 schedule's plot below takes up to 11 rows when the run has DL2.
+    const ParamField* lambda0_field = panel_field(p, "dl2.lambda0");
+    const bool dl2 = lambda0_field && lambda0_field->unavailable.empty();
+    const int list_rows = std::max(3, bottom - row - (dl2 ? 11 : 2));
+    const int n = static_cast<int>(p.fields.size());
+    const int first = std::clamp(p.focused - list_rows / 2, 0, std::max(0, n - list_rows));
+    if (n == 0) text(row, 2, "no live settings (no training run)", COLS - 4, A_DIM);
+    for (int i = first; i < n && i < first + list_rows; ++i) {
       const auto& f = p.fields[i];
       const bool focused = i == p.focused;
       char buf[128];
       std::string typed = f.text;
       if (focused && p.editing) typed += "_";
-      std::snprintf(buf, sizeof buf, "%-20s %-15s %-15s", f.label.c_str(), typed.c_str(),
+      std::snprintf(buf, sizeof buf, "%-20.20s %-12.12s %-12.12s", f.label.c_str(), typed.c_str(),
                     f.applied.c_str());
       attr_t attr = focused ? A_REVERSE : A_NORMAL;
+      if (!f.unavailable.empty()) attr |= A_DIM;
       text(row, 1, focused ? ">" : " ", 1);
       text(row, 2, buf, COLS - 4, attr);
       std::string note;
@@ -533,19 +551,26 @@ struct Screen {
         note = "sent; applies at the trainer's next step";
       } else if (f.pending()) {
         note = "changed (a applies)";
+      } else if (focused) {
+        note = f.range;
       }
       if (!f.choices.empty() && focused)
-        note += (note.empty() ? "" : "; ") + std::string("left/right: divisors of ") +
-                std::to_string(p.hidden_units);
-      text(row, 56, note, COLS - 57, f.error.empty() ? A_DIM : color(kError) | A_BOLD);
+        note += (note.empty() ? "" : "; ") + std::string("left/right: the values allowed");
+      text(row, 50, note, COLS - 51, f.error.empty() ? A_DIM : color(kError) | A_BOLD);
       ++row;
     }
+    if (n > list_rows) {
+      text(row, 2,
+           "(" + std::to_string(first + 1) + "-" + std::to_string(std::min(n, first + list_rows)) +
+               " of " + std::to_string(n) + "; up/down scroll)",
+           COLS - 4, A_DIM);
+    }
     ++row;
-    for (const auto& f : p.fields) {
-      if (f.key == "dl2.lambda0" && !f.unavailable.empty()) {
-        box_title(row++, 0, COLS, "DL2 schedule: " + f.unavailable.substr(5));  // no "n/a: "
-        return;
-      }
+    if (!lambda0_field) return;
+    if (!dl2) {
+      box_title(row++, 0, COLS,
+                "DL2 schedule: " + lambda0_field->unavailable.substr(5));  // no "n/a: "
+      return;
     }
     const double lambda0 = panel_value(p, "dl2.lambda0", true).value_or(0.0);
     const double horizon = panel_value(p, "dl2.horizon_steps", true).value_or(1.0);
@@ -645,7 +670,7 @@ int run_screen(const ScreenOptions& options) {
                                                              : "";
   if (!scene_file.empty() && (options.open_editor || std::filesystem::exists(scene_file))) {
     std::ifstream in(scene_file, std::ios::binary);
-    if (!in) throw std::invalid_argument(scene_file + ": cannot open the scene file");
+    if (!in) throw InputError(scene_file + ": cannot open the scene file");
     std::ostringstream body;
     body << in.rdbuf();
     // A scene with semantic problems still opens: the editor shows them in place. One that

@@ -17,7 +17,8 @@ namespace fragaria::app::tui {
 class TrainingSession {
  public:
   virtual ~TrainingSession() = default;
-  // A copy of the trainer's latest published state.
+  // A copy of the trainer's latest published state (with every setting as the run has it,
+  // and whether its learner has GFWN and DL2: what the parameter panel is made from).
   virtual rl::TrainerSnapshot snapshot() const = 0;
   // Live changes (key, value), applied by the trainer at its next step.
   virtual void apply(const std::vector<std::pair<std::string, std::string>>& changes) = 0;
@@ -28,14 +29,9 @@ class TrainingSession {
   virtual void stop(bool checkpoint = true) = 0;
   virtual std::filesystem::path run_dir() const = 0;
   virtual std::string scene_file() const = 0;
-  // The run's values of the parameter panel's keys ("reward.delta1", ...), and the
-  // layer width (agent.hidden_units) that K must divide.
-  virtual std::vector<std::pair<std::string, std::string>> param_values() const = 0;
-  virtual int hidden_units() const = 0;
-  // Whether the run's learner has a GFWN layer (K can change) and a Dynamic L2 term
-  // (lambda0 and T can change).
-  virtual bool has_gfwn() const { return true; }
-  virtual bool has_dl2() const { return true; }
+  // What a live change of `key` to `text` would be refused for ("" when the trainer would
+  // take it): the trainer's own check, against the settings it runs with now.
+  virtual std::string check_change(const std::string& key, const std::string& text) const = 0;
   // False for a session that only watches a run directory: no pause, steps, changes.
   virtual bool controllable() const { return true; }
 };
@@ -53,12 +49,12 @@ struct SessionRequest {
 
 // Whether this build can train (the trainer and the picking world are linked in).
 bool training_available();
-// Starts (or resumes) a run on its own thread. Throws std::invalid_argument on bad input,
+// Starts (or resumes) a run on its own thread. Throws InputError on bad input,
 // std::runtime_error when the build cannot train.
 std::unique_ptr<TrainingSession> start_session(const SessionRequest& request);
 // Watches a run directory that another process writes (or a finished run): epochs.csv,
 // episodes.csv, events.jsonl and config.toml, re-read at most once a second. Read-only.
-// Throws std::invalid_argument when `run_dir` holds no run (no config.toml or epochs.csv).
+// Throws InputError when `run_dir` holds no run (no config.toml or epochs.csv).
 std::unique_ptr<TrainingSession> watch_run(const std::filesystem::path& run_dir);
 
 }  // namespace fragaria::app::tui

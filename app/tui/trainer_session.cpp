@@ -10,16 +10,11 @@
 #include <thread>
 
 #include "app/tui/session.h"
-#include "rl/agents/config.h"
 #include "rl/experiment/experiment_config.h"
 #include "rl/experiment/trainer.h"
 
 namespace fragaria::app::tui {
 namespace {
-
-const char* const kPanelKeys[] = {"reward.delta1",     "reward.delta2",      "reward.delta3",
-                                  "reward.d_phi_m",    "gfwn.groups",        "dl2.lambda0",
-                                  "dl2.horizon_steps", "agent.learning_rate"};
 
 std::string default_run_dir(const std::string& algo) {
   const std::time_t now = std::time(nullptr);
@@ -38,15 +33,8 @@ std::string default_run_dir(const std::string& algo) {
 
 class TrainerSession final : public TrainingSession {
  public:
-  TrainerSession(std::unique_ptr<rl::Trainer> trainer, std::string scene,
-                 std::vector<std::pair<std::string, std::string>> values, int hidden_units,
-                 const rl::agents::AgentConfig& variant)
-      : trainer_(std::move(trainer)),
-        scene_(std::move(scene)),
-        values_(std::move(values)),
-        hidden_units_(hidden_units),
-        has_gfwn_(variant.gfwn.enabled),
-        has_dl2_(variant.dl2.enabled) {
+  TrainerSession(std::unique_ptr<rl::Trainer> trainer, std::string scene)
+      : trainer_(std::move(trainer)), scene_(std::move(scene)) {
     thread_ = std::thread([this] {
       // An exception must not leave the thread (std::terminate); the TUI shows it instead.
       try {
@@ -69,7 +57,7 @@ class TrainerSession final : public TrainingSession {
     return s;
   }
   void apply(const std::vector<std::pair<std::string, std::string>>& changes) override {
-    for (const auto& [key, value] : changes) trainer_->param_queue().push({key, value, 0});
+    for (const auto& [key, value] : changes) trainer_->param_queue().push({key, value, 0, "the TUI"});
   }
   void set_paused(bool paused) override { control_.paused.store(paused); }
   void single_step() override {
@@ -85,19 +73,16 @@ class TrainerSession final : public TrainingSession {
   }
   std::filesystem::path run_dir() const override { return trainer_->run_dir(); }
   std::string scene_file() const override { return scene_; }
-  std::vector<std::pair<std::string, std::string>> param_values() const override { return values_; }
-  int hidden_units() const override { return hidden_units_; }
-  bool has_gfwn() const override { return has_gfwn_; }
-  bool has_dl2() const override { return has_dl2_; }
+  std::string check_change(const std::string& key, const std::string& text) const override {
+    const auto problem = trainer_->check_change(key, text);
+    return problem ? problem->expected : "";
+  }
 
  private:
   std::unique_ptr<rl::Trainer> trainer_;
   rl::RunControl control_;
   std::thread thread_;
   std::string scene_;
-  std::vector<std::pair<std::string, std::string>> values_;
-  int hidden_units_;
-  bool has_gfwn_, has_dl2_;
   mutable std::mutex failure_mutex_;
   std::string failure_;  // what run() threw, if it did
 };
@@ -109,34 +94,27 @@ bool training_available() {
 }
 
 std::unique_ptr<TrainingSession> start_session(const SessionRequest& request) {
-  rl::BoundConfig bound;
   std::unique_ptr<rl::Trainer> trainer;
   const bool resume =
       !request.run_dir.empty() &&
       std::filesystem::exists(std::filesystem::path(request.run_dir) / "config.toml");
   if (resume) {
-    bound.settings.load_toml_file(std::filesystem::path(request.run_dir) / "config.toml");
     trainer = rl::Trainer::resume(request.run_dir);
   } else {
-    if (!request.config_file.empty()) bound.settings.load_toml_file(request.config_file);
+    rl::ConfigSources sources;
+    sources.config_file = request.config_file;
     if (!request.scene_file.empty())
-      bound.settings.set("train.scene", request.scene_file, "--scene");
-    if (!request.algo.empty()) bound.settings.set("train.algo", request.algo, "the TUI");
-    for (const auto& [key, value] : request.settings) bound.settings.set(key, value, "the TUI");
-    rl::agents::config_for_variant(bound.config.train.algo);  // names the valid variants
+      sources.assignments.push_back({"train.scene", request.scene_file, "--scene"});
+    if (!request.algo.empty()) sources.assignments.push_back({"train.algo", request.algo, "--algo"});
+    for (const auto& [key, value] : request.settings)
+      sources.assignments.push_back({key, value, "the TUI"});
+    const rl::ExperimentConfig config = rl::resolve_config(sources);
     const std::string dir =
-        request.run_dir.empty() ? default_run_dir(bound.config.train.algo) : request.run_dir;
-    trainer = rl::Trainer::create(bound.settings.to_toml(), dir);
+        request.run_dir.empty() ? default_run_dir(config.train.algo) : request.run_dir;
+    trainer = rl::Trainer::create(config, dir);
   }
-  // The values the trainer runs with: after a resume, the live changes made before its
-  // checkpoint included (config.toml holds the values the run started with).
-  std::vector<std::pair<std::string, std::string>> values;
-  for (const char* key : kPanelKeys) {
-    if (bound.settings.has(key)) values.emplace_back(key, trainer->setting(key));
-  }
-  return std::make_unique<TrainerSession>(std::move(trainer), bound.config.train.scene,
-                                          std::move(values), bound.config.agent.common.hidden_units,
-                                          rl::agents::config_for_variant(bound.config.train.algo));
+  const std::string scene = trainer->setting("train.scene");
+  return std::make_unique<TrainerSession>(std::move(trainer), scene);
 }
 
 }  // namespace fragaria::app::tui

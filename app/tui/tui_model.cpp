@@ -49,8 +49,7 @@ std::vector<Command> undo_key(TuiModel& m) {
        it != m.applied_changes.rend() && it->step == step; ++it) {
     for (auto& f : p.fields) {
       if (f.key != it->key || !f.unavailable.empty() || it->previous.empty()) continue;
-      f.text = it->previous;
-      f.error = validate_param(f.key, f.text, p.hidden_units);
+      panel_set_text(p, f.key, it->previous);
       what += (what.empty() ? "" : ", ") + f.label + " " + it->value + " -> " + it->previous;
     }
   }
@@ -65,6 +64,7 @@ std::vector<Command> undo_key(TuiModel& m) {
 std::vector<Command> params_key(TuiModel& m, int key) {
   ParamPanel& p = m.params;
   const int n = static_cast<int>(p.fields.size());
+  if (n == 0) return {};
   if (p.editing) {
     if (key == key::kEnter) {
       p.editing = false;
@@ -97,7 +97,7 @@ std::vector<Command> params_key(TuiModel& m, int key) {
       return {};
     case key::kEnter:
       if (has_choices) {
-        m.status = "K takes only divisors of the layer width: use left/right";
+        m.status = p.fields[p.focused].label + " takes only the values offered: use left/right";
       } else {
         p.editing = true;
       }
@@ -267,7 +267,7 @@ const std::vector<std::string>& help_lines() {
       "Parameters",
       "  up/down, k/j   choose a field          Enter  edit it / finish editing",
       "  0-9 . -        start typing a new value  Esc  cancel the edit",
-      "  left/right, h/l  K: previous / next divisor of the layer width",
+      "  left/right, h/l  K, booleans: previous / next of the values allowed",
       "  a          apply the changed fields to the running trainer (next step)",
       "  u          typed values back to the applied ones; with none typed, types",
       "             the values from before the last applied change (for a)",

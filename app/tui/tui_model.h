@@ -60,7 +60,7 @@ struct TuiModel {
   Overlay overlay = Overlay::None;
   bool has_session = false;  // a training run is attached
   bool paused = false;       // as last requested
-  ParamPanel params = make_param_panel(256);
+  ParamPanel params;  // made from the run's settings once a run is attached
   std::vector<AppliedChange> applied_changes;  // the run's, oldest first (the host adds them)
   std::optional<SceneEditor> editor;
   std::vector<std::string> algorithms{"drfw-tqc", "tqc", "tqc+dl2", "tqc+gfwn", "sac", "ddpg"};

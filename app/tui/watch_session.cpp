@@ -9,7 +9,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "app/tui/session.h"
+#include "input/input_error.h"
+#include "input/text_file.h"
+#include "rl/experiment/experiment_config.h"
 
 namespace fragaria::app::tui {
 namespace {
@@ -29,32 +34,6 @@ double number(const std::string& s) {
   return s.empty() ? 0.0 : std::strtod(s.c_str(), nullptr);
 }
 
-// [section] key = value lines of config.toml, as "section.key" -> value text (quotes off).
-std::map<std::string, std::string> read_config(const fs::path& file) {
-  std::map<std::string, std::string> out;
-  std::ifstream in(file);
-  std::string line, section;
-  while (std::getline(in, line)) {
-    const auto hash = line.find('#');
-    if (hash != std::string::npos && line.find('"') == std::string::npos) line.erase(hash);
-    const auto first = line.find_first_not_of(" \t");
-    if (first == std::string::npos) continue;
-    if (line[first] == '[') {
-      section = line.substr(first + 1, line.find(']') - first - 1);
-      continue;
-    }
-    const auto eq = line.find('=');
-    if (eq == std::string::npos) continue;
-    auto trim = [](std::string s) {
-      const auto a = s.find_first_not_of(" \t\"");
-      const auto b = s.find_last_not_of(" \t\"");
-      return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
-    };
-    out[section + "." + trim(line.substr(0, eq))] = trim(line.substr(eq + 1));
-  }
-  return out;
-}
-
 // The integer after "key": in a JSON line, or `fallback`.
 long long json_int(const std::string& line, const std::string& key, long long fallback) {
   const auto at = line.find("\"" + key + "\":");
@@ -62,11 +41,28 @@ long long json_int(const std::string& line, const std::string& key, long long fa
   return std::strtoll(line.c_str() + at + key.size() + 3, nullptr, 10);
 }
 
-const char* const kPanelKeys[] = {"reward.delta1",     "reward.delta2",      "reward.delta3",
-                                  "reward.d_phi_m",    "gfwn.groups",        "dl2.lambda0",
-                                  "dl2.horizon_steps", "agent.learning_rate"};
-
 class WatchSession final : public TrainingSession {
+  // The run's settings now: config.toml holds them as the run started; the "param" events
+  // say what changed since.
+  rl::ExperimentConfig with_live_changes(const rl::ExperimentConfig& start) const {
+    rl::BoundConfig b(start);
+    std::ifstream events(dir_ / "events.jsonl");
+    std::string line;
+    while (std::getline(events, line)) {
+      const auto event = nlohmann::json::parse(line, nullptr, false);
+      if (!event.is_object() || event.value("type", "") != "param") continue;
+      const auto key = event.find("key"), value = event.find("value");
+      if (key == event.end() || value == event.end() || !key->is_string()) continue;
+      const std::string text = value->is_string() ? value->get<std::string>() : value->dump();
+      try {
+        b.settings.assign(key->get<std::string>(), text, "events.jsonl");
+      } catch (const InputError&) {
+        // A change the trainer applied reads back; one that does not is not shown.
+      }
+    }
+    return b.config;
+  }
+
  public:
   explicit WatchSession(fs::path dir) : dir_(std::move(dir)) { reload(); }
 
@@ -82,38 +78,39 @@ class WatchSession final : public TrainingSession {
   void stop(bool) override {}
   fs::path run_dir() const override { return dir_; }
   std::string scene_file() const override { return scene_; }
-  std::vector<std::pair<std::string, std::string>> param_values() const override { return values_; }
-  int hidden_units() const override { return hidden_units_; }
+  std::string check_change(const std::string&, const std::string&) const override {
+    return "read-only: this run is trained elsewhere";
+  }
   bool controllable() const override { return false; }
 
  private:
   void reload() const {
     loaded_ = std::chrono::steady_clock::now();
-    const auto config = read_config(dir_ / "config.toml");
-    auto get = [&](const std::string& key, const std::string& fallback) {
-      const auto it = config.find(key);
-      return it == config.end() ? fallback : it->second;
-    };
     rl::TrainerSnapshot s;
     std::string epochs_error;
-    s.algo = get("train.algo", "?");
-    s.scene = scene_ = get("train.scene", "");
     s.run_dir = dir_.string();
-    s.seed = std::atoll(get("train.seed", "0").c_str());
-    const int steps_per_epoch = std::atoi(get("train.steps_per_epoch", "1980").c_str());
-    s.progress.epochs = std::atoi(get("train.epochs", "111").c_str());
-    s.progress.total_steps = static_cast<std::int64_t>(steps_per_epoch) * s.progress.epochs;
-    hidden_units_ = std::atoi(get("agent.hidden_units", "256").c_str());
-    values_.clear();
-    for (const char* key : kPanelKeys) {
-      if (config.count(key)) values_.emplace_back(key, config.at(key));
+    try {
+      const fs::path file = dir_ / "config.toml";
+      const rl::ExperimentConfig config =
+          rl::config_from_toml(input::read_input_file(file, "run configuration"), file.string());
+      s.algo = config.train.algo;
+      s.scene = scene_ = config.train.scene;
+      s.seed = config.train.seed;
+      s.progress.epochs = config.train.epochs;
+      s.progress.total_steps = config.train.total_steps();
+      s.settings = rl::describe_settings(with_live_changes(config));
+      s.has_gfwn = rl::has_gfwn(config);
+      s.has_dl2 = rl::has_dl2(config);
+    } catch (const InputError& e) {
+      s.algo = "?";
+      s.message = e.what();
     }
 
     // The trainer may be writing the last row: the live reading leaves it for the next reload.
     // A damaged file is refused when the watch begins; later, the rows read before stay.
     try {
       s.epochs = rl::read_epochs(dir_ / rl::kEpochsFile, rl::EpochsReading::kLive).rows;
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
       if (!watching_) throw;
       s.epochs = snap_.epochs;
       epochs_error = e.what();
@@ -159,7 +156,7 @@ class WatchSession final : public TrainingSession {
     s.state = s.progress.total_steps > 0 && s.progress.step >= s.progress.total_steps
                   ? rl::RunState::Finished
                   : rl::RunState::Running;
-    s.message = epochs_error.empty() ? "watching " + dir_.string() : epochs_error;
+    if (s.message.empty()) s.message = epochs_error.empty() ? "watching " + dir_.string() : epochs_error;
     snap_ = std::move(s);
     watching_ = true;
   }
@@ -169,8 +166,6 @@ class WatchSession final : public TrainingSession {
   mutable std::chrono::steady_clock::time_point loaded_;
   mutable rl::TrainerSnapshot snap_;
   mutable std::string scene_;
-  mutable std::vector<std::pair<std::string, std::string>> values_;
-  mutable int hidden_units_ = 256;
   mutable bool watching_ = false;  // a first reload succeeded
 };
 
@@ -178,7 +173,7 @@ class WatchSession final : public TrainingSession {
 
 std::unique_ptr<TrainingSession> watch_run(const fs::path& run_dir) {
   if (!fs::exists(run_dir / "config.toml") || !fs::exists(run_dir / "epochs.csv")) {
-    throw std::invalid_argument(run_dir.string() +
+    throw InputError(run_dir.string() +
                                 ": not a run directory (expected config.toml and epochs.csv)");
   }
   return std::make_unique<WatchSession>(run_dir);

@@ -2,8 +2,9 @@
 // (stable-baselines3 / sb3-contrib defaults with the paper's 4 x 256 networks; see
 // shared/facts/paper-setup.md, "Learning").
 //
-// Each struct exposes its fields with for_each_field (keys are snake_case); AgentConfig
-// gathers them and names their sections with for_each_section:
+// Each struct declares its settings once, beside the fields, with for_each_field (keys are
+// snake_case; range, unit, live and what it applies to: input/setting.h describes the form);
+// AgentConfig gathers them and names their sections with for_each_section:
 //   [agent] common off-policy settings, [tqc], [gfwn], [dl2], [sac], [ddpg].
 #pragma once
 
@@ -27,21 +28,40 @@ struct OffPolicyParams {
   int hidden_units = 256;
 
   template <class V>
-  void for_each_field(V&& v) {
-    v("batch_size", batch_size);
-    v("gamma", gamma);
-    v("learning_rate", learning_rate);
-    v("buffer_size", buffer_size);
-    v("learning_starts", learning_starts);
-    v("tau", tau);
-    v("train_freq", train_freq);
-    v("gradient_steps", gradient_steps);
-    v("hidden_layers", hidden_layers);
-    v("hidden_units", hidden_units);
+  void for_each_field(V& v) {
+    fields(*this, v);
   }
   template <class V>
-  void for_each_field(V&& v) const {
-    const_cast<OffPolicyParams*>(this)->for_each_field(v);
+  void for_each_field(V& v) const {
+    fields(*this, v);
+  }
+
+ private:
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v.field("batch_size", s.batch_size).range(1, 65536).label("batch size")
+        .doc("transitions per minibatch");
+    v.field("gamma", s.gamma).above(0.0).max(1.0).label("gamma").doc("discount factor");
+    v.field("learning_rate", s.learning_rate).above(0.0).max(1.0).live()
+        .variants({"tqc", "tqc+dl2", "tqc+gfwn", "drfw-tqc", "sac"}).label("learning rate")
+        .doc("Adam's step size for actor, critics and entropy coefficient");
+    v.field("buffer_size", s.buffer_size).range(1, 1e8, "a larger replay buffer would not fit in "
+                                                      "this machine's memory")
+        .unit("transitions").label("buffer size").doc("replay buffer capacity");
+    v.field("learning_starts", s.learning_starts).range(0, 1e9).unit("steps")
+        .label("learning starts").doc("uniform random actions and no updates before this many steps");
+    v.field("tau", s.tau).above(0.0).max(1.0).live().label("tau")
+        .doc("Polyak coefficient of the target networks");
+    v.field("train_freq", s.train_freq).range(1, 1e6).unit("steps").label("train freq")
+        .doc("environment steps between update rounds");
+    v.field("gradient_steps", s.gradient_steps).range(0, 1000).label("gradient steps")
+        .doc("updates per round");
+    v.field("hidden_layers", s.hidden_layers).range(1, 32, "deeper networks would not fit in "
+                                                           "this machine's memory")
+        .label("hidden layers").doc("hidden layers of actor and critics");
+    v.field("hidden_units", s.hidden_units).range(1, 4096, "wider layers would not fit in this "
+                                                           "machine's memory")
+        .label("hidden units").doc("width of every hidden layer");
   }
 };
 
@@ -56,18 +76,32 @@ struct TqcParams {
   double huber_kappa = 1.0;         // delta of the Huber loss (Eq. 15)
 
   template <class V>
-  void for_each_field(V&& v) {
-    v("n_critics", n_critics);
-    v("n_quantiles", n_quantiles);
-    v("drop_per_critic", drop_per_critic);
-    v("auto_target_entropy", auto_target_entropy);
-    v("target_entropy", target_entropy);
-    v("initial_alpha", initial_alpha);
-    v("huber_kappa", huber_kappa);
+  void for_each_field(V& v) {
+    fields(*this, v);
   }
   template <class V>
-  void for_each_field(V&& v) const {
-    const_cast<TqcParams*>(this)->for_each_field(v);
+  void for_each_field(V& v) const {
+    fields(*this, v);
+  }
+
+ private:
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v.field("n_critics", s.n_critics).range(1, 16).label("critics").doc("critic networks");
+    v.field("n_quantiles", s.n_quantiles).range(2, 1000, "more quantiles would not fit in this "
+                                                         "machine's memory")
+        .label("quantiles").doc("M, quantiles per critic");
+    v.field("drop_per_critic", s.drop_per_critic).range(0, 999).label("dropped per critic")
+        .doc("d, top quantiles dropped per critic from the pooled target");
+    v.field("auto_target_entropy", s.auto_target_entropy).live().label("auto target entropy")
+        .doc("target entropy -|A| (false: target_entropy)");
+    v.field("target_entropy", s.target_entropy).range(-1000.0, 1000.0).live()
+        .applies_unless(s.auto_target_entropy).label("target entropy")
+        .doc("the entropy the coefficient is tuned towards");
+    v.field("initial_alpha", s.initial_alpha).above(0.0).max(1000.0).label("initial alpha")
+        .doc("entropy coefficient at the start, then learned (Eq. 7)");
+    v.field("huber_kappa", s.huber_kappa).above(0.0).max(1000.0).label("Huber kappa")
+        .doc("threshold of the Huber loss (Eq. 15)");
   }
 };
 
@@ -81,14 +115,23 @@ struct GfwnParams {
   int effective_norm_groups() const { return norm_groups > 0 ? norm_groups : groups; }
 
   template <class V>
-  void for_each_field(V&& v) {
-    v("enabled", enabled);
-    v("groups", groups);
-    v("norm_groups", norm_groups);
+  void for_each_field(V& v) {
+    fields(*this, v);
   }
   template <class V>
-  void for_each_field(V&& v) const {
-    const_cast<GfwnParams*>(this)->for_each_field(v);
+  void for_each_field(V& v) const {
+    fields(*this, v);
+  }
+
+ private:
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v.field("enabled", s.enabled).set_by_variant().label("GFWN")
+        .doc("the actor has a GFWN layer (tqc+gfwn, drfw-tqc)");
+    v.field("groups", s.groups).range(1, 4096).live().applies_if(s.enabled)
+        .label("K (GFWN groups)").doc("K, feature groups of the GFWN layer (Fig. 9: 4 is best)");
+    v.field("norm_groups", s.norm_groups).range(0, 4096).live().applies_if(s.enabled)
+        .label("GroupNorm groups").doc("GroupNorm groups inside each feature group (0: K)");
   }
 };
 
@@ -100,14 +143,23 @@ struct Dl2Params {
   double horizon_steps = 100'000;  // T
 
   template <class V>
-  void for_each_field(V&& v) {
-    v("enabled", enabled);
-    v("lambda0", lambda0);
-    v("horizon_steps", horizon_steps);
+  void for_each_field(V& v) {
+    fields(*this, v);
   }
   template <class V>
-  void for_each_field(V&& v) const {
-    const_cast<Dl2Params*>(this)->for_each_field(v);
+  void for_each_field(V& v) const {
+    fields(*this, v);
+  }
+
+ private:
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v.field("enabled", s.enabled).set_by_variant().label("DL2")
+        .doc("the critics' loss has the Dynamic L2 term (tqc+dl2, drfw-tqc)");
+    v.field("lambda0", s.lambda0).range(0.0, 1.0).live().applies_if(s.enabled)
+        .label("lambda0 (DL2)").doc("lambda at step 0 (Eq. 18)");
+    v.field("horizon_steps", s.horizon_steps).whole().range(1.0, 1e9).unit("steps").live()
+        .applies_if(s.enabled).label("T (DL2 steps)").doc("T, the step at which lambda reaches 0 (Eq. 18)");
   }
 };
 
@@ -119,15 +171,25 @@ struct SacParams {
   double initial_alpha = 1.0;
 
   template <class V>
-  void for_each_field(V&& v) {
-    v("n_critics", n_critics);
-    v("auto_target_entropy", auto_target_entropy);
-    v("target_entropy", target_entropy);
-    v("initial_alpha", initial_alpha);
+  void for_each_field(V& v) {
+    fields(*this, v);
   }
   template <class V>
-  void for_each_field(V&& v) const {
-    const_cast<SacParams*>(this)->for_each_field(v);
+  void for_each_field(V& v) const {
+    fields(*this, v);
+  }
+
+ private:
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v.field("n_critics", s.n_critics).range(1, 16).label("critics").doc("critic networks");
+    v.field("auto_target_entropy", s.auto_target_entropy).live().label("auto target entropy")
+        .doc("target entropy -|A| (false: target_entropy)");
+    v.field("target_entropy", s.target_entropy).range(-1000.0, 1000.0).live()
+        .applies_unless(s.auto_target_entropy).label("target entropy")
+        .doc("the entropy the coefficient is tuned towards");
+    v.field("initial_alpha", s.initial_alpha).above(0.0).max(1000.0).label("initial alpha")
+        .doc("entropy coefficient at the start, then learned");
   }
 };
 
@@ -140,18 +202,56 @@ struct DdpgParams {
   double ou_dt = 1e-2;
 
   template <class V>
-  void for_each_field(V&& v) {
-    v("learning_rate", learning_rate);
-    v("noise", noise);
-    v("noise_sigma", noise_sigma);
-    v("ou_theta", ou_theta);
-    v("ou_dt", ou_dt);
+  void for_each_field(V& v) {
+    fields(*this, v);
   }
   template <class V>
-  void for_each_field(V&& v) const {
-    const_cast<DdpgParams*>(this)->for_each_field(v);
+  void for_each_field(V& v) const {
+    fields(*this, v);
+  }
+
+ private:
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v.field("learning_rate", s.learning_rate).above(0.0).max(1.0).live().label("learning rate")
+        .doc("Adam's step size for DDPG's actor and critic");
+    v.field("noise", s.noise).one_of({"none", "gaussian", "ou"}).label("noise")
+        .doc("exploration noise: none, gaussian or ou (Ornstein-Uhlenbeck)");
+    v.field("noise_sigma", s.noise_sigma).range(0.0, 10.0).live().label("noise sigma")
+        .doc("noise scale in the normalised action space [-1, 1]");
+    v.field("ou_theta", s.ou_theta).range(0.0, 100.0).label("OU theta")
+        .doc("mean reversion of the Ornstein-Uhlenbeck noise");
+    v.field("ou_dt", s.ou_dt).above(0.0).max(1.0).label("OU dt")
+        .doc("time step of the Ornstein-Uhlenbeck noise");
   }
 };
+
+/// The GFWN layer's shape rule: K divides hidden_units, and the GroupNorm group count
+/// (norm_groups, 0 = K) divides hidden_units / K. "" when it holds, else what is expected,
+/// with the values that would do. K and norm_groups are at least 1 and 0.
+inline std::string gfwn_shape_problem(int hidden_units, int groups, int norm_groups) {
+  const auto fits = [hidden_units](int k, int norm) {
+    return hidden_units % k == 0 && (hidden_units / k) % (norm > 0 ? norm : k) == 0;
+  };
+  if (fits(groups, norm_groups)) return "";
+  std::string ks, norms;
+  for (int k = 1; k <= hidden_units; ++k) {
+    if (fits(k, norm_groups)) ks += (ks.empty() ? "" : ", ") + std::to_string(k);
+  }
+  if (hidden_units % groups == 0) {
+    for (int n = 0; n <= hidden_units / groups; ++n) {
+      if (fits(groups, n)) norms += (norms.empty() ? "" : ", ") + std::to_string(n);
+    }
+  }
+  const std::string h = std::to_string(hidden_units);
+  std::string s = "expected K dividing agent.hidden_units = " + h +
+                  " and gfwn.norm_groups (0: K) dividing " + h + " / K: with norm_groups = " +
+                  std::to_string(norm_groups) + ", K is one of " + (ks.empty() ? "none" : ks);
+  if (!norms.empty()) {
+    s += "; with K = " + std::to_string(groups) + ", norm_groups is one of " + norms;
+  }
+  return s;
+}
 
 /// Everything an agent is built from.
 struct AgentConfig {
@@ -162,18 +262,36 @@ struct AgentConfig {
   SacParams sac;
   DdpgParams ddpg;
 
+  /// The sections ([agent], [tqc], ...), which variants each applies to, and the rules
+  /// between their settings (input/setting.h).
   template <class V>
-  void for_each_section(V&& v) {
-    v("agent", common);
-    v("tqc", tqc);
-    v("gfwn", gfwn);
-    v("dl2", dl2);
-    v("sac", sac);
-    v("ddpg", ddpg);
+  void for_each_section(V& v) {
+    sections(*this, v);
   }
   template <class V>
-  void for_each_section(V&& v) const {
-    const_cast<AgentConfig*>(this)->for_each_section(v);
+  void for_each_section(V& v) const {
+    sections(*this, v);
+  }
+
+ private:
+  template <class Self, class V>
+  static void sections(Self& c, V& v) {
+    v.section("agent", c.common);
+    v.section("tqc", c.tqc).variants({"tqc", "tqc+dl2", "tqc+gfwn", "drfw-tqc"});
+    v.section("gfwn", c.gfwn);
+    v.section("dl2", c.dl2);
+    v.section("sac", c.sac).variants({"sac"});
+    v.section("ddpg", c.ddpg).variants({"ddpg"});
+    v.rule({"gfwn.groups", "gfwn.norm_groups", "agent.hidden_units"}, [&c] {
+      return c.gfwn.enabled ? gfwn_shape_problem(c.common.hidden_units, c.gfwn.groups,
+                                                 c.gfwn.norm_groups)
+                            : std::string();
+    });
+    v.rule({"tqc.drop_per_critic", "tqc.n_quantiles"}, [&c] {
+      return c.tqc.drop_per_critic < c.tqc.n_quantiles
+                 ? std::string()
+                 : "expected fewer than tqc.n_quantiles = " + std::to_string(c.tqc.n_quantiles);
+    });
   }
 };
 

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
+#include "input/input_error.h"
 
 namespace fragaria::rl {
 namespace {
@@ -61,7 +62,7 @@ std::vector<double> CsvTable::numbers(std::string_view name,
                                       std::initializer_list<std::string_view> aliases) const {
   const int col = column_index(name, aliases);
   if (col < 0) {
-    throw std::invalid_argument(path.string() + ": missing column '" + std::string(name) + "'");
+    throw InputError(path.string() + ": missing column '" + std::string(name) + "'");
   }
   std::vector<double> out;
   out.reserve(rows.size());
@@ -69,14 +70,14 @@ std::vector<double> CsvTable::numbers(std::string_view name,
     const std::string& cell = rows[r][static_cast<std::size_t>(col)];
     const std::string where = path.string() + ":" + std::to_string(line_numbers[r]) + ": column '" +
                               header[static_cast<std::size_t>(col)] + "'";
-    if (cell.empty()) throw std::invalid_argument(where + ": empty cell");
+    if (cell.empty()) throw InputError(where + ": empty cell");
     char* end = nullptr;
     errno = 0;
     const double v = std::strtod(cell.c_str(), &end);
     if (end == cell.c_str() || *end != '\0' || errno == ERANGE) {
-      throw std::invalid_argument(where + ": '" + cell + "' is not a number");
+      throw InputError(where + ": '" + cell + "' is not a number");
     }
-    if (!std::isfinite(v)) throw std::invalid_argument(where + ": '" + cell + "' is not finite");
+    if (!std::isfinite(v)) throw InputError(where + ": '" + cell + "' is not finite");
     out.push_back(v);
   }
   return out;
@@ -84,7 +85,7 @@ std::vector<double> CsvTable::numbers(std::string_view name,
 
 CsvTable read_csv(const std::filesystem::path& path) {
   std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path.string() + ": cannot open file");
+  if (!in) throw InputError(path.string() + ": cannot open file");
   CsvTable table;
   table.path = path;
   std::string line;
@@ -99,14 +100,14 @@ CsvTable read_csv(const std::filesystem::path& path) {
       continue;
     }
     if (cells.size() != table.header.size()) {
-      throw std::invalid_argument(path.string() + ":" + std::to_string(line_no) + ": " +
+      throw InputError(path.string() + ":" + std::to_string(line_no) + ": " +
                                   std::to_string(cells.size()) + " cells, the header has " +
                                   std::to_string(table.header.size()));
     }
     table.rows.push_back(std::move(cells));
     table.line_numbers.push_back(line_no);
   }
-  if (table.header.empty()) throw std::invalid_argument(path.string() + ": empty file, no header");
+  if (table.header.empty()) throw InputError(path.string() + ": empty file, no header");
   return table;
 }
 

@@ -1,5 +1,6 @@
 // Building the tables: Table 1's means and standard errors, the omnibus protocol per
 // metric and Table 2's comparisons (docs/statistics.md). Printing is report_format.cpp.
+#include "input/input_error.h"
 #include "rl/analysis/report.h"
 
 #include <algorithm>
@@ -147,22 +148,22 @@ TableDigits table_digits(Metric metric, bool transfer) {
 }
 
 Report make_report(const std::vector<RunGroup>& groups, const ReportOptions& options) {
-  if (groups.empty()) throw std::invalid_argument("report: no groups given");
+  if (groups.empty()) throw InputError("report: no groups given");
   std::set<std::string> names;
   for (const auto& g : groups) {
-    if (g.name.empty()) throw std::invalid_argument("report: a group has an empty name");
+    if (g.name.empty()) throw InputError("report: a group has an empty name");
     if (!names.insert(g.name).second) {
-      throw std::invalid_argument("report: group '" + g.name + "' given twice");
+      throw InputError("report: group '" + g.name + "' given twice");
     }
-    if (g.runs.empty()) throw std::invalid_argument("report: group '" + g.name + "' has no runs");
+    if (g.runs.empty()) throw InputError("report: group '" + g.name + "' has no runs");
   }
   if (options.focus.empty() == options.baseline.empty()) {
-    throw std::invalid_argument("report: give either a focus group or a baseline group");
+    throw InputError("report: give either a focus group or a baseline group");
   }
   const std::string& anchor = options.focus.empty() ? options.baseline : options.focus;
   const char* role = options.focus.empty() ? "baseline" : "focus";
   if (!names.count(anchor)) {
-    throw std::invalid_argument(std::string("report: ") + role + " '" + anchor +
+    throw InputError(std::string("report: ") + role + " '" + anchor +
                                 "' is not one of the groups");
   }
 
@@ -202,10 +203,10 @@ Report make_report(const std::vector<RunGroup>& groups, const ReportOptions& opt
     if (testable[i]->name == anchor) at = static_cast<std::ptrdiff_t>(i);
   for (const auto& name : options.versus) {
     if (!names.count(name)) {
-      throw std::invalid_argument("report: versus '" + name + "' is not one of the groups");
+      throw InputError("report: versus '" + name + "' is not one of the groups");
     }
     if (name == anchor) {
-      throw std::invalid_argument("report: versus '" + name + "' is the " + role + " itself");
+      throw InputError("report: versus '" + name + "' is the " + role + " itself");
     }
   }
   const auto compared = [&](const std::string& name) {
@@ -264,7 +265,7 @@ ReportFormat parse_report_format(std::string_view name) {
   if (name == "csv") return ReportFormat::kCsv;
   if (name == "json") return ReportFormat::kJson;
   if (name == "latex") return ReportFormat::kLatex;
-  throw std::invalid_argument("--format: '" + std::string(name) +
+  throw InputError("--format: '" + std::string(name) +
                               "' is not one of md, csv, json, latex");
 }
 

@@ -1,5 +1,7 @@
 #include "rl/analysis/run_log.h"
 
+#include "input/input_error.h"
+
 #include <stdexcept>
 #include <string>
 
@@ -26,7 +28,7 @@ double value_of(const EpochRow& row, Metric metric) {
 
 void require_epochs(const EpochsLog& log) {
   if (log.epochs() < kMetricEpochs) {
-    throw std::invalid_argument(
+    throw InputError(
         log.file.string() + ": " + std::to_string(log.epochs()) +
         (log.epochs() == 1 ? " epoch" : " epochs") + ", at least " + std::to_string(kMetricEpochs) +
         " are needed (the metrics use the last " + std::to_string(kMetricEpochs) + ")");

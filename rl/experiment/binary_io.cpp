@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "rl/experiment/run_files.h"
+#include "input/input_error.h"
 
 namespace fragaria::rl {
 namespace {
@@ -29,10 +30,10 @@ void write_string(std::ostream& out, const std::string& s) {
 
 std::string read_string(std::istream& in) {
   const auto n = read_pod<std::uint64_t>(in);
-  if (n > (std::uint64_t{1} << 36)) throw std::invalid_argument("implausible size");
+  if (n > (std::uint64_t{1} << 36)) throw InputError("implausible size");
   std::string s(n, '\0');
   if (n && !in.read(s.data(), static_cast<std::streamsize>(n))) {
-    throw std::invalid_argument("truncated data");
+    throw InputError("truncated data");
   }
   return s;
 }
@@ -54,24 +55,24 @@ void BlobFile::save_atomic(const std::filesystem::path& path) const {
 
 BlobFile BlobFile::load(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path.string() + ": cannot open");
+  if (!in) throw InputError(path.string() + ": cannot open");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (text.size() < sizeof kMagic + sizeof(std::uint32_t) + 2 * sizeof(std::uint64_t) ||
       text.compare(0, sizeof kMagic, kMagic, sizeof kMagic) != 0) {
-    throw std::invalid_argument(path.string() + ": not a fragaria checkpoint file");
+    throw InputError(path.string() + ": not a fragaria checkpoint file");
   }
   std::uint64_t stored = 0;
   std::memcpy(&stored, text.data() + text.size() - sizeof stored, sizeof stored);
   text.resize(text.size() - sizeof stored);
   if (checksum(text) != stored) {
-    throw std::invalid_argument(path.string() + ": damaged (checksum mismatch)");
+    throw InputError(path.string() + ": damaged (checksum mismatch)");
   }
   std::istringstream body(text);
   body.ignore(sizeof kMagic);
   try {
     const auto version = read_pod<std::uint32_t>(body);
     if (version != kVersion) {
-      throw std::invalid_argument("version " + std::to_string(version) + ", expected " +
+      throw InputError("version " + std::to_string(version) + ", expected " +
                                   std::to_string(kVersion));
     }
     BlobFile file;
@@ -82,14 +83,14 @@ BlobFile BlobFile::load(const std::filesystem::path& path) {
     }
     return file;
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(path.string() + ": " + e.what());
+    throw InputError(path.string() + ": " + e.what());
   }
 }
 
 const std::string& BlobFile::at(const std::string& name, const std::filesystem::path& what) const {
   const auto it = blobs.find(name);
   if (it == blobs.end()) {
-    throw std::invalid_argument(what.string() + ": has no '" + name + "' section");
+    throw InputError(what.string() + ": has no '" + name + "' section");
   }
   return it->second;
 }

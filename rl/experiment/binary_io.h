@@ -11,6 +11,7 @@
 #include <string>
 #include <type_traits>
 #include <vector>
+#include "input/input_error.h"
 
 namespace fragaria::rl {
 
@@ -25,7 +26,7 @@ T read_pod(std::istream& in) {
   static_assert(std::is_trivially_copyable_v<T>);
   T v{};
   if (!in.read(reinterpret_cast<char*>(&v), sizeof(T))) {
-    throw std::invalid_argument("truncated data");
+    throw InputError("truncated data");
   }
   return v;
 }
@@ -42,10 +43,10 @@ void write_vector(std::ostream& out, const std::vector<T>& v) {
 template <class T>
 std::vector<T> read_vector(std::istream& in) {
   const auto n = read_pod<std::uint64_t>(in);
-  if (n > (std::uint64_t{1} << 34) / sizeof(T)) throw std::invalid_argument("implausible size");
+  if (n > (std::uint64_t{1} << 34) / sizeof(T)) throw InputError("implausible size");
   std::vector<T> v(n);
   if (n && !in.read(reinterpret_cast<char*>(v.data()), sizeof(T) * n)) {
-    throw std::invalid_argument("truncated data");
+    throw InputError("truncated data");
   }
   return v;
 }

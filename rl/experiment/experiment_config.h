@@ -1,14 +1,20 @@
-// The whole configuration of a training run, one struct per concern, bound to
-// one Settings so that config files, --set, config.toml in the run directory,
-// live changes and the TUI all use the same "section.key" names.
+// The whole configuration of a training run, one struct per concern, each setting declared
+// once beside its field (input/setting.h), so that config files, a scene's task sections,
+// --set, schedules, config.toml in the run directory, live changes and the TUI all use the
+// same "section.key" names and the same validator.
+//
+// A new run's configuration is resolved in layers, each overriding the one before:
+//   defaults < the scene's [reward] and [grasp] < --config FILE < --set (and --scene, --algo...)
+// and, once it trains, < schedule lines and live changes (docs/settings.md).
 #pragma once
 
 #include <cstdint>
-#include <stdexcept>
+#include <filesystem>
 #include <string>
+#include <vector>
 
+#include "input/settings.h"
 #include "rl/agents/config.h"
-#include "rl/experiment/settings.h"
 #include "sim/picking_env.h"
 
 namespace fragaria::rl {
@@ -34,22 +40,39 @@ struct TrainParams {
   }
 
   template <class V>
-  void for_each_field(V&& v) {
-    v("scene", scene); v("algo", algo); v("seed", seed); v("steps_per_epoch", steps_per_epoch);
-    v("epochs", epochs); v("checkpoint_every_epochs", checkpoint_every_epochs);
-    v("threads", threads); v("log_contacts", log_contacts); v("count_resets", count_resets);
+  void for_each_field(V& v) {
+    fields(*this, v);
   }
-  void validate() const {
-    if (seed < 0) throw std::invalid_argument("seed must be 0 or more");
-    if (steps_per_epoch < 1) throw std::invalid_argument("steps_per_epoch must be at least 1");
-    if (epochs < 1) throw std::invalid_argument("epochs must be at least 1");
-    if (checkpoint_every_epochs < 0) {
-      throw std::invalid_argument("checkpoint_every_epochs must be >= 0 (0: only at the end)");
-    }
-    if (threads < 0 || threads > 64)
-      throw std::invalid_argument("threads must be 0 (automatic) or 1 to 64");
+  template <class V>
+  void for_each_field(V& v) const {
+    fields(*this, v);
+  }
+
+ private:
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v.field("scene", s.scene).label("scene").doc("the scene file (TOML, docs/scene-format.md)");
+    v.field("algo", s.algo).one_of(agents::variant_names()).selects_variant().label("algorithm")
+        .doc("the learner: tqc, tqc+dl2, tqc+gfwn, drfw-tqc, sac or ddpg");
+    v.field("seed", s.seed).min(0).label("seed").doc("seed of every random generator of the run");
+    v.field("steps_per_epoch", s.steps_per_epoch).range(1, 1e9).unit("steps")
+        .label("steps per epoch").doc("environment steps per epoch (a row of epochs.csv)");
+    v.field("epochs", s.epochs).range(1, 1e6).label("epochs").doc("epochs of the run");
+    v.field("checkpoint_every_epochs", s.checkpoint_every_epochs).range(0, 1e6)
+        .label("checkpoint every").doc("epochs between checkpoints (0: only at the end)");
+    v.field("threads", s.threads).range(0, 64).label("threads")
+        .doc("learner threads (0: automatic, the processors the run may use, at most 2; more than the cores is slower)");
+    v.field("log_contacts", s.log_contacts).label("log contacts")
+        .doc("write contacts.csv (the confusion matrix's data)");
+    v.field("count_resets", s.count_resets).label("count resets")
+        .doc("reset_count counts the resets that began an episode, as the authors' logs did");
   }
 };
+
+struct ExperimentConfig;
+// "" when a run of `config` fits this machine's memory (replay buffer, networks with their
+// optimiser states, one update's activations), else what is expected, with the estimate.
+std::string memory_problem(const ExperimentConfig& config);
 
 /// The learner threads of train.threads = 0: FRAGARIA_THREADS_PER_RUN when it is set (`sweep run`
 /// sets it for its trainers: the cores over the jobs, at least 1), else the processors this
@@ -63,19 +86,75 @@ struct ExperimentConfig {
   TrainParams train;
   sim::EnvParams env;
   agents::AgentConfig agent;
-};
 
-// Registers every section of `config` in `settings` ([train], [env], [reward],
-// [grasp], [agent], [tqc], [gfwn], [dl2], [sac], [ddpg]).
-void bind_settings(ExperimentConfig& config, Settings& settings);
+  template <class V>
+  void for_each_section(V& v) {
+    sections(*this, v);
+  }
+  template <class V>
+  void for_each_section(V& v) const {
+    sections(*this, v);
+  }
+
+ private:
+  template <class Self, class V>
+  static void sections(Self& c, V& v) {
+    v.section("train", c.train);
+    v.section(sim::kEnvSection, c.env);
+    v.section(sim::kRewardSection, c.env.reward);
+    v.section(sim::kGraspSection, c.env.grasp);
+    c.agent.for_each_section(v);
+    v.rule({"agent.hidden_units", "agent.hidden_layers", "agent.buffer_size", "agent.batch_size",
+            "tqc.n_quantiles", "tqc.n_critics", "sac.n_critics"},
+           [&c] { return memory_problem(c); });
+  }
+};
 
 // A configuration and its settings view, kept together and in place.
 struct BoundConfig {
   ExperimentConfig config;
-  Settings settings;
-  BoundConfig() { bind_settings(config, settings); }
+  input::Settings settings;
+  BoundConfig() { config.for_each_section(settings); }
+  explicit BoundConfig(const ExperimentConfig& c) : config(c) { config.for_each_section(settings); }
   BoundConfig(const BoundConfig&) = delete;
   BoundConfig& operator=(const BoundConfig&) = delete;
 };
+
+// What a new run's configuration is made of, besides the defaults and the scene.
+struct ConfigSources {
+  std::filesystem::path config_file;    // --config; "" for none
+  std::vector<input::Assignment> assignments;  // applied after the file, in order
+};
+
+// The resolved configuration of a new run: defaults < the scene's [reward] and [grasp] (the
+// scene named by train.scene once every layer is in) < the config file < the assignments;
+// then the variant's flags (gfwn.enabled, dl2.enabled) and every value and rule checked.
+// Throws InputError (SettingError, SceneFileError) naming the origin, key and value.
+ExperimentConfig resolve_config(const ConfigSources& sources);
+
+// Finishes a configuration filled in by layers: applies the variant's flags (refusing a
+// value given for one that disagrees) and checks every value and rule. Throws SettingError.
+void finish_config(BoundConfig& bound);
+
+// Checks a configuration that comes whole (a run's config.toml, a checkpoint's, a program's
+// value): every value and rule, with `origin` in the message; the variant's flags must be
+// what the variant implies. Throws SettingError.
+void check_config(const ExperimentConfig& config, const std::string& origin);
+
+// Reads a whole configuration from TOML text (a run's config.toml, a checkpoint's copy) and
+// checks it (check_config). Throws InputError naming `origin`.
+ExperimentConfig config_from_toml(std::string_view text, const std::string& origin);
+std::string config_to_toml(const ExperimentConfig& config);
+
+// Whether the run's learner has the parts that some settings apply to.
+bool has_gfwn(const ExperimentConfig& config);
+bool has_dl2(const ExperimentConfig& config);
+
+// Every setting of a run of `config`, with its declaration and value (input::SettingState).
+std::vector<input::SettingState> describe_settings(const ExperimentConfig& config);
+
+// The reference of every setting, as docs/settings.md holds it (and --list-settings prints):
+// key, default, range, unit, live, the variants it applies to, and its description.
+std::string settings_reference();
 
 }  // namespace fragaria::rl

@@ -1,25 +1,15 @@
 #include "rl/experiment/live_params.h"
 
 #include <algorithm>
-#include <charconv>
-#include <fstream>
-#include <stdexcept>
+#include <sstream>
 
+#include "input/input_error.h"
+#include "input/number_text.h"
+#include "input/settings.h"
+#include "input/text_file.h"
 #include "rl/experiment/experiment_config.h"
-#include "rl/experiment/settings.h"
 
 namespace fragaria::rl {
-
-bool is_live_key(const std::string& key) {
-  const auto starts = [&](const char* prefix) { return key.rfind(prefix, 0) == 0; };
-  return starts("reward.") || starts("grasp.") || key == "dl2.lambda0" || key == "dl2.horizon_steps" ||
-         key == "gfwn.groups" || key == "agent.learning_rate";
-}
-
-std::vector<std::string> live_keys_help() {
-  return {"reward.* (delta1, delta2, delta3, d_phi, ...)", "grasp.*", "dl2.lambda0",
-          "dl2.horizon_steps", "gfwn.groups", "agent.learning_rate"};
-}
 
 void ParamQueue::push(ParamChange change) {
   std::lock_guard lock(mutex_);
@@ -35,8 +25,7 @@ std::vector<ParamChange> ParamQueue::drain() {
 }
 
 std::vector<ParamChange> read_schedule(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path.string() + ": cannot open schedule file");
+  std::istringstream in(input::read_input_file(path, "schedule"));
   std::vector<ParamChange> out;
   std::string line;
   int line_no = 0;
@@ -50,36 +39,35 @@ std::vector<ParamChange> read_schedule(const std::filesystem::path& path) {
     const std::string where = path.string() + ":" + std::to_string(line_no);
     const auto space = line.find_first_of(" \t");
     if (space == std::string::npos) {
-      throw std::invalid_argument(where + ": '" + line + "': expected STEP KEY=VALUE");
+      throw InputError(where + ": '" + line + "': expected STEP KEY=VALUE");
     }
     ParamChange change;
     const std::string step_text = line.substr(0, space);
-    auto [ptr, ec] = std::from_chars(step_text.data(), step_text.data() + step_text.size(),
-                                     change.at_step);
-    if (ec != std::errc() || ptr != step_text.data() + step_text.size() || change.at_step < 0) {
-      throw std::invalid_argument(where + ": '" + step_text +
-                                  "': expected a non-negative step count");
+    const auto step = input::parse_integer(step_text);
+    if (!step || *step < 0 || step_text.find_first_not_of("0123456789") != std::string::npos) {
+      throw InputError(where + ": '" + step_text + "': expected a step count (0 or more)");
     }
-    auto [key, value] = split_assignment(line.substr(line.find_first_not_of(" \t", space)), where);
-    if (!is_live_key(key)) {
-      const BoundConfig all;
-      if (!all.settings.has(key)) {
-        throw std::invalid_argument(where + ": '" + key +
-                                    "': unknown setting (`fragaria train --list-settings` lists "
-                                    "them)");
-      }
-      std::string live;
-      for (const auto& k : live_keys_help()) live += (live.empty() ? "" : ", ") + k;
-      throw std::invalid_argument(where + ": '" + key +
-                                  "' cannot be changed during training (these can: " + live + ")");
-    }
+    change.at_step = *step;
+    auto [key, value] =
+        input::split_assignment(line.substr(line.find_first_not_of(" \t", space)), where);
     change.key = key;
     change.value = value;
+    change.origin = where;
     out.push_back(std::move(change));
   }
   std::stable_sort(out.begin(), out.end(),
                    [](const ParamChange& a, const ParamChange& b) { return a.at_step < b.at_step; });
   return out;
+}
+
+void check_schedule(const ExperimentConfig& config, const std::vector<ParamChange>& schedule,
+                    std::size_t first) {
+  BoundConfig b(config);
+  agents::apply_variant_flags(b.config.train.algo, b.config.agent);
+  for (std::size_t i = first; i < schedule.size(); ++i) {
+    const ParamChange& c = schedule[i];
+    b.settings.set_live(c.key, c.value, c.origin);
+  }
 }
 
 }  // namespace fragaria::rl

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include "input/input_error.h"
 
 namespace fragaria::rl {
 namespace fs = std::filesystem;
@@ -79,9 +80,9 @@ AppendLog AppendLog::create(const fs::path& path, std::string_view header) {
 AppendLog AppendLog::open_at(const fs::path& path, std::uint64_t bytes) {
   std::error_code ec;
   const auto size = fs::file_size(path, ec);
-  if (ec) throw std::invalid_argument(path.string() + ": missing log file of the run");
+  if (ec) throw InputError(path.string() + ": missing log file of the run");
   if (size < bytes) {
-    throw std::invalid_argument(path.string() + ": shorter (" + std::to_string(size) +
+    throw InputError(path.string() + ": shorter (" + std::to_string(size) +
                                 " bytes) than its checkpoint records (" + std::to_string(bytes) +
                                 ")");
   }
@@ -168,16 +169,16 @@ void check_output_directory(const fs::path& dir, bool allow_existing, std::uint6
   std::error_code ec;
   const std::string name = dir.string();
   if (fs::exists(dir, ec) && !allow_existing) {
-    throw std::invalid_argument(name +
+    throw InputError(name +
                                 ": already exists (choose another --out, or --resume it)");
   }
   const bool existed = fs::exists(dir, ec);
   fs::create_directories(dir, ec);
-  if (ec) throw std::invalid_argument(name + ": cannot create directory: " + ec.message());
+  if (ec) throw InputError(name + ": cannot create directory: " + ec.message());
   // A refused directory that this check created is removed again.
   auto refuse = [&](const std::string& why) {
     if (!existed) fs::remove_all(dir, ec);
-    throw std::invalid_argument(name + ": " + why);
+    throw InputError(name + ": " + why);
   };
   const fs::path probe = dir / ".write-test";
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);

@@ -1,6 +1,8 @@
 #include "rl/experiment/sweep.h"
 
-#include "rl/experiment/settings.h"
+#include "input/input_error.h"
+#include "input/settings.h"
+#include "input/text_file.h"
 
 #include <toml++/toml.h>
 
@@ -16,11 +18,12 @@
 
 namespace fragaria::rl {
 namespace fs = std::filesystem;
+using input::toml_quote;
 namespace {
 
 [[noreturn]] void bad_list(std::string_view origin, std::string_view text,
                            std::string_view expected) {
-  throw std::invalid_argument(std::string(origin) + " '" + std::string(text) +
+  throw InputError(std::string(origin) + " '" + std::string(text) +
                               "': " + std::string(expected));
 }
 
@@ -82,7 +85,7 @@ std::vector<std::string> read_lines(const fs::path& path) {
 const toml::table& table_at(const toml::node* v, std::string_view origin, std::string_view what) {
   const toml::table* t = v ? v->as_table() : nullptr;
   if (!t)
-    throw std::invalid_argument(std::string(origin) + ": missing table [" + std::string(what) +
+    throw InputError(std::string(origin) + ": missing table [" + std::string(what) +
                                 "]");
   return *t;
 }
@@ -92,7 +95,7 @@ T value_at(const toml::table& t, std::string_view key, std::string_view origin,
            std::string_view where) {
   const auto v = t[key].value<T>();
   if (!v) {
-    throw std::invalid_argument(std::string(origin) + ": " + std::string(where) + "." +
+    throw InputError(std::string(origin) + ": " + std::string(where) + "." +
                                 std::string(key) + ": missing or of the wrong type");
   }
   return *v;
@@ -106,7 +109,7 @@ std::vector<std::string> strings_at(const toml::table& t, std::string_view key,
   for (const auto& e : *a) {
     const auto s = e.value<std::string>();
     if (!s) {
-      throw std::invalid_argument(std::string(origin) + ": " + std::string(where) + "." +
+      throw InputError(std::string(origin) + ": " + std::string(where) + "." +
                                   std::string(key) + ": expected strings");
     }
     out.push_back(*s);
@@ -224,7 +227,7 @@ ResolvedConfig overrides_only_config(const std::vector<Override>& overrides) {
   for (const auto& o : overrides) {
     const std::size_t dot = o.key.find('.');
     if (dot == std::string::npos || dot == 0 || dot + 1 == o.key.size()) {
-      throw std::invalid_argument(o.origin + ": '" + o.key + "': expected section.key");
+      throw InputError(o.origin + ": '" + o.key + "': expected section.key");
     }
     const std::string section = o.key.substr(0, dot), name = o.key.substr(dot + 1);
     auto& entries = by_section[section];
@@ -239,7 +242,7 @@ ResolvedConfig overrides_only_config(const std::vector<Override>& overrides) {
     std::int64_t n;
     if (o.key == "train.epochs" || o.key == "train.steps_per_epoch") {
       if (!parse_int64(o.value, n) || n < 1) {
-        throw std::invalid_argument(o.origin + ": " + o.key + " = '" + o.value +
+        throw InputError(o.origin + ": " + o.key + " = '" + o.value +
                                     "': expected a whole number of at least 1");
       }
       if (o.key == "train.epochs")
@@ -262,12 +265,12 @@ ResolvedConfig overrides_only_config(const std::vector<Override>& overrides) {
 
 SweepManifest plan_sweep(const SweepPlanRequest& request, const ConfigResolver& resolve,
                          const SweepManifest* source, const fs::path& source_dir) {
-  if (request.methods.empty()) throw std::invalid_argument("--methods: at least one method");
-  if (request.seeds.empty()) throw std::invalid_argument("--seeds: at least one seed");
+  if (request.methods.empty()) throw InputError("--methods: at least one method");
+  if (request.seeds.empty()) throw InputError("--seeds: at least one seed");
   std::set<std::string> grid_keys;
   for (const auto& axis : request.grid) {
     if (!grid_keys.insert(axis.key).second) {
-      throw std::invalid_argument("--grid " + axis.key + ": the key is crossed twice");
+      throw InputError("--grid " + axis.key + ": the key is crossed twice");
     }
   }
   SweepManifest m;
@@ -311,7 +314,7 @@ SweepManifest plan_sweep(const SweepPlanRequest& request, const ConfigResolver& 
         for (const auto& s : request.sets) {
           const std::size_t eq = s.find('=');
           if (eq == std::string::npos || eq == 0) {
-            throw std::invalid_argument("--set '" + s + "': expected key=value");
+            throw InputError("--set '" + s + "': expected key=value");
           }
           run.overrides.push_back({std::string(trim(std::string_view(s).substr(0, eq))),
                                    std::string(trim(std::string_view(s).substr(eq + 1))), "--set"});
@@ -338,7 +341,7 @@ SweepManifest plan_sweep(const SweepPlanRequest& request, const ConfigResolver& 
             }
           }
           if (!match) {
-            throw std::invalid_argument("--transfer-from " + source_dir.string() +
+            throw InputError("--transfer-from " + source_dir.string() +
                                         ": has no run of " + run.group() + " with seed " +
                                         std::to_string(seed) + " to start " + run.name + " from");
           }
@@ -405,6 +408,7 @@ std::string manifest_to_toml(const SweepManifest& m) {
 }
 
 SweepManifest manifest_from_toml(std::string_view text, std::string_view origin) {
+  input::check_toml_text(text, origin);
   toml::table doc;
   try {
     doc = toml::parse(text, std::string(origin));
@@ -412,12 +416,12 @@ SweepManifest manifest_from_toml(std::string_view text, std::string_view origin)
     std::ostringstream msg;
     msg << origin << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
         << e.description();
-    throw std::invalid_argument(msg.str());
+    throw InputError(msg.str());
   }
   const toml::table& sweep = table_at(doc.get("sweep"), origin, "sweep");
   const auto version = value_at<std::int64_t>(sweep, "version", origin, "sweep");
   if (version != 1) {
-    throw std::invalid_argument(std::string(origin) + ": sweep.version = " +
+    throw InputError(std::string(origin) + ": sweep.version = " +
                                 std::to_string(version) + ": this build reads version 1");
   }
   SweepManifest m;
@@ -434,20 +438,20 @@ SweepManifest manifest_from_toml(std::string_view text, std::string_view origin)
   m.workdir = sweep["workdir"].value_or<std::string>("");
   m.configs_resolved = sweep["configs_resolved"].value_or(true);
   const toml::array* runs = doc["run"].as_array();
-  if (!runs) throw std::invalid_argument(std::string(origin) + ": no [[run]] entries");
+  if (!runs) throw InputError(std::string(origin) + ": no [[run]] entries");
   for (std::size_t i = 0; i < runs->size(); ++i) {
     const toml::table* t = (*runs)[i].as_table();
     const std::string where = "run[" + std::to_string(i) + "]";
-    if (!t) throw std::invalid_argument(std::string(origin) + ": " + where + " is not a table");
+    if (!t) throw InputError(std::string(origin) + ": " + where + " is not a table");
     SweepRun r;
     r.index = static_cast<int>(value_at<std::int64_t>(*t, "index", origin, where));
     if (r.index != static_cast<int>(i)) {
-      throw std::invalid_argument(std::string(origin) + ": " + where + ".index = " +
+      throw InputError(std::string(origin) + ": " + where + ".index = " +
                                   std::to_string(r.index) + ": expected " + std::to_string(i));
     }
     r.name = value_at<std::string>(*t, "name", origin, where);
     if (r.name.empty() || r.name.find("..") != std::string::npos || r.name.front() == '/') {
-      throw std::invalid_argument(std::string(origin) + ": " + where + ".name = '" + r.name +
+      throw InputError(std::string(origin) + ": " + where + ".name = '" + r.name +
                                   "': expected a relative folder name");
     }
     r.method = value_at<std::string>(*t, "method", origin, where);
@@ -482,7 +486,7 @@ SweepManifest read_manifest(const fs::path& sweep_dir) {
   const fs::path path = manifest_path(sweep_dir);
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw std::invalid_argument(sweep_dir.string() +
+    throw InputError(sweep_dir.string() +
                                 ": not a sweep directory (no sweep.toml; make one with "
                                 "`fragaria sweep plan`)");
   }
@@ -494,12 +498,12 @@ SweepManifest read_manifest(const fs::path& sweep_dir) {
 void write_sweep_directory(const fs::path& sweep_dir, const SweepManifest& manifest) {
   std::error_code ec;
   if (fs::exists(manifest_path(sweep_dir), ec)) {
-    throw std::invalid_argument(sweep_dir.string() +
+    throw InputError(sweep_dir.string() +
                                 ": already holds a sweep (sweep.toml); choose another --out");
   }
   fs::create_directories(sweep_dir, ec);
   if (ec) {
-    throw std::invalid_argument(sweep_dir.string() +
+    throw InputError(sweep_dir.string() +
                                 ": cannot create the directory: " + ec.message());
   }
   for (const auto& r : manifest.runs) {
@@ -682,7 +686,7 @@ std::string sh_quote(const std::string& s) {
 std::string sbatch_script(const SbatchOptions& o, const std::vector<int>& indices,
                           const fs::path& executable, const fs::path& sweep_dir,
                           const std::vector<std::pair<std::string, std::string>>& environment) {
-  if (indices.empty()) throw std::invalid_argument("sbatch_script: no runs to submit");
+  if (indices.empty()) throw InputError("sbatch_script: no runs to submit");
   const fs::path dir = fs::absolute(sweep_dir).lexically_normal();
   std::ostringstream s;
   s << "#!/bin/bash\n"
@@ -729,7 +733,7 @@ std::string slurm_dependency(const std::vector<SweepRun>& runs, const std::vecto
     }
     const std::string job = source_job_of(r.depends_on);
     if (job.empty()) {
-      throw std::invalid_argument(r.name + ": its transfer source " + r.transfer_from +
+      throw InputError(r.name + ": its transfer source " + r.transfer_from +
                                   " is neither finished nor submitted to Slurm; submit the "
                                   "source sweep first (or let it finish)");
     }

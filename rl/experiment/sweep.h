@@ -16,6 +16,8 @@
 #include <utility>
 #include <vector>
 
+#include "input/setting.h"
+
 namespace fragaria::rl {
 
 // ---- lists on the command line ----------------------------------------------
@@ -35,9 +37,7 @@ GridAxis parse_grid_axis(std::string_view text, std::string_view origin);
 
 // One "section.key=value" that a run applies over the defaults, with where it
 // came from (for error messages): "--scene", "--methods", "--set", "--grid"...
-struct Override {
-  std::string key, value, origin;
-};
+using Override = input::Assignment;
 
 // ---- the manifest -------------------------------------------------------------
 

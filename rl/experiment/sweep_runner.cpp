@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "rl/experiment/run_files.h"
+#include "input/input_error.h"
 
 namespace fragaria::rl {
 namespace fs = std::filesystem;
@@ -586,7 +587,7 @@ void forward_signal(int sig) {
 int run_sweep_task(const fs::path& sweep_dir, int index, const std::string& backend) {
   const SweepManifest m = read_manifest(sweep_dir);
   if (index < 0 || index >= static_cast<int>(m.runs.size())) {
-    throw std::invalid_argument("--index " + std::to_string(index) + ": the sweep has runs 0 to " +
+    throw InputError("--index " + std::to_string(index) + ": the sweep has runs 0 to " +
                                 std::to_string(m.runs.size() - 1));
   }
   const SweepRun& run = m.runs[static_cast<std::size_t>(index)];

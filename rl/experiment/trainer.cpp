@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "input/number_text.h"
 #include "rl/agents/agent.h"
 #include "rl/agents/replay_buffer.h"
 #include "rl/experiment/binary_io.h"
@@ -21,6 +22,7 @@
 #include "rl/experiment/run_files.h"
 #include "sim/picking_env.h"
 #include "sim/scene_file.h"
+#include "input/input_error.h"
 
 namespace fragaria::rl {
 namespace fs = std::filesystem;
@@ -72,7 +74,7 @@ std::string rng_text(const std::mt19937_64& rng) {
 void rng_from_text(std::mt19937_64& rng, const std::string& text) {
   std::istringstream s(text);
   s >> rng;
-  if (!s) throw std::invalid_argument("damaged generator state");
+  if (!s) throw InputError("damaged generator state");
 }
 
 // Replay-buffer and checkpoint size estimate for the disk-space check.
@@ -136,11 +138,12 @@ struct Trainer::Impl {
 
   mutable std::mutex snapshot_mutex;
   TrainerSnapshot snap;
+  ExperimentConfig published_config;  // cfg as of the last change, for check_change
 
-  void build(const std::string& config_toml, const std::string& origin) {
-    bound.settings.load_toml_string(config_toml, origin);
+  // `config` is checked (check_config); the scene it names is loaded and the agent built.
+  void build(const ExperimentConfig& config) {
+    cfg = config;
     agents::apply_variant_flags(cfg.train.algo, cfg.agent);
-    bound.settings.validate_all();
     const fs::path scene_path = resolve_scene(cfg.train.scene, fs::current_path());
     scene = sim::load_scene(scene_path);
     env = std::make_unique<sim::PickingEnv>(scene, cfg.env,
@@ -148,7 +151,6 @@ struct Trainer::Impl {
     metrics = EpochMetrics(cfg.train.count_resets);
     const int obs_dim = env->observation_size();
     const int act_dim = env->action_size();
-    agents::validate(cfg.agent, act_dim);
     const Eigen::VectorXf high =
         Eigen::VectorXf::Constant(act_dim, static_cast<float>(cfg.env.action_limit_rad));
     agents::set_num_threads(cfg.train.threads > 0 ? cfg.train.threads : automatic_threads());
@@ -164,6 +166,17 @@ struct Trainer::Impl {
     snap.scene = cfg.train.scene;
     snap.seed = cfg.train.seed;
     snap.run_dir = dir.string();
+    snap.has_gfwn = has_gfwn(cfg);
+    snap.has_dl2 = has_dl2(cfg);
+    publish_settings();
+  }
+
+  // The settings as they are now, for the panel and for checking changes typed there.
+  void publish_settings() {
+    auto states = describe_settings(cfg);
+    std::lock_guard lock(snapshot_mutex);
+    published_config = cfg;
+    snap.settings = std::move(states);
   }
 
   // After a resume: the finished epochs, the steps of live changes and the latest events
@@ -206,58 +219,54 @@ struct Trainer::Impl {
   }
 
   // Applies one live change; returns false (with an event) when it is refused.
-  bool apply_change(const std::string& key, const std::string& value, const char* source,
-                    bool log) {
-    const std::string origin = std::string(source) + " at step " + std::to_string(step);
+  bool apply_change(const ParamChange& change, const char* source, bool log) {
+    const std::string& key = change.key;
+    const std::string origin = (change.origin.empty() ? std::string(source) : change.origin) +
+                               " at step " + std::to_string(step);
     try {
-      if (!is_live_key(key)) {
-        throw std::invalid_argument(origin + ": " + key + " cannot be changed during training");
+      const std::string previous_json = bound.settings.get_toml(key);
+      bound.settings.set_live(key, change.value, origin);
+      const std::string& section = bound.settings.info(key).section;
+      std::string effect;
+      if (section == sim::kRewardSection) {
+        env->set_reward_params(cfg.env.reward);
+      } else if (section == sim::kGraspSection) {
+        env->set_grasp_params(cfg.env.grasp);
+      } else {
+        effect = apply_agent_live();
       }
-      // A change to a part this variant does not have would be logged but do nothing.
-      if ((key == "gfwn.groups" && !cfg.agent.gfwn.enabled) ||
-          (key.rfind("dl2.", 0) == 0 && !cfg.agent.dl2.enabled)) {
-        throw std::invalid_argument(origin + ": " + key + ": " + cfg.train.algo + " has no " +
-                                    (key == "gfwn.groups" ? "GFWN layer" : "Dynamic L2 term") +
-                                    " (tqc+gfwn and drfw-tqc have GFWN, tqc+dl2 and drfw-tqc DL2)");
-      }
-      const std::string previous = bound.settings.get(key);
-      const std::string previous_json = bound.settings.get_json(key);
-      bound.settings.set(key, value, origin);
-      agents::LiveEffect effect;
-      try {
-        if (key.rfind("reward.", 0) == 0) env->set_reward_params(cfg.env.reward);
-        else if (key.rfind("grasp.", 0) == 0) env->set_grasp_params(cfg.env.grasp);
-        else {
-          agents::validate(cfg.agent, agent->act_dim());  // the same rules as at the start
-          effect = agent->apply_live(cfg.agent);
-        }
-      } catch (const std::invalid_argument& e) {
-        bound.settings.set(key, previous, "revert");
-        throw std::invalid_argument(origin + ": " + key + " = '" + value + "': " + e.what());
-      }
-      episode_changes.push_back({static_cast<int>(step - episode_start_step), key, value});
+      episode_changes.push_back({static_cast<int>(step - episode_start_step), key, change.value});
       if (log) {
         JsonLine line(step, "param");
-        line.add("key", key).add_raw("value", bound.settings.get_json(key))
+        line.add("key", key).add_raw("value", bound.settings.get_toml(key))
             .add_raw("previous", previous_json).add("source", source);
-        if (!effect.note.empty()) line.add("note", effect.note);
+        if (!effect.empty()) line.add("note", effect);
         event(line);
         std::lock_guard lock(snapshot_mutex);
         snap.change_steps.push_back(step);
       }
+      publish_settings();
       return true;
-    } catch (const std::invalid_argument& e) {
-      if (log) event(JsonLine(step, "error").add("key", key).add("value", value).add("message", e.what()));
+    } catch (const input::SettingError& e) {
+      if (log) {
+        event(JsonLine(step, "error").add("key", key).add("value", change.value)
+                  .add("message", e.what()));
+      }
       return false;
     }
   }
 
+  // The agent's share of a live change (the values are valid: the settings checked them):
+  // what it did beyond taking the values ("" when nothing else), e.g. that a new K
+  // re-initialised the GFWN layer.
+  std::string apply_agent_live() { return agent->apply_live(cfg.agent).note; }
+
   void apply_due_changes() {
     while (schedule_next < schedule.size() && schedule[schedule_next].at_step <= step) {
       const auto& c = schedule[schedule_next++];
-      apply_change(c.key, c.value, "schedule", true);
+      apply_change(c, "schedule", true);
     }
-    for (const auto& c : queue.drain()) apply_change(c.key, c.value, "tui", true);
+    for (const auto& c : queue.drain()) apply_change(c, "tui", true);
   }
 
   void log_contacts(const sim::StepResult& r) {
@@ -346,7 +355,7 @@ struct Trainer::Impl {
         {"alpha loss", s.alpha_loss}, {"dl2 term", s.dl2_term}};
     for (const auto& [name, v] : values) {
       if (!std::isfinite(v)) {
-        fail("step " + std::to_string(step) + ": the " + name + " is " + format_number(v) +
+        fail("step " + std::to_string(step) + ": the " + name + " is " + input::format_real(v) +
              "; training stopped, " + kept_checkpoint());
         return false;
       }
@@ -508,7 +517,7 @@ struct Trainer::Impl {
     std::istringstream in(file.at("state", what));
     try {
       if (read_pod<std::uint32_t>(in) != kStateVersion) {
-        throw std::invalid_argument("unsupported trainer state version");
+        throw InputError("unsupported trainer state version");
       }
       step = read_pod<std::int64_t>(in);
       epochs_done = read_pod<int>(in);
@@ -552,7 +561,7 @@ struct Trainer::Impl {
       // Replay the episode in progress from its seed, with the settings it began
       // with and the changes it saw, to reach the same simulator state.
       const std::string final_config = bound.settings.to_toml();
-      bound.settings.load_toml_string(start_config, what.string() + " (episode start)");
+      bound.settings.load_toml(start_config, what.string() + " (episode start)");
       env->set_reward_params(cfg.env.reward);
       env->set_grasp_params(cfg.env.grasp);
       const std::vector<float>& o = env->reset(episode_seed);
@@ -563,7 +572,7 @@ struct Trainer::Impl {
       for (std::size_t i = 0; i < n; ++i) {
         while (next_change < changes.size() &&
                changes[next_change].episode_step <= static_cast<int>(i)) {
-          bound.settings.set(changes[next_change].key, changes[next_change].value, "replay");
+          bound.settings.assign(changes[next_change].key, changes[next_change].value, "replay");
           env->set_reward_params(cfg.env.reward);
           env->set_grasp_params(cfg.env.grasp);
           ++next_change;
@@ -571,7 +580,7 @@ struct Trainer::Impl {
         const auto& r = env->step(std::span<const float>(actions.data() + i * act_dim, act_dim));
         replay_obs.assign(r.observation.begin(), r.observation.end());
       }
-      bound.settings.load_toml_string(final_config, what.string());
+      bound.settings.load_toml(final_config, what.string());
       env->set_reward_params(cfg.env.reward);
       env->set_grasp_params(cfg.env.grasp);
       if (replay_obs != saved_obs) {
@@ -594,7 +603,7 @@ struct Trainer::Impl {
       contacts_log = AppendLog::open_at(dir / "contacts.csv", contacts_bytes);
       events_log = AppendLog::open_at(dir / "events.jsonl", events_bytes);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(what.string() + ": " + e.what());
+      throw InputError(what.string() + ": " + e.what());
     }
   }
 };
@@ -602,12 +611,14 @@ struct Trainer::Impl {
 Trainer::Trainer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Trainer::~Trainer() = default;
 
-std::unique_ptr<Trainer> Trainer::create(const std::string& config_toml, const fs::path& out_dir,
+std::unique_ptr<Trainer> Trainer::create(const ExperimentConfig& config, const fs::path& out_dir,
                                          const TransferOptions& transfer,
                                          std::vector<ParamChange> schedule) {
+  check_config(config, "the configuration");
+  check_schedule(config, schedule);
   auto impl = std::make_unique<Impl>();
   impl->dir = out_dir;
-  impl->build(config_toml, "configuration");
+  impl->build(config);
   impl->schedule = std::move(schedule);
 
   // Transfer sources are read before anything is written.
@@ -616,9 +627,7 @@ std::unique_ptr<Trainer> Trainer::create(const std::string& config_toml, const f
   if (!transfer.from.empty()) {
     const fs::path ckpt = transfer.from / "checkpoint" / "checkpoint.bin";
     const BlobFile file = BlobFile::load(ckpt);
-    BoundConfig source;
-    source.settings.load_toml_string(file.at("config", ckpt), ckpt.string());
-    agents::apply_variant_flags(source.config.train.algo, source.config.agent);
+    BoundConfig source(config_from_toml(file.at("config", ckpt), ckpt.string()));
     const int obs_dim = impl->env->observation_size();
     const int act_dim = impl->env->action_size();
     {
@@ -629,7 +638,7 @@ std::unique_ptr<Trainer> Trainer::create(const std::string& config_toml, const f
       try {
         source_buffer->load(peek);
       } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(transfer.from.string() +
+        throw InputError(transfer.from.string() +
                                     ": its observation or action size differs from this "
                                     "scene's (" + std::to_string(obs_dim) + ", " +
                                     std::to_string(act_dim) + "): " + e.what());
@@ -643,7 +652,7 @@ std::unique_ptr<Trainer> Trainer::create(const std::string& config_toml, const f
       std::istringstream a(file.at("agent", ckpt));
       source_agent->load(a);
       if (source_agent->obs_dim() != obs_dim || source_agent->act_dim() != act_dim) {
-        throw std::invalid_argument(transfer.from.string() +
+        throw InputError(transfer.from.string() +
                                     ": observation or action size differs");
       }
       impl->agent->load_networks_from(*source_agent);
@@ -680,20 +689,21 @@ std::unique_ptr<Trainer> Trainer::create(const std::string& config_toml, const f
 std::unique_ptr<Trainer> Trainer::resume(const fs::path& run_dir, std::vector<ParamChange> schedule) {
   std::error_code ec;
   if (!fs::is_directory(run_dir, ec)) {
-    throw std::invalid_argument(run_dir.string() + ": no such run directory");
+    throw InputError(run_dir.string() + ": no such run directory");
   }
   const fs::path ckpt = run_dir / "checkpoint" / "checkpoint.bin";
   if (!fs::exists(ckpt, ec)) {
-    throw std::invalid_argument(run_dir.string() +
+    throw InputError(run_dir.string() +
                                 ": has no checkpoint yet (checkpoint/checkpoint.bin); start "
                                 "it again instead");
   }
   const BlobFile file = BlobFile::load(ckpt);
   auto impl = std::make_unique<Impl>();
   impl->dir = run_dir;
-  impl->build(file.at("config", ckpt), ckpt.string());
+  impl->build(config_from_toml(file.at("config", ckpt), ckpt.string()));
   impl->schedule = std::move(schedule);
   impl->restore(file, ckpt);
+  check_schedule(impl->cfg, impl->schedule, impl->schedule_next);
   if (impl->epochs_done >= impl->cfg.train.epochs) impl->state = RunState::Finished;
   impl->restore_dashboard();
   impl->event(JsonLine(impl->step, "resume").add("epoch", impl->epochs_done));
@@ -776,6 +786,17 @@ std::string Trainer::setting(const std::string& key) const {
   return impl_->bound.settings.get(key);
 }
 
+std::optional<input::SettingProblem> Trainer::check_change(const std::string& key,
+                                                           const std::string& value) const {
+  ExperimentConfig now;
+  {
+    std::lock_guard lock(impl_->snapshot_mutex);
+    now = impl_->published_config;
+  }
+  BoundConfig b(now);
+  return b.settings.live_problem(key, value, "");
+}
+
 TrainerSnapshot Trainer::snapshot() const {
   std::lock_guard lock(impl_->snapshot_mutex);
   return impl_->snap;
@@ -795,18 +816,17 @@ std::unique_ptr<LoadedRun> load_run(const fs::path& run_dir, std::uint64_t seed,
                                     const std::string& scene_override) {
   std::error_code ec;
   if (!fs::is_directory(run_dir, ec)) {
-    throw std::invalid_argument(run_dir.string() + ": no such run directory");
+    throw InputError(run_dir.string() + ": no such run directory");
   }
   const fs::path ckpt = run_dir / "checkpoint" / "checkpoint.bin";
   if (!fs::exists(ckpt, ec)) {
-    throw std::invalid_argument(run_dir.string() + ": has no checkpoint (checkpoint/checkpoint.bin)");
+    throw InputError(run_dir.string() + ": has no checkpoint (checkpoint/checkpoint.bin)");
   }
   const BlobFile file = BlobFile::load(ckpt);
   auto run = std::make_unique<LoadedRun>();
   ExperimentConfig& c = run->bound.config;
-  run->bound.settings.load_toml_string(file.at("config", ckpt), ckpt.string());
+  c = config_from_toml(file.at("config", ckpt), ckpt.string());
   if (!scene_override.empty()) c.train.scene = scene_override;
-  agents::apply_variant_flags(c.train.algo, c.agent);
   const sim::SceneSpec scene = sim::load_scene(c.train.scene);
   run->env = std::make_unique<sim::PickingEnv>(scene, c.env,
                                                static_cast<std::uint64_t>(c.train.seed));
@@ -824,7 +844,7 @@ std::unique_ptr<LoadedRun> load_run(const fs::path& run_dir, std::uint64_t seed,
 
 EvalResult evaluate_run(const fs::path& run_dir, int episodes, bool deterministic,
                         std::uint64_t seed, const std::string& scene_override) {
-  if (episodes < 1) throw std::invalid_argument("--episodes must be at least 1");
+  if (episodes < 1) throw InputError("--episodes must be at least 1");
   auto run = load_run(run_dir, seed, scene_override);
   sim::PickingEnv& env = *run->env;
   agents::Agent* agent = run->agent.get();
@@ -894,7 +914,7 @@ EpisodeRecord replay_episode(const fs::path& run_dir, std::int64_t episode, bool
   // The episode's seed, from episodes.csv.
   const fs::path episodes_csv = run_dir / "episodes.csv";
   std::ifstream in(episodes_csv);
-  if (!in) throw std::invalid_argument(episodes_csv.string() + ": cannot open");
+  if (!in) throw InputError(episodes_csv.string() + ": cannot open");
   std::string line;
   std::getline(in, line);  // header
   std::optional<std::uint64_t> seed;
@@ -910,7 +930,7 @@ EpisodeRecord replay_episode(const fs::path& run_dir, std::int64_t episode, bool
     }
   }
   if (!seed) {
-    throw std::invalid_argument(episodes_csv.string() + ": no episode " + std::to_string(episode) +
+    throw InputError(episodes_csv.string() + ": no episode " + std::to_string(episode) +
                                 " (the run has " + std::to_string(count) + " ended episodes)");
   }
   auto run = load_run(run_dir, *seed, "");

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "input/settings.h"
 #include "rl/experiment/live_params.h"
 #include "rl/experiment/metrics.h"
 #include "rl/experiment/progress.h"
@@ -26,6 +27,8 @@ class PickingEnv;
 }
 
 namespace fragaria::rl {
+
+struct ExperimentConfig;
 
 // What to take from a finished run (the paper's transfer strategy, Section 2.4.4).
 struct TransferOptions {
@@ -79,22 +82,28 @@ struct TrainerSnapshot {
   std::vector<std::int64_t> change_steps;     // steps at which a live change applied
   double critic_loss = 0, actor_loss = 0, alpha = 0, lambda = 0, dl2_term = 0;
   std::int64_t updates = 0;
+  // Every setting as the run has it now (live changes included), with its declaration: the
+  // TUI's parameter panel is made from these.
+  std::vector<input::SettingState> settings;
+  bool has_gfwn = false;  // the learner has a GFWN layer (K applies)
+  bool has_dl2 = false;   // ... a Dynamic L2 term (lambda0 and T apply)
 };
 
 class Trainer {
  public:
-  // A new run: `config_toml` is the resolved configuration (every section).
-  // Validates it, builds the scene, env and agent, checks and creates `out_dir`
-  // (refused if it exists, is not writable or lacks space), writes config.toml
-  // and the log headers, and applies `transfer`. Throws std::invalid_argument
-  // on bad input, before anything is written.
-  static std::unique_ptr<Trainer> create(const std::string& config_toml,
+  // A new run of `config` (resolve_config makes one from a command line's layers). Checks
+  // it and every change of `schedule` (in step order, as they will apply), builds the
+  // scene, env and agent, checks and creates `out_dir` (refused if it exists, is not
+  // writable or lacks space), writes config.toml and the log headers, and applies
+  // `transfer`. Throws InputError on bad input, before anything is written.
+  static std::unique_ptr<Trainer> create(const ExperimentConfig& config,
                                          const std::filesystem::path& out_dir,
                                          const TransferOptions& transfer = {},
                                          std::vector<ParamChange> schedule = {});
-  // Continues a stopped or killed run from its last checkpoint; the logs are
-  // cut back to what the checkpoint recorded. `schedule` changes at steps not
-  // yet reached still apply.
+  // Continues a stopped or killed run from its last checkpoint, with the configuration the
+  // checkpoint recorded (live changes included); the logs are cut back to what the
+  // checkpoint recorded. `schedule` changes at steps not yet reached still apply (checked
+  // first, like create's).
   static std::unique_ptr<Trainer> resume(const std::filesystem::path& run_dir,
                                          std::vector<ParamChange> schedule = {});
   ~Trainer();
@@ -122,6 +131,11 @@ class Trainer {
   // resume: as the checkpoint recorded them). Call it from the thread that runs the trainer,
   // or before run() starts.
   std::string setting(const std::string& key) const;
+  // What a live change of `key` to `value` would be refused for, checked against the
+  // settings the run has now (the trainer applies them with the same check); nothing when
+  // it would be accepted. Safe to call from any thread.
+  std::optional<input::SettingProblem> check_change(const std::string& key,
+                                                    const std::string& value) const;
 
  private:
   struct Impl;

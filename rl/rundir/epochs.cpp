@@ -1,5 +1,7 @@
 #include "rl/rundir/epochs.h"
 
+#include "input/input_error.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -71,14 +73,14 @@ class Problems {
     const auto text = [&](std::size_t i) {
       return file_ + ":" + std::to_string(found_[i].first) + ": " + found_[i].second;
     };
-    if (found_.size() == 1) throw std::invalid_argument(text(0));
+    if (found_.size() == 1) throw InputError(text(0));
     std::string message =
         file_ + ": " + std::to_string(found_.size()) + " problems, the file is refused:";
     const std::size_t listed = std::min(found_.size(), kMostListedProblems);
     for (std::size_t i = 0; i < listed; ++i) message += "\n  " + text(i);
     if (found_.size() > listed)
       message += "\n  ... and " + std::to_string(found_.size() - listed) + " more";
-    throw std::invalid_argument(message);
+    throw InputError(message);
   }
 
  private:
@@ -193,7 +195,7 @@ double epoch_value(const EpochRow& row, std::string_view column) {
   if (column == "angle_error") return row.angle_error;
   std::string names;
   for (const auto name : kEpochColumns) names += (names.empty() ? "" : ", ") + std::string(name);
-  throw std::invalid_argument("'" + std::string(column) + "' is not an epochs column (" + names +
+  throw InputError("'" + std::string(column) + "' is not an epochs column (" + names +
                               ")");
 }
 
@@ -207,12 +209,12 @@ fs::path find_epochs_file(const fs::path& path) {
   std::error_code ec;
   if (fs::is_regular_file(path, ec)) return path;
   if (!fs::is_directory(path, ec)) {
-    throw std::invalid_argument(path.string() + ": no such run directory");
+    throw InputError(path.string() + ": no such run directory");
   }
   for (const std::string_view name : {kEpochsFile, kAuthorsEpochsFile}) {
     if (fs::is_regular_file(path / name, ec)) return path / name;
   }
-  throw std::invalid_argument(path.string() + ": not a run directory (no " +
+  throw InputError(path.string() + ": not a run directory (no " +
                               std::string(kEpochsFile) + " or " + std::string(kAuthorsEpochsFile) +
                               ")");
 }
@@ -221,14 +223,14 @@ std::vector<fs::path> find_runs(const fs::path& path) {
   std::error_code ec;
   if (fs::is_regular_file(path, ec) || has_epochs_file(path)) return {path};
   if (!fs::is_directory(path, ec)) {
-    throw std::invalid_argument(path.string() + ": no such run directory");
+    throw InputError(path.string() + ": no such run directory");
   }
   std::vector<fs::path> runs;
   for (const auto& entry : fs::directory_iterator(path, ec)) {
     if (entry.is_directory(ec) && has_epochs_file(entry.path())) runs.push_back(entry.path());
   }
   if (runs.empty()) {
-    throw std::invalid_argument(path.string() + ": not a run directory (no " +
+    throw InputError(path.string() + ": not a run directory (no " +
                                 std::string(kEpochsFile) + " or " +
                                 std::string(kAuthorsEpochsFile) + ") and no run folders with one");
   }
@@ -238,7 +240,7 @@ std::vector<fs::path> find_runs(const fs::path& path) {
 
 EpochsLog read_epochs(const fs::path& file, EpochsReading reading) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::invalid_argument(file.string() + ": cannot open file");
+  if (!in) throw InputError(file.string() + ": cannot open file");
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
@@ -262,7 +264,7 @@ EpochsLog read_epochs(const fs::path& file, EpochsReading reading) {
   if (!lines.empty() && !lines.back().ended && reading == EpochsReading::kLive) lines.pop_back();
   // Blank lines after the last row are an ending, not damage.
   while (!lines.empty() && trimmed(lines.back().text).empty()) lines.pop_back();
-  if (lines.empty()) throw std::invalid_argument(file.string() + ": empty file, no header");
+  if (lines.empty()) throw InputError(file.string() + ": empty file, no header");
 
   EpochsLog log;
   log.file = file;

@@ -1,9 +1,12 @@
-// The live-parameter panel: validation as typed, K restricted to divisors, apply/revert,
-// and the DL2 schedule lambda(t) = max(0, lambda0 (1 - t/T)) (paper Eq. 18).
+// The live-parameter panel, made from the real settings' declarations and a run's values:
+// every live setting appears, checked with the trainer's own validator, K restricted to the
+// values the GFWN rule allows, apply/revert, and the DL2 schedule lambda(t) = max(0,
+// lambda0 (1 - t/T)) (paper Eq. 18).
 #include <gtest/gtest.h>
 
 #include "app/tui/keys.h"
 #include "app/tui/params_panel.h"
+#include "rl/experiment/experiment_config.h"
 
 namespace fragaria::app::tui {
 namespace {
@@ -15,64 +18,80 @@ int field_index(const ParamPanel& p, const std::string& key) {
   return -1;
 }
 
-TEST(ParamsPanel, DivisorsOfTheLayerWidth) {
-  EXPECT_EQ(divisors(256), (std::vector<int>{1, 2, 4, 8, 16, 32, 64, 128, 256}));
-  EXPECT_EQ(divisors(12), (std::vector<int>{1, 2, 3, 4, 6, 12}));
+// What a session gives the panel: the run's settings and the trainer's check (the same as
+// Trainer::check_change: a live change checked against the settings of the run).
+ParamPanel panel_for(const rl::ExperimentConfig& config) {
+  return make_param_panel(rl::describe_settings(config),
+                          [config](const std::string& key, const std::string& text) {
+                            rl::BoundConfig b(config);
+                            rl::finish_config(b);  // the variant's flags, as a run has them
+                            const auto problem = b.settings.live_problem(key, text, "");
+                            return problem ? problem->expected : std::string();
+                          });
 }
 
-TEST(ParamsPanel, ValidatesEachKey) {
-  EXPECT_EQ(validate_param("gfwn.groups", "8", 256), "");
-  EXPECT_NE(validate_param("gfwn.groups", "3", 256), "");
-  EXPECT_NE(validate_param("gfwn.groups", "512", 256), "");
-  EXPECT_NE(validate_param("gfwn.groups", "4.0", 256), "");
-  EXPECT_EQ(validate_param("gfwn.groups", "3", 12), "");  // divides 12
-  EXPECT_EQ(validate_param("reward.delta1", "1e-3", 256), "");
-  EXPECT_NE(validate_param("reward.delta1", "1e-", 256), "");
-  EXPECT_NE(validate_param("reward.delta1", "12x", 256), "");
-  EXPECT_NE(validate_param("reward.delta1", "", 256), "");
-  EXPECT_NE(validate_param("reward.delta2", "-1", 256), "");
-  EXPECT_EQ(validate_param("reward.d_phi_m", "0", 256), "");
-  EXPECT_NE(validate_param("dl2.horizon_steps", "0", 256), "");
-  EXPECT_EQ(validate_param("dl2.horizon_steps", "50000", 256), "");
-  EXPECT_NE(validate_param("agent.learning_rate", "0", 256), "");
-  EXPECT_NE(validate_param("agent.learning_rate", "1.5", 256), "");
-  EXPECT_EQ(validate_param("agent.learning_rate", "0.001", 256), "");
-  // The message lists the allowed K.
-  EXPECT_NE(validate_param("gfwn.groups", "3", 256).find("1, 2, 4, 8, 16, 32, 64, 128, 256"),
-            std::string::npos);
+rl::ExperimentConfig drfw() {
+  return rl::ExperimentConfig{};  // drfw-tqc, the paper's 4 x 256 networks
 }
 
-TEST(ParamsPanel, RefusesWhatNoRunCouldUse) {
-  EXPECT_EQ(validate_param("dl2.horizon_steps", "1.5", 256), "T is a whole number of steps");
-  EXPECT_EQ(validate_param("dl2.horizon_steps", "0x10", 256), "T is a whole number of steps");
-  EXPECT_EQ(validate_param("dl2.horizon_steps", "2000000000", 256), "T must be 1 to 1e9 steps");
-  // As a run's settings print it.
-  EXPECT_EQ(validate_param("dl2.horizon_steps", "1e+05", 256), "");
-  EXPECT_EQ(validate_param("reward.delta1", "0x10", 256), "a number is expected");
-  EXPECT_EQ(validate_param("reward.delta1", "inf", 256), "a number is expected");
-  EXPECT_EQ(validate_param("reward.delta3", "1e400", 256), "out of range");
-  EXPECT_EQ(validate_param("reward.delta2", "1e300", 256), "must be <= 1e+06");
-  EXPECT_EQ(validate_param("reward.delta2", "1000000", 256), "");
-  EXPECT_EQ(validate_param("reward.d_phi_m", "11", 256), "must be <= 10");
-  EXPECT_EQ(validate_param("dl2.lambda0", "2", 256), "must be <= 1");
+TEST(ParamsPanel, EveryLiveSettingHasAFieldAndNothingElseHas) {
+  const ParamPanel p = panel_for(drfw());
+  int live = 0;
+  for (const auto& s : rl::describe_settings(drfw())) {
+    EXPECT_EQ(field_index(p, s.key) >= 0, s.live) << s.key;
+    live += s.live ? 1 : 0;
+  }
+  EXPECT_EQ(static_cast<int>(p.fields.size()), live);
+  EXPECT_GE(live, 33);  // [reward] 22, [grasp] 7, K, lambda0, T, the learning rate
+  const ParamField& radius = p.fields[field_index(p, "grasp.grasp_radius_m")];
+  EXPECT_EQ(radius.label, "grasp radius");
+  EXPECT_EQ(radius.unit, "m");
+  EXPECT_EQ(radius.range, "above 0 and at most 1 m");
+  EXPECT_EQ(radius.applied, "0.08");
+}
+
+TEST(ParamsPanel, ChecksWithTheTrainersValidator) {
+  ParamPanel p = panel_for(drfw());
+  const auto error_of = [&](const std::string& key, const std::string& text) {
+    ParamField& f = p.fields[field_index(p, key)];
+    f.text = text;
+    return p.check(key, text);
+  };
+  EXPECT_EQ(error_of("gfwn.groups", "8"), "");
+  EXPECT_EQ(error_of("gfwn.groups", "32"),
+            "expected K dividing agent.hidden_units = 256 and gfwn.norm_groups (0: K) dividing "
+            "256 / K: with norm_groups = 0, K is one of 1, 2, 4, 8, 16; with K = 32, "
+            "norm_groups is one of 1, 2, 4, 8");
+  EXPECT_EQ(error_of("reward.delta1", "1e-3"), "");
+  EXPECT_EQ(error_of("reward.delta1", "-5"), "expected 0 to 10000");
+  EXPECT_EQ(error_of("reward.delta1", "0x10"),
+            "expected a number (decimal or scientific notation, e.g. 80 or 1e-3)");
+  EXPECT_EQ(error_of("reward.delta1", "inf"),
+            "expected a number (decimal or scientific notation, e.g. 80 or 1e-3)");
+  EXPECT_EQ(error_of("reward.d_phi_m", "11"), "expected 0 to 10 m");
+  EXPECT_EQ(error_of("dl2.horizon_steps", "1.5"), "expected a whole number from 1 to 1e+09 steps");
+  EXPECT_EQ(error_of("dl2.horizon_steps", "1e+05"), "");  // however a whole number is written
+  EXPECT_EQ(error_of("agent.learning_rate", "0"), "expected above 0 and at most 1");
+  EXPECT_EQ(error_of("grasp.grasp_radius_m", "0.12"), "");
 }
 
 TEST(ParamsPanel, TheRunsOwnValuesAreValid) {
-  // As a run's settings print them (`fragaria train --list-settings`): a resumed run's panel
-  // starts without errors.
-  const ParamPanel p = make_param_panel(
-      256, {{"reward.delta1", "100.0"}, {"reward.delta2", "150.0"}, {"reward.delta3", "20.0"},
-            {"reward.d_phi_m", "0.3"}, {"gfwn.groups", "4"}, {"dl2.lambda0", "0.001"},
-            {"dl2.horizon_steps", "1e+05"}, {"agent.learning_rate", "3e-04"}});
-  for (const auto& f : p.fields) EXPECT_EQ(f.error, "") << f.key << " = " << f.text;
+  const ParamPanel p = panel_for(drfw());
+  for (const auto& f : p.fields) {
+    EXPECT_EQ(f.error, "") << f.key << " = " << f.text;
+    if (f.unavailable.empty()) EXPECT_EQ(p.check(f.key, f.applied), "") << f.key;
+  }
 }
 
 TEST(ParamsPanel, PartsTheVariantLacksAreNotOffered) {
-  ParamPanel p = make_param_panel(256);
-  panel_mark_unavailable(p, "tqc", false, false);
+  rl::ExperimentConfig tqc;
+  tqc.train.algo = "tqc";
+  ParamPanel p = panel_for(tqc);
   const int k = field_index(p, "gfwn.groups"), lambda0 = field_index(p, "dl2.lambda0");
-  EXPECT_NE(p.fields[k].unavailable.find("no GFWN layer"), std::string::npos);
-  EXPECT_NE(p.fields[lambda0].unavailable.find("no DL2 term"), std::string::npos);
+  EXPECT_EQ(p.fields[k].unavailable,
+            "n/a: does not apply to tqc (only when gfwn.enabled = true)");
+  EXPECT_EQ(p.fields[lambda0].unavailable,
+            "n/a: does not apply to tqc (only when dl2.enabled = true)");
   EXPECT_TRUE(p.fields[field_index(p, "reward.delta1")].unavailable.empty());
   p.focused = k;
   panel_cycle_choice(p, 1);
@@ -82,33 +101,40 @@ TEST(ParamsPanel, PartsTheVariantLacksAreNotOffered) {
   EXPECT_FALSE(p.fields[lambda0].pending());
   std::string error;
   EXPECT_TRUE(panel_pending_changes(p, &error).empty());
-  panel_mark_unavailable(p, "drfw-tqc", true, true);
-  EXPECT_TRUE(p.fields[k].unavailable.empty());
-  panel_mark_unavailable(p, "tqc+dl2", false, true);
+  // The run's settings say what applies: for tqc+dl2, lambda0 does and K does not.
+  rl::ExperimentConfig dl2;
+  dl2.train.algo = "tqc+dl2";
+  panel_update(p, rl::describe_settings(dl2));
   EXPECT_FALSE(p.fields[k].unavailable.empty());
   EXPECT_TRUE(p.fields[lambda0].unavailable.empty());
 }
 
-TEST(ParamsPanel, DefaultsAreThePapersValues) {
-  const ParamPanel p = make_param_panel(256);
-  EXPECT_EQ(p.fields[field_index(p, "reward.delta1")].applied, "100");
-  EXPECT_EQ(p.fields[field_index(p, "reward.delta2")].applied, "150");
-  EXPECT_EQ(p.fields[field_index(p, "reward.delta3")].applied, "20");
-  EXPECT_EQ(p.fields[field_index(p, "reward.d_phi_m")].applied, "0.3");
-  EXPECT_EQ(p.fields[field_index(p, "gfwn.groups")].applied, "4");
-  EXPECT_EQ(p.fields[field_index(p, "dl2.horizon_steps")].applied, "100000");
-  EXPECT_EQ(p.fields[field_index(p, "gfwn.groups")].choices.size(), 9u);
-}
-
-TEST(ParamsPanel, InitialValuesFromTheRun) {
-  const ParamPanel p = make_param_panel(128, {{"reward.delta1", "80"}, {"gfwn.groups", "8"}});
-  EXPECT_EQ(p.fields[field_index(p, "reward.delta1")].applied, "80");
-  EXPECT_EQ(p.fields[field_index(p, "gfwn.groups")].text, "8");
-  EXPECT_EQ(p.fields[field_index(p, "gfwn.groups")].choices.back(), "128");
+TEST(ParamsPanel, KIsOfferedOnlyTheValuesTheRuleAllows) {
+  ParamPanel p = panel_for(drfw());
+  const int k = field_index(p, "gfwn.groups");
+  EXPECT_EQ(p.fields[k].choices, (std::vector<std::string>{"1", "2", "4", "8", "16"}));
+  p.focused = k;
+  panel_cycle_choice(p, 1);
+  EXPECT_EQ(p.fields[k].text, "8");
+  panel_cycle_choice(p, -1);
+  panel_cycle_choice(p, -1);
+  EXPECT_EQ(p.fields[k].text, "2");
+  for (int i = 0; i < 20; ++i) panel_cycle_choice(p, 1);
+  EXPECT_EQ(p.fields[k].text, "16");  // stops at the end
+  // With 128 units and norm_groups 2, K may be 1 to 64 where 2 divides 128 / K.
+  rl::ExperimentConfig c = drfw();
+  c.agent.common.hidden_units = 128;
+  c.agent.gfwn.norm_groups = 2;
+  const ParamPanel q = panel_for(c);
+  EXPECT_EQ(q.fields[field_index(q, "gfwn.groups")].choices,
+            (std::vector<std::string>{"1", "2", "4", "8", "16", "32", "64"}));
+  // Booleans are offered as their two values.
+  EXPECT_EQ(q.fields[field_index(q, "reward.touch_picks_ripe")].choices,
+            (std::vector<std::string>{"false", "true"}));
 }
 
 TEST(ParamsPanel, TypingValidatesAsItGoes) {
-  ParamPanel p = make_param_panel(256);
+  ParamPanel p = panel_for(drfw());
   p.focused = field_index(p, "reward.delta1");
   p.fields[p.focused].text.clear();
   panel_type(p, '1');
@@ -123,21 +149,11 @@ TEST(ParamsPanel, TypingValidatesAsItGoes) {
   EXPECT_NE(p.fields[p.focused].error, "");
 }
 
-TEST(ParamsPanel, CyclesKThroughDivisorsOnly) {
-  ParamPanel p = make_param_panel(256);
-  p.focused = field_index(p, "gfwn.groups");
-  panel_cycle_choice(p, 1);
-  EXPECT_EQ(p.fields[p.focused].text, "8");
-  panel_cycle_choice(p, -1);
-  panel_cycle_choice(p, -1);
-  EXPECT_EQ(p.fields[p.focused].text, "2");
-  for (int i = 0; i < 20; ++i) panel_cycle_choice(p, 1);
-  EXPECT_EQ(p.fields[p.focused].text, "256");  // stops at the end
-}
-
 TEST(ParamsPanel, ApplyIsAllOrNothingAndRevertRestores) {
-  ParamPanel p = make_param_panel(256);
-  p.fields[field_index(p, "reward.delta1")].text = "80";
+  ParamPanel p = panel_for(drfw());
+  p.focused = field_index(p, "reward.delta1");
+  p.fields[p.focused].text.clear();
+  for (char c : std::string("80")) panel_type(p, c);
   p.fields[field_index(p, "gfwn.groups")].text = "16";
   std::string error;
   auto changes = panel_pending_changes(p, &error);
@@ -147,38 +163,33 @@ TEST(ParamsPanel, ApplyIsAllOrNothingAndRevertRestores) {
   EXPECT_EQ(changes[1], (std::pair<std::string, std::string>{"gfwn.groups", "16"}));
 
   // One invalid pending field blocks the whole set.
-  auto& d2 = p.fields[field_index(p, "reward.delta2")];
-  d2.text = "-3";
-  d2.error = validate_param(d2.key, d2.text, 256);
+  p.focused = field_index(p, "reward.delta2");
+  p.fields[p.focused].text.clear();
+  for (char c : std::string("-3")) panel_type(p, c);
   EXPECT_TRUE(panel_pending_changes(p, &error).empty());
-  EXPECT_NE(error.find("delta2"), std::string::npos);
+  EXPECT_EQ(error, "delta2 (height) = -3: expected 0 to 10000");
 
-  d2.text = d2.applied;
-  d2.error.clear();
-  changes = panel_pending_changes(p, &error);
-  panel_mark_applied(p, changes);
-  EXPECT_EQ(p.fields[field_index(p, "reward.delta1")].applied, "80");
-  EXPECT_TRUE(panel_pending_changes(p, &error).empty());
-
-  p.fields[field_index(p, "reward.delta1")].text = "70";
   panel_revert(p);
-  EXPECT_EQ(p.fields[field_index(p, "reward.delta1")].text, "80");  // the last applied
-  EXPECT_EQ(*panel_value(p, "reward.delta1", false), 80.0);
+  EXPECT_EQ(p.fields[field_index(p, "reward.delta1")].text, "100.0");  // the applied value
+  EXPECT_EQ(*panel_value(p, "reward.delta1", false), 100.0);
+  EXPECT_TRUE(panel_pending_changes(p, &error).empty());
 }
 
 TEST(ParamsPanel, FollowsWhatTheTrainerApplied) {
-  ParamPanel p = make_param_panel(256);
+  ParamPanel p = panel_for(drfw());
   const int d1 = field_index(p, "reward.delta1");
   const int d2 = field_index(p, "reward.delta2");
   const int k = field_index(p, "gfwn.groups");
-  // Sent as "250"; the trainer logs 250.0: the same number, so nothing looks pending.
+  // Sent as "250"; the trainer runs 250.0: the same number, so nothing looks pending.
   p.fields[d1].text = "250";
   panel_sync_applied(p, "reward.delta1", "250.0");
   EXPECT_EQ(p.fields[d1].applied, "250.0");
   EXPECT_FALSE(p.fields[d1].pending());
   // A schedule changed delta2 while the field was untouched: the field shows it.
-  panel_sync_applied(p, "reward.delta2", "90");
-  EXPECT_EQ(p.fields[d2].text, "90");
+  rl::ExperimentConfig c = drfw();
+  c.env.reward.delta2 = 90;
+  panel_update(p, rl::describe_settings(c));
+  EXPECT_EQ(p.fields[d2].text, "90.0");
   // K is being edited to 16 when the trainer reports 8: the typed value stays pending.
   p.fields[k].text = "16";
   panel_sync_applied(p, "gfwn.groups", "8");
@@ -189,14 +200,14 @@ TEST(ParamsPanel, FollowsWhatTheTrainerApplied) {
 }
 
 TEST(ParamsPanel, SentUntilConfirmedOrRefused) {
-  ParamPanel p = make_param_panel(256);
+  ParamPanel p = panel_for(drfw());
   const int lr = field_index(p, "agent.learning_rate");
   const int k = field_index(p, "gfwn.groups");
   p.fields[lr].text = "0.001";
   p.fields[k].text = "8";
   panel_mark_sent(p, {{"agent.learning_rate", "0.001"}, {"gfwn.groups", "8"}});
   EXPECT_EQ(p.fields[lr].sent, "0.001");
-  EXPECT_EQ(p.fields[lr].applied, "0.0003");  // not applied until the log says so
+  EXPECT_EQ(p.fields[lr].applied, "3e-04");  // not applied until the trainer says so
   panel_sync_applied(p, "agent.learning_rate", "0.001");
   EXPECT_EQ(p.fields[lr].sent, "");
   EXPECT_EQ(p.fields[lr].applied, "0.001");

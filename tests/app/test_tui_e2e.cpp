@@ -238,8 +238,11 @@ TEST(TuiEndToEnd, WatchShowsARunDirectory) {
   // The panel starts from the run's configuration (delta1 = 100.0, K = 4) and follows the
   // changes the run logged (delta1 = 250 at step 1000, K = 8 at step 2000).
   t.keys("Tab");
-  EXPECT_TRUE(t.wait_for("delta1 (distance)    250             250", 5)) << t.screen();
-  EXPECT_TRUE(t.wait_for("K (GFWN groups)      8               8", 5)) << t.screen();
+  EXPECT_TRUE(t.wait_for("delta1 (distance)    250.0        250.0", 5)) << t.screen();
+  for (int i = 0; i < 80 && t.screen().find(">K (GFWN groups)") == std::string::npos; ++i) {
+    t.keys("Down");
+  }
+  EXPECT_TRUE(t.wait_for(">K (GFWN groups)      8            8", 5)) << t.screen();
   t.keys("Tab");  // the runs held: this one
   EXPECT_TRUE(t.wait_for("watching, shown", 5)) << t.screen();
   t.keys("Tab");  // the run's scene in the editor
@@ -275,9 +278,13 @@ TEST(TuiEndToEnd, TrainingLiveChangesAndSceneEditor) {
   ASSERT_TRUE(t.wait_for("steps/s", 10));
   t.keys("Tab");
   ASSERT_TRUE(t.wait_for("Live parameters", 5)) << t.screen();
-  t.keys("2 5 0 Enter");          // delta1 = 250
-  t.keys("Down Down Down Down");  // K
-  t.keys("Right");                // 4 -> 8
+  t.keys("2 5 0 Enter");  // delta1 = 250
+  // Down to K, wherever the declarations put it among the live settings.
+  for (int i = 0; i < 80 && t.screen().find(">K (GFWN groups)") == std::string::npos; ++i) {
+    t.keys("Down");
+  }
+  ASSERT_TRUE(t.wait_for(">K (GFWN groups)", 5)) << t.screen();
+  t.keys("Right");  // 4 -> 8
   t.keys("a");
   ASSERT_TRUE(t.wait_for("sent 2 change(s)", 5)) << t.screen();
 

@@ -4,16 +4,34 @@
 
 #include "app/tui/keys.h"
 #include "app/tui/tui_model.h"
+#include "rl/experiment/experiment_config.h"
 
 namespace fragaria::app::tui {
 namespace {
 
 using Kind = Command::Kind;
 
+// A model with a drfw-tqc run attached: its panel from the real settings, checked with the
+// trainer's validator, as a session makes it.
 TuiModel with_session() {
   TuiModel m;
   m.has_session = true;
+  const rl::ExperimentConfig config;
+  m.params = make_param_panel(rl::describe_settings(config),
+                              [config](const std::string& key, const std::string& text) {
+                                rl::BoundConfig b(config);
+                                rl::finish_config(b);
+                                const auto problem = b.settings.live_problem(key, text, "");
+                                return problem ? problem->expected : std::string();
+                              });
   return m;
+}
+
+int index_of(const TuiModel& m, const std::string& key) {
+  for (int i = 0; i < static_cast<int>(m.params.fields.size()); ++i) {
+    if (m.params.fields[i].key == key) return i;
+  }
+  return -1;
 }
 
 std::vector<Command> keys(TuiModel& m, const std::vector<int>& ks) {
@@ -86,7 +104,10 @@ TEST(TuiModel, TypedDelta1AndKAreAppliedTogether) {
   EXPECT_EQ(m.params.fields[0].text, "250");
   EXPECT_EQ(m.params.fields[0].error, "");
   EXPECT_FALSE(m.params.editing);
-  keys(m, {key::kDown, key::kDown, key::kDown, 'j'});  // to K
+  // Down (or j) to K.
+  for (int i = index_of(m, "reward.delta1"); i < index_of(m, "gfwn.groups"); ++i) {
+    tui_key(m, i % 2 ? 'j' : key::kDown);
+  }
   EXPECT_EQ(m.params.fields[m.params.focused].key, "gfwn.groups");
   keys(m, {key::kRight});
   EXPECT_EQ(m.params.fields[m.params.focused].text, "8");
@@ -105,7 +126,7 @@ TEST(TuiModel, InvalidValueIsNotApplied) {
   EXPECT_TRUE(tui_key(m, 'a').empty());
   EXPECT_NE(m.status.find("not applied"), std::string::npos);
   tui_key(m, 'u');  // revert
-  EXPECT_EQ(m.params.fields[1].text, "150");
+  EXPECT_EQ(m.params.fields[1].text, "150.0");
   EXPECT_TRUE(tui_key(m, 'a').empty());
   EXPECT_EQ(m.status, "nothing to apply");
 }
@@ -114,7 +135,7 @@ TEST(TuiModel, EscapeCancelsAnEdit) {
   TuiModel m = with_session();
   tui_key(m, key::kTab);
   keys(m, {key::kEnter, '7', key::kEscape});
-  EXPECT_EQ(m.params.fields[0].text, "100");
+  EXPECT_EQ(m.params.fields[0].text, "100.0");
   EXPECT_FALSE(m.params.editing);
 }
 

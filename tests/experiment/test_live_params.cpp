@@ -1,5 +1,8 @@
 #include "rl/experiment/live_params.h"
 
+#include "input/input_error.h"
+#include "rl/experiment/experiment_config.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -41,15 +44,25 @@ TEST(Schedule, ErrorsNameFileAndLine) {
     return m;
   };
   EXPECT_NE(message("10 reward.delta1=1\nabc reward.delta1=2\n").find(":2: 'abc'"), std::string::npos);
-  EXPECT_NE(message("10 train.epochs=3\n").find("cannot be changed"), std::string::npos);
+  EXPECT_NE(message("0x10 reward.delta1=1\n").find(":1: '0x10': expected a step count"),
+            std::string::npos);
   EXPECT_NE(message("10\n").find("expected STEP KEY=VALUE"), std::string::npos);
-  EXPECT_THROW(read_schedule("/nonexistent/schedule.txt"), std::invalid_argument);
+  EXPECT_THROW(read_schedule("/nonexistent/schedule.txt"), InputError);
+  // Only a regular file is read: a device fails at once.
+  try {
+    read_schedule("/dev/zero");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "/dev/zero: not a regular file (a device, pipe or socket cannot be read as a "
+              "schedule)");
+  }
 }
 
 TEST(ParamQueue, DrainsInOrderAcrossThreads) {
   ParamQueue q;
   std::thread t([&] {
-    for (int i = 0; i < 100; ++i) q.push({"reward.delta1", std::to_string(i), 0});
+    for (int i = 0; i < 100; ++i) q.push({"reward.delta1", std::to_string(i), 0, "the TUI"});
   });
   t.join();
   const auto all = q.drain();
@@ -58,14 +71,33 @@ TEST(ParamQueue, DrainsInOrderAcrossThreads) {
   EXPECT_TRUE(q.drain().empty());
 }
 
-TEST(LiveKeys, OnlyTunableKeys) {
-  EXPECT_TRUE(is_live_key("reward.delta3"));
-  EXPECT_TRUE(is_live_key("gfwn.groups"));
-  EXPECT_TRUE(is_live_key("dl2.horizon_steps"));
-  EXPECT_TRUE(is_live_key("dl2.lambda0"));
-  EXPECT_TRUE(is_live_key("agent.learning_rate"));
-  EXPECT_FALSE(is_live_key("train.seed"));
-  EXPECT_FALSE(is_live_key("tqc.quantiles"));
+// A schedule is checked in order, each line from the values the lines before it left,
+// with the file and line in the message.
+TEST(Schedule, CheckedInOrderAgainstTheRunsSettings) {
+  ExperimentConfig config;  // drfw-tqc, 256 units
+  const auto message = [&](const std::vector<ParamChange>& schedule) {
+    try {
+      check_schedule(config, schedule);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message({{"gfwn.groups", "8", 10, "s:1"}, {"reward.delta1", "80", 20, "s:2"}}),
+            "accepted");
+  EXPECT_EQ(message({{"gfwn.groups", "8", 10, "s:1"}, {"gfwn.groups", "32", 20, "s:2"}}).substr(0, 48),
+            "s:2: gfwn.groups = 32: expected K dividing agent");
+  config.agent.gfwn.norm_groups = 2;
+  EXPECT_EQ(message({{"gfwn.groups", "32", 20, "s:2"}}), "accepted");  // 2 divides 256 / 32
+  EXPECT_EQ(message({{"reward.delta1", "-5", 10, "s:3"}}),
+            "s:3: reward.delta1 = -5.0: expected 0 to 10000");
+  EXPECT_EQ(message({{"agent.hidden_units", "64", 10, "s:4"}})
+                .find("s:4: agent.hidden_units = '64': cannot change while a run trains (these "
+                      "can: reward.delta1, "),
+            0u);
+  config.train.algo = "sac";
+  EXPECT_EQ(message({{"dl2.lambda0", "0.01", 10, "s:5"}}),
+            "s:5: dl2.lambda0 = '0.01': does not apply to sac (only when dl2.enabled = true)");
 }
 
 }  // namespace

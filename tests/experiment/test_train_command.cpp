@@ -17,6 +17,8 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 extern char** environ;
 
 namespace {
@@ -89,7 +91,8 @@ TEST(TrainCommand, BadInputExitsTwoAndWritesNothing) {
   args = train_args(out, 1);
   args.insert(args.end(), {"--set", "train.epochs=0"});
   EXPECT_EQ(run(args, log), 2);
-  EXPECT_NE(slurp(log).find("train.epochs = '0'"), std::string::npos) << slurp(log);
+  EXPECT_NE(slurp(log).find("--set: train.epochs = 0: expected 1 to 1e+06"), std::string::npos)
+      << slurp(log);
 
   args = train_args(out, 1);
   std::replace(args.begin(), args.end(), std::string("scenes/four.toml"),
@@ -154,6 +157,73 @@ TEST(TrainCommand, StepsWithEpochsShareTheSteps) {
   EXPECT_EQ(std::count(epochs.begin(), epochs.end(), '\n'), 3);  // header and two epochs
   fs::remove_all(out);
   fs::remove(log);
+}
+
+// A scene's [reward] section takes effect, in `rollout` and in a run on the scene, under
+// --set. With every term's weight 0 but the truncation penalty p, an episode of n steps
+// returns -p (n - 1) (Eq. 3: the penalty every step before the last), whatever the policy
+// does.
+TEST(SceneTaskSections, TakeEffectAsTheLayerAboveTheDefaults) {
+  if (kBinary.empty()) GTEST_SKIP() << "the fragaria binary is not built";
+  const fs::path dir = scratch("scene-layer");
+  fs::create_directories(dir / "robots");
+  const fs::path source = fs::path(FRAGARIA_SOURCE_DIR) / "scenes";
+  fs::copy_file(source / "robots" / "panda.urdf", dir / "robots" / "panda.urdf");
+  const std::string four = slurp(source / "four.toml");
+  const fs::path plain = dir / "plain.toml", weighted = dir / "weighted.toml";
+  std::ofstream(plain) << four;
+  std::ofstream(weighted)
+      << four
+      << "\n[reward]\ndelta1 = 0.0\ndelta2 = 0.0\ndelta3 = 0.0\ntruncation_penalty = 3.0\n"
+         "penalty_other_ripe = 0.0\nrisk_unripe = 0.0\nrisk_floor = 0.0\nrisk_ridge = 0.0\n"
+         "risk_leaf = 0.0\nrisk_self_collision = 0.0\nrisk_stalk = 0.0\nsuccess_reward = 0.0\n"
+         "failed_grasp_penalty = 0.0\n";
+  const fs::path log = dir / "log";
+  const auto rollout = [&](const fs::path& scene) {
+    EXPECT_EQ(run({"rollout", "--scene", scene.string(), "--policy", "scripted", "--episodes",
+                   "2", "--json"},
+                  log),
+              0)
+        << slurp(log);
+    return nlohmann::json::parse(slurp(log));
+  };
+  const auto with_section = rollout(weighted);
+  for (const auto& e : with_section["episodes"]) {
+    const int steps = e["steps"].get<int>();
+    EXPECT_GT(steps, 1);
+    EXPECT_DOUBLE_EQ(e["return"].get<double>(), -3.0 * (steps - 1)) << e.dump();
+  }
+  const auto without = rollout(plain);
+  EXPECT_NE(without["episodes"][0]["return"].get<double>(),
+            -3.0 * (without["episodes"][0]["steps"].get<int>() - 1));
+
+  // A run on the scene: the scene's value, and --set over it.
+  for (const auto& [set, penalty] : {std::pair<std::string, double>{"", 3.0},
+                                     std::pair<std::string, double>{"reward.truncation_penalty=4", 4.0}}) {
+    const fs::path out = dir / ("run" + std::to_string(static_cast<int>(penalty)));
+    std::vector<std::string> args = train_args(out, 1);
+    std::replace(args.begin(), args.end(), std::string("scenes/four.toml"), weighted.string());
+    args.insert(args.end(), {"--set", "env.max_steps=25"});
+    if (!set.empty()) args.insert(args.end(), {"--set", set});
+    ASSERT_EQ(run(args, log), 0) << slurp(log);
+    std::istringstream episodes(slurp(out / "episodes.csv"));
+    std::string line;
+    std::getline(episodes, line);  // header: episode,seed,start_step,steps,return,...
+    int rows = 0;
+    while (std::getline(episodes, line)) {
+      std::vector<std::string> cells;
+      std::string cell;
+      std::istringstream row(line);
+      while (std::getline(row, cell, ',')) cells.push_back(cell);
+      ASSERT_GE(cells.size(), 5u) << line;
+      EXPECT_DOUBLE_EQ(std::stod(cells[4]), -penalty * (std::stoi(cells[3]) - 1)) << line;
+      ++rows;
+    }
+    EXPECT_GE(rows, 2);  // 60 steps, episodes of at most 25
+    EXPECT_NE(slurp(out / "config.toml").find("truncation_penalty = " + std::to_string(static_cast<int>(penalty)) + ".0"),
+              std::string::npos);
+  }
+  fs::remove_all(dir);
 }
 
 TEST(TrainCommand, InterruptCheckpointsAndResumeContinues) {

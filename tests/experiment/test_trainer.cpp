@@ -10,9 +10,12 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
+#include "input/input_error.h"
+#include "rl/agents/replay_buffer.h"
 #include "rl/experiment/binary_io.h"
 #include "rl/experiment/experiment_config.h"
 #include "sim/picking_env.h"
@@ -36,19 +39,29 @@ std::string slurp(const fs::path& p) {
 }
 
 // Small and fast, but every mechanism of the real protocol.
-std::string small_config(const std::string& algo, int steps_per_epoch, int epochs,
-                         const std::string& scene = "scenes/four.toml") {
-  BoundConfig b;
-  b.settings.set("train.scene", scene, "test");
-  b.settings.set("train.algo", algo, "test");
-  b.settings.set("train.seed", "3", "test");
-  b.settings.set("train.steps_per_epoch", std::to_string(steps_per_epoch), "test");
-  b.settings.set("train.epochs", std::to_string(epochs), "test");
-  b.settings.set("agent.hidden_units", "32", "test");
-  b.settings.set("agent.batch_size", "16", "test");
-  b.settings.set("agent.learning_starts", "40", "test");
-  b.settings.set("agent.buffer_size", "5000", "test");
-  return b.settings.to_toml();
+ExperimentConfig small_config(const std::string& algo, int steps_per_epoch, int epochs,
+                              const std::string& scene = "scenes/four.toml") {
+  ExperimentConfig c;
+  c.train.scene = scene;
+  c.train.algo = algo;
+  c.train.seed = 3;
+  c.train.steps_per_epoch = steps_per_epoch;
+  c.train.epochs = epochs;
+  c.agent.common.hidden_units = 32;
+  c.agent.common.batch_size = 16;
+  c.agent.common.learning_starts = 40;
+  c.agent.common.buffer_size = 5000;
+  return c;
+}
+
+std::string refusal(const ExperimentConfig& config, const fs::path& dir,
+                    const std::vector<ParamChange>& schedule) {
+  try {
+    Trainer::create(config, dir, {}, schedule);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
 }
 
 void run_to_end(Trainer& t) {
@@ -58,7 +71,7 @@ void run_to_end(Trainer& t) {
 
 TEST(Trainer, ResumeAfterKillContinuesByteForByte) {
   const fs::path a = scratch("straight"), b = scratch("killed");
-  const std::string config = small_config("drfw-tqc", 120, 2);
+  const ExperimentConfig config = small_config("drfw-tqc", 120, 2);
   {
     auto t = Trainer::create(config, a);
     run_to_end(*t);
@@ -86,9 +99,8 @@ TEST(Trainer, ResumeAfterKillContinuesByteForByte) {
 
 TEST(Trainer, ScheduledChangeAppliesAtItsStepAndIsLogged) {
   const fs::path dir = scratch("schedule");
-  // K = 2 fits 32 units (norm_groups 0 = K, and K divides 32 / K), 5 does not divide 32.
-  std::vector<ParamChange> schedule{{"reward.delta1", "55", 60}, {"gfwn.groups", "2", 80},
-                                    {"gfwn.groups", "5", 90}};
+  std::vector<ParamChange> schedule{{"reward.delta1", "55", 60, "s.txt:1"},
+                                    {"gfwn.groups", "2", 80, "s.txt:2"}};
   auto t = Trainer::create(small_config("drfw-tqc", 100, 1), dir, {}, schedule);
   run_to_end(*t);
   const std::string events = slurp(dir / "events.jsonl");
@@ -98,16 +110,35 @@ TEST(Trainer, ScheduledChangeAppliesAtItsStepAndIsLogged) {
   EXPECT_NE(events.find(R"x({"step":80,"type":"param","key":"gfwn.groups","value":2,"previous":4,"source":"schedule","note":"GFWN layer re-initialised (K 4 -> 2)"})x"),
             std::string::npos)
       << events;
-  EXPECT_NE(events.find(R"({"step":90,"type":"error","key":"gfwn.groups","value":"5")"),
-            std::string::npos);
   const std::string config = slurp(dir / "config.toml");
   EXPECT_NE(config.find("delta1 = 100.0"), std::string::npos);  // the configuration as started
   fs::remove_all(dir);
 }
 
+// Every line is checked, in step order, before anything is written: a K that would be
+// refused at step 90 (after the change to 2 at step 80) stops the run before it starts.
+TEST(Trainer, AScheduleWithABadValueWritesNothing) {
+  const fs::path dir = scratch("bad_schedule");
+  const ExperimentConfig config = small_config("drfw-tqc", 100, 1);
+  EXPECT_EQ(refusal(config, dir,
+                    {{"gfwn.groups", "2", 80, "s.txt:2"}, {"gfwn.groups", "5", 90, "s.txt:3"}}),
+            "s.txt:3: gfwn.groups = 5: expected K dividing agent.hidden_units = 32 and "
+            "gfwn.norm_groups (0: K) dividing 32 / K: with norm_groups = 0, K is one of 1, 2, 4");
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_EQ(refusal(config, dir, {{"reward.delta1", "abc", 10, "s.txt:1"}}),
+            "s.txt:1: reward.delta1 = 'abc': expected a number (decimal or scientific "
+            "notation, e.g. 80 or 1e-3)");
+  EXPECT_EQ(refusal(config, dir, {{"reward.delta1", "nan", 10, "s.txt:1"}}).substr(0, 36),
+            "s.txt:1: reward.delta1 = 'nan': expe");
+  EXPECT_EQ(refusal(config, dir, {{"train.epochs", "3", 10, "s.txt:4"}}).substr(0, 61),
+            "s.txt:4: train.epochs = '3': cannot change while a run trains");
+  EXPECT_FALSE(fs::exists(dir));
+}
+
 TEST(Trainer, ResumeKeepsLiveValuesAndTheDashboardHistory) {
   const fs::path dir = scratch("resume_live");
-  std::vector<ParamChange> schedule{{"reward.delta1", "55", 30}, {"dl2.lambda0", "0.002", 40}};
+  std::vector<ParamChange> schedule{{"reward.delta1", "55", 30, "s.txt:1"},
+                                    {"dl2.lambda0", "0.002", 40, "s.txt:2"}};
   {
     auto t = Trainer::create(small_config("drfw-tqc", 50, 3), dir, {}, schedule);
     while (t->step() < 100) ASSERT_TRUE(t->step_once());  // two epochs, checkpointed
@@ -127,29 +158,54 @@ TEST(Trainer, ResumeKeepsLiveValuesAndTheDashboardHistory) {
 
 TEST(Trainer, RefusesLiveChangesToPartsTheVariantLacks) {
   const fs::path dir = scratch("absent_parts");
-  std::vector<ParamChange> schedule{{"gfwn.groups", "8", 10}, {"dl2.lambda0", "0.005", 20}};
-  auto t = Trainer::create(small_config("tqc", 50, 1), dir, {}, schedule);
+  const ExperimentConfig tqc = small_config("tqc", 50, 1);
+  // From a schedule: refused before the run starts.
+  EXPECT_EQ(refusal(tqc, dir, {{"gfwn.groups", "8", 10, "s.txt:1"}}),
+            "s.txt:1: gfwn.groups = '8': does not apply to tqc (only when gfwn.enabled = true)");
+  EXPECT_FALSE(fs::exists(dir));
+  // From the TUI while it trains: refused with an error event, nothing changes.
+  auto t = Trainer::create(tqc, dir);
+  t->param_queue().push({"gfwn.groups", "8", 0, "the TUI"});
+  t->param_queue().push({"dl2.lambda0", "0.005", 0, "the TUI"});
+  EXPECT_TRUE(t->check_change("dl2.lambda0", "0.005"));
+  EXPECT_FALSE(t->check_change("reward.delta1", "50"));
   run_to_end(*t);
   const std::string events = slurp(dir / "events.jsonl");
-  EXPECT_NE(events.find(R"({"step":10,"type":"error","key":"gfwn.groups")"), std::string::npos)
+  EXPECT_NE(events.find(R"({"step":0,"type":"error","key":"gfwn.groups")"), std::string::npos)
       << events;
-  EXPECT_NE(events.find("tqc has no GFWN layer"), std::string::npos) << events;
-  EXPECT_NE(events.find(R"({"step":20,"type":"error","key":"dl2.lambda0")"), std::string::npos);
+  EXPECT_NE(events.find("does not apply to tqc (only when gfwn.enabled = true)"),
+            std::string::npos)
+      << events;
+  EXPECT_NE(events.find(R"({"step":0,"type":"error","key":"dl2.lambda0")"), std::string::npos);
   EXPECT_EQ(events.find(R"("type":"param")"), std::string::npos) << events;
+  EXPECT_EQ(t->setting("gfwn.groups"), "4");
   fs::remove_all(dir);
 }
 
+// A non-finite loss stops the run with a message and keeps the last checkpoint. The
+// settings' ranges keep every value they accept finite, so the fault is planted in the
+// checkpoint's replay buffer: rewards that are NaN.
 TEST(Trainer, NonFiniteLossStopsAndKeepsLastCheckpoint) {
   const fs::path dir = scratch("nan");
-  // In the second epoch the reward weight overflows float: the critic loss is
-  // no longer finite.
-  std::vector<ParamChange> schedule{{"reward.delta1", "1e300", 130}};
-  auto t = Trainer::create(small_config("tqc", 100, 3), dir, {}, schedule);
+  {
+    auto t = Trainer::create(small_config("tqc", 100, 3), dir);
+    while (t->step() < 100) ASSERT_TRUE(t->step_once());
+  }
+  const fs::path ckpt = dir / "checkpoint" / "checkpoint.bin";
+  BlobFile file = BlobFile::load(ckpt);
+  agents::ReplayBuffer poisoned(5000, 10, 7);
+  const std::vector<float> obs(10, 0.1f), action(7, 0.0f);
+  for (int i = 0; i < 100; ++i) poisoned.add(obs, action, std::nanf(""), obs, false);
+  std::ostringstream out;
+  poisoned.save(out);
+  file.blobs["buffer"] = out.str();
+  file.save_atomic(ckpt);
+  auto t = Trainer::resume(dir);
   run_to_end(*t);
-  EXPECT_NE(t->failure().find("critic loss"), std::string::npos) << t->failure();
-  EXPECT_NE(t->failure().find("step 1"), std::string::npos) << t->failure();
-  // The checkpoint of epoch 1 is the last one and is intact.
-  const BlobFile f = BlobFile::load(dir / "checkpoint" / "checkpoint.bin");
+  EXPECT_NE(t->failure().find("step 101: the critic loss is nan; training stopped"),
+            std::string::npos)
+      << t->failure();
+  EXPECT_NE(t->failure().find("the last good checkpoint"), std::string::npos) << t->failure();
   auto resumed = Trainer::resume(dir);
   EXPECT_EQ(resumed->step(), 100);
   fs::remove_all(dir);
@@ -176,10 +232,9 @@ TEST(Trainer, TransferCarriesNetworksAndBuffer) {
 TEST(Trainer, ReplayEpisodeFollowsTheRecordedSeed) {
   const fs::path dir = scratch("replay");
   {
-    BoundConfig b;
-    b.settings.load_toml_string(small_config("sac", 120, 1), "test");
-    b.settings.set("env.max_steps", "50", "test");  // several episodes end within the run
-    auto t = Trainer::create(b.settings.to_toml(), dir);
+    ExperimentConfig c = small_config("sac", 120, 1);
+    c.env.max_steps = 50;  // several episodes end within the run
+    auto t = Trainer::create(c, dir);
     run_to_end(*t);
   }
   int frames = 0;
@@ -189,20 +244,19 @@ TEST(Trainer, ReplayEpisodeFollowsTheRecordedSeed) {
   EXPECT_LE(e.steps, 50);
   const std::string episodes = slurp(dir / "episodes.csv");
   EXPECT_NE(episodes.find("\n1," + std::to_string(e.seed) + ","), std::string::npos) << episodes;
-  EXPECT_THROW(replay_episode(dir, 99, true, [](const sim::PickingEnv&) {}),
-               std::invalid_argument);
+  EXPECT_THROW(replay_episode(dir, 99, true, [](const sim::PickingEnv&) {}), InputError);
   EXPECT_THROW(replay_episode(dir / "missing", 0, true, [](const sim::PickingEnv&) {}),
-               std::invalid_argument);
+               InputError);
   fs::remove_all(dir);
 }
 
 TEST(Trainer, RefusesExistingOutputAndMissingRun) {
   const fs::path dir = scratch("exists");
   fs::create_directories(dir);
-  EXPECT_THROW(Trainer::create(small_config("sac", 50, 1), dir), std::invalid_argument);
-  EXPECT_THROW(Trainer::resume(dir / "nope"), std::invalid_argument);
-  EXPECT_THROW(Trainer::resume(dir), std::invalid_argument);  // no checkpoint
-  EXPECT_THROW(Trainer::create(small_config("tqc++", 50, 1), scratch("bad")), std::invalid_argument);
+  EXPECT_THROW(Trainer::create(small_config("sac", 50, 1), dir), InputError);
+  EXPECT_THROW(Trainer::resume(dir / "nope"), InputError);
+  EXPECT_THROW(Trainer::resume(dir), InputError);  // no checkpoint
+  EXPECT_THROW(Trainer::create(small_config("tqc++", 50, 1), scratch("bad")), InputError);
   EXPECT_FALSE(fs::exists(scratch("bad")));  // nothing written for bad input
   fs::remove_all(dir);
 }

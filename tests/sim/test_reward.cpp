@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "input/settings.h"
+
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -231,34 +233,39 @@ TEST(RewardTerms, TotalIsTheSum) {
   EXPECT_DOUBLE_EQ(t.total(), 471.5);
 }
 
-// A visitor that counts fields and checks the keys are unique snake_case.
-TEST(TaskParams, ForEachFieldVisitsEveryKey) {
+// The declarations (input/setting.h) bind every field once, with defaults inside their ranges.
+TEST(TaskParams, EverySettingIsDeclaredWithItsDefaultInRange) {
   RewardParams r;
-  std::vector<std::string> keys;
-  r.for_each_field([&](const char* key, auto&) { keys.emplace_back(key); });
-  EXPECT_EQ(keys.size(), 30u);
-  const RewardParams& cr = r;
-  int n = 0;
-  cr.for_each_field([&](const char*, const auto&) { ++n; });
-  EXPECT_EQ(n, 30);
-  // Writing through the visitor changes the struct.
-  r.for_each_field([](const char* key, auto& value) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(value)>, double>) {
-      if (std::string(key) == "delta1") value = 42.0;
-    }
-  });
-  EXPECT_EQ(r.delta1, 42.0);
   GraspParams g;
-  n = 0;
-  g.for_each_field([&](const char* key, auto& value) {
-    ++n;
-    if constexpr (std::is_same_v<std::decay_t<decltype(value)>, double>) {
-      if (std::string(key) == "grasp_radius_m") {
-        EXPECT_EQ(value, 0.08);
-      }
-    }
-  });
-  EXPECT_EQ(n, 8);
+  input::Settings s;
+  s.section(kRewardSection, r);
+  s.section(kGraspSection, g);
+  EXPECT_EQ(s.keys().size(), 30u + 8u);
+  EXPECT_TRUE(s.problems().empty());
+  // Writing through the settings changes the struct; reading gives the shortest form.
+  s.set("reward.delta1", "42", "test");
+  EXPECT_EQ(r.delta1, 42.0);
+  EXPECT_EQ(s.get("grasp.grasp_radius_m"), "0.08");
+  EXPECT_EQ(s.info("reward.theta_error_weight").applies_if, "reward.delta3_on_finger_level");
+  EXPECT_EQ(s.info("grasp.grasp_radius_m").unit, "m");
+  EXPECT_TRUE(s.info("grasp.grasp_radius_m").live);
+  // A value outside the declared range is refused and the old one kept.
+  EXPECT_THROW(s.set("reward.delta1", "-5", "test"), input::SettingError);
+  EXPECT_EQ(r.delta1, 42.0);
+  // The closing's physics does not apply to the instant grasp.
+  EXPECT_EQ(s.info("grasp.finger_force_n").applies_if, "grasp.instant");
+  EXPECT_FALSE(s.info("grasp.finger_force_n").applies_if_value);
+  // One collision rule at a time: the struct's own rule, named in its section.
+  s.set("reward.collision_per_kind", "true", "test");
+  try {
+    s.set("reward.collision_sum_over_objects", "true", "--set");
+    ADD_FAILURE() << "both collision rules accepted";
+  } catch (const input::SettingError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--set: reward.collision_sum_over_objects = true: expected collision_per_kind and "
+              "collision_sum_over_objects not both true (one collision rule at a time)");
+  }
+  EXPECT_FALSE(r.collision_sum_over_objects);
 }
 
 }  // namespace

@@ -360,7 +360,7 @@ urdf = "robots/broken.urdf"
   // A folder given as the scene is named as such.
   const auto folder = scene_file_problems(dir.path());
   ASSERT_EQ(folder.size(), 1u);
-  EXPECT_NE(folder[0].message.find("is a directory"), std::string::npos);
+  EXPECT_NE(folder[0].message.find("is a folder, not a scene file"), std::string::npos);
 }
 
 TEST(SceneCheck, ValuesThePhysicsWouldTurnIntoNaN) {
