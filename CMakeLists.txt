@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(fragaria VERSION 0.1.0 LANGUAGES CXX)
 
 # A workbench for robotic strawberry picking with reinforcement learning:
-# input/ (settings schema, input errors and files), sim/ (Bullet picking world), rl/ (learners, experiments, statistics),
+# sim/ (Bullet picking world; sim/input/: settings schema, input errors and files), rl/ (learners, experiments, statistics),
 # render/ (OSMesa frames and figures), app/ (the fragaria command and TUI).
 
 option(FRAGARIA_NATIVE "Optimise for this machine's vector units (-march=native)" ON)
@@ -44,7 +44,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 # One folder, one library. Each folder's CMakeLists.txt finds its own heavy dependencies.
-foreach(folder input sim rl render app)
+foreach(folder sim rl render app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
     add_subdirectory(${folder})
   endif()

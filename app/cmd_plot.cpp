@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 #include "render/figures.h"
 #include "render/image.h"
 #include "rl/analysis/csv_table.h"

@@ -31,7 +31,7 @@
 #include "sim/scene_file.h"
 #include "sim/scene_random.h"
 #include "sim/world.h"
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 namespace fragaria::app {
 namespace {

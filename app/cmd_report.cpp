@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 #include "app/commands.h"
 #include "rl/analysis/report.h"
 #include "rl/experiment/run_files.h"

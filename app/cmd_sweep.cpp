@@ -20,7 +20,7 @@
 
 #ifdef FRAGARIA_HAS_TRAINER
 #include "rl/experiment/experiment_config.h"
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 #endif
 
 namespace fragaria::app {

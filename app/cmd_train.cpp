@@ -10,8 +10,8 @@
 #include <memory>
 
 #include "app/commands.h"
-#include "input/input_error.h"
-#include "input/settings.h"
+#include "sim/input/input_error.h"
+#include "sim/input/settings.h"
 #include "rl/experiment/experiment_config.h"
 #include "rl/experiment/live_params.h"
 #include "rl/experiment/trainer.h"

@@ -13,7 +13,7 @@
 
 #include "app/commands.h"
 #include "app/tui/screen.h"
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 namespace fragaria::app {
 namespace {

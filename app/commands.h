@@ -1,6 +1,6 @@
 // The fragaria subcommands. Each add_*_command registers one subcommand on the
 // command line; when it is chosen, its callback stores the work to run in `run`.
-// Bad input is reported by throwing fragaria::InputError (input/input_error.h; exit 2);
+// Bad input is reported by throwing fragaria::InputError (sim/input/input_error.h; exit 2);
 // any other failure is exit 1.
 #pragma once
 

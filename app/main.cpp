@@ -12,7 +12,7 @@
 
 #include "app/commands.h"
 #include "app/suggest.h"
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 int main(int argc, char** argv) {
   CLI::App cli{"fragaria: a workbench for robotic strawberry picking with reinforcement learning"};

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 namespace fragaria::render {
 

@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "render/figures.h"
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 namespace fragaria::render {
 namespace {

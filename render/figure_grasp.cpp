@@ -18,7 +18,7 @@
 #include "render/figures.h"
 #include "render/gl_context.h"
 #include "render/plot_ticks.h"
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 namespace fragaria::render {
 namespace {

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 namespace fragaria::render {
 

@@ -1,6 +1,10 @@
 # fragaria_sim: the picking world (scene spec and files, meshes, robot, Bullet
 # world, contacts, reward, the environment). Bullet, urdfdom, assimp and
 # tomlplusplus are included only in this folder's .cpp files.
+
+# fragaria_input (sim/input/): the settings' declarations and validator, input errors and
+# files. rl/ uses it too, so it is built whether or not the world is.
+add_subdirectory(input)
 if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scene_sources.cmake AND
    NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/world_sources.cmake)
   return()  # nothing to build yet

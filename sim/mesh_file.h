@@ -1,7 +1,7 @@
 // Mesh files (STL, OBJ, FBX, glTF, anything assimp reads) as one sim::TriangleMesh.
 #pragma once
 
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 #include <Eigen/Core>
 #include <filesystem>

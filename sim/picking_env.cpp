@@ -9,7 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "input/settings.h"
+#include "sim/input/settings.h"
 #include "sim/inverse_kinematics.h"
 #include "sim/scene_random.h"
 

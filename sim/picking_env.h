@@ -101,7 +101,7 @@ struct EnvParams {
 inline constexpr const char* kEnvSection = "env";
 
 // Throws std::invalid_argument naming the section, key and value when a parameter is outside
-// its declared range. Input is checked where it enters (input/settings.h); a value that gets
+// its declared range. Input is checked where it enters (sim/input/settings.h); a value that gets
 // this far out of range is a fault of the caller, not the user's.
 void validate(const EnvParams& p);
 void validate(const RewardParams& p);

@@ -1,7 +1,7 @@
 // Reading a URDF with urdfdom into a RobotModel, and the model's kinematics.
 #include "sim/robot_model.h"
 
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>

@@ -3,8 +3,8 @@
 // key it does not know) instead of stopping at the first, and throws them all at the end.
 #include "sim/scene_file.h"
 
-#include "input/settings.h"
-#include "input/text_file.h"
+#include "sim/input/settings.h"
+#include "sim/input/text_file.h"
 #include "sim/mesh_file.h"
 #include "sim/robot_model.h"
 #include "sim/scene_geometry_check.h"
@@ -414,7 +414,7 @@ void Parser::read_mesh(TableReader& parent, const char* key, std::optional<MeshR
   out = mesh;
 }
 
-// [reward] and [grasp]: read through the settings' one validator (input/settings.h), the
+// [reward] and [grasp]: read through the settings' one validator (sim/input/settings.h), the
 // same that reads them in a configuration, so a value refused there is refused here with the
 // same message. A refused value keeps its default and does not stop the scene's own check.
 void Parser::read_task_sections(TableReader& top, SceneSpec& spec) {

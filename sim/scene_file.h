@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 #include "sim/scene_spec.h"
 
 namespace fragaria::sim {

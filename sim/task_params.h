@@ -92,7 +92,7 @@ struct RewardParams {
     return p;
   }
 
-  // Each setting declared once (input/setting.h): key, label, unit, range, live, doc.
+  // Each setting declared once (sim/input/setting.h): key, label, unit, range, live, doc.
   template <class V>
   void for_each_field(V& v) {
     fields(*this, v);

@@ -19,7 +19,7 @@ function(fragaria_test name)
 endfunction()
 
 # Each area keeps its tests in its own folder.
-foreach(area input sim rl rundir analysis experiment render app)
+foreach(area sim rl rundir analysis experiment render app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -8,6 +8,7 @@
 
 #include "app/tui/charts.h"
 #include "app/tui/views.h"
+#include "sim/input/number_text.h"
 
 namespace fragaria::app::tui {
 namespace {
@@ -94,20 +95,14 @@ Rect quit_dialog(Canvas& cv, const TuiModel& model, const ViewFacts& facts) {
 
 // "delta1 80, K 8": the kept values that differ from the paper's defaults.
 std::string tuned_summary(const ParamPanel& panel) {
-  const ParamPanel defaults = make_param_panel(panel.hidden_units);
   std::string out;
   for (const auto& [key, value] : kept_values(panel)) {
-    for (const auto& d : defaults.fields) {
-      if (d.key != key) continue;
-      // The same number written differently ("100" and "100.0") is not a change.
-      char* end_a = nullptr;
-      char* end_b = nullptr;
-      const double a = std::strtod(d.applied.c_str(), &end_a);
-      const double b = std::strtod(value.c_str(), &end_b);
-      if (d.applied == value || (*end_a == '\0' && *end_b == '\0' && a == b)) continue;
-      const std::string label = d.label.substr(0, d.label.find(" ("));
-      out += (out.empty() ? "" : ", ") + label + " " + value;
-    }
+    const ParamField* f = panel_field(panel, key);
+    // The same number written differently ("100" and "100.0") is not a change.
+    const auto a = input::parse_real(f->default_value), b = input::parse_real(value);
+    if (f->default_value.empty() || f->default_value == value || (a && b && *a == *b)) continue;
+    const std::string label = f->label.substr(0, f->label.find(" ("));
+    out += (out.empty() ? "" : ", ") + label + " " + value;
   }
   return out.empty() ? "all at the defaults" : out;
 }

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "app/tui/keys.h"
-#include "input/number_text.h"
+#include "sim/input/number_text.h"
 
 namespace fragaria::app::tui {
 namespace {
@@ -16,6 +16,7 @@ void fill(ParamField& f, const input::SettingState& s) {
   f.label = s.label;
   f.unit = s.unit;
   f.range = s.range;
+  f.default_value = s.default_value;
   f.choices = s.choices;
   f.unavailable = s.not_applicable.empty() ? "" : "n/a: " + s.not_applicable;
 }

@@ -1,4 +1,4 @@
-// The live-tuning panel, generated from the settings' declarations (input/setting.h) and the
+// The live-tuning panel, generated from the settings' declarations (sim/input/setting.h) and the
 // run's snapshot: one field per live setting, with its label, unit, range and the values it
 // may take, and for a setting the run's variant lacks (K without GFWN, lambda0 and T without
 // DL2), why it is not offered. No field has code of its own: a setting declared live appears
@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "input/setting.h"
+#include "sim/input/setting.h"
 
 namespace fragaria::app::tui {
 
@@ -25,6 +25,7 @@ struct ParamField {
   std::string range;    // "0 to 10000"
   std::string text;     // what is typed now
   std::string applied;  // the value the trainer runs with
+  std::string default_value;  // the paper's default for the run's variant ("" unknown)
   std::string error;    // why `text` is not valid; empty when it is
   std::string sent;     // sent to the trainer, not yet confirmed by it; empty otherwise
   std::vector<std::string> choices;  // when not empty, the only values offered (K, booleans)

@@ -26,7 +26,7 @@
 #include "app/tui/tui_model.h"
 #include "app/tui/views.h"
 #include "sim/scene_file.h"
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 extern char** environ;
 

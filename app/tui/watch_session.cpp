@@ -12,8 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "app/tui/session.h"
-#include "input/input_error.h"
-#include "input/text_file.h"
+#include "sim/input/input_error.h"
+#include "sim/input/text_file.h"
 #include "rl/experiment/experiment_config.h"
 
 namespace fragaria::app::tui {

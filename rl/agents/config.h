@@ -3,7 +3,7 @@
 // shared/facts/paper-setup.md, "Learning").
 //
 // Each struct declares its settings once, beside the fields, with for_each_field (keys are
-// snake_case; range, unit, live and what it applies to: input/setting.h describes the form);
+// snake_case; range, unit, live and what it applies to: sim/input/setting.h describes the form);
 // AgentConfig gathers them and names their sections with for_each_section:
 //   [agent] common off-policy settings, [tqc], [gfwn], [dl2], [sac], [ddpg].
 #pragma once
@@ -263,7 +263,7 @@ struct AgentConfig {
   DdpgParams ddpg;
 
   /// The sections ([agent], [tqc], ...), which variants each applies to, and the rules
-  /// between their settings (input/setting.h).
+  /// between their settings (sim/input/setting.h).
   template <class V>
   void for_each_section(V& v) {
     sections(*this, v);

@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 namespace fragaria::rl {
 namespace {

@@ -1,6 +1,6 @@
 // Building the tables: Table 1's means and standard errors, the omnibus protocol per
 // metric and Table 2's comparisons (docs/statistics.md). Printing is report_format.cpp.
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 #include "rl/analysis/report.h"
 
 #include <algorithm>

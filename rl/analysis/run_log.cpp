@@ -1,6 +1,6 @@
 #include "rl/analysis/run_log.h"
 
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 #include <stdexcept>
 #include <string>

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "rl/experiment/run_files.h"
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 namespace fragaria::rl {
 namespace {

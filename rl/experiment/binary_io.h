@@ -11,7 +11,7 @@
 #include <string>
 #include <type_traits>
 #include <vector>
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 namespace fragaria::rl {
 

@@ -9,8 +9,8 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "input/input_error.h"
-#include "input/number_text.h"
+#include "sim/input/input_error.h"
+#include "sim/input/number_text.h"
 #include "sim/scene_file.h"
 
 namespace fragaria::rl {
@@ -157,7 +157,12 @@ bool has_dl2(const ExperimentConfig& config) {
 std::vector<input::SettingState> describe_settings(const ExperimentConfig& config) {
   BoundConfig b(config);
   apply_flags(b);
-  return b.settings.states();
+  auto states = b.settings.states();
+  BoundConfig defaults;
+  defaults.config.train.algo = config.train.algo;
+  apply_flags(defaults);
+  for (auto& s : states) s.default_value = defaults.settings.get(s.key);
+  return states;
 }
 
 namespace {
@@ -237,6 +242,8 @@ std::string settings_reference() {
          "with; a live change of K or norm_groups re-initialises the GFWN layer (its weights "
          "and optimiser state), and its event says so.\n"
          "- `tqc.drop_per_critic` is below `tqc.n_quantiles`.\n"
+         "- `reward.collision_per_kind` and `reward.collision_sum_over_objects` are not both true "
+         "(one collision rule at a time).\n"
          "- The run fits this machine's memory (replay buffer, networks with their optimiser "
          "states, one update's activations; at most three quarters of the memory "
          "installed).\n\n"

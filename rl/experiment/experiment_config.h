@@ -1,5 +1,5 @@
 // The whole configuration of a training run, one struct per concern, each setting declared
-// once beside its field (input/setting.h), so that config files, a scene's task sections,
+// once beside its field (sim/input/setting.h), so that config files, a scene's task sections,
 // --set, schedules, config.toml in the run directory, live changes and the TUI all use the
 // same "section.key" names and the same validator.
 //
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "input/settings.h"
+#include "sim/input/settings.h"
 #include "rl/agents/config.h"
 #include "sim/picking_env.h"
 

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <sstream>
 
-#include "input/input_error.h"
-#include "input/number_text.h"
-#include "input/settings.h"
-#include "input/text_file.h"
+#include "sim/input/input_error.h"
+#include "sim/input/number_text.h"
+#include "sim/input/settings.h"
+#include "sim/input/text_file.h"
 #include "rl/experiment/experiment_config.h"
 
 namespace fragaria::rl {

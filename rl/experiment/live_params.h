@@ -1,7 +1,7 @@
 // Live parameter changes: (key, value) messages that a running trainer applies at the next
 // step boundary. The TUI sends them through a ParamQueue; a schedule file (`STEP key=value`
 // per line) sends them from the command line. Which settings may change live, and to what,
-// is the settings' declaration's to say (input/setting.h, docs/settings.md).
+// is the settings' declaration's to say (sim/input/setting.h, docs/settings.md).
 #pragma once
 
 #include <cstdint>

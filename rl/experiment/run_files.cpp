@@ -9,7 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 namespace fragaria::rl {
 namespace fs = std::filesystem;

@@ -1,8 +1,8 @@
 #include "rl/experiment/sweep.h"
 
-#include "input/input_error.h"
-#include "input/settings.h"
-#include "input/text_file.h"
+#include "sim/input/input_error.h"
+#include "sim/input/settings.h"
+#include "sim/input/text_file.h"
 
 #include <toml++/toml.h>
 

@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "input/setting.h"
+#include "sim/input/setting.h"
 
 namespace fragaria::rl {
 

@@ -21,7 +21,7 @@
 #include <thread>
 
 #include "rl/experiment/run_files.h"
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 namespace fragaria::rl {
 namespace fs = std::filesystem;

@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "input/number_text.h"
+#include "sim/input/number_text.h"
 #include "rl/agents/agent.h"
 #include "rl/agents/replay_buffer.h"
 #include "rl/experiment/binary_io.h"
@@ -22,7 +22,7 @@
 #include "rl/experiment/run_files.h"
 #include "sim/picking_env.h"
 #include "sim/scene_file.h"
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 namespace fragaria::rl {
 namespace fs = std::filesystem;

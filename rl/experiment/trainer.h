@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "input/settings.h"
+#include "sim/input/settings.h"
 #include "rl/experiment/live_params.h"
 #include "rl/experiment/metrics.h"
 #include "rl/experiment/progress.h"

@@ -1,6 +1,6 @@
 #include "rl/rundir/epochs.h"
 
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 #include <algorithm>
 #include <cerrno>

@@ -1,5 +1,7 @@
 #include "rl/rundir/events.h"
 
+#include "sim/input/input_error.h"
+
 #include <charconv>
 #include <fstream>
 #include <sstream>
@@ -115,7 +117,7 @@ std::vector<LiveChange> read_live_changes(const fs::path& run_dir) {
   std::error_code ec;
   if (!fs::exists(file, ec)) return {};
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::invalid_argument(file.string() + ": cannot open file");
+  if (!in) throw InputError(file.string() + ": cannot open file");
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
@@ -132,12 +134,12 @@ std::vector<LiveChange> read_live_changes(const fs::path& run_dir) {
     const std::string where = file.string() + ":" + std::to_string(number) + ": ";
     std::map<std::string, std::string> fields;
     if (!parse_flat_json(line, fields))
-      throw std::invalid_argument(where + "not a flat JSON object: " + std::string(trim(line)));
+      throw InputError(where + "not a flat JSON object: " + std::string(trim(line)));
     std::int64_t step = 0;
     if (!fields.count("step") || !whole_number(fields["step"], step))
-      throw std::invalid_argument(where + "expected a whole \"step\" >= 0" +
+      throw InputError(where + "expected a whole \"step\" >= 0" +
                                   (fields.count("step") ? ", not " + fields["step"] : ""));
-    if (!fields.count("type")) throw std::invalid_argument(where + "no \"type\"");
+    if (!fields.count("type")) throw InputError(where + "no \"type\"");
     const std::string& type = fields["type"];
     if (type == "resume") {
       // The run went back to its checkpoint at `step`: what came after it never happened.
@@ -145,7 +147,7 @@ std::vector<LiveChange> read_live_changes(const fs::path& run_dir) {
     } else if (type == "param") {
       for (const char* needed : {"key", "value"})
         if (!fields.count(needed))
-          throw std::invalid_argument(where + "a \"param\" line without \"" + needed + "\"");
+          throw InputError(where + "a \"param\" line without \"" + needed + "\"");
       changes.push_back(
           {step, fields["key"], fields["value"], fields["previous"], fields["source"]});
     }

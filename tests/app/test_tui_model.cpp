@@ -2,6 +2,8 @@
 // new runs and "train on this scene"; and that the help lists every key.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "app/tui/keys.h"
 #include "app/tui/tui_model.h"
 #include "rl/experiment/experiment_config.h"
@@ -162,7 +164,11 @@ TEST(TuiModel, NewRunKeepsTheTunedValuesAndTheRun) {
   EXPECT_FALSE(c[0].keep_running);
   ASSERT_FALSE(c[0].changes.empty());
   EXPECT_EQ(c[0].changes[0], (std::pair<std::string, std::string>{"reward.delta1", "80"}));
-  EXPECT_EQ(c[0].changes.size(), m.params.fields.size());  // every field this run can change
+  // Every field this run can change (not SAC's or DDPG's settings in a drfw-tqc run).
+  const auto changeable = std::count_if(m.params.fields.begin(), m.params.fields.end(),
+                                        [](const ParamField& f) { return f.unavailable.empty(); });
+  EXPECT_EQ(c[0].changes.size(), static_cast<std::size_t>(changeable));
+  EXPECT_LT(changeable, static_cast<long>(m.params.fields.size()));
   // v drops the values, g keeps this run going.
   tui_key(m, 'n');
   c = keys(m, {'v', 'g', key::kEnter});
@@ -170,8 +176,12 @@ TEST(TuiModel, NewRunKeepsTheTunedValuesAndTheRun) {
   EXPECT_TRUE(c[0].changes.empty());
   EXPECT_TRUE(c[0].keep_running);
   // Fields the run cannot change (no GFWN: K) are not kept.
-  panel_mark_unavailable(m.params, "sac", false, false);
-  for (const auto& [key, value] : kept_values(m.params)) EXPECT_NE(key, "gfwn.groups");
+  rl::ExperimentConfig sac;
+  sac.train.algo = "sac";
+  const ParamPanel sac_panel = make_param_panel(rl::describe_settings(sac), {});
+  ASSERT_NE(panel_field(sac_panel, "gfwn.groups"), nullptr);
+  EXPECT_FALSE(panel_field(sac_panel, "gfwn.groups")->unavailable.empty());
+  for (const auto& [key, value] : kept_values(sac_panel)) EXPECT_NE(key, "gfwn.groups");
 }
 
 TEST(TuiModel, TrainOnThisScene) {

@@ -4,6 +4,8 @@
 // editor's problem list scrolls, and a too-small terminal is told the size it needs.
 #include <gtest/gtest.h>
 
+#include "rl/experiment/experiment_config.h"
+
 #include <string>
 #include <vector>
 
@@ -308,6 +310,17 @@ TEST_P(AtEverySize, DialogsAreOnTopWithTheirKeys) {
     EXPECT_NE(inside.find("Esc  cancel"), std::string::npos) << inside;
     EXPECT_NE(inside.find("scene: scenes/four.toml"), std::string::npos) << inside;
     tui_key(m, key::kEscape);
+    // With a run's panel: the kept values that differ from the defaults, by label.
+    const ParamPanel before = m.params;
+    m.params = make_param_panel(rl::describe_settings(rl::ExperimentConfig{}), {});
+    panel_sync_applied(m.params, "reward.delta1", "80");
+    panel_sync_applied(m.params, "reward.delta2", "150");  // the default, written otherwise
+    tui_key(m, 'n');
+    Canvas kept(w, h);
+    inside = text_in(kept, draw_screen(kept, m, facts));
+    EXPECT_NE(inside.find("keep this run's values (delta1 80)"), std::string::npos) << inside;
+    tui_key(m, key::kEscape);
+    m.params = before;
 
     // Help: the closing keys always show; scrolling reaches the last line.
     tui_key(m, '?');

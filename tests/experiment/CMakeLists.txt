@@ -5,6 +5,7 @@ fragaria_test(test_progress SOURCES test_progress.cpp LIBS fragaria_rl)
 if(TARGET fragaria_sim)
   fragaria_test(test_trainer SOURCES test_trainer.cpp LIBS fragaria_rl TIMEOUT 600)
   fragaria_test(test_experiment_config SOURCES test_experiment_config.cpp LIBS fragaria_rl)
+  fragaria_test(test_live_settings SOURCES test_live_settings.cpp LIBS fragaria_rl TIMEOUT 600)
 endif()
 
 # Sweeps. fake_train stands in for `fragaria train` (same run-directory contract)

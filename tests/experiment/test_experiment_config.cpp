@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 #include "rl/experiment/binary_io.h"
 #include "rl/experiment/live_params.h"
 #include "rl/experiment/trainer.h"
@@ -220,7 +220,7 @@ TEST(SettingsReference, TheDocumentMatchesTheDeclarations) {
          "`build/app/fragaria train --list-settings > docs/settings.md`";
   EXPECT_NE(page.find("| `gfwn.groups` | `4` | 1 to 4096 |  | yes | tqc+gfwn, drfw-tqc |"),
             std::string::npos);
-  EXPECT_NE(page.find("| `tqc.target_entropy` | `-7.0` | -1000 to 1000 |  | no | tqc, tqc+dl2, "
+  EXPECT_NE(page.find("| `tqc.target_entropy` | `-7.0` | -1000 to 1000 |  | yes | tqc, tqc+dl2, "
                       "tqc+gfwn, drfw-tqc when tqc.auto_target_entropy = false |"),
             std::string::npos);
   EXPECT_NE(page.find("| `grasp.grasp_radius_m` | `0.08` | above 0 and at most 1 | m | yes | all |"),

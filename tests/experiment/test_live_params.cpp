@@ -1,6 +1,6 @@
 #include "rl/experiment/live_params.h"
 
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 #include "rl/experiment/experiment_config.h"
 
 #include <gtest/gtest.h>

@@ -14,7 +14,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 #include "rl/agents/replay_buffer.h"
 #include "rl/experiment/binary_io.h"
 #include "rl/experiment/experiment_config.h"

@@ -1,5 +1,9 @@
 # Tests of fragaria_sim. The scene stage (scene files, randomisation, geometry, mesh files,
 # reward) and the world stage (robot, World, PickingEnv) each add their own.
+
+# fragaria_input (sim/input/) is built without the world too.
+add_subdirectory(input)
+
 if(NOT TARGET fragaria_sim)
   return()
 endif()

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "input/settings.h"
+#include "sim/input/settings.h"
 
 #include <cmath>
 #include <numbers>
@@ -233,7 +233,7 @@ TEST(RewardTerms, TotalIsTheSum) {
   EXPECT_DOUBLE_EQ(t.total(), 471.5);
 }
 
-// The declarations (input/setting.h) bind every field once, with defaults inside their ranges.
+// The declarations (sim/input/setting.h) bind every field once, with defaults inside their ranges.
 TEST(TaskParams, EverySettingIsDeclaredWithItsDefaultInRange) {
   RewardParams r;
   GraspParams g;

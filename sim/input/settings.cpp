@@ -1,4 +1,4 @@
-#include "input/settings.h"
+#include "sim/input/settings.h"
 
 #include <toml++/toml.h>
 
@@ -10,8 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "input/number_text.h"
-#include "input/text_file.h"
+#include "sim/input/number_text.h"
+#include "sim/input/text_file.h"
 
 namespace fragaria::input {
 namespace {

@@ -1,6 +1,6 @@
 // The settings view and its one validator, on small structs declared the way the project's
-// parameter structs are (input/setting.h).
-#include "input/settings.h"
+// parameter structs are (sim/input/setting.h).
+#include "sim/input/settings.h"
 
 #include <gtest/gtest.h>
 

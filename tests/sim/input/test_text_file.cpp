@@ -1,5 +1,5 @@
 // Reading the files a user names, and the check TOML text passes before a parser sees it.
-#include "input/text_file.h"
+#include "sim/input/text_file.h"
 
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 namespace fragaria::input {
 namespace {

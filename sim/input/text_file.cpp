@@ -1,4 +1,4 @@
-#include "input/text_file.h"
+#include "sim/input/text_file.h"
 
 #include <cerrno>
 #include <cstdio>
@@ -6,7 +6,7 @@
 #include <memory>
 #include <system_error>
 
-#include "input/input_error.h"
+#include "sim/input/input_error.h"
 
 namespace fragaria::input {
 namespace fs = std::filesystem;

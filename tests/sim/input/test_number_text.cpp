@@ -1,5 +1,5 @@
 // Numbers as every way in reads them: decimal and scientific notation only.
-#include "input/number_text.h"
+#include "sim/input/number_text.h"
 
 #include <gtest/gtest.h>
 

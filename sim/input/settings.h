@@ -1,5 +1,5 @@
 // Settings: a typed view of parameter structs by "section.key", built from the structs' own
-// declarations (input/setting.h), and the one validator every way in goes through: config
+// declarations (sim/input/setting.h), and the one validator every way in goes through: config
 // files, a scene's task sections, --set, schedules, live changes, the TUI's panel, resume and
 // sweep plans. It binds to the structs it was given (it keeps pointers to their fields): keep
 // them alive and in place while it is used.
@@ -20,8 +20,8 @@
 #include <variant>
 #include <vector>
 
-#include "input/input_error.h"
-#include "input/setting.h"
+#include "sim/input/input_error.h"
+#include "sim/input/setting.h"
 
 namespace fragaria::input {
 

@@ -1,4 +1,4 @@
-#include "input/number_text.h"
+#include "sim/input/number_text.h"
 
 #include <charconv>
 #include <cmath>

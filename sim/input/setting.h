@@ -156,6 +156,7 @@ struct SettingState {
   std::string key, label, unit, doc;
   std::string range;           // "0 to 10000", "true or false", "one of none, gaussian, ou"
   std::string value;           // now, live changes included
+  std::string default_value;   // the default for the run's variant ("" when not given)
   bool live = false;
   std::string not_applicable;  // "" when it applies to the run, else why not
   // The values it may take now when they are few (a whole number with at most 4096 possible
