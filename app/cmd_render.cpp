@@ -3,8 +3,11 @@
 // applied, the arm at its home pose); with --mark-problems, the layout as written
 // even when `scene check` finds problems, a pin over each item that has one (the
 // editor's preview); --demo draws the renderer's built-in
-// stand-in bed; --run DIR --episode N replays an episode of a training run
-// (its recorded reset seed, the checkpoint's actor) into a video or frames.
+// stand-in bed; --run DIR --episode N replays an episode of a training run exactly as it
+// happened (actions.bin), checked against episodes.csv, into a video or frames; with
+// --checkpoint [FILE] instead a checkpoint's actor acts from that episode's reset (labelled
+// as such); --run DIR --in-progress FILE draws an unfinished episode's last state (the TUI's
+// frame of the world as the trainer has it).
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -26,7 +29,10 @@
 #include "render/primitives.h"
 #include "render/scene_renderer.h"
 #include "render/video.h"
+#include "rl/experiment/replay.h"
+#include "rl/experiment/run_files.h"
 #include "rl/experiment/trainer.h"
+#include "rl/rundir/actions.h"
 #include "sim/picking_env.h"
 #include "sim/scene_file.h"
 #include "sim/scene_random.h"
@@ -40,6 +46,9 @@ struct RenderArgs {
   std::string scene_file;
   std::string run_dir;
   std::int64_t episode = -1;
+  std::string in_progress;     // an actions file of one unfinished episode
+  bool checkpoint_given = false;
+  std::string checkpoint;      // --checkpoint [FILE]: an actor's run from the episode's reset
   bool stochastic = false;
   bool demo = false;
   bool mark_problems = false;
@@ -131,8 +140,14 @@ int run_render(const RenderArgs& args) {
     throw InputError("render: give exactly one of --scene FILE, --run DIR and --demo");
   if (args.mark_problems && args.scene_file.empty())
     throw InputError("render --mark-problems: give --scene FILE");
-  if (!args.run_dir.empty() && args.episode < 0)
-    throw InputError("render --run: give --episode N (a row of the run's episodes.csv)");
+  if (!args.run_dir.empty() && (args.episode < 0) == args.in_progress.empty())
+    throw InputError("render --run: give --episode N (a row of the run's episodes.csv) "
+                                "or --in-progress FILE");
+  if ((args.checkpoint_given || args.stochastic) && args.episode < 0)
+    throw InputError("render --checkpoint and --stochastic: give --run DIR --episode N");
+  if (args.stochastic && !args.checkpoint_given)
+    throw InputError("render --stochastic: an actor's replay needs --checkpoint [FILE] "
+                                "(the recorded episode is replayed as it happened)");
   const auto [width, height] = render::parse_image_size(args.size);
   if (args.samples < 1 || args.samples > 16)
     throw InputError("--samples " + std::to_string(args.samples) + ": expected 1..16");
@@ -158,18 +173,53 @@ int run_render(const RenderArgs& args) {
   options.samples = args.samples;
   options.shadows = !args.no_shadows;
   render::SceneRenderer renderer(options);
+  if (!args.run_dir.empty() && !args.in_progress.empty()) {
+    // The world as the trainer had it: the unfinished episode replayed, its last state drawn.
+    if (!args.out.ends_with(".png"))
+      throw std::invalid_argument("--out '" + args.out + "': the state now is one frame (.png)");
+    const auto records = rl::read_episode_actions(args.in_progress);
+    if (records.size() != 1)
+      throw std::invalid_argument(args.in_progress + ": expected one episode's record, found " +
+                                  std::to_string(records.size()));
+    render::Image last;
+    const rl::EpisodeRecord e = rl::replay_actions(args.run_dir, records.front(), [&](const sim::PickingEnv& env) {
+      last = renderer.render(env.world().visuals(), camera);
+    });
+    render::write_png(last, args.out);
+    std::printf("episode %lld at step %lld (%d steps in, %d of %d picked): wrote %s (%dx%d)\n",
+                static_cast<long long>(e.episode),
+                static_cast<long long>(e.start_step + e.steps), e.steps, e.picks, e.targets,
+                args.out.c_str(), width, height);
+    return 0;
+  }
   if (!args.run_dir.empty()) {
     if (args.out.ends_with(".png"))
       throw InputError("--out '" + args.out +
                                   "': an episode is a video (e.g. ep.mp4) or a DIR/ of frames");
+    // The recorded episode is checked against episodes.csv before a frame is drawn: a
+    // mismatch leaves no video behind.
+    if (!args.checkpoint_given) rl::replay_recorded_episode(args.run_dir, args.episode, {});
     render::VideoSink sink(args.out, width, height, args.fps);
-    const rl::EpisodeRecord e = rl::replay_episode(
-        args.run_dir, args.episode, !args.stochastic,
-        [&](const sim::PickingEnv& env) { sink.add(renderer.render(env.world().visuals(), camera)); });
+    const auto frame = [&](const sim::PickingEnv& env) {
+      sink.add(renderer.render(env.world().visuals(), camera));
+    };
+    const rl::EpisodeRecord e =
+        args.checkpoint_given
+            ? rl::replay_episode(args.run_dir, args.episode, !args.stochastic, frame, args.checkpoint)
+            : rl::replay_recorded_episode(args.run_dir, args.episode, frame);
     sink.close();
-    std::printf("episode %lld (seed %llu): %d steps, %d of %d picked%s; wrote %d frames to %s%s\n",
-                static_cast<long long>(e.episode), static_cast<unsigned long long>(e.seed), e.steps,
-                e.picks, e.targets, e.success ? ", success" : "", sink.frame_count(),
+    const std::string actor =
+        args.checkpoint.empty() ? args.run_dir + "/checkpoint/checkpoint.bin" : args.checkpoint;
+    const std::string what =
+        args.checkpoint_given
+            ? "not the recorded episode: the actor of " + actor +
+                  (args.stochastic ? " (sampled)" : " (mean action)") + " from its reset"
+            : "replayed as recorded, matching episodes.csv";
+    std::printf("episode %lld (seed %llu), %s: %d steps, return %s, %d of %d picked%s; wrote %d "
+                "frames to %s%s\n",
+                static_cast<long long>(e.episode), static_cast<unsigned long long>(e.seed),
+                what.c_str(), e.steps, rl::format_number(e.episode_return).c_str(), e.picks,
+                e.targets, e.success ? ", success" : "", sink.frame_count(),
                 sink.output().string().c_str(), sink.png_sequence() ? " (PNG sequence)" : "");
     return 0;
   }
@@ -225,8 +275,16 @@ void add_render_command(CLI::App& cli, Runner& run) {
   command->add_option("--run", args->run_dir, "Run directory whose episode to replay");
   command->add_option("--episode", args->episode, "Episode of --run to replay (episodes.csv)")
       ->check(integer_at_least(0, "an episode number"));
+  command->add_option("--in-progress", args->in_progress,
+                      "With --run: an actions file of one unfinished episode; draws its last "
+                      "state (the TUI's frame of the world as the trainer has it)");
+  CLI::Option* checkpoint = command
+      ->add_option("--checkpoint", args->checkpoint,
+                   "With --episode: not the recorded episode, but what the actor of this "
+                   "checkpoint (default: the run's) does from the episode's reset")
+      ->expected(0, 1);
   command->add_flag("--stochastic", args->stochastic,
-                    "Sample the actor's actions when replaying (default: the mean action)");
+                    "With --checkpoint: sample the actor's actions (default: the mean action)");
   command->add_flag("--mark-problems", args->mark_problems,
                     "With --scene: draw the layout as written (no randomisation) even if "
                     "`scene check` finds problems, with a magenta pin on each item that has one");
@@ -257,7 +315,10 @@ void add_render_command(CLI::App& cli, Runner& run) {
   command->add_option("--fps", args->fps, "Frames per second of a video")->capture_default_str();
   command->add_option("--out", args->out, "Output: frame.png, video.mp4, or DIR/ for numbered PNGs")
       ->required();
-  command->callback([args, &run] { run = [args] { return run_render(*args); }; });
+  command->callback([args, checkpoint, &run] {
+    args->checkpoint_given = checkpoint->count() > 0;
+    run = [args] { return run_render(*args); };
+  });
 }
 
 }  // namespace fragaria::app

@@ -5,11 +5,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "app/commands.h"
 #include "rl/analysis/run_log.h"
 #include "rl/analysis/table_text.h"
+#include "rl/rundir/learner.h"
 
 namespace fragaria::app {
 
@@ -25,13 +27,16 @@ void add_summary_command(CLI::App& cli, Runner& run) {
       "AR: mean epoch reward of the last 10 epochs. PS: mean success rate of the last 10 "
       "epochs.\nAE: mean of the cumulative mean angle error (rad) of the last 10 epochs. FS: "
       "step of the\nfirst fully successful episode. TO: truncated episodes in the whole run. "
-      "Values round\nhalf away from zero. See docs/statistics.md.");
+      "Values round\nhalf away from zero. See docs/statistics.md. Runs with a learner.csv also show "
+      "the learner\nat their last epoch: the means of its updates' losses and entropy, alpha and "
+      "lambda at\nits end, the updates so far and the epoch's steps/s.");
   cmd->callback([dirs, &run] {
     run = [dirs]() -> int {
       // Read everything first: a bad run is reported before anything is printed.
       std::vector<std::string> names;
       std::vector<rl::RunMetrics> metrics;
       std::vector<std::size_t> epochs;
+      std::vector<std::optional<rl::LearnerRow>> learner;  // the last epoch's, if recorded
       for (const auto& d : *dirs) {
         for (const auto& path : rl::find_runs(d)) {
           const rl::EpochsLog log = rl::read_run(path);
@@ -40,6 +45,11 @@ void add_summary_command(CLI::App& cli, Runner& run) {
           names.push_back(path.string());
           metrics.push_back(rl::run_metrics(log));
           epochs.push_back(log.epochs());
+          std::error_code ec;
+          const std::filesystem::path file = path / rl::kLearnerFile;
+          std::vector<rl::LearnerRow> rows;
+          if (std::filesystem::is_regular_file(file, ec)) rows = rl::read_learner(file);
+          learner.push_back(rows.empty() ? std::nullopt : std::optional(rows.back()));
         }
       }
       std::size_t width = 3;
@@ -54,6 +64,24 @@ void add_summary_command(CLI::App& cli, Runner& run) {
                     rl::fixed_half_away(m.angle_error_rad, 4).c_str(),
                     rl::fixed_half_away(m.first_success_steps, 0).c_str(),
                     rl::fixed_half_away(m.timeouts, 0).c_str());
+      }
+      bool any = false;
+      for (const auto& l : learner) any = any || l.has_value();
+      if (!any) return 0;
+      // The learner at the last epoch (learner.csv): the means of its updates.
+      std::printf("\n%-*s  %10s  %10s  %10s  %8s  %8s  %10s  %9s  %8s\n", static_cast<int>(width),
+                  "learner", "critic", "actor", "alpha", "entropy", "lambda", "dl2 term",
+                  "updates", "steps/s");
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        if (!learner[i]) {
+          std::printf("%-*s  (no learner.csv)\n", static_cast<int>(width), names[i].c_str());
+          continue;
+        }
+        const rl::LearnerRow& l = *learner[i];
+        std::printf("%-*s  %10.4g  %10.4g  %10.4g  %8.3f  %8.2g  %10.4g  %9lld  %8.0f\n",
+                    static_cast<int>(width), names[i].c_str(), l.critic_loss, l.actor_loss,
+                    l.alpha, l.entropy, l.lambda, l.dl2_term, static_cast<long long>(l.updates),
+                    l.steps_per_s);
       }
       return 0;
     };

@@ -312,6 +312,8 @@ const StepResult& PickingEnv::step(std::span<const float> action) {
   const GraspParams& gp = e.params.grasp;
 
   r.terms = RewardTerms{};
+  r.factors = RewardFactors{};
+  r.factors.steps = 1;
   r.collision_count = 0;
   r.picks = 0;
   r.pick_angle_errors_rad.clear();
@@ -357,6 +359,14 @@ const StepResult& PickingEnv::step(std::span<const float> action) {
     in.angle_error_rad = r.angle_error_rad;
     in.finger_height_difference_m = w.finger_height_difference_m();
     r.terms.distance = reward_distance(in, rp);
+    RewardFactors& f = r.factors;
+    f.distance_steps = 1;
+    f.distance_m = in.distance_m;
+    f.distance_sq_m2 = in.distance_m * in.distance_m;
+    f.below_target_m = std::max(in.target_z_m - in.end_effector_z_m, 0.0);
+    f.below_target_highest_finger_m = std::max(in.target_z_m - in.highest_finger_z_m, 0.0);
+    f.angle_rad = in.angle_error_rad;
+    f.angle_sq_rad2 = in.angle_error_rad * in.angle_error_rad;
   }
 
   // The authors' truncation: the step returns after r_dis and r_tru.
@@ -366,6 +376,7 @@ const StepResult& PickingEnv::step(std::span<const float> action) {
     r.terminated = e.params.truncation_terminates;
     r.terms.truncation = reward_truncation(true, rp);
     r.reward = r.terms.total();
+    r.factors.ending_steps = 1;
     e.over = true;
     r.final_grasp_correct = target_during_step >= 0 && r.distance_m < gp.grasp_radius_m &&
                             r.angle_error_rad < gp.angle_error_limit_rad;
@@ -375,7 +386,12 @@ const StepResult& PickingEnv::step(std::span<const float> action) {
     std::copy(e.observation.begin(), e.observation.end(), r.observation.begin());
     return r;
   }
-  if (e.target >= 0) r.terms.distance += reward_finger_level(w.finger_height_difference_m(), rp);
+  if (e.target >= 0) {
+    const double level = w.finger_height_difference_m();
+    r.terms.distance += reward_finger_level(level, rp);
+    r.factors.finger_level_steps = 1;
+    r.factors.finger_level_sq_m2 = level * level;
+  }
 
   // The authors' -5: a stalk touched by an arm link other than the hand and the fingers.
   bool stalk_touched_by_arm = false;
@@ -390,6 +406,7 @@ const StepResult& PickingEnv::step(std::span<const float> action) {
     for (const Contact& c : r.contacts) {
       if (c.kind != ContactKind::OtherRipeFruit || !w.fruit_present(c.object_index)) continue;
       r.terms.success += touch_pick_reward(e.picked, rp);
+      r.factors.other_success += touch_pick_reward(e.picked, rp);
       e.pick(c.object_index, r.angle_error_rad);
       sent_home = true;
       if (rp.touch_pick_first_only) break;
@@ -412,21 +429,26 @@ const StepResult& PickingEnv::step(std::span<const float> action) {
     }
     if (held) {
       r.terms.success += success_reward(e.picked, rp);
+      ++r.factors.picks;
+      r.factors.pick_ordinals += e.picked + 1;
       e.pick(e.target, angle_at_grasp);
       last_grasp_held = true;
       sent_home = true;
     } else {
       r.failed_grasp = true;
       r.terms.success += failed_grasp_reward(e.picked, rp);
+      r.factors.other_success += failed_grasp_reward(e.picked, rp);
     }
   }
 
   if (sent_home) {
     e.send_home();
     e.choose_target();
-    if (e.target >= 0)
-      r.terms.success +=
-          home_distance_reward((e.target_position() - e.home_end_effector).norm(), rp);
+    if (e.target >= 0) {
+      const double home = home_distance_reward((e.target_position() - e.home_end_effector).norm(), rp);
+      r.terms.success += home;
+      r.factors.other_success += home;
+    }
   }
 
   r.terms.collision = reward_collision(r.contacts, target_during_step, rp);
@@ -440,6 +462,7 @@ const StepResult& PickingEnv::step(std::span<const float> action) {
   const bool ends = r.terminated || r.truncated;
   if (r.truncated && e.params.truncation_terminates) r.terminated = true;
   r.terms.truncation = reward_truncation(ends, rp);
+  r.factors.ending_steps = ends ? 1 : 0;
   r.reward = r.terms.total();
   e.over = ends;
   if (ends)

@@ -115,6 +115,7 @@ EnvParams scene_env_params(const SceneSpec& spec);
 struct StepResult {
   std::vector<float> observation;             // 7 joint angles (rad), current target position (m)
   RewardTerms terms;                          // r_dis, r_tru, r_col, r_suc of this step
+  RewardFactors factors;                      // what this step's weighted terms multiply
   double reward = 0.0;                        // terms.total()
   int picks = 0;                              // fruit picked in this step
   std::vector<double> pick_angle_errors_rad;  // angle error (Eq. 1) at each of those picks

@@ -158,4 +158,42 @@ double failed_grasp_reward(int picked, const RewardParams& p) {
   return -p.failed_grasp_penalty / (n * n * n);
 }
 
+RewardFactors& RewardFactors::operator+=(const RewardFactors& o) {
+  distance_steps += o.distance_steps;
+  distance_m += o.distance_m;
+  distance_sq_m2 += o.distance_sq_m2;
+  below_target_m += o.below_target_m;
+  below_target_highest_finger_m += o.below_target_highest_finger_m;
+  angle_rad += o.angle_rad;
+  angle_sq_rad2 += o.angle_sq_rad2;
+  finger_level_steps += o.finger_level_steps;
+  finger_level_sq_m2 += o.finger_level_sq_m2;
+  steps += o.steps;
+  ending_steps += o.ending_steps;
+  picks += o.picks;
+  pick_ordinals += o.pick_ordinals;
+  other_success += o.other_success;
+  return *this;
+}
+
+double reward_from_factors(const RewardFactors& f, const RewardParams& p) {
+  // Eq. 2 summed: sum (d + d_phi)^2 = sum d^2 + 2 d_phi sum d + n d_phi^2.
+  const double approach_sq = f.distance_sq_m2 + 2.0 * p.d_phi_m * f.distance_m +
+                             static_cast<double>(f.distance_steps) * p.d_phi_m * p.d_phi_m;
+  const double below =
+      p.height_from_highest_finger ? f.below_target_highest_finger_m : f.below_target_m;
+  double attitude = p.delta3 * f.angle_sq_rad2;
+  if (p.delta3_on_finger_level)
+    attitude = p.theta_error_weight * (p.theta_error_squared ? f.angle_sq_rad2 : f.angle_rad) +
+               p.delta3 * f.finger_level_sq_m2;
+  const double distance = -p.delta1 * approach_sq - p.delta2 * below - attitude;
+  // Eq. 3: every step, or every step that does not end the episode.
+  const int penalised = p.truncation_penalty_on_last_step ? f.steps : f.steps - f.ending_steps;
+  const double truncation = -p.truncation_penalty * static_cast<double>(penalised);
+  // Eq. 5: R_i = success_reward (i + 1), or success_reward.
+  const double multiples =
+      p.success_reward_grows ? static_cast<double>(f.pick_ordinals) : static_cast<double>(f.picks);
+  return distance + truncation + p.success_reward * multiples + f.other_success;
+}
+
 }  // namespace fragaria::sim

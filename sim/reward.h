@@ -21,6 +21,34 @@ struct RewardTerms {
   double total() const { return distance + truncation + collision + success; }
 };
 
+// What the weighted terms of the reward multiply, free of the weights, summed over steps
+// (one step's, or a whole episode's): from these and a RewardParams, reward_from_factors gives
+// r_dis + r_tru + r_suc again under any delta1..delta3, d_phi, theta_error_weight, truncation
+// penalty and success reward (and their switches), so that recorded episodes can be re-scored
+// under new weights without running them again. r_col is not a weighted sum of counts (the
+// paper's term takes the largest penalty of a step); it stays as recorded.
+struct RewardFactors {
+  int distance_steps = 0;       // steps with a target, on which r_dis was judged
+  double distance_m = 0;        // sum of d_t
+  double distance_sq_m2 = 0;    // sum of d_t^2
+  double below_target_m = 0;    // sum of max(z_T - z_P, 0), z_P the end-effector's
+  double below_target_highest_finger_m = 0;  // the same with z_P the higher finger's
+  double angle_rad = 0;         // sum of theta_error (Eq. 1)
+  double angle_sq_rad2 = 0;     // sum of theta_error^2
+  int finger_level_steps = 0;   // steps on which the level-gripper term is judged
+  double finger_level_sq_m2 = 0;  // sum of the fingers' height difference^2 on those
+  int steps = 0;                // every step
+  int ending_steps = 0;         // steps that ended the episode
+  int picks = 0;                // picks by grasp (Eq. 5's R_i)
+  int pick_ordinals = 0;        // sum of (picks_before + 1) over those picks
+  double other_success = 0;     // the rest of r_suc as it was given: touch bonuses, the
+                                // home-distance and the failed-grasp terms
+  RewardFactors& operator+=(const RewardFactors& o);
+};
+
+// r_dis + r_tru + r_suc of the steps summed in `f`, under `p`.
+double reward_from_factors(const RewardFactors& f, const RewardParams& p);
+
 // Rotation angle between two orientations, 2 arccos|q_a . q_b|, in [0, pi].
 // Inputs are normalised first; the sign of either quaternion does not matter.
 double quaternion_angle_rad(const Eigen::Quaterniond& q_a, const Eigen::Quaterniond& q_b);

@@ -305,10 +305,28 @@ struct Screen {
         model.status = "checkpoint requested (written at the next step)";
         break;
       case Kind::RenderFrame: {
+        // The world as the trainer has it: the episode in progress, replayed to its last step.
         const auto dir = session->run_dir();
+        const rl::EpisodeActions& now = snap.episode_now;
+        const std::int64_t step = now.action_size > 0 ? now.start_step + now.steps()
+                                                      : snap.progress.step;
         const std::string png =
-            (dir / "frames" / ("frame-" + std::to_string(snap.progress.step) + ".png")).string();
-        launch({"render", "--scene", session->scene_file(), "--out", png}, "frame", png);
+            (dir / "frames" / ("frame-" + std::to_string(step) + ".png")).string();
+        if (now.action_size == 0) {  // nothing published yet: the scene after a reset
+          launch({"render", "--scene", session->scene_file(), "--out", png}, "frame", png);
+          break;
+        }
+        const std::string scratch =
+            (dir / "frames" / (".episode-" + std::to_string(step) + ".actions")).string();
+        try {
+          std::filesystem::create_directories(dir / "frames");
+          rl::write_episode_actions_file(scratch, now);
+        } catch (const std::exception& e) {
+          model.status = std::string("frame: ") + e.what();
+          break;
+        }
+        launch({"render", "--run", dir.string(), "--in-progress", scratch, "--out", png},
+               "frame at step " + std::to_string(step), png, scratch);
         break;
       }
       case Kind::GraspPlot: {

@@ -250,7 +250,7 @@ const std::vector<std::string>& help_lines() {
       "  Tab        next panel        Shift-Tab  previous panel",
       "  e          scene editor      p  pause / resume training",
       "  s          single step (while paused)   c  checkpoint now",
-      "  r          render a frame of the run's scene to a PNG",
+      "  r          render the world as the trainer has it now to a PNG",
       "  g          render the grasp plot of the run to a PNG",
       "  n          new run: any algorithm, this run's values kept or not, this",
       "             run stopped or going on beside it",

@@ -33,6 +33,7 @@ struct UpdateStats {
   double actor_loss = 0;
   double alpha = 0;  // entropy coefficient used in this update
   double alpha_loss = 0;
+  double entropy = 0;   // -mean log pi of the batch's sampled actions (SAC, TQC; DDPG: 0)
   double dl2_term = 0;  // pairwise quantile spread (Eq. 16) before weighting
   double lambda = 0;    // DL2 weight at this step (Eq. 17)
   bool finite = true;

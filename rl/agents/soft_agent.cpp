@@ -180,6 +180,7 @@ float SoftAgentBase::entropy_step(UpdateStats& stats) {
   stats.alpha = alpha;
   const double mean_entropy_gap = policy_log_prob().mean() + target_entropy_;
   stats.alpha_loss = -static_cast<double>(log_alpha) * mean_entropy_gap;
+  stats.entropy = -static_cast<double>(policy_log_prob().mean());
   grad_log_alpha_(0, 0) = static_cast<float>(-mean_entropy_gap);
   alpha_opt_.step();
   return alpha;

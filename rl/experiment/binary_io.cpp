@@ -12,8 +12,10 @@ namespace {
 constexpr char kMagic[8] = {'F', 'R', 'A', 'G', 'B', 'L', 'O', 'B'};
 constexpr std::uint32_t kVersion = 1;
 
-// FNV-1a, 64 bit: enough to tell a torn or damaged file from a good one.
-std::uint64_t checksum(const std::string& data) {
+std::uint64_t checksum(const std::string& data) { return fnv1a_checksum(data); }
+}  // namespace
+
+std::uint64_t fnv1a_checksum(std::string_view data) {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : data) {
     h ^= c;
@@ -21,7 +23,6 @@ std::uint64_t checksum(const std::string& data) {
   }
   return h;
 }
-}  // namespace
 
 void write_string(std::ostream& out, const std::string& s) {
   write_pod<std::uint64_t>(out, s.size());

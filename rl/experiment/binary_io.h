@@ -9,6 +9,7 @@
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 #include "sim/input/input_error.h"
@@ -30,6 +31,9 @@ T read_pod(std::istream& in) {
   }
   return v;
 }
+
+// FNV-1a, 64 bit: enough to tell a torn or damaged record or file from a good one.
+std::uint64_t fnv1a_checksum(std::string_view data);
 
 void write_string(std::ostream& out, const std::string& s);
 std::string read_string(std::istream& in);

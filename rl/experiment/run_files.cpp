@@ -104,6 +104,15 @@ void AppendLog::write_line(std::string_view line) {
   bytes_ += line.size() + 1;
 }
 
+void AppendLog::write(std::string_view bytes) {
+  if (!file_) throw std::logic_error("AppendLog: not open");
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size() ||
+      std::fflush(file_) != 0) {
+    fail(path_, "cannot append");
+  }
+  bytes_ += bytes.size();
+}
+
 void AppendLog::sync() {
   if (file_) {
     std::fflush(file_);

@@ -35,6 +35,7 @@ class AppendLog {
   static AppendLog open_at(const std::filesystem::path& path, std::uint64_t bytes);
 
   void write_line(std::string_view line);
+  void write(std::string_view bytes);  // as they are (a binary record), flushed
   void sync();  // fsync: the lines so far survive a crash
   std::uint64_t bytes() const { return bytes_; }
   const std::filesystem::path& path() const { return path_; }

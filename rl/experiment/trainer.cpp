@@ -20,6 +20,9 @@
 #include "rl/experiment/binary_io.h"
 #include "rl/experiment/experiment_config.h"
 #include "rl/experiment/run_files.h"
+#include "rl/experiment/replay.h"
+#include "rl/experiment/run_records.h"
+#include "rl/rundir/episode_terms.h"
 #include "sim/picking_env.h"
 #include "sim/scene_file.h"
 #include "sim/input/input_error.h"
@@ -28,34 +31,8 @@ namespace fragaria::rl {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-const char* const kEpisodesHeader =
-    "episode,seed,start_step,steps,return,picks,targets,success,terminated,truncated,ee_x,ee_y,"
-    "ee_z,target_x,target_y,target_z,grasp_correct,angle_error";
 static const char* const kContactsHeader = "step,episode,fruit,target,picked,angle_error,link";
 static constexpr std::uint32_t kStateVersion = 1;
-
-std::string format_episode_row(const EpisodeRecord& e) {
-  std::string s;
-  auto add = [&](const std::string& v) {
-    if (!s.empty()) s += ",";
-    s += v;
-  };
-  add(std::to_string(e.episode));
-  add(std::to_string(e.seed));
-  add(std::to_string(e.start_step));
-  add(std::to_string(e.steps));
-  add(format_number(e.episode_return));
-  add(std::to_string(e.picks));
-  add(std::to_string(e.targets));
-  add(e.success ? "1" : "0");
-  add(e.terminated ? "1" : "0");
-  add(e.truncated ? "1" : "0");
-  for (double v : e.ee) add(format_number(v));
-  for (double v : e.target) add(format_number(v));
-  add(e.grasp_correct ? "1" : "0");
-  add(std::isnan(e.mean_angle_error) ? "" : format_number(e.mean_angle_error));
-  return s;
-}
 
 namespace {
 
@@ -99,6 +76,7 @@ struct Trainer::Impl {
   std::unique_ptr<agents::ReplayBuffer> buffer;
 
   AppendLog epochs_log, episodes_log, contacts_log, events_log;
+  RunRecords records;  // actions.bin, episode_terms.csv, learner.csv
   EpochMetrics metrics;
   std::mt19937_64 episode_seeds;  // the seed of each reset
 
@@ -119,6 +97,7 @@ struct Trainer::Impl {
   };
   std::vector<EpisodeChange> episode_changes;
   std::string episode_start_config;  // settings at the episode's reset
+  std::vector<std::pair<std::string, std::string>> episode_start_settings;  // ... unlike config.toml's
   EpisodeRecord running;             // sums so far
   double episode_angle_sum = 0;
   int episode_picks = 0;
@@ -186,6 +165,7 @@ struct Trainer::Impl {
     std::lock_guard lock(snapshot_mutex);
     // The log was cut back to the checkpoint at a row's end: every row in it is whole.
     snap.epochs = read_epochs(dir / kEpochsFile, EpochsReading::kFinished).rows;
+    snap.learner = read_learner(dir / kLearnerFile);
     std::string line;
     std::ifstream events(dir / "events.jsonl");
     while (std::getline(events, line)) {
@@ -210,6 +190,7 @@ struct Trainer::Impl {
     episode_actions.clear();
     episode_changes.clear();
     episode_start_config = bound.settings.to_toml();
+    episode_start_settings = records.changed_settings(bound.settings);
     const std::vector<float>& o = env->reset(episode_seed);
     obs.assign(o.begin(), o.end());
     running = EpisodeRecord{};
@@ -304,24 +285,29 @@ struct Trainer::Impl {
     }
   }
 
+  // The episode so far as actions.bin records it.
+  EpisodeActions episode_record() const {
+    EpisodeActions a;
+    a.episode = episode;
+    a.seed = episode_seed;
+    a.start_step = episode_start_step;
+    a.action_size = static_cast<int>(action.size());
+    a.start_settings = episode_start_settings;
+    for (const auto& c : episode_changes) a.changes.push_back({c.episode_step, c.key, c.value});
+    a.actions = episode_actions;
+    return a;
+  }
+
   void end_episode(const sim::StepResult& r) {
     EpisodeRecord& e = running;
     e.episode = episode;
     e.seed = episode_seed;
     e.start_step = episode_start_step;
     e.steps = static_cast<int>(step - episode_start_step);
-    e.picks = r.picked_total;
-    e.targets = env->target_count();
-    e.success = r.success;
-    e.terminated = r.terminated;
-    e.truncated = r.truncated;
-    for (int i = 0; i < 3; ++i) {
-      e.ee[i] = r.end_effector_m[i];
-      e.target[i] = r.target_m[i];
-    }
-    e.grasp_correct = r.final_grasp_correct;
+    record_ending(e, r, env->target_count());
     e.mean_angle_error = episode_picks > 0 ? episode_angle_sum / episode_picks : std::nan("");
     episodes_log.write_line(format_episode_row(e));
+    records.end_episode(e, episode_record());
     metrics.on_episode_end(r.success, r.truncated, step);
     agent->on_episode_end();
     {
@@ -386,6 +372,8 @@ struct Trainer::Impl {
     running.r_tru += r.terms.truncation;
     running.r_col += r.terms.collision;
     running.r_suc += r.terms.success;
+    running.factors += r.factors;
+    add_touch_steps(r.contacts, running.touch_steps);
     for (double a : r.pick_angle_errors_rad) {
       episode_angle_sum += a;
       ++episode_picks;
@@ -401,6 +389,8 @@ struct Trainer::Impl {
       for (int g = 0; g < common.gradient_steps; ++g) {
         last_stats = agent->update(*buffer, step);
         if (!check_stats(last_stats)) return false;
+        records.on_update(last_stats.critic_loss, last_stats.actor_loss, last_stats.alpha_loss,
+                          last_stats.entropy, last_stats.dl2_term, last_stats.lambda);
       }
     }
     if (step % cfg.train.steps_per_epoch == 0) end_epoch();
@@ -420,6 +410,8 @@ struct Trainer::Impl {
     epoch_clock = now;
     epoch_clock_step = step;
     epoch_clock_updates = agent->update_count();
+    const LearnerRow learner = records.end_epoch(step, agent->update_count(), agent->alpha(),
+                                                 steps_per_s, updates_per_s);
     if (!agent->parameters_finite()) {
       fail("step " + std::to_string(step) +
            ": a network weight became NaN or infinite; training stopped, " + kept_checkpoint());
@@ -428,6 +420,7 @@ struct Trainer::Impl {
     {
       std::lock_guard lock(snapshot_mutex);
       snap.epochs.push_back(row);
+      snap.learner.push_back(learner);
     }
     const bool last = epochs_done >= cfg.train.epochs;
     const int every = cfg.train.checkpoint_every_epochs;
@@ -505,10 +498,12 @@ struct Trainer::Impl {
     buffer->save(b);
     file.blobs["agent"] = std::move(a).str();
     file.blobs["buffer"] = std::move(b).str();
+    file.blobs["records"] = records.checkpoint_blob();
     epochs_log.sync();
     episodes_log.sync();
     contacts_log.sync();
     events_log.sync();
+    records.sync();
     fs::create_directories(dir / "checkpoint");
     file.save_atomic(dir / "checkpoint" / "checkpoint.bin");
   }
@@ -553,6 +548,11 @@ struct Trainer::Impl {
       const auto episodes_bytes = read_pod<std::uint64_t>(in);
       const auto contacts_bytes = read_pod<std::uint64_t>(in);
       const auto events_bytes = read_pod<std::uint64_t>(in);
+      {
+        BoundConfig base;
+        base.settings.load_toml_file(dir / "config.toml");
+        records.set_base(base.settings);
+      }
 
       std::istringstream a(file.at("agent", what)), b(file.at("buffer", what));
       agent->load(a);
@@ -562,6 +562,7 @@ struct Trainer::Impl {
       // with and the changes it saw, to reach the same simulator state.
       const std::string final_config = bound.settings.to_toml();
       bound.settings.load_toml(start_config, what.string() + " (episode start)");
+      episode_start_settings = records.changed_settings(bound.settings);
       env->set_reward_params(cfg.env.reward);
       env->set_grasp_params(cfg.env.grasp);
       const std::vector<float>& o = env->reset(episode_seed);
@@ -579,6 +580,8 @@ struct Trainer::Impl {
         }
         const auto& r = env->step(std::span<const float>(actions.data() + i * act_dim, act_dim));
         replay_obs.assign(r.observation.begin(), r.observation.end());
+        sums.factors += r.factors;  // not in the state: the replay gives them again
+        add_touch_steps(r.contacts, sums.touch_steps);
       }
       bound.settings.load_toml(final_config, what.string());
       env->set_reward_params(cfg.env.reward);
@@ -602,6 +605,8 @@ struct Trainer::Impl {
       episodes_log = AppendLog::open_at(dir / "episodes.csv", episodes_bytes);
       contacts_log = AppendLog::open_at(dir / "contacts.csv", contacts_bytes);
       events_log = AppendLog::open_at(dir / "events.jsonl", events_bytes);
+      const auto blob = file.blobs.find("records");
+      records.resume(dir, blob == file.blobs.end() ? std::string() : blob->second);
     } catch (const std::invalid_argument& e) {
       throw InputError(what.string() + ": " + e.what());
     }
@@ -668,6 +673,7 @@ std::unique_ptr<Trainer> Trainer::create(const ExperimentConfig& config, const f
   impl->episodes_log = AppendLog::create(out_dir / "episodes.csv", kEpisodesHeader);
   impl->contacts_log = AppendLog::create(out_dir / "contacts.csv", kContactsHeader);
   impl->events_log = AppendLog::create(out_dir / "events.jsonl", "");
+  impl->records.create(out_dir, impl->bound.settings);
   impl->event(JsonLine(0, "start").add("algo", impl->cfg.train.algo)
                   .add("scene", impl->cfg.train.scene).add("seed", impl->cfg.train.seed));
   if (!transfer.from.empty()) {
@@ -765,12 +771,14 @@ RunState Trainer::run(RunControl& control, const ProgressFn& on_progress) {
         m.snap.lambda = m.last_stats.lambda;
         m.snap.dl2_term = m.last_stats.dl2_term;
         m.snap.updates = m.agent->update_count();
+        m.snap.episode_now = m.episode_record();
       }
       if (on_progress) on_progress(p, epoch_end);
     }
   }
   std::lock_guard lock(m.snapshot_mutex);
   m.snap.state = m.state;
+  m.snap.episode_now = m.episode_record();
   if (m.state == RunState::Failed) m.snap.message = m.failure;
   return m.state;
 }
@@ -813,14 +821,17 @@ struct LoadedRun {
 };
 
 std::unique_ptr<LoadedRun> load_run(const fs::path& run_dir, std::uint64_t seed,
-                                    const std::string& scene_override) {
+                                    const std::string& scene_override,
+                                    const fs::path& checkpoint = {}) {
   std::error_code ec;
   if (!fs::is_directory(run_dir, ec)) {
     throw InputError(run_dir.string() + ": no such run directory");
   }
-  const fs::path ckpt = run_dir / "checkpoint" / "checkpoint.bin";
+  const fs::path ckpt = checkpoint.empty() ? run_dir / "checkpoint" / "checkpoint.bin" : checkpoint;
   if (!fs::exists(ckpt, ec)) {
-    throw InputError(run_dir.string() + ": has no checkpoint (checkpoint/checkpoint.bin)");
+    throw InputError(checkpoint.empty()
+                                    ? run_dir.string() + ": has no checkpoint (checkpoint/checkpoint.bin)"
+                                    : ckpt.string() + ": no such checkpoint");
   }
   const BlobFile file = BlobFile::load(ckpt);
   auto run = std::make_unique<LoadedRun>();
@@ -873,16 +884,7 @@ EvalResult evaluate_run(const fs::path& run_dir, int episodes, bool deterministi
         ++ep_picks;
       }
       if (r.terminated || r.truncated) {
-        rec.picks = r.picked_total;
-        rec.targets = env.target_count();
-        rec.success = r.success;
-        rec.terminated = r.terminated;
-        rec.truncated = r.truncated;
-        for (int i = 0; i < 3; ++i) {
-          rec.ee[i] = r.end_effector_m[i];
-          rec.target[i] = r.target_m[i];
-        }
-        rec.grasp_correct = r.final_grasp_correct;
+        record_ending(rec, r, env.target_count());
         break;
       }
       obs.assign(r.observation.begin(), r.observation.end());
@@ -910,30 +912,22 @@ EvalResult evaluate_run(const fs::path& run_dir, int episodes, bool deterministi
 namespace fragaria::rl {
 
 EpisodeRecord replay_episode(const fs::path& run_dir, std::int64_t episode, bool deterministic,
-                             const std::function<void(const sim::PickingEnv&)>& on_frame) {
+                             const std::function<void(const sim::PickingEnv&)>& on_frame,
+                             const fs::path& checkpoint) {
   // The episode's seed, from episodes.csv.
-  const fs::path episodes_csv = run_dir / "episodes.csv";
-  std::ifstream in(episodes_csv);
-  if (!in) throw InputError(episodes_csv.string() + ": cannot open");
-  std::string line;
-  std::getline(in, line);  // header
+  std::error_code ec;
+  if (!fs::is_directory(run_dir, ec))
+    throw InputError(run_dir.string() + ": no such run directory");
+  const fs::path episodes_csv = run_dir / kEpisodesFile;
   std::optional<std::uint64_t> seed;
-  std::int64_t count = 0;
-  while (std::getline(in, line)) {
-    ++count;
-    const auto comma = line.find(',');
-    if (comma == std::string::npos) continue;
-    if (line.substr(0, comma) == std::to_string(episode)) {
-      const auto next = line.find(',', comma + 1);
-      seed = std::stoull(line.substr(comma + 1, next - comma - 1));
-      break;
-    }
-  }
+  const auto rows = read_episodes(episodes_csv);
+  for (const auto& r : rows)
+    if (r.episode == episode) seed = r.seed;
   if (!seed) {
     throw InputError(episodes_csv.string() + ": no episode " + std::to_string(episode) +
-                                " (the run has " + std::to_string(count) + " ended episodes)");
+                     " (the run has " + std::to_string(rows.size()) + " ended episodes)");
   }
-  auto run = load_run(run_dir, *seed, "");
+  auto run = load_run(run_dir, *seed, "", checkpoint);
   sim::PickingEnv& env = *run->env;
   EpisodeRecord rec;
   rec.episode = episode;
@@ -949,11 +943,7 @@ EpisodeRecord replay_episode(const fs::path& run_dir, std::int64_t episode, bool
     rec.episode_return += r.reward;
     on_frame(env);
     if (r.terminated || r.truncated) {
-      rec.picks = r.picked_total;
-      rec.targets = env.target_count();
-      rec.success = r.success;
-      rec.terminated = r.terminated;
-      rec.truncated = r.truncated;
+      record_ending(rec, r, env.target_count());
       break;
     }
     obs.assign(r.observation.begin(), r.observation.end());

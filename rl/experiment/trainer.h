@@ -21,6 +21,9 @@
 #include "rl/experiment/live_params.h"
 #include "rl/experiment/metrics.h"
 #include "rl/experiment/progress.h"
+#include "rl/rundir/actions.h"
+#include "rl/rundir/episodes.h"
+#include "rl/rundir/learner.h"
 
 namespace fragaria::sim {
 class PickingEnv;
@@ -48,26 +51,6 @@ struct RunControl {
 
 enum class RunState { Running, Paused, Finished, Stopped, Failed };
 
-// One ended episode, as episodes.csv records it.
-struct EpisodeRecord {
-  std::int64_t episode = 0;
-  std::uint64_t seed = 0;
-  std::int64_t start_step = 0;
-  int steps = 0;
-  double episode_return = 0.0;
-  int picks = 0;
-  int targets = 0;
-  bool success = false;
-  bool terminated = false;
-  bool truncated = false;
-  double ee[3] = {0, 0, 0};
-  double target[3] = {0, 0, 0};
-  bool grasp_correct = false;
-  double mean_angle_error = 0.0;  // NaN when the episode picked nothing
-  // Sums of each reward term over the episode (for the dashboard).
-  double r_dis = 0, r_tru = 0, r_col = 0, r_suc = 0;
-};
-
 // What the dashboard shows; copied out under a lock.
 struct TrainerSnapshot {
   std::string algo, scene, run_dir;
@@ -76,6 +59,7 @@ struct TrainerSnapshot {
   std::string message;  // why it stopped or failed
   ProgressState progress;
   std::vector<EpochRow> epochs;        // every finished epoch
+  std::vector<LearnerRow> learner;     // the learner's figures of each (learner.csv)
   EpochRow current;                    // the epoch in progress, as it stands
   std::deque<EpisodeRecord> recent_episodes;  // newest last, at most 20
   std::deque<std::string> recent_events;      // newest last, at most 50
@@ -87,6 +71,9 @@ struct TrainerSnapshot {
   std::vector<input::SettingState> settings;
   bool has_gfwn = false;  // the learner has a GFWN layer (K applies)
   bool has_dl2 = false;   // ... a Dynamic L2 term (lambda0 and T apply)
+  // The episode in progress as actions.bin records an episode (at the step of `progress`):
+  // replayed, it gives the world as the trainer has it (the TUI's frame).
+  EpisodeActions episode_now;
 };
 
 class Trainer {
@@ -157,17 +144,13 @@ struct EvalResult {
 EvalResult evaluate_run(const std::filesystem::path& run_dir, int episodes, bool deterministic,
                         std::uint64_t seed, const std::string& scene_override = "");
 
-// Replays episode `episode` of a run: the run's scene reset with the seed that
-// episodes.csv records for it, acted on by the checkpoint's actor
-// (deterministic unless told otherwise). `on_frame(env)` is called after the
-// reset and after every step. Returns the episode as it went now; the actor is
-// the checkpoint's, so it can differ from the episode during training.
+// Runs episode `episode`'s reset (the seed episodes.csv records for it) with the actor of
+// `checkpoint` (default: the run's checkpoint/checkpoint.bin), deterministic unless told
+// otherwise: what that actor does from there, not the recorded episode (replay.h replays
+// that). `on_frame(env)` is called after the reset and after every step.
 EpisodeRecord replay_episode(const std::filesystem::path& run_dir, std::int64_t episode,
                              bool deterministic,
-                             const std::function<void(const sim::PickingEnv&)>& on_frame);
-
-// Header of episodes.csv and one formatted row.
-extern const char* const kEpisodesHeader;
-std::string format_episode_row(const EpisodeRecord& e);
+                             const std::function<void(const sim::PickingEnv&)>& on_frame,
+                             const std::filesystem::path& checkpoint = {});
 
 }  // namespace fragaria::rl

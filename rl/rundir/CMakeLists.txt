@@ -1,2 +1,3 @@
 # Every file of a run directory: its names, rows, readers and writers.
-target_sources(fragaria_rl PRIVATE epochs.cpp events.cpp)
+target_sources(fragaria_rl PRIVATE actions.cpp episode_terms.cpp episodes.cpp epochs.cpp
+                                   events.cpp learner.cpp number_csv.cpp)

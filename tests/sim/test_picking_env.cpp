@@ -315,6 +315,37 @@ TEST(PickingEnv, DeterministicAndResetDoesNotDependOnHistory) {
   EXPECT_FALSE(bitwise_equal(first, trace(used, 4, 120)));
 }
 
+// What the weighted terms multiply, summed over an episode of random actions, gives back
+// the episode's r_dis + r_tru + r_suc under the paper's weights and under the authors'.
+TEST(PickingEnv, RewardFactorsGiveBackTheWeightedTerms) {
+  const SceneSpec spec = load_scene(kFour);
+  for (const RewardParams& rp : {RewardParams{}, RewardParams::authors_code()}) {
+    EnvParams params;
+    params.reward = rp;
+    params.max_steps = 80;
+    PickingEnv env(spec, params);
+    env.reset(7);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(-0.3f, 0.3f);
+    std::vector<float> a(7);
+    RewardFactors sum;
+    double weighted = 0;
+    int steps = 0;
+    while (true) {
+      for (float& x : a) x = u(rng);
+      const StepResult& r = env.step(a);
+      sum += r.factors;
+      weighted += r.terms.distance + r.terms.truncation + r.terms.success;
+      ++steps;
+      if (r.terminated || r.truncated) break;
+    }
+    EXPECT_EQ(sum.steps, steps);
+    EXPECT_EQ(sum.ending_steps, 1);
+    EXPECT_GT(sum.distance_sq_m2, 0.0);
+    EXPECT_NEAR(reward_from_factors(sum, rp), weighted, 1e-9 * std::abs(weighted));
+  }
+}
+
 TEST(PickingEnv, PlainStepsDoNotAllocate) {
   PickingEnv env(constructed({fruit_at({0.6, -0.3, 0.3})}), EnvParams{});
   env.reset(0);

@@ -268,5 +268,55 @@ TEST(TaskParams, EverySettingIsDeclaredWithItsDefaultInRange) {
   EXPECT_FALSE(r.collision_sum_over_objects);
 }
 
+// Two steps with a target and one ending step; sums: d 0.1 and 0.2, theta^2 0.13, two picks
+// (the first and the second: ordinals 1 + 2), -4 of other success terms.
+RewardFactors two_picks() {
+  RewardFactors f;
+  f.distance_steps = 2;
+  f.distance_m = 0.3;
+  f.distance_sq_m2 = 0.05;
+  f.below_target_m = 0.02;
+  f.below_target_highest_finger_m = 0.01;
+  f.angle_rad = 0.5;
+  f.angle_sq_rad2 = 0.13;
+  f.finger_level_steps = 2;
+  f.finger_level_sq_m2 = 0.0004;
+  f.steps = 3;
+  f.ending_steps = 1;
+  f.picks = 2;
+  f.pick_ordinals = 3;
+  f.other_success = -4;
+  return f;
+}
+
+TEST(RewardFactors, ThePapersWeightsByHand) {
+  // r_dis: -100 (0.05 + 2 0.3 0.3 + 2 0.09) - 150 0.02 - 20 0.13 = -41 - 3 - 2.6;
+  // r_tru: -2 on the two steps that do not end; r_suc: 500 (1 + 2) - 4.
+  EXPECT_NEAR(reward_from_factors(two_picks(), RewardParams{}), -46.6 - 4 + 1496, 1e-12);
+  RewardParams p;
+  p.delta1 = 80;
+  p.d_phi_m = 0.2;  // -80 (0.05 + 0.12 + 0.08) = -20
+  EXPECT_NEAR(reward_from_factors(two_picks(), p), -20 - 3 - 2.6 - 4 + 1496, 1e-12);
+}
+
+TEST(RewardFactors, TheAuthorsSwitchesByHand) {
+  RewardParams p;
+  p.delta3_on_finger_level = true;   // -(0.01 0.5 + 20 0.0004)
+  p.theta_error_squared = false;
+  p.height_from_highest_finger = true;  // -150 0.01
+  p.truncation_penalty_on_last_step = true;  // -2 on all three steps
+  p.success_reward_grows = false;  // 500 a pick
+  EXPECT_NEAR(reward_from_factors(two_picks(), p), -41 - 1.5 - 0.013 - 6 + 996, 1e-12);
+}
+
+TEST(RewardFactors, SumsAddUp) {
+  RewardFactors a = two_picks();
+  a += two_picks();
+  EXPECT_EQ(a.steps, 6);
+  EXPECT_EQ(a.pick_ordinals, 6);
+  EXPECT_DOUBLE_EQ(a.distance_sq_m2, 0.1);
+  EXPECT_DOUBLE_EQ(a.other_success, -8);
+}
+
 }  // namespace
 }  // namespace fragaria::sim

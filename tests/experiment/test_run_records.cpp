@@ -1,0 +1,113 @@
+// The trainer's records beyond the paper's logs on a small deterministic run: learner.csv's
+// columns against values known by hand (the updates from learning_starts and train_freq,
+// alpha before any update, lambda from Eq. 17) and against the updates' own figures, and the
+// same files after a kill and a resume.
+#include "rl/experiment/run_records.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "rl/experiment/experiment_config.h"
+#include "tests/experiment/run_test_util.h"
+#include "rl/experiment/trainer.h"
+#include "rl/rundir/learner.h"
+
+namespace fragaria::rl {
+namespace {
+namespace fs = std::filesystem;
+using test::slurp;
+fs::path scratch(const std::string& name) { return test::scratch("records", name); }
+
+// Three epochs of 60 steps; updates from step 71 on, every `train_freq` steps.
+std::string config(int train_freq) {
+  return test::small_run_config({{"train.algo", "drfw-tqc"},
+                                 {"train.seed", "2"},
+                                 {"train.steps_per_epoch", "60"},
+                                 {"train.epochs", "3"},
+                                 {"env.max_steps", "40"},
+                                 {"agent.learning_starts", "70"},
+                                 {"agent.train_freq", std::to_string(train_freq)},
+                                 {"dl2.horizon_steps", "1000"}});
+}
+
+TEST(RunRecords, LearnerColumnsAgainstHandValuesAndTheUpdatesOwnFigures) {
+  const fs::path dir = scratch("one_update");
+  // train_freq 60: one update at step 120 (epoch 2) and one at 180 (epoch 3).
+  auto t = Trainer::create(config_from_toml(config(60), "test config"), dir);
+  RunControl control;
+  ASSERT_EQ(t->run(control), RunState::Finished);
+  const TrainerSnapshot s = t->snapshot();
+  const auto rows = read_learner(dir / kLearnerFile);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].epoch, 60);
+  EXPECT_EQ(rows[0].updates, 0);
+  EXPECT_EQ(rows[0].epoch_updates, 0);
+  EXPECT_TRUE(std::isnan(rows[0].critic_loss));  // no update yet: an empty cell
+  EXPECT_TRUE(std::isnan(rows[0].entropy));
+  EXPECT_EQ(rows[0].alpha, 1.0);  // agent.initial_alpha, not yet learned
+  EXPECT_EQ(rows[0].lambda, 0.0);
+  EXPECT_EQ(rows[1].updates, 1);
+  EXPECT_EQ(rows[2].updates, 2);
+  EXPECT_EQ(rows[2].epoch_updates, 1);
+  // Eq. 17 at the update of step 120 and of step 180: 1e-3 (1 - t / 1000).
+  EXPECT_NEAR(rows[1].lambda, 1e-3 * (1 - 120.0 / 1000), 1e-9);
+  EXPECT_NEAR(rows[2].lambda, 1e-3 * (1 - 180.0 / 1000), 1e-9);
+  // One update in the epoch: its mean is that update's own figures, as the dashboard got them.
+  EXPECT_EQ(rows[2].critic_loss, s.critic_loss);
+  EXPECT_EQ(rows[2].actor_loss, s.actor_loss);
+  EXPECT_EQ(rows[2].dl2_term, s.dl2_term);
+  EXPECT_EQ(rows[2].alpha, s.alpha);
+  EXPECT_NE(rows[2].alpha, 1.0);  // learned by then
+  EXPECT_TRUE(std::isfinite(rows[2].entropy));
+  EXPECT_GT(rows[2].steps_per_s, 0.0);
+  ASSERT_EQ(s.learner.size(), 3u);
+  EXPECT_EQ(s.learner[2].critic_loss, rows[2].critic_loss);
+  fs::remove_all(dir);
+}
+
+// learner.csv without its rate columns (wall clock), which differ between runs.
+std::string without_rates(const fs::path& file) {
+  std::string out;
+  for (const auto& r : read_learner(file)) {
+    LearnerRow copy = r;
+    copy.steps_per_s = copy.updates_per_s = 0;
+    out += format_learner_row(copy) + "\n";
+  }
+  return out;
+}
+
+TEST(RunRecords, AKilledAndResumedRunWritesTheSameRecords) {
+  const fs::path a = scratch("straight"), b = scratch("killed");
+  {
+    auto t = Trainer::create(config_from_toml(config(1), "test config"), a);
+    while (t->step_once()) {
+    }
+  }
+  {
+    auto t = Trainer::create(config_from_toml(config(1), "test config"), b);
+    while (t->step() < 60 + 47) t->step_once();  // 47 steps after the epoch-1 checkpoint
+  }
+  {
+    auto t = Trainer::resume(b);
+    while (t->step_once()) {
+    }
+  }
+  const auto rows = read_learner(a / kLearnerFile);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1].epoch_updates, 50);  // steps 71 to 120
+  EXPECT_EQ(rows[2].epoch_updates, 60);
+  EXPECT_EQ(rows[2].updates, 110);
+  EXPECT_EQ(without_rates(b / kLearnerFile), without_rates(a / kLearnerFile));
+  EXPECT_EQ(slurp(b / "episode_terms.csv"), slurp(a / "episode_terms.csv"));
+  EXPECT_EQ(slurp(b / "actions.bin"), slurp(a / "actions.bin"));
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+}  // namespace
+}  // namespace fragaria::rl
