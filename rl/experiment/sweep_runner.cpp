@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "rl/experiment/run_files.h"
+#include "rl/rundir/layout.h"
 #include "sim/input/input_error.h"
 
 namespace fragaria::rl {
@@ -319,12 +320,7 @@ std::vector<std::string> prepare_train_arguments(const fs::path& sweep_dir, cons
     // Only a folder that looks like a run (or is empty) is removed.
     bool is_run = true;
     for (const auto& e : fs::directory_iterator(run_dir, ec)) {
-      const std::string n = e.path().filename().string();
-      if (n != "config.toml" && n != "epochs.csv" && n != "episodes.csv" && n != "contacts.csv" &&
-          n != "events.jsonl" && n != "checkpoint" && n.rfind(".", 0) != 0 &&
-          !(n.size() > 4 && n.compare(n.size() - 4, 4, ".tmp") == 0)) {
-        is_run = false;
-      }
+      if (!is_run_file(e.path().filename().string())) is_run = false;
     }
     if (!is_run) {
       throw std::runtime_error(run_dir.string() +

@@ -1,3 +1,3 @@
 # Every file of a run directory: its names, rows, readers and writers.
 target_sources(fragaria_rl PRIVATE actions.cpp episode_terms.cpp episodes.cpp epochs.cpp
-                                   events.cpp learner.cpp number_csv.cpp)
+                                   events.cpp layout.cpp learner.cpp number_csv.cpp)

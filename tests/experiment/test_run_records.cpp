@@ -15,6 +15,7 @@
 #include "rl/experiment/experiment_config.h"
 #include "tests/experiment/run_test_util.h"
 #include "rl/experiment/trainer.h"
+#include "rl/rundir/layout.h"
 #include "rl/rundir/learner.h"
 
 namespace fragaria::rl {
@@ -107,6 +108,29 @@ TEST(RunRecords, AKilledAndResumedRunWritesTheSameRecords) {
   EXPECT_EQ(slurp(b / "actions.bin"), slurp(a / "actions.bin"));
   fs::remove_all(a);
   fs::remove_all(b);
+}
+
+// What a sweep may clear when a run died before its first checkpoint: every name the trainer
+// wrote, and nothing a user put there.
+TEST(RunRecords, EveryFileTheTrainerWritesIsARunFile) {
+  const fs::path dir = scratch("names");
+  {
+    auto t = Trainer::create(config_from_toml(config(60), "test config"), dir);
+    RunControl control;
+    ASSERT_EQ(t->run(control), RunState::Finished);
+  }
+  int names = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    EXPECT_TRUE(is_run_file(e.path().filename().string())) << e.path();
+    ++names;
+  }
+  EXPECT_GE(names, 9);  // config, four paper logs, three records, checkpoint/
+  EXPECT_TRUE(is_run_file(".lock"));
+  EXPECT_TRUE(is_run_file("epochs.csv.tmp"));
+  EXPECT_FALSE(is_run_file("notes.txt"));
+  EXPECT_FALSE(is_run_file("epochs.csv.bak"));
+  EXPECT_FALSE(is_run_file(""));
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -1,0 +1,18 @@
+// The names of a run directory (docs/run-directory.md): every file and folder a run writes,
+// so that whatever inspects or clears a run's folder asks one place.
+#pragma once
+
+#include <string_view>
+
+namespace fragaria::rl {
+
+inline constexpr std::string_view kConfigFile = "config.toml";
+inline constexpr std::string_view kContactsFile = "contacts.csv";
+inline constexpr std::string_view kCheckpointDir = "checkpoint";
+inline constexpr std::string_view kCheckpointFile = "checkpoint.bin";  // inside kCheckpointDir
+
+// True for a name a run writes at the top of its directory: its files and the checkpoint
+// folder, hidden names (locks, probes) and files still being written (*.tmp).
+bool is_run_file(std::string_view name);
+
+}  // namespace fragaria::rl
