@@ -187,6 +187,11 @@ void add_train_command(CLI::App& cli, Runner& run) {
               "apply (--schedule does)");
         }
         trainer = rl::Trainer::resume(o->resume, std::move(schedule));
+        if (trainer->state() == rl::RunState::Finished) {
+          std::printf("%s: finished already at step %lld: nothing to do\n", o->resume.c_str(),
+                      static_cast<long long>(trainer->step()));
+          return 0;
+        }
       } else {
         if (o->out.empty()) throw InputError("--out DIR is required for a new run");
         rl::TransferOptions transfer;

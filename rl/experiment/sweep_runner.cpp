@@ -22,6 +22,7 @@
 
 #include "rl/experiment/run_files.h"
 #include "rl/rundir/layout.h"
+#include "rl/rundir/run_lock.h"
 #include "sim/input/input_error.h"
 
 namespace fragaria::rl {
@@ -312,6 +313,12 @@ fs::path train_executable() {
 
 std::vector<std::string> prepare_train_arguments(const fs::path& sweep_dir, const SweepRun& run) {
   const fs::path run_dir = fs::absolute(sweep_dir / run.run_dir()).lexically_normal();
+  // A run another process trains is neither resumed nor cleared: the task is refused.
+  if (const long holder = run_lock_holder(run_dir)) {
+    throw InputError(run_dir.string() + ": is being written by process " +
+                     std::to_string(holder) + ", which holds its lock " +
+                     (run_dir / kLockFile).string() + "; the sweep's task for it is refused");
+  }
   const RunFacts f = read_run_facts(run_dir, run.epochs);
   if (f.has_checkpoint) return {"train", "--resume", run_dir.string()};
   std::error_code ec;

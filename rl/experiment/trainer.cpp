@@ -23,9 +23,12 @@
 #include "rl/experiment/replay.h"
 #include "rl/experiment/run_records.h"
 #include "rl/rundir/episode_terms.h"
+#include "rl/rundir/layout.h"
+#include "rl/rundir/run_lock.h"
 #include "sim/picking_env.h"
 #include "sim/scene_file.h"
 #include "sim/input/input_error.h"
+#include "sim/input/text_file.h"
 
 namespace fragaria::rl {
 namespace fs = std::filesystem;
@@ -70,6 +73,9 @@ struct Trainer::Impl {
   BoundConfig bound;
   ExperimentConfig& cfg = bound.config;
   fs::path dir;
+  RunLock lock;            // held while this trainer may write `dir`
+  std::string run_config;  // config.toml as the run began (every checkpoint keeps a copy)
+  bool nothing_to_do = false;  // resumed when finished: the run is left as it is
   sim::SceneSpec scene;
   std::unique_ptr<sim::PickingEnv> env;
   std::unique_ptr<agents::Agent> agent;
@@ -177,10 +183,11 @@ struct Trainer::Impl {
     }
   }
 
-  void event(const JsonLine& line) {
-    events_log.write_line(line.str());
+  void event(const JsonLine& line) { event_line(line.str()); }
+  void event_line(const std::string& line) {
+    events_log.write_line(line);
     std::lock_guard lock(snapshot_mutex);
-    snap.recent_events.push_back(line.str());
+    snap.recent_events.push_back(line);
     while (snap.recent_events.size() > 50) snap.recent_events.pop_front();
   }
 
@@ -330,6 +337,7 @@ struct Trainer::Impl {
     failure = message;
     state = RunState::Failed;
     event(JsonLine(step, "error").add("message", message));
+    lock = RunLock{};  // it writes no more: the run may be resumed while this one is shown
     std::lock_guard lock(snapshot_mutex);
     snap.state = state;
     snap.message = message;
@@ -424,10 +432,11 @@ struct Trainer::Impl {
     }
     const bool last = epochs_done >= cfg.train.epochs;
     const int every = cfg.train.checkpoint_every_epochs;
-    if (last || (every > 0 && epochs_done % every == 0)) write_checkpoint();
+    if ((last || (every > 0 && epochs_done % every == 0)) && !write_checkpoint()) return;
     if (last) {
       state = RunState::Finished;
       event(JsonLine(step, "finish").add("epochs", epochs_done));
+      lock = RunLock{};  // it writes no more
     }
   }
 
@@ -487,11 +496,18 @@ struct Trainer::Impl {
     return std::move(out).str();
   }
 
-  void write_checkpoint() {
-    // The event goes in first so that the checkpoint's recorded log length includes it.
-    event(JsonLine(step, "checkpoint").add("epoch", epochs_done));
+  // The checkpoint's file first, then its event, so that an event names a checkpoint in
+  // place. The checkpoint records the events log's length before its event and the event
+  // itself, which a resume writes again there: a crash between the two loses nothing, and a
+  // resumed run's log reads as the uninterrupted run's. A file that cannot be written fails
+  // the run with an error event (the last good checkpoint stays): false then.
+  bool write_checkpoint() {
+    if (nothing_to_do) return true;
+    const std::string line = JsonLine(step, "checkpoint").add("epoch", epochs_done).str();
     BlobFile file;
     file.blobs["config"] = bound.settings.to_toml();
+    file.blobs["run_config"] = run_config;
+    file.blobs["event"] = line;
     file.blobs["state"] = state_blob();
     std::ostringstream a, b;
     agent->save(a);
@@ -499,13 +515,21 @@ struct Trainer::Impl {
     file.blobs["agent"] = std::move(a).str();
     file.blobs["buffer"] = std::move(b).str();
     file.blobs["records"] = records.checkpoint_blob();
-    epochs_log.sync();
-    episodes_log.sync();
-    contacts_log.sync();
-    events_log.sync();
-    records.sync();
-    fs::create_directories(dir / "checkpoint");
-    file.save_atomic(dir / "checkpoint" / "checkpoint.bin");
+    try {
+      epochs_log.sync();
+      episodes_log.sync();
+      contacts_log.sync();
+      events_log.sync();
+      records.sync();
+      fs::create_directories(dir / kCheckpointDir);
+      file.save_atomic(dir / kCheckpointDir / kCheckpointFile);
+    } catch (const std::exception& e) {
+      fail("step " + std::to_string(step) + ": cannot write the checkpoint (" + e.what() +
+           "); training stopped, " + kept_checkpoint());
+      return false;
+    }
+    event_line(line);
+    return true;
   }
 
   void restore(const BlobFile& file, const fs::path& what) {
@@ -548,6 +572,12 @@ struct Trainer::Impl {
       const auto episodes_bytes = read_pod<std::uint64_t>(in);
       const auto contacts_bytes = read_pod<std::uint64_t>(in);
       const auto events_bytes = read_pod<std::uint64_t>(in);
+      // A finished run is left as it is: its logs end with its finish.
+      if (epochs_done >= cfg.train.epochs) {
+        state = RunState::Finished;
+        nothing_to_do = true;
+        return;
+      }
       {
         BoundConfig base;
         base.settings.load_toml_file(dir / "config.toml");
@@ -605,6 +635,8 @@ struct Trainer::Impl {
       episodes_log = AppendLog::open_at(dir / "episodes.csv", episodes_bytes);
       contacts_log = AppendLog::open_at(dir / "contacts.csv", contacts_bytes);
       events_log = AppendLog::open_at(dir / "events.jsonl", events_bytes);
+      // Its own event, written after the file (older checkpoints: within events_bytes).
+      if (const auto e = file.blobs.find("event"); e != file.blobs.end()) event_line(e->second);
       const auto blob = file.blobs.find("records");
       records.resume(dir, blob == file.blobs.end() ? std::string() : blob->second);
     } catch (const std::invalid_argument& e) {
@@ -612,6 +644,38 @@ struct Trainer::Impl {
     }
   }
 };
+
+namespace {
+
+// A run's config.toml is what it began with; a resumed run goes on with its checkpoint's
+// values, so an edit would be ignored: it is refused, naming the first changed setting
+// (comments and layout may change: the values are compared). Returns the text the run began
+// with (a checkpoint from before it kept one: config.toml as it is).
+std::string check_run_config_unedited(const fs::path& file, const BlobFile& checkpoint) {
+  const std::string now = input::read_input_file(file, "run configuration");
+  const auto kept = checkpoint.blobs.find("run_config");
+  if (kept == checkpoint.blobs.end() || kept->second == now) return now;
+  const std::string& began = kept->second;
+  const std::string advice =
+      ": a run's configuration cannot be changed on resume (put it back; to change a live "
+      "setting give --schedule, for anything else start a new run)";
+  BoundConfig before, after;
+  before.settings.load_toml(began, file.string() + " (as the run began)");
+  try {
+    after.settings.load_toml(now, file.string());
+  } catch (const std::exception& e) {
+    throw InputError(e.what() + advice);
+  }
+  for (const auto& key : before.settings.keys()) {
+    if (before.settings.get(key) != after.settings.get(key)) {
+      throw InputError(file.string() + ": " + key + " = " + after.settings.get_toml(key) +
+                       ", but the run began with " + before.settings.get_toml(key) + advice);
+    }
+  }
+  return began;
+}
+
+}  // namespace
 
 Trainer::Trainer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Trainer::~Trainer() = default;
@@ -668,7 +732,9 @@ std::unique_ptr<Trainer> Trainer::create(const ExperimentConfig& config, const f
   check_output_directory(out_dir, false,
                          estimated_run_bytes(impl->cfg, impl->env->observation_size(),
                                              impl->env->action_size()));
-  write_file_atomic(out_dir / "config.toml", impl->bound.settings.to_toml());
+  impl->lock = RunLock::acquire(out_dir);
+  impl->run_config = impl->bound.settings.to_toml();
+  write_file_atomic(out_dir / kConfigFile, impl->run_config);
   impl->epochs_log = AppendLog::create(out_dir / "epochs.csv", kEpochsHeader);
   impl->episodes_log = AppendLog::create(out_dir / "episodes.csv", kEpisodesHeader);
   impl->contacts_log = AppendLog::create(out_dir / "contacts.csv", kContactsHeader);
@@ -703,15 +769,19 @@ std::unique_ptr<Trainer> Trainer::resume(const fs::path& run_dir, std::vector<Pa
                                 ": has no checkpoint yet (checkpoint/checkpoint.bin); start "
                                 "it again instead");
   }
+  // Before the run is read: a run another process trains is refused whole.
+  RunLock lock = RunLock::acquire(run_dir);
   const BlobFile file = BlobFile::load(ckpt);
   auto impl = std::make_unique<Impl>();
   impl->dir = run_dir;
+  impl->lock = std::move(lock);
   impl->build(config_from_toml(file.at("config", ckpt), ckpt.string()));
+  impl->run_config = check_run_config_unedited(run_dir / kConfigFile, file);
   impl->schedule = std::move(schedule);
   impl->restore(file, ckpt);
-  check_schedule(impl->cfg, impl->schedule, impl->schedule_next);
-  if (impl->epochs_done >= impl->cfg.train.epochs) impl->state = RunState::Finished;
   impl->restore_dashboard();
+  if (impl->nothing_to_do) return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
+  check_schedule(impl->cfg, impl->schedule, impl->schedule_next);
   impl->event(JsonLine(impl->step, "resume").add("epoch", impl->epochs_done));
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
 }
@@ -725,11 +795,12 @@ RunState Trainer::run(RunControl& control, const ProgressFn& on_progress) {
   while (m.state != RunState::Finished && m.state != RunState::Failed) {
     if (control.stop.load()) {
       const bool keep = control.checkpoint_on_stop.load();
-      if (keep) m.write_checkpoint();
+      if (keep && !m.write_checkpoint()) break;
       m.event(JsonLine(m.step, "stop")
                   .add("message", keep ? "stopped on request, checkpointed"
                                        : "stopped on request without a checkpoint"));
       m.state = RunState::Stopped;
+      m.lock = RunLock{};  // it writes no more
       break;
     }
     if (control.checkpoint_now.exchange(false)) m.write_checkpoint();
@@ -790,6 +861,7 @@ std::int64_t Trainer::step() const { return impl_->step; }
 std::int64_t Trainer::total_steps() const { return impl_->cfg.train.total_steps(); }
 const fs::path& Trainer::run_dir() const { return impl_->dir; }
 const std::string& Trainer::failure() const { return impl_->failure; }
+RunState Trainer::state() const { return impl_->state; }
 std::string Trainer::setting(const std::string& key) const {
   return impl_->bound.settings.get(key);
 }

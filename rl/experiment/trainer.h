@@ -81,8 +81,9 @@ class Trainer {
   // A new run of `config` (resolve_config makes one from a command line's layers). Checks
   // it and every change of `schedule` (in step order, as they will apply), builds the
   // scene, env and agent, checks and creates `out_dir` (refused if it exists, is not
-  // writable or lacks space), writes config.toml and the log headers, and applies
-  // `transfer`. Throws InputError on bad input, before anything is written.
+  // writable or lacks space), takes its lock (rl/rundir/run_lock.h, held while the trainer
+  // lives), writes config.toml and the log headers, and applies `transfer`. Throws
+  // InputError on bad input, before anything is written.
   static std::unique_ptr<Trainer> create(const ExperimentConfig& config,
                                          const std::filesystem::path& out_dir,
                                          const TransferOptions& transfer = {},
@@ -90,7 +91,10 @@ class Trainer {
   // Continues a stopped or killed run from its last checkpoint, with the configuration the
   // checkpoint recorded (live changes included); the logs are cut back to what the
   // checkpoint recorded. `schedule` changes at steps not yet reached still apply (checked
-  // first, like create's).
+  // first, like create's). Refused with InputError before anything is written: a run that
+  // another process holds (its lock, named by process id), a config.toml whose values were
+  // edited since the run began. A finished run is left as it is: state() is Finished and
+  // nothing is written (its finish event stays).
   static std::unique_ptr<Trainer> resume(const std::filesystem::path& run_dir,
                                          std::vector<ParamChange> schedule = {});
   ~Trainer();
@@ -114,6 +118,9 @@ class Trainer {
   const std::filesystem::path& run_dir() const;
   // The failure message when step_once() returned false on a failure.
   const std::string& failure() const;
+  // Running until the run finishes, stops or fails (Finished at once for a finished run
+  // resumed).
+  RunState state() const;
   // The value a setting ("reward.delta1", ...) has now, live changes included (after a
   // resume: as the checkpoint recorded them). Call it from the thread that runs the trainer,
   // or before run() starts.

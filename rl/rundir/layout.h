@@ -10,6 +10,7 @@ inline constexpr std::string_view kConfigFile = "config.toml";
 inline constexpr std::string_view kContactsFile = "contacts.csv";
 inline constexpr std::string_view kCheckpointDir = "checkpoint";
 inline constexpr std::string_view kCheckpointFile = "checkpoint.bin";  // inside kCheckpointDir
+inline constexpr std::string_view kLockFile = ".lock";  // the trainer's (run_lock.h)
 
 // True for a name a run writes at the top of its directory: its files and the checkpoint
 // folder, hidden names (locks, probes) and files still being written (*.tmp).

@@ -11,6 +11,9 @@
 
 #include <fstream>
 
+#include "rl/rundir/run_lock.h"
+#include "sim/input/input_error.h"
+
 namespace fs = std::filesystem;
 using namespace fragaria::rl;
 
@@ -69,6 +72,25 @@ TEST(PrepareTrainArguments, StartResumeAndCleanUp) {
   EXPECT_EQ(prepare_train_arguments(dir, r),
             (std::vector<std::string>{"train", "--resume", run_dir.string()}));
   fs::remove_all(run_dir);
+
+  // A run another process trains (its lock held) is neither cleared nor resumed: refused,
+  // naming the holder.
+  write(run_dir / "config.toml", "[train]\n");
+  {
+    const RunLock held = RunLock::acquire(run_dir);
+    try {
+      prepare_train_arguments(dir, r);
+      ADD_FAILURE() << "a held run was prepared";
+    } catch (const fragaria::InputError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                run_dir.string() + ": is being written by process " +
+                    std::to_string(::getpid()) + ", which holds its lock " +
+                    (run_dir / ".lock").string() + "; the sweep's task for it is refused");
+    }
+    EXPECT_TRUE(fs::exists(run_dir / "config.toml"));
+  }
+  EXPECT_EQ(prepare_train_arguments(dir, r)[1], "--config");  // let go: cleared, started
+  EXPECT_FALSE(fs::exists(run_dir));
 
   // Something else in the way is left alone.
   write(run_dir / "notes.txt", "mine");

@@ -262,4 +262,63 @@ TEST(TrainCommand, InterruptCheckpointsAndResumeContinues) {
   fs::remove(log);
 }
 
+// Two processes on one run directory: the second (a resume, as `train --resume`, `tui --run`
+// and a sweep's task do) is refused with exit 2 naming the first, which goes on with its
+// files whole: one start, no resume, epochs in order and each once. A finished run resumed
+// says there is nothing to do and keeps its finish.
+TEST(TrainCommand, ASecondProcessOnARunIsRefusedAndTheFirstsFilesStayWhole) {
+  if (kBinary.empty()) GTEST_SKIP() << "the fragaria binary is not built";
+  const fs::path out = scratch("two");
+  const fs::path log = scratch("two.log"), second = scratch("two-second.log");
+  const pid_t first = spawn(train_args(out, 400), log);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline &&
+         !fs::exists(out / "checkpoint" / "checkpoint.bin"))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(out / "checkpoint" / "checkpoint.bin")) << slurp(log);
+  EXPECT_EQ(run({"train", "--resume", out.string()}, second), 2) << slurp(second);
+  EXPECT_NE(slurp(second).find(out.string() + ": is being written by process " +
+                               std::to_string(first) + ", which holds its lock"),
+            std::string::npos)
+      << slurp(second);
+  ::kill(first, SIGINT);  // it went on until told to stop
+  EXPECT_EQ(wait_exit(first), 130) << slurp(log);
+  const std::string epochs = slurp(out / "epochs.csv");
+  EXPECT_EQ(epochs.find("\n\n"), std::string::npos) << epochs;
+  std::istringstream rows(epochs);
+  std::string row;
+  std::getline(rows, row);  // header
+  int n = 0;
+  while (std::getline(rows, row)) {
+    ++n;
+    EXPECT_EQ(row.substr(0, row.find(',')), std::to_string(60 * n)) << epochs;
+  }
+  EXPECT_GE(n, 1);
+  const auto count = [](const std::string& events, const std::string& type) {
+    std::size_t k = 0;
+    const std::string key = "\"type\":\"" + type + "\"";
+    for (auto at = events.find(key); at != std::string::npos; at = events.find(key, at + 1)) ++k;
+    return k;
+  };
+  std::string events = slurp(out / "events.jsonl");
+  EXPECT_EQ(count(events, "start"), 1u) << events;
+  EXPECT_EQ(count(events, "resume"), 0u) << events;
+  EXPECT_EQ(count(events, "stop"), 1u) << events;
+  EXPECT_EQ(count(events, "finish"), 0u) << events;
+  fs::remove_all(out);
+
+  // Finished: a resume has nothing to do, says so, and leaves the finish where it is.
+  ASSERT_EQ(run(train_args(out, 1), log), 0) << slurp(log);
+  events = slurp(out / "events.jsonl");
+  EXPECT_EQ(count(events, "finish"), 1u) << events;
+  EXPECT_EQ(run({"train", "--resume", out.string()}, second), 0) << slurp(second);
+  EXPECT_NE(slurp(second).find(out.string() + ": finished already at step 60: nothing to do"),
+            std::string::npos)
+      << slurp(second);
+  EXPECT_EQ(slurp(out / "events.jsonl"), events);
+  fs::remove_all(out);
+  fs::remove(log);
+  fs::remove(second);
+}
+
 }  // namespace

@@ -250,6 +250,111 @@ TEST(Trainer, ReplayEpisodeFollowsTheRecordedSeed) {
   fs::remove_all(dir);
 }
 
+// The checkpoint's event is logged once its file is in place; a checkpoint that cannot be
+// written (here a folder where its temporary file goes) fails the run with an error event
+// and no checkpoint event, and the last good checkpoint stays.
+TEST(Trainer, ACheckpointEventFollowsItsFileAndAFailedWriteLogsAnError) {
+  const fs::path dir = scratch("ckpt-order");
+  const fs::path ckpt = dir / "checkpoint" / "checkpoint.bin";
+  {
+    auto t = Trainer::create(small_config("tqc", 50, 3), dir);
+    while (t->step() < 50) ASSERT_TRUE(t->step_once());
+    const std::string events = slurp(dir / "events.jsonl");
+    EXPECT_EQ(events.substr(events.rfind('{')),
+              "{\"step\":50,\"type\":\"checkpoint\",\"epoch\":1}\n");
+    EXPECT_TRUE(fs::exists(ckpt));
+    const std::string good = slurp(ckpt);
+    fs::create_directories(dir / "checkpoint" / "checkpoint.bin.tmp" / "in-the-way");
+    run_to_end(*t);
+    EXPECT_EQ(t->step(), 100);
+    EXPECT_EQ(t->state(), RunState::Failed);
+    EXPECT_EQ(t->failure().rfind("step 100: cannot write the checkpoint (" +
+                                     (dir / "checkpoint" / "checkpoint.bin.tmp").string() +
+                                     ": cannot create: Is a directory); training stopped, "
+                                     "the last good checkpoint (" + ckpt.string() + ") is kept",
+                                 0),
+              0u)
+        << t->failure();
+    EXPECT_EQ(slurp(ckpt), good);
+  }
+  const std::string events = slurp(dir / "events.jsonl");
+  const std::string last = events.substr(events.rfind('{'));
+  EXPECT_EQ(last.rfind("{\"step\":100,\"type\":\"error\",\"message\":\"step 100: cannot write "
+                       "the checkpoint",
+                       0),
+            0u)
+      << last;
+  EXPECT_EQ(events.find("\"step\":100,\"type\":\"checkpoint\""), std::string::npos) << events;
+  fs::remove_all(dir / "checkpoint" / "checkpoint.bin.tmp");
+  // From the good one; its event is logged again where the checkpoint left the log.
+  auto t = Trainer::resume(dir);
+  EXPECT_EQ(t->step(), 50);
+  const std::string resumed = slurp(dir / "events.jsonl");
+  const std::string tail =
+      "{\"step\":50,\"type\":\"checkpoint\",\"epoch\":1}\n"
+      "{\"step\":50,\"type\":\"resume\",\"epoch\":1}\n";
+  ASSERT_GE(resumed.size(), tail.size());
+  EXPECT_EQ(resumed.substr(resumed.size() - tail.size()), tail) << resumed;
+  EXPECT_EQ(resumed.find("\"type\":\"error\""), std::string::npos) << resumed;
+  fs::remove_all(dir);
+}
+
+// A finished run resumed is left as it is: its finish stays, nothing is written.
+TEST(Trainer, ResumingAFinishedRunKeepsItsFinishAndDoesNothing) {
+  const fs::path dir = scratch("finished");
+  {
+    auto t = Trainer::create(small_config("sac", 50, 1), dir);
+    run_to_end(*t);
+    ASSERT_EQ(t->state(), RunState::Finished);
+  }
+  const std::string events = slurp(dir / "events.jsonl"), epochs = slurp(dir / "epochs.csv");
+  EXPECT_EQ(events.substr(events.rfind('{')), "{\"step\":50,\"type\":\"finish\",\"epochs\":1}\n");
+  {
+    auto t = Trainer::resume(dir);
+    EXPECT_EQ(t->state(), RunState::Finished);
+    EXPECT_EQ(t->step(), 50);
+    EXPECT_FALSE(t->step_once());
+    t->checkpoint();  // nothing to write
+    RunControl control;
+    EXPECT_EQ(t->run(control), RunState::Finished);
+  }
+  EXPECT_EQ(slurp(dir / "events.jsonl"), events);
+  EXPECT_EQ(slurp(dir / "epochs.csv"), epochs);
+  fs::remove_all(dir);
+}
+
+// config.toml is what the run began with: an edit is refused on resume, not ignored.
+TEST(Trainer, AnEditedConfigIsRefusedOnResume) {
+  const fs::path dir = scratch("edited");
+  {
+    auto t = Trainer::create(small_config("sac", 50, 2), dir);
+    while (t->step() < 60) ASSERT_TRUE(t->step_once());
+  }
+  const std::string config = slurp(dir / "config.toml");
+  const auto at = config.find("delta1 = 100.0");
+  ASSERT_NE(at, std::string::npos) << config;
+  std::string edited = config;
+  edited.replace(at, 14, "delta1 = 80.0");
+  std::ofstream(dir / "config.toml", std::ios::binary) << edited;
+  const std::string events = slurp(dir / "events.jsonl");
+  try {
+    Trainer::resume(dir);
+    ADD_FAILURE() << "the edit was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              (dir / "config.toml").string() +
+                  ": reward.delta1 = 80.0, but the run began with 100.0: a run's configuration "
+                  "cannot be changed on resume (put it back; to change a live setting give "
+                  "--schedule, for anything else start a new run)");
+  }
+  EXPECT_EQ(slurp(dir / "events.jsonl"), events);  // nothing written
+  // A comment changes no value: accepted.
+  std::ofstream(dir / "config.toml", std::ios::binary) << "# noted\n" << config;
+  auto t = Trainer::resume(dir);
+  EXPECT_EQ(t->step(), 50);
+  fs::remove_all(dir);
+}
+
 TEST(Trainer, RefusesExistingOutputAndMissingRun) {
   const fs::path dir = scratch("exists");
   fs::create_directories(dir);
