@@ -18,10 +18,11 @@
 #include "sim/input/input_error.h"
 #include "render/figures.h"
 #include "render/image.h"
-#include "rl/analysis/csv_table.h"
 #include "rl/analysis/table_text.h"
 #include "rl/experiment/run_files.h"
 #include "rl/rundir/epochs.h"
+#include "rl/rundir/contacts.h"
+#include "rl/rundir/episodes.h"
 #include "rl/rundir/events.h"
 
 namespace fragaria::app {
@@ -29,8 +30,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A run directory's CSV with at least one data row; errors name the folder and file.
-rl::CsvTable read_run_table(const fs::path& run, const std::string& file, const char* what) {
+// The rows of a run directory's CSV, read by `read` (rl/rundir), at least one; errors name
+// the folder and the file.
+template <class Read>
+auto read_run_rows(const fs::path& run, std::string_view file, const char* what, Read read) {
   if (run.empty()) throw InputError("run directory: empty path");
   if (!fs::exists(run))
     throw InputError("run directory '" + run.string() + "' does not exist");
@@ -38,13 +41,18 @@ rl::CsvTable read_run_table(const fs::path& run, const std::string& file, const 
     throw InputError("run directory '" + run.string() + "' is not a directory");
   const fs::path path = run / file;
   if (!fs::exists(path))
-    throw InputError("run directory '" + run.string() + "' has no " + file + " (" +
-                                what + ")");
-  rl::CsvTable table = rl::read_csv(path);
-  if (table.rows.empty())
+    throw InputError("run directory '" + run.string() + "' has no " + std::string(file) +
+                     " (" + what + ")");
+  decltype(read(path)) rows;
+  try {
+    rows = read(path);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  if (rows.empty())
     throw InputError(path.string() + ": no rows (the run has not logged any " + what +
                                 " yet)");
-  return table;
+  return rows;
 }
 
 void require_png(const std::string& out) {
@@ -86,26 +94,21 @@ int run_grasp(const GraspArgs& args) {
     throw InputError("--target-margin: expected >= 0 m");
   std::vector<render::GraspPanel> panels;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    const rl::CsvTable table = read_run_table(runs[i], "episodes.csv", "episodes");
-    const auto x = table.numbers("ee_x"), y = table.numbers("ee_y"), z = table.numbers("ee_z");
-    const auto correct = table.numbers("grasp_correct");
+    const auto episodes = read_run_rows(runs[i], rl::kEpisodesFile, "episodes",
+                                        [](const fs::path& f) { return rl::read_episodes(f); });
     render::GraspPanel panel;
     const std::string name = args.titles.empty() ? run_name(runs[i]) : args.titles[i];
     panel.title =
         runs.size() > 1 ? "(" + std::string(1, static_cast<char>('a' + i)) + ") " + name : name;
-    for (std::size_t k = 0; k < x.size(); ++k)
-      panel.points.push_back({Eigen::Vector3d(x[k], y[k], z[k]), correct[k] >= 0.5});
     // The target region: where the targets were at the ends of the episodes.
-    if (table.has("target_x") && table.has("target_y") && table.has("target_z")) {
-      const auto tx = table.numbers("target_x"), ty = table.numbers("target_y"),
-                 tz = table.numbers("target_z");
-      Eigen::AlignedBox3d region;
-      for (std::size_t k = 0; k < tx.size(); ++k)
-        region.extend(Eigen::Vector3d(tx[k], ty[k], tz[k]));
-      region.min().array() -= args.target_margin_m;
-      region.max().array() += args.target_margin_m;
-      panel.target_region = region;
+    Eigen::AlignedBox3d region;
+    for (const rl::EpisodeRecord& e : episodes) {
+      panel.points.push_back({Eigen::Vector3d(e.ee[0], e.ee[1], e.ee[2]), e.grasp_correct});
+      region.extend(Eigen::Vector3d(e.target[0], e.target[1], e.target[2]));
     }
+    region.min().array() -= args.target_margin_m;
+    region.max().array() += args.target_margin_m;
+    panel.target_region = region;
     panels.push_back(std::move(panel));
   }
   render::GraspFigureOptions options;
@@ -322,15 +325,14 @@ int run_confusion(const ConfusionArgs& args) {
   require_png(args.out);
   if (!(args.threshold_rad > 0.0))
     throw InputError("--threshold: expected a positive angle (rad)");
-  const rl::CsvTable table = read_run_table(args.run, "contacts.csv", "contacts");
-  const auto target = table.numbers("target"), picked = table.numbers("picked");
-  const auto error = table.numbers("angle_error");
+  const auto contacts = read_run_rows(args.run, rl::kContactsFile, "contacts",
+                                      [](const fs::path& f) { return rl::read_contacts(f); });
   std::vector<bool> is_target;
   std::vector<double> angle_error;
-  for (std::size_t i = 0; i < target.size(); ++i) {
-    if (args.picks_only && picked[i] < 0.5) continue;
-    is_target.push_back(target[i] >= 0.5);
-    angle_error.push_back(error[i]);
+  for (const rl::ContactRow& c : contacts) {
+    if (args.picks_only && !c.picked) continue;
+    is_target.push_back(c.target);
+    angle_error.push_back(c.angle_error);
   }
   const render::ConfusionCounts counts =
       render::count_confusion(is_target, angle_error, args.threshold_rad);

@@ -3,6 +3,7 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cstdio>
@@ -22,6 +23,7 @@
 #include "rl/analysis/report.h"
 #include "rl/experiment/run_files.h"
 #include "rl/experiment/sweep.h"
+#include "rl/rundir/events.h"
 
 namespace fragaria::app {
 namespace {
@@ -101,9 +103,9 @@ std::vector<rl::RunGroup> sweep_report_groups(const std::string& dir, std::strin
     group.name = g.name;
     int unfinished = 0;
     for (const auto& run_dir : g.run_dirs) {
-      std::ifstream events(run_dir / "events.jsonl");
-      const std::string text((std::istreambuf_iterator<char>(events)), {});
-      if (text.find("\"type\":\"finish\"") == std::string::npos) {
+      const auto events = rl::read_events(run_dir);
+      if (std::none_of(events.begin(), events.end(),
+                       [](const rl::Event& e) { return e.type == "finish"; })) {
         ++unfinished;
         continue;
       }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/tui/params_panel.h"
+#include "rl/rundir/events.h"
 
 namespace fragaria::app::tui {
 namespace {
@@ -379,49 +380,8 @@ std::vector<std::string> schedule_plot(double lambda0, double horizon_steps, dou
 namespace fragaria::app::tui {
 
 std::vector<std::pair<std::string, std::string>> event_fields(const std::string& line) {
-  // Flat objects only: "key": number | string | true/false/null; strings may hold \" escapes.
   std::vector<std::pair<std::string, std::string>> fields;
-  std::size_t i = line.find('{');
-  if (i == std::string::npos) return {};
-  ++i;
-  auto skip_space = [&] {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-  };
-  auto read_string = [&](std::string& out) {
-    if (i >= line.size() || line[i] != '"') return false;
-    for (++i; i < line.size() && line[i] != '"'; ++i) {
-      if (line[i] == '\\' && i + 1 < line.size()) ++i;
-      out += line[i];
-    }
-    if (i >= line.size()) return false;
-    ++i;
-    return true;
-  };
-  for (;;) {
-    skip_space();
-    if (i < line.size() && line[i] == '}') break;
-    std::string key, value;
-    if (!read_string(key)) return {};
-    skip_space();
-    if (i >= line.size() || line[i] != ':') return {};
-    ++i;
-    skip_space();
-    if (i < line.size() && line[i] == '"') {
-      if (!read_string(value)) return {};
-    } else {
-      while (i < line.size() && line[i] != ',' && line[i] != '}') value += line[i++];
-      while (!value.empty() && value.back() == ' ') value.pop_back();
-      if (value.empty()) return {};
-    }
-    fields.emplace_back(std::move(key), std::move(value));
-    skip_space();
-    if (i < line.size() && line[i] == ',') {
-      ++i;
-      continue;
-    }
-    if (i < line.size() && line[i] == '}') break;
-    return {};
-  }
+  if (!rl::parse_json_fields(line, fields)) return {};
   return fields;
 }
 

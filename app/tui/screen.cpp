@@ -27,6 +27,7 @@
 #include "app/tui/views.h"
 #include "sim/scene_file.h"
 #include "sim/input/input_error.h"
+#include "rl/rundir/layout.h"
 
 extern char** environ;
 
@@ -532,7 +533,7 @@ struct Screen {
       if (type == "checkpoint" && !step.empty()) return std::atoll(step.c_str());
     }
     std::error_code ec;
-    if (session && std::filesystem::exists(session->run_dir() / "checkpoint", ec)) return -1;
+    if (session && std::filesystem::exists(session->run_dir() / rl::kCheckpointDir / rl::kCheckpointFile, ec)) return -1;
     return std::nullopt;
   }
 

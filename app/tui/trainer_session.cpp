@@ -12,6 +12,7 @@
 #include "app/tui/session.h"
 #include "rl/experiment/experiment_config.h"
 #include "rl/experiment/trainer.h"
+#include "rl/rundir/layout.h"
 
 namespace fragaria::app::tui {
 namespace {
@@ -97,7 +98,7 @@ std::unique_ptr<TrainingSession> start_session(const SessionRequest& request) {
   std::unique_ptr<rl::Trainer> trainer;
   const bool resume =
       !request.run_dir.empty() &&
-      std::filesystem::exists(std::filesystem::path(request.run_dir) / "config.toml");
+      std::filesystem::exists(std::filesystem::path(request.run_dir) / rl::kConfigFile);
   if (resume) {
     trainer = rl::Trainer::resume(request.run_dir);
   } else {

@@ -1,61 +1,39 @@
 // A read-only session over a run directory (docs/run-directory.md): what `fragaria tui
 // --watch DIR` shows for a run trained elsewhere (`fragaria train`, a cluster job) or
-// finished. Needs no trainer: the files are parsed here.
+// finished. Needs no trainer: the files are read through rl/rundir.
 #include <chrono>
-#include <cstdlib>
-#include <fstream>
-#include <map>
+#include <deque>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
-
-#include <nlohmann/json.hpp>
 
 #include "app/tui/session.h"
 #include "sim/input/input_error.h"
 #include "sim/input/text_file.h"
 #include "rl/experiment/experiment_config.h"
+#include "rl/rundir/episodes.h"
+#include "rl/rundir/epochs.h"
+#include "rl/rundir/events.h"
+#include "rl/rundir/layout.h"
 
 namespace fragaria::app::tui {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) out.push_back(cell);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
-double number(const std::string& s) {
-  return s.empty() ? 0.0 : std::strtod(s.c_str(), nullptr);
-}
-
-// The integer after "key": in a JSON line, or `fallback`.
-long long json_int(const std::string& line, const std::string& key, long long fallback) {
-  const auto at = line.find("\"" + key + "\":");
-  if (at == std::string::npos) return fallback;
-  return std::strtoll(line.c_str() + at + key.size() + 3, nullptr, 10);
-}
-
 class WatchSession final : public TrainingSession {
   // The run's settings now: config.toml holds them as the run started; the "param" events
   // say what changed since.
   rl::ExperimentConfig with_live_changes(const rl::ExperimentConfig& start) const {
     rl::BoundConfig b(start);
-    std::ifstream events(dir_ / "events.jsonl");
-    std::string line;
-    while (std::getline(events, line)) {
-      const auto event = nlohmann::json::parse(line, nullptr, false);
-      if (!event.is_object() || event.value("type", "") != "param") continue;
-      const auto key = event.find("key"), value = event.find("value");
-      if (key == event.end() || value == event.end() || !key->is_string()) continue;
-      const std::string text = value->is_string() ? value->get<std::string>() : value->dump();
+    std::vector<rl::LiveChange> changes;
+    try {
+      changes = rl::read_live_changes(dir_);
+    } catch (const InputError&) {
+      // A damaged log: the settings as they began (the events' reading says why).
+    }
+    for (const rl::LiveChange& c : changes) {
       try {
-        b.settings.assign(key->get<std::string>(), text, "events.jsonl");
+        b.settings.assign(c.key, c.value, rl::kEventsFile);
       } catch (const InputError&) {
         // A change the trainer applied reads back; one that does not is not shown.
       }
@@ -90,7 +68,7 @@ class WatchSession final : public TrainingSession {
     std::string epochs_error;
     s.run_dir = dir_.string();
     try {
-      const fs::path file = dir_ / "config.toml";
+      const fs::path file = dir_ / rl::kConfigFile;
       const rl::ExperimentConfig config =
           rl::config_from_toml(input::read_input_file(file, "run configuration"), file.string());
       s.algo = config.train.algo;
@@ -123,35 +101,35 @@ class WatchSession final : public TrainingSession {
       s.progress.last_reward = s.epochs.back().reward;
     }
 
-    std::string line;
-    std::ifstream episodes(dir_ / "episodes.csv");
-    std::getline(episodes, line);
+    // As with epochs.csv: a row or line being written waits for the next reload, damage
+    // found later keeps what was read before.
     std::deque<rl::EpisodeRecord> recent;
-    while (std::getline(episodes, line)) {
-      const auto c = split_csv(line);
-      if (c.size() < 18) continue;
-      rl::EpisodeRecord e;
-      e.episode = static_cast<std::int64_t>(number(c[0]));
-      e.start_step = static_cast<std::int64_t>(number(c[2]));
-      e.steps = static_cast<int>(number(c[3]));
-      e.episode_return = number(c[4]);
-      e.picks = static_cast<int>(number(c[5]));
-      e.targets = static_cast<int>(number(c[6]));
-      e.success = c[7] == "1";
-      e.terminated = c[8] == "1";
-      e.truncated = c[9] == "1";
-      recent.push_back(e);
-      if (recent.size() > 20) recent.pop_front();
+    try {
+      std::error_code ec;
+      if (fs::exists(dir_ / rl::kEpisodesFile, ec)) {
+        for (const rl::EpisodeRecord& e : rl::read_episodes(dir_ / rl::kEpisodesFile)) {
+          recent.push_back(e);
+          if (recent.size() > 20) recent.pop_front();
+        }
+      }
+    } catch (const std::invalid_argument& e) {
+      if (!watching_) throw InputError(e.what());
+      recent = snap_.recent_episodes;
+      if (epochs_error.empty()) epochs_error = e.what();
     }
     s.recent_episodes = std::move(recent);
 
-    std::ifstream events(dir_ / "events.jsonl");
-    while (std::getline(events, line)) {
-      if (line.find("\"type\":\"param\"") != std::string::npos) {
-        s.change_steps.push_back(json_int(line, "step", 0));
+    try {
+      for (const rl::Event& e : rl::read_events(dir_)) {
+        if (e.type == "param") s.change_steps.push_back(e.step);
+        s.recent_events.push_back(e.line);
+        if (s.recent_events.size() > 50) s.recent_events.pop_front();
       }
-      s.recent_events.push_back(line);
-      if (s.recent_events.size() > 50) s.recent_events.pop_front();
+    } catch (const InputError& e) {
+      if (!watching_) throw;
+      s.change_steps = snap_.change_steps;
+      s.recent_events = snap_.recent_events;
+      if (epochs_error.empty()) epochs_error = e.what();
     }
     s.state = s.progress.total_steps > 0 && s.progress.step >= s.progress.total_steps
                   ? rl::RunState::Finished
@@ -172,7 +150,7 @@ class WatchSession final : public TrainingSession {
 }  // namespace
 
 std::unique_ptr<TrainingSession> watch_run(const fs::path& run_dir) {
-  if (!fs::exists(run_dir / "config.toml") || !fs::exists(run_dir / "epochs.csv")) {
+  if (!fs::exists(run_dir / rl::kConfigFile) || !fs::exists(run_dir / rl::kEpochsFile)) {
     throw InputError(run_dir.string() +
                                 ": not a run directory (expected config.toml and epochs.csv)");
   }

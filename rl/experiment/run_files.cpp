@@ -120,58 +120,12 @@ void AppendLog::sync() {
   }
 }
 
-std::string json_escape(std::string_view s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (c < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += static_cast<char>(c);
-        }
-    }
-  }
-  return out + "\"";
-}
-
 std::string format_number(double v) {
   if (std::isnan(v)) return "\"nan\"";
   if (std::isinf(v)) return v > 0 ? "\"inf\"" : "\"-inf\"";
   char buf[64];
   const auto result = std::to_chars(buf, buf + sizeof buf, v);  // shortest round trip
   return std::string(buf, result.ptr);
-}
-
-JsonLine::JsonLine(std::int64_t step, std::string_view type) {
-  text_ = "{\"step\":" + std::to_string(step) + ",\"type\":" + json_escape(type);
-}
-
-JsonLine& JsonLine::add(std::string_view key, std::string_view value) {
-  return add_raw(key, json_escape(value));
-}
-JsonLine& JsonLine::add(std::string_view key, double value) {
-  return add_raw(key, format_number(value));
-}
-JsonLine& JsonLine::add(std::string_view key, std::int64_t value) {
-  return add_raw(key, std::to_string(value));
-}
-JsonLine& JsonLine::add(std::string_view key, bool value) {
-  return add_raw(key, value ? "true" : "false");
-}
-JsonLine& JsonLine::add_raw(std::string_view key, std::string_view json) {
-  text_ += ",";
-  text_ += json_escape(key);
-  text_ += ":";
-  text_ += json;
-  return *this;
 }
 
 void check_output_directory(const fs::path& dir, bool allow_existing, std::uint64_t needed_bytes) {

@@ -46,24 +46,6 @@ class AppendLog {
   std::uint64_t bytes_ = 0;
 };
 
-// A JSON object written as one line: {"step":..,"type":..,...}.
-class JsonLine {
- public:
-  JsonLine(std::int64_t step, std::string_view type);
-  JsonLine& add(std::string_view key, std::string_view value);  // a string
-  JsonLine& add(std::string_view key, const char* value) { return add(key, std::string_view(value)); }
-  JsonLine& add(std::string_view key, double value);
-  JsonLine& add(std::string_view key, std::int64_t value);
-  JsonLine& add(std::string_view key, int value) { return add(key, static_cast<std::int64_t>(value)); }
-  JsonLine& add(std::string_view key, bool value);
-  JsonLine& add_raw(std::string_view key, std::string_view json);  // an already-encoded value
-  std::string str() const { return text_ + "}"; }
-
- private:
-  std::string text_;
-};
-
-std::string json_escape(std::string_view s);
 // Shortest decimal text that reads back to the same double ("nan"/"inf" as strings).
 std::string format_number(double v);
 

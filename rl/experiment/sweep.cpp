@@ -14,7 +14,9 @@
 #include <stdexcept>
 
 #include "rl/experiment/run_files.h"
+#include "rl/rundir/epochs.h"
 #include "rl/rundir/events.h"
+#include "rl/rundir/layout.h"
 
 namespace fragaria::rl {
 namespace fs = std::filesystem;
@@ -524,21 +526,28 @@ RunFacts read_run_facts(const fs::path& run_dir, int epochs) {
   std::error_code ec;
   f.exists = fs::is_directory(run_dir, ec);
   if (!f.exists) return f;
-  f.has_config = fs::exists(run_dir / "config.toml", ec);
-  f.has_checkpoint = fs::exists(run_dir / "checkpoint" / "checkpoint.bin", ec);
-  const auto rows = read_lines(run_dir / "epochs.csv");
-  for (std::size_t i = 1; i < rows.size(); ++i) {
-    if (!rows[i].empty()) ++f.epochs_done;
+  f.has_config = fs::exists(run_dir / kConfigFile, ec);
+  f.has_checkpoint = fs::exists(run_dir / kCheckpointDir / kCheckpointFile, ec);
+  std::string damage;  // a log that cannot be read
+  try {
+    if (fs::exists(run_dir / kEpochsFile, ec)) {
+      f.epochs_done = static_cast<int>(
+          read_epochs(run_dir / kEpochsFile, EpochsReading::kLive).rows.size());
+    }
+  } catch (const std::invalid_argument& e) {
+    damage = e.what();
   }
-  for (const auto& line : read_lines(run_dir / "events.jsonl")) {
-    std::map<std::string, std::string> obj;
-    if (!parse_flat_json(line, obj)) continue;
-    const std::string& type = obj["type"];
-    if (type == "finish") f.finished = true;
-    // An "error" with a key is a refused live change, not a failure of the run.
-    if (type == "error" && !obj.count("key")) f.error = obj["message"];
-    if (type == "resume" || type == "start") f.error.clear();
+  try {
+    for (const Event& e : read_events(run_dir)) {
+      if (e.type == "finish") f.finished = true;
+      // An "error" with a key is a refused live change, not a failure of the run.
+      if (e.type == "error" && !e.has("key")) f.error = e.get("message");
+      if (e.type == "resume" || e.type == "start") f.error.clear();
+    }
+  } catch (const std::invalid_argument& e) {
+    damage = e.what();
   }
+  if (!damage.empty()) f.error = damage;
   if (epochs > 0 && f.epochs_done >= epochs) f.finished = true;
   if (f.finished) f.error.clear();
   return f;

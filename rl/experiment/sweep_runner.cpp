@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "rl/experiment/run_files.h"
+#include "rl/rundir/events.h"
 #include "rl/rundir/layout.h"
 #include "rl/rundir/run_lock.h"
 #include "sim/input/input_error.h"

@@ -20,8 +20,10 @@
 #include "rl/experiment/binary_io.h"
 #include "rl/experiment/experiment_config.h"
 #include "rl/experiment/run_files.h"
+#include "rl/rundir/events.h"
 #include "rl/experiment/replay.h"
 #include "rl/experiment/run_records.h"
+#include "rl/rundir/contacts.h"
 #include "rl/rundir/episode_terms.h"
 #include "rl/rundir/layout.h"
 #include "rl/rundir/run_lock.h"
@@ -34,7 +36,6 @@ namespace fragaria::rl {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-static const char* const kContactsHeader = "step,episode,fruit,target,picked,angle_error,link";
 static constexpr std::uint32_t kStateVersion = 1;
 
 namespace {
@@ -172,13 +173,9 @@ struct Trainer::Impl {
     // The log was cut back to the checkpoint at a row's end: every row in it is whole.
     snap.epochs = read_epochs(dir / kEpochsFile, EpochsReading::kFinished).rows;
     snap.learner = read_learner(dir / kLearnerFile);
-    std::string line;
-    std::ifstream events(dir / "events.jsonl");
-    while (std::getline(events, line)) {
-      if (line.find("\"type\":\"param\"") != std::string::npos) {
-        snap.change_steps.push_back(std::atoll(line.c_str() + line.find(':') + 1));
-      }
-      snap.recent_events.push_back(line);
+    for (const Event& e : read_events(dir)) {
+      if (e.type == "param") snap.change_steps.push_back(e.step);
+      snap.recent_events.push_back(e.line);
       while (snap.recent_events.size() > 50) snap.recent_events.pop_front();
     }
   }
@@ -273,10 +270,8 @@ struct Trainer::Impl {
       for (const auto& t : touching) before = before || t == key;
       if (before || !cfg.train.log_contacts) continue;
       const bool target = c.kind == sim::ContactKind::TargetFruit;
-      contacts_log.write_line(std::to_string(step) + "," + std::to_string(episode) + "," +
-                              std::to_string(c.object_index) + "," + (target ? "1" : "0") +
-                              ",0," + format_number(r.angle_error_rad) + "," +
-                              std::to_string(c.arm_link));
+      contacts_log.write_line(format_contact_row(
+          {step, episode, c.object_index, target, false, r.angle_error_rad, c.arm_link}));
     }
     std::swap(touching, touching_now);
     if (!cfg.train.log_contacts) return;
@@ -286,9 +281,8 @@ struct Trainer::Impl {
       // A grasp's pick is of the target it was judged on; any other pick in the step
       // was a touch pick of another ripe fruit (the authors' option).
       const bool target = r.grasp_attempted && i == 0;
-      contacts_log.write_line(std::to_string(step) + "," + std::to_string(episode) + "," +
-                              std::to_string(r.picked_fruits[i]) + "," + (target ? "1" : "0") +
-                              ",1," + format_number(err) + ",-1");
+      contacts_log.write_line(
+          format_contact_row({step, episode, r.picked_fruits[i], target, true, err, -1}));
     }
   }
 

@@ -1,22 +1,29 @@
 #include "rl/rundir/events.h"
 
-#include "sim/input/input_error.h"
-
 #include <charconv>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+
+#include "rl/experiment/run_files.h"
+#include "sim/input/input_error.h"
 
 namespace fragaria::rl {
 namespace {
 
 namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
 
-std::string_view trim(std::string_view s) {
-  const auto first = s.find_first_not_of(" \t\r");
-  if (first == std::string_view::npos) return {};
-  const auto last = s.find_last_not_of(" \t\r");
-  return s.substr(first, last - first + 1);
+// JSON text of a value; text that is not UTF-8 is written with replacement characters.
+std::string dump(const Json& value) {
+  return value.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+std::string quoted(std::string_view text) { return dump(Json(std::string(text))); }
+
+std::string text_of(const Json& value) {
+  return value.is_string() ? value.get<std::string>() : dump(value);
 }
 
 // A whole number >= 0 written as digits (JSON's integer form).
@@ -26,93 +33,72 @@ bool whole_number(const std::string& text, std::int64_t& out) {
   return r.ec == std::errc() && r.ptr == text.data() + text.size();
 }
 
+bool blank(std::string_view line) {
+  return line.find_first_not_of(" \t\r") == std::string_view::npos;
+}
+
 }  // namespace
 
-bool parse_flat_json(std::string_view line, std::map<std::string, std::string>& out) {
-  std::size_t i = 0;
-  auto skip = [&] {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-  };
-  auto read_string = [&](std::string& s) -> bool {
-    if (i >= line.size() || line[i] != '"') return false;
-    ++i;
-    while (i < line.size() && line[i] != '"') {
-      char c = line[i++];
-      if (c == '\\') {
-        if (i >= line.size()) return false;
-        const char e = line[i++];
-        switch (e) {
-          case 'n':
-            c = '\n';
-            break;
-          case 't':
-            c = '\t';
-            break;
-          case 'r':
-            c = '\r';
-            break;
-          case 'b':
-            c = '\b';
-            break;
-          case 'f':
-            c = '\f';
-            break;
-          case 'u': {
-            if (i + 4 > line.size()) return false;
-            unsigned code = 0;
-            std::from_chars(line.data() + i, line.data() + i + 4, code, 16);
-            i += 4;
-            c = code < 0x80 ? static_cast<char>(code) : '?';
-            break;
-          }
-          default:
-            c = e;
-        }
-      }
-      s += c;
-    }
-    if (i >= line.size()) return false;
-    ++i;
-    return true;
-  };
-  skip();
-  if (i >= line.size() || line[i] != '{') return false;
-  ++i;
-  skip();
-  if (i < line.size() && line[i] == '}') return true;
-  while (i < line.size()) {
-    skip();
-    std::string key, value;
-    if (!read_string(key)) return false;
-    skip();
-    if (i >= line.size() || line[i] != ':') return false;
-    ++i;
-    skip();
-    if (i < line.size() && line[i] == '"') {
-      if (!read_string(value)) return false;
-    } else {
-      const std::size_t start = i;
-      int depth = 0;
-      while (i < line.size() && (depth > 0 || (line[i] != ',' && line[i] != '}'))) {
-        if (line[i] == '[' || line[i] == '{') ++depth;
-        if (line[i] == ']' || line[i] == '}') --depth;
-        ++i;
-      }
-      value = std::string(trim(line.substr(start, i - start)));
-    }
-    out[key] = value;
-    skip();
-    if (i < line.size() && line[i] == ',') {
-      ++i;
-      continue;
-    }
-    if (i < line.size() && line[i] == '}') return true;
-    return false;
+JsonLine::JsonLine(std::int64_t step, std::string_view type) {
+  text_ = "{\"step\":" + std::to_string(step) + ",\"type\":" + quoted(type);
+}
+
+JsonLine& JsonLine::add(std::string_view key, std::string_view value) {
+  text_ += ',';
+  text_ += quoted(key);
+  text_ += ':';
+  text_ += quoted(value);
+  return *this;
+}
+JsonLine& JsonLine::add(std::string_view key, double value) {
+  return add_raw(key, format_number(value));
+}
+JsonLine& JsonLine::add(std::string_view key, std::int64_t value) {
+  return add_raw(key, std::to_string(value));
+}
+JsonLine& JsonLine::add(std::string_view key, bool value) {
+  return add_raw(key, value ? "true" : "false");
+}
+JsonLine& JsonLine::add_raw(std::string_view key, std::string_view json) {
+  if (!Json::accept(json)) {
+    throw std::logic_error("JsonLine: not a JSON value for " + std::string(key) + ": " +
+                           std::string(json));
   }
+  text_ += ',';
+  text_ += quoted(key);
+  text_ += ':';
+  text_ += json;
+  return *this;
+}
+
+bool parse_json_fields(std::string_view line,
+                       std::vector<std::pair<std::string, std::string>>& out) {
+  const Json j = Json::parse(line, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return false;
+  for (const auto& [key, value] : j.items()) out.emplace_back(key, text_of(value));
+  return true;
+}
+
+bool parse_flat_json(std::string_view line, std::map<std::string, std::string>& out) {
+  std::vector<std::pair<std::string, std::string>> fields;
+  if (!parse_json_fields(line, fields)) return false;
+  for (auto& [key, value] : fields) out[key] = std::move(value);
+  return true;
+}
+
+bool Event::has(std::string_view key) const {
+  for (const auto& [k, v] : fields)
+    if (k == key) return true;
   return false;
 }
 
-std::vector<LiveChange> read_live_changes(const fs::path& run_dir) {
+std::string Event::get(std::string_view key) const {
+  for (const auto& [k, v] : fields)
+    if (k == key) return v;
+  return "";
+}
+
+std::vector<Event> read_events(const fs::path& run_dir) {
   const fs::path file = run_dir / kEventsFile;
   std::error_code ec;
   if (!fs::exists(file, ec)) return {};
@@ -122,7 +108,7 @@ std::vector<LiveChange> read_live_changes(const fs::path& run_dir) {
   buffer << in.rdbuf();
   const std::string text = buffer.str();
 
-  std::vector<LiveChange> changes;
+  std::vector<Event> events;
   int number = 0;
   for (std::size_t at = 0; at < text.size();) {
     const auto newline = text.find('\n', at);
@@ -130,26 +116,36 @@ std::vector<LiveChange> read_live_changes(const fs::path& run_dir) {
     const std::string_view line(text.data() + at, newline - at);
     at = newline + 1;
     ++number;
-    if (trim(line).empty()) continue;
+    if (blank(line)) continue;
     const std::string where = file.string() + ":" + std::to_string(number) + ": ";
-    std::map<std::string, std::string> fields;
-    if (!parse_flat_json(line, fields))
-      throw InputError(where + "not a flat JSON object: " + std::string(trim(line)));
-    std::int64_t step = 0;
-    if (!fields.count("step") || !whole_number(fields["step"], step))
+    Event e;
+    e.line = std::string(line);
+    e.line_number = number;
+    if (!parse_json_fields(line, e.fields))
+      throw InputError(where + "not a flat JSON object: " + e.line);
+    if (!e.has("step") || !whole_number(e.get("step"), e.step))
       throw InputError(where + "expected a whole \"step\" >= 0" +
-                                  (fields.count("step") ? ", not " + fields["step"] : ""));
-    if (!fields.count("type")) throw InputError(where + "no \"type\"");
-    const std::string& type = fields["type"];
-    if (type == "resume") {
+                       (e.has("step") ? ", not " + e.get("step") : ""));
+    if (!e.has("type")) throw InputError(where + "no \"type\"");
+    e.type = e.get("type");
+    events.push_back(std::move(e));
+  }
+  return events;
+}
+
+std::vector<LiveChange> read_live_changes(const fs::path& run_dir) {
+  std::vector<LiveChange> changes;
+  for (const Event& e : read_events(run_dir)) {
+    if (e.type == "resume") {
       // The run went back to its checkpoint at `step`: what came after it never happened.
-      while (!changes.empty() && changes.back().step > step) changes.pop_back();
-    } else if (type == "param") {
+      while (!changes.empty() && changes.back().step > e.step) changes.pop_back();
+    } else if (e.type == "param") {
       for (const char* needed : {"key", "value"})
-        if (!fields.count(needed))
-          throw InputError(where + "a \"param\" line without \"" + needed + "\"");
-      changes.push_back(
-          {step, fields["key"], fields["value"], fields["previous"], fields["source"]});
+        if (!e.has(needed))
+          throw InputError((run_dir / kEventsFile).string() + ":" +
+                           std::to_string(e.line_number) + ": a \"param\" line without \"" +
+                           needed + "\"");
+      changes.push_back({e.step, e.get("key"), e.get("value"), e.get("previous"), e.get("source")});
     }
   }
   return changes;

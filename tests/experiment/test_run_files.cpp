@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "rl/experiment/binary_io.h"
+#include "rl/rundir/events.h"
 
 namespace fragaria::rl {
 namespace {

@@ -3,3 +3,4 @@ fragaria_test(rundir_events_test SOURCES events_test.cpp LIBS fragaria_rl TIMEOU
 fragaria_test(rundir_actions_test SOURCES actions_test.cpp LIBS fragaria_rl TIMEOUT 60)
 fragaria_test(rundir_records_test SOURCES records_test.cpp LIBS fragaria_rl TIMEOUT 60)
 fragaria_test(rundir_run_lock_test SOURCES run_lock_test.cpp LIBS fragaria_rl TIMEOUT 60)
+fragaria_test(rundir_round_trip_test SOURCES round_trip_test.cpp LIBS fragaria_rl TIMEOUT 60)
