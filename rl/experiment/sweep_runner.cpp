@@ -232,12 +232,11 @@ std::vector<Submission> read_submissions(const fs::path& sweep_dir) {
   std::string line;
   while (std::getline(in, line)) {
     // {"step":0,"type":"submission","job_id":"12","array":"0-3,5",...}
+    std::map<std::string, std::string> fields;
+    if (!parse_flat_json(line, fields)) continue;
     auto field = [&](const std::string& key) -> std::string {
-      const std::string pat = "\"" + key + "\":\"";
-      const auto at = line.find(pat);
-      if (at == std::string::npos) return "";
-      const auto end = line.find('"', at + pat.size());
-      return end == std::string::npos ? "" : line.substr(at + pat.size(), end - at - pat.size());
+      const auto it = fields.find(key);
+      return it == fields.end() ? "" : it->second;
     };
     Submission s;
     s.job_id = field("job_id");

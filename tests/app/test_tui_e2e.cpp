@@ -9,7 +9,10 @@
 //    K are changed in the parameter panel; the changes appear in events.jsonl and on the
 //    screen; the scene editor tab moves a fruit and saves. Skipped (with the reason) when
 //    the binary was built without the trainer.
+//  - Locked: `fragaria tui --run DIR` on a run another process holds is refused, exit 2.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -194,6 +197,38 @@ fs::path synthetic_run(const fs::path& scene_dir) {
          "100}\n"
          "{\"step\":2000,\"type\":\"param\",\"key\":\"gfwn.groups\",\"value\":8,\"previous\":4}\n";
   return run;
+}
+
+// `tui --run` on a run that another process trains is refused before the terminal is taken
+// over: exit 2, naming that process (here the test, holding the run's lock as a trainer
+// does: an flock on DIR/.lock, which holds its pid), and nothing written.
+TEST(TuiEndToEnd, RunOfARunAnotherProcessTrainsIsRefused) {
+  if (const auto why = skip_reason("tui"); !why.empty()) GTEST_SKIP() << why;
+  const fs::path dir = scratch_scene("locked");
+  const fs::path run = synthetic_run(dir);
+  fs::create_directories(run / "checkpoint");
+  std::ofstream(run / "checkpoint" / "checkpoint.bin") << "x";
+  const int fd = ::open((run / ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string pid = std::to_string(::getpid());
+  ASSERT_EQ(::write(fd, (pid + "\n").data(), pid.size() + 1),
+            static_cast<ssize_t>(pid.size() + 1));
+  const std::string events = read_file(run / "events.jsonl");
+  Tmux t;
+  ASSERT_TRUE(t.start("sh -c " + quote(quote(FRAGARIA_BINARY) + " tui --ascii --run " +
+                                       quote(run.string()) + "; echo exit=$?; sleep 60"),
+                      400, 20));
+  ASSERT_TRUE(t.wait_for("exit=", 30)) << t.screen();
+  const std::string screen = t.screen();
+  EXPECT_NE(screen.find(run.string() + ": is being written by process " + pid +
+                        ", which holds its lock"),
+            std::string::npos)
+      << screen;
+  EXPECT_NE(screen.find("exit=2"), std::string::npos) << screen;
+  EXPECT_EQ(read_file(run / "events.jsonl"), events);
+  ::close(fd);
+  fs::remove_all(dir);
 }
 
 TEST(TuiEndToEnd, WatchShowsARunDirectory) {
