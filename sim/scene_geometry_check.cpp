@@ -9,6 +9,8 @@
 #include <limits>
 #include <unordered_map>
 
+#include <LinearMath/btConvexHullComputer.h>
+
 #include "sim/geometry.h"
 #include "sim/mesh_file.h"
 #include "sim/scene_file.h"
@@ -16,7 +18,7 @@
 
 namespace fragaria::sim {
 
-const TriangleMesh& MeshCache::get(const MeshRef& ref) {
+const MeasuredMesh& MeshCache::get(const MeshRef& ref) {
   // Everything that places the mesh, as text.
   std::string key = ref.path;
   for (double v :
@@ -28,9 +30,44 @@ const TriangleMesh& MeshCache::get(const MeshRef& ref) {
   }
   if (ref.colour) key.append("|" + format_vec(*ref.colour));
   auto found = meshes_.find(key);
-  if (found == meshes_.end())
-    found = meshes_.emplace(key, std::make_shared<const TriangleMesh>(load_mesh(ref, dir_))).first;
+  if (found == meshes_.end()) {
+    auto measured = std::make_shared<MeasuredMesh>();
+    measured->mesh = load_mesh(ref, dir_);
+    measured->hull = convex_hull(measured->mesh.vertices);
+    found = meshes_.emplace(key, std::move(measured)).first;
+  }
   return *found->second;
+}
+
+ConvexHull convex_hull(const std::vector<Eigen::Vector3f>& points) {
+  ConvexHull out;
+  if (points.size() < 4) {
+    out.vertices = points;
+    return out;
+  }
+  std::vector<float> coords;
+  coords.reserve(3 * points.size());
+  for (const auto& p : points) coords.insert(coords.end(), {p.x(), p.y(), p.z()});
+  btConvexHullComputer hull;
+  hull.compute(coords.data(), 3 * static_cast<int>(sizeof(float)),
+               static_cast<int>(points.size()), 0.0f, 0.0f);
+  if (hull.faces.size() < 4) {  // flat or degenerate: no volume
+    out.vertices = points;
+    return out;
+  }
+  auto vertex = [&](int i) {
+    const btVector3& v = hull.vertices[i];
+    return Eigen::Vector3f(v.x(), v.y(), v.z());
+  };
+  for (int i = 0; i < hull.vertices.size(); ++i) out.vertices.push_back(vertex(i));
+  for (int i = 0; i < hull.edges.size(); ++i) {
+    const auto& e = hull.edges[i];
+    const int a = e.getSourceVertex(), b = e.getTargetVertex();
+    if (a > b) continue;  // each edge is stored both ways
+    for (const float t : {0.25f, 0.5f, 0.75f})
+      out.edge_points.push_back((1.0f - t) * vertex(a) + t * vertex(b));
+  }
+  return out;
 }
 
 namespace {
@@ -43,47 +80,64 @@ constexpr double kMeshFromTargetM = 0.5;
 // Below the floor by more than this is underground.
 constexpr double kUndergroundM = 0.001;
 
-// A body as placed: an ellipsoid (the procedural berry) or a box (a mesh's bounds in its
-// body's frame), centre and axes in the world.
+// A body as placed: an ellipsoid (the procedural berry), a box (a procedural leaf) or a
+// mesh's convex hull (`points`, its vertices in the world, and `edge_points` along its edges;
+// `half` is then its bounds in the body's frame), centre and axes in the world.
 struct Solid {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   Eigen::Vector3d half = Eigen::Vector3d::Zero();
   bool box = false;
   bool measured = false;  // from a mesh file
+  std::vector<Eigen::Vector3d> points, edge_points;
 
-  double extent_along(const Eigen::Vector3d& u) const {
+  // How far the body reaches from its centre along the unit vector u (its support).
+  double reach(const Eigen::Vector3d& u) const {
+    if (!points.empty()) {
+      double most = -std::numeric_limits<double>::infinity();
+      for (const auto& p : points) most = std::max(most, (p - centre).dot(u));
+      return most;
+    }
     const Eigen::Vector3d local = rotation.transpose() * u;
     if (box) return half.cwiseProduct(local.cwiseAbs()).sum();
     return half.cwiseProduct(local).norm();
   }
   double radius() const { return box ? half.norm() : half.maxCoeff(); }
   double size() const { return 2.0 * half.maxCoeff(); }
-  // The centre and the six extreme points along the body's axes.
-  std::array<Eigen::Vector3d, 7> samples() const {
-    std::array<Eigen::Vector3d, 7> s;
-    s[0] = centre;
+  // Points whose presence in the ridge puts the body there: the centre first, then the
+  // hull's vertices and edge points, or the six extreme points along the body's axes.
+  std::vector<Eigen::Vector3d> samples() const {
+    std::vector<Eigen::Vector3d> s{centre};
+    if (!points.empty()) {
+      s.insert(s.end(), points.begin(), points.end());
+      s.insert(s.end(), edge_points.begin(), edge_points.end());
+      return s;
+    }
     for (int k = 0; k < 3; ++k) {
-      s[1 + 2 * k] = centre + rotation.col(k) * half[k];
-      s[2 + 2 * k] = centre - rotation.col(k) * half[k];
+      s.push_back(centre + rotation.col(k) * half[k]);
+      s.push_back(centre - rotation.col(k) * half[k]);
     }
     return s;
   }
 };
 
-Solid measured_solid(const TriangleMesh& mesh, const Eigen::Vector3d& position,
+Solid measured_solid(const MeasuredMesh& measured, const Eigen::Vector3d& position,
                      const Eigen::Quaterniond& orientation) {
-  const Eigen::AlignedBox3f b = mesh_bounds(mesh);
+  const Eigen::AlignedBox3f b = mesh_bounds(measured.mesh);
   Solid s;
   s.rotation = orientation.normalized().toRotationMatrix();
   s.centre = position + s.rotation * b.center().cast<double>();
   s.half = 0.5 * b.sizes().cast<double>();
   s.box = true;
   s.measured = true;
+  for (const auto& v : measured.hull.vertices)
+    s.points.push_back(position + s.rotation * v.cast<double>());
+  for (const auto& v : measured.hull.edge_points)
+    s.edge_points.push_back(position + s.rotation * v.cast<double>());
   return s;
 }
 
-Solid fruit_solid(const FruitSpec& f, const TriangleMesh* mesh) {
+Solid fruit_solid(const FruitSpec& f, const MeasuredMesh* mesh) {
   if (mesh) return measured_solid(*mesh, f.position_m, f.orientation);
   Solid s;
   s.centre = f.position_m;
@@ -160,12 +214,12 @@ class MeshInterior {
 // The ridge as a solid: its prism's faces, or its mesh.
 class RidgeSolid {
  public:
-  RidgeSolid(const RidgeSpec& ridge, const TriangleMesh* mesh) : ridge_(ridge) {
+  RidgeSolid(const RidgeSpec& ridge, const MeasuredMesh* mesh) : ridge_(ridge) {
     if (mesh) {
       Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
       pose.linear() = ridge.orientation.normalized().toRotationMatrix();
       pose.translation() = ridge.center_m;
-      interior_ = std::make_unique<MeshInterior>(*mesh, pose);
+      interior_ = std::make_unique<MeshInterior>(mesh->mesh, pose);
     }
   }
   bool measured() const { return interior_ != nullptr; }
@@ -283,7 +337,7 @@ std::vector<GeometryProblem> geometry_problems(const SceneSpec& spec, MeshCache*
   const bool measuring = meshes != nullptr;
   // Whether a problem about these bodies belongs to this pass.
   auto ours = [&](bool any_measured) { return measuring ? any_measured : true; };
-  auto mesh_of = [&](const std::optional<MeshRef>& m) -> const TriangleMesh* {
+  auto mesh_of = [&](const std::optional<MeshRef>& m) -> const MeasuredMesh* {
     return measuring && m ? &meshes->get(*m) : nullptr;
   };
   auto add = [&](std::string key, std::string value, std::string message) {
@@ -427,9 +481,9 @@ std::vector<GeometryProblem> geometry_problems(const SceneSpec& spec, MeshCache*
     // Overlaps with the fruit before it in the file: up to three named, then "and more".
     Eigen::AlignedBox3d bounds;
     for (int k = 0; k < 3; ++k) {
-      const double e = s.extent_along(Eigen::Vector3d::Unit(k));
-      bounds.extend(s.centre - e * Eigen::Vector3d::Unit(k));
-      bounds.extend(s.centre + e * Eigen::Vector3d::Unit(k));
+      const Eigen::Vector3d e = Eigen::Vector3d::Unit(k);
+      bounds.extend(s.centre - s.reach(-e) * e);
+      bounds.extend(s.centre + s.reach(e) * e);
     }
     std::vector<int> partners;
     bool more = false;
@@ -443,7 +497,7 @@ std::vector<GeometryProblem> geometry_problems(const SceneSpec& spec, MeshCache*
       if (!std::isfinite(distance)) return true;
       const Eigen::Vector3d u =
           distance > 0 ? Eigen::Vector3d(between / distance) : Eigen::Vector3d::UnitX();
-      if (distance < s.extent_along(u) + t.extent_along(u)) {
+      if (distance < s.reach(-u) + t.reach(u)) {  // u points from t to s
         if (partners.size() == 3) {
           more = true;
           return false;
@@ -471,10 +525,10 @@ std::vector<GeometryProblem> geometry_problems(const SceneSpec& spec, MeshCache*
 
     // Under the floor.
     if (floor && ours(s.measured)) {
-      const double lowest = s.centre.z() - s.extent_along(Eigen::Vector3d::UnitZ());
+      const double lowest = s.centre.z() - s.reach(-Eigen::Vector3d::UnitZ());
       const double depth = spec.floor.height_m - lowest;
       if (depth > kUndergroundM) {
-        const double highest = s.centre.z() + s.extent_along(Eigen::Vector3d::UnitZ());
+        const double highest = s.centre.z() + s.reach(Eigen::Vector3d::UnitZ());
         add(where, value,
             std::string(highest < spec.floor.height_m ? "the fruit is underground"
                                                       : "the fruit reaches under the floor") +
@@ -538,7 +592,7 @@ std::vector<GeometryProblem> geometry_problems(const SceneSpec& spec, MeshCache*
     const std::string where = s.measured ? key + ".mesh" : key + ".position_m";
     if (floor) {
       const double depth =
-          spec.floor.height_m - (s.centre.z() - s.extent_along(Eigen::Vector3d::UnitZ()));
+          spec.floor.height_m - (s.centre.z() - s.reach(-Eigen::Vector3d::UnitZ()));
       if (depth > kUndergroundM) {
         add(where, format_vec(s.centre),
             "the leaf reaches under the floor: its lowest point is " + format_short(depth) +

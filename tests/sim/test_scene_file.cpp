@@ -5,12 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <array>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 
 #include "sim/geometry.h"
+#include "sim/scene_geometry_check.h"
 #include "sim/scene_random.h"
 #include "tests/sim/mesh_test_files.h"
 #include "tests/sim/scene_test_util.h"
@@ -734,9 +737,11 @@ fruit_offset_m = [0.0, 0.0, 0.0]
 position_m = [0.6, 0.0, 0.3]
 mesh = { path = "meshes/big.obj" }
 )");
-  ASSERT_EQ(big.size(), 1u) << all_of(big);
-  EXPECT_EQ(big[0].key_path, "fruits[0].mesh.scale");
-  EXPECT_NE(big[0].message.find("a fruit 0.2 m across"), std::string::npos) << big[0].message;
+  // (Its hull's lower corners also reach into the default ridge, which at z = 0.2 begins at
+  // x = 0.68.)
+  EXPECT_NE(only_problem_at(big, "fruits[0].mesh.scale").message.find("a fruit 0.2 m across"),
+            std::string::npos)
+      << all_of(big);
   // A procedural berry of 20 cm is refused as well, by its keys.
   const auto wide = problems_of(dir, R"(
 [randomisation]
@@ -771,6 +776,120 @@ position_m = [0.6, 0.0, 0.3]
 mesh = { path = "meshes/berry.obj" }
 )")
                   .empty());
+}
+
+// A mesh written as OBJ from its vertices and triangles (1-based in the file).
+std::string obj(const std::vector<Eigen::Vector3d>& v, const std::vector<std::array<int, 3>>& f) {
+  std::string out;
+  for (const auto& p : v)
+    out += "v " + testing::number(p.x()) + " " + testing::number(p.y()) + " " +
+           testing::number(p.z()) + "\n";
+  for (const auto& t : f)
+    out += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " +
+           std::to_string(t[2] + 1) + "\n";
+  return out;
+}
+
+TEST(ConvexHull, VerticesAndEdgePointsOfACube) {
+  std::vector<Eigen::Vector3f> points;
+  for (const auto& c : testing::box_corners({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 2, 3)}))
+    points.push_back(c.cast<float>());
+  points.push_back({0.5f, 1.0f, 1.5f});  // inside
+  points.push_back({0.5f, 1.0f, 0.0f});  // on a face
+  const ConvexHull hull = convex_hull(points);
+  EXPECT_EQ(hull.vertices.size(), 8u);
+  EXPECT_EQ(hull.edge_points.size(), 12u * 3u);  // three points on each of its 12 edges
+  for (const auto& p : hull.edge_points) {
+    // On an edge: two of the three coordinates at the box's limits.
+    int on = 0;
+    for (int k = 0; k < 3; ++k) {
+      const float hi = static_cast<float>(k + 1);
+      on += std::abs(p[k]) < 1e-6f || std::abs(p[k] - hi) < 1e-6f;
+    }
+    EXPECT_EQ(on, 2) << p.transpose();
+  }
+  // A flat square keeps its points and has no edge points.
+  const std::vector<Eigen::Vector3f> flat{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5f, 0.5f, 0}};
+  const ConvexHull square = convex_hull(flat);
+  EXPECT_EQ(square.vertices.size(), 5u);
+  EXPECT_TRUE(square.edge_points.empty());
+}
+
+// A body with a mesh is measured by its mesh's convex hull, not by its bounds: a cone (a
+// berry's shape, tip down) beside the ridge and a turned octahedron above the floor.
+TEST(SceneCheckMeshes, MeasuredByTheConvexHullNotTheBounds) {
+  TempDir dir;
+  // Tip at z = -0.02, a 3 cm square top at z = +0.02: at height z its half width is
+  // 0.015 (z + 0.02) / 0.04.
+  dir.write("meshes/cone.obj",
+            obj({{0, 0, -0.02}, {-0.015, -0.015, 0.02}, {0.015, -0.015, 0.02},
+                 {0.015, 0.015, 0.02}, {-0.015, 0.015, 0.02}},
+                {{0, 2, 1}, {0, 3, 2}, {0, 4, 3}, {0, 1, 4}, {1, 2, 3}, {1, 3, 4}}));
+  // The ridge block from x = 0.7 to 1.0 with its top at z = 0.28.
+  dir.write("meshes/ridge.obj", box_obj({-0.15, -0.7, -0.14}, {0.15, 0.7, 0.14}));
+  auto beside = [&](const std::string& x) {
+    return file_problems(dir, R"(
+[ridge]
+center_m = [0.85, 0.2, 0.14]
+mesh = { path = "meshes/ridge.obj" }
+[randomisation]
+fruit_offset_m = [0.0, 0.0, 0.0]
+[[fruits]]
+position_m = [)" + x + R"(, 0.0, 0.27]
+mesh = { path = "meshes/cone.obj" }
+)");
+  };
+  // Centre at x = 0.686: its bounds reach x = 0.701, into the block, but at the block's top
+  // (z = 0.28, where the cone is 2.25 cm wide) the cone reaches x = 0.69725 only.
+  EXPECT_TRUE(beside("0.686").empty()) << all_of(beside("0.686"));
+  // At x = 0.694 the cone's side crosses the block's face (at z = 0.27 it reaches 0.7015),
+  // while every vertex of the cone is outside: found by the points along the hull's edges.
+  const auto into = beside("0.694");
+  ASSERT_EQ(into.size(), 1u) << all_of(into);
+  EXPECT_NE(into[0].message.find("its body (its mesh as loaded) reaches into"), std::string::npos)
+      << into[0].message;
+
+  // An octahedron of radius 2 cm turned 45 degrees about x: its lowest vertex is
+  // 0.02 sin 45 = 1.414 cm below its centre (its turned bounds would reach 2.83 cm).
+  dir.write("meshes/octahedron.obj",
+            obj({{0.02, 0, 0}, {-0.02, 0, 0}, {0, 0.02, 0}, {0, -0.02, 0}, {0, 0, 0.02}, {0, 0, -0.02}},
+                {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}}));
+  auto above_floor = [&](const std::string& z) {
+    return file_problems(dir, R"(
+[ridge]
+enabled = false
+[randomisation]
+fruit_offset_m = [0.0, 0.0, 0.0]
+[[fruits]]
+position_m = [0.6, 0.0, )" + z + R"(]
+orientation = [0.9238795325112867, 0.3826834323650898, 0.0, 0.0]
+mesh = { path = "meshes/octahedron.obj" }
+)");
+  };
+  EXPECT_TRUE(above_floor("0.02").empty()) << all_of(above_floor("0.02"));
+  const auto under = above_floor("0.01");
+  ASSERT_EQ(under.size(), 1u) << all_of(under);
+  EXPECT_NE(under[0].message.find("reaches under the floor: its lowest point (its mesh as "
+                                  "loaded) is 0.004142 m below"),
+            std::string::npos)
+      << under[0].message;
+  // Two such octahedra 3.2 cm apart along y are apart: each reaches 1.414 cm along y,
+  // though their turned bounds (2.83 cm each) would overlap.
+  const auto pair = file_problems(dir, R"(
+[ridge]
+enabled = false
+[randomisation]
+fruit_offset_m = [0.0, 0.0, 0.0]
+[[fruits]]
+position_m = [0.6, 0.0, 0.3]
+orientation = [0.9238795325112867, 0.3826834323650898, 0.0, 0.0]
+mesh = { path = "meshes/octahedron.obj" }
+[[fruits]]
+position_m = [0.6, 0.032, 0.3]
+orientation = [0.9238795325112867, 0.3826834323650898, 0.0, 0.0]
+mesh = { path = "meshes/octahedron.obj" }
+)");
+  EXPECT_TRUE(pair.empty()) << all_of(pair);
 }
 
 // Overlaps stay linear in the number of fruit: grouped per fruit (three named, "and more"),
