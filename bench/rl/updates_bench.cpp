@@ -12,12 +12,14 @@
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
 
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <ctime>
 #include <memory>
 #include <random>
 #include <string>
+#include <thread>
 
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -208,6 +210,84 @@ void BM_TwoThreadsOverOne(benchmark::State& state, std::string variant) {
   state.counters["two_over_one"] = one_seconds / two_seconds;
 }
 
+// The machine's own ceiling for two threads: one agent's update alone against two agents'
+// updates at the same time, one on each core (independent work, one start and one end per
+// pair, no split of an update). No division of one update over two cores can beat running two
+// whole updates side by side, so two_cores_over_one bounds what BM_Update on 2 threads can
+// reach over 1 thread here (shared caches, memory bandwidth and the clock the two busy cores
+// run at all count). Iterations alternate: one update alone, then one pair.
+void BM_TwoCoresAtOnce(benchmark::State& state, std::string variant) {
+  auto a = paper_agent(variant, 1);
+  auto b = paper_agent(variant, 1);
+  const ReplayBuffer buffer = random_buffer();
+  std::int64_t step = 1000;
+  a->update(buffer, step);
+  b->update(buffer, step);
+  // The partner thread runs b's update each time `round` moves on, then reports `done`.
+  std::atomic<int> round{0}, done{0};
+  std::atomic<bool> stop{false};
+  std::thread partner([&] {
+    int seen = 0;
+    while (true) {
+      while (round.load(std::memory_order_acquire) == seen && !stop.load()) round.wait(seen);
+      if (stop.load()) return;
+      seen = round.load(std::memory_order_acquire);
+      benchmark::DoNotOptimize(b->update(buffer, 1000 + seen));
+      done.fetch_add(1, std::memory_order_release);
+      done.notify_one();
+    }
+  });
+  double alone_seconds = 0, pair_seconds = 0;
+  int rounds = 0;
+  for (auto _ : state) {
+    ++step;
+    const auto t0 = Clock::now();
+    benchmark::DoNotOptimize(a->update(buffer, step));
+    const auto t1 = Clock::now();
+    round.store(++rounds, std::memory_order_release);
+    round.notify_one();
+    benchmark::DoNotOptimize(a->update(buffer, step));
+    int d;
+    while ((d = done.load(std::memory_order_acquire)) != rounds) done.wait(d);
+    const auto t2 = Clock::now();
+    alone_seconds += std::chrono::duration<double>(t1 - t0).count();
+    pair_seconds += std::chrono::duration<double>(t2 - t1).count();
+  }
+  stop.store(true);
+  round.fetch_add(1);
+  round.notify_one();
+  partner.join();
+  const double n = static_cast<double>(state.iterations());
+  state.counters["alone_per_s"] = n / alone_seconds;
+  state.counters["pair_per_s"] = 2.0 * n / pair_seconds;
+  state.counters["two_cores_over_one"] = 2.0 * alone_seconds / pair_seconds;
+}
+
+// The same for the FMA loop alone (registers only, no memory): whether the two cores' vector
+// units run at full speed together. fma_two_cores_over_one = 2 t_alone / t_pair (wall).
+void BM_FmaTwoCoresAtOnce(benchmark::State& state) {
+  constexpr long kIterations = 200000;
+  float sink_a = 0, sink_b = 0;
+  auto wall_loop = [](float* sink) {
+    const auto t0 = Clock::now();
+    fma_loop_seconds(kIterations, sink);
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  double alone = 0, pair = 0;
+  for (auto _ : state) {
+    alone += wall_loop(&sink_a);
+    const auto t0 = Clock::now();
+    std::thread other([&] { wall_loop(&sink_b); });
+    wall_loop(&sink_a);
+    other.join();
+    pair += std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+  benchmark::DoNotOptimize(sink_a + sink_b);
+  state.counters["fma_two_cores_over_one"] = 2.0 * alone / pair;
+  state.counters["GFLOP_per_s_alone"] = 16.0 * 16.0 * 2.0 * kIterations *
+                                        static_cast<double>(state.iterations()) / alone / 1e9;
+}
+
 // Products at 256^3: Eigen's, and rl/nn/gemm.h's in the three shapes of a Linear layer at
 // batch 256 (y = x W^T + b with ReLU, dx = dy W with the ReLU mask, dW = dy^T x from dy^T).
 void BM_Gemm(benchmark::State& state) {
@@ -272,7 +352,12 @@ FRAGARIA_VARIANTS(BM_ExtraOverTqc, ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecon
 // range(0): 0 on its own, 1 beside a busy process.
 FRAGARIA_VARIANTS(BM_TwoThreadsOverOne,
                   ->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime());
+BENCHMARK_CAPTURE(BM_TwoCoresAtOnce, tqc, std::string("tqc"))
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_TwoCoresAtOnce, drfw_tqc, std::string("drfw-tqc"))
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FmaPeak)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_FmaTwoCoresAtOnce)->Unit(benchmark::kMicrosecond)->UseRealTime();
 // 0: Eigen x W^T; 1: y = x W^T + b, ReLU; 2: dx = dy W, mask; 3: dW = dy^T x; 4: dy^T, db.
 BENCHMARK(BM_Gemm)->DenseRange(0, 4)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_GfwnLayer)

@@ -337,6 +337,7 @@ TEST(SweepSlurmE2E, RealTrainerTaskKilledAndRequeuedResumes) {
                     "failed: the trainer needs branches sim and rl); the fake_train test covers "
                     "the Slurm backend";
   }
-  // Enough epochs that task 0 is still running when it is killed.
-  submit_kill_requeue(real_trainer(settings, 40, 50), 2, 240);
+  // Enough epochs that task 0 is still running when it is killed. Each wait allows 8 minutes:
+  // on a loaded machine the reference sweep alone (4,000 steps) took 4.5.
+  submit_kill_requeue(real_trainer(settings, 40, 50), 2, 480);
 }
