@@ -774,7 +774,10 @@ std::unique_ptr<Trainer> Trainer::resume(const fs::path& run_dir, std::vector<Pa
   impl->schedule = std::move(schedule);
   impl->restore(file, ckpt);
   impl->restore_dashboard();
-  if (impl->nothing_to_do) return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
+  if (impl->nothing_to_do) {
+    impl->lock = RunLock{};  // it writes nothing
+    return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
+  }
   check_schedule(impl->cfg, impl->schedule, impl->schedule_next);
   impl->event(JsonLine(impl->step, "resume").add("epoch", impl->epochs_done));
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));

@@ -313,6 +313,7 @@ TEST(Trainer, ResumingAFinishedRunKeepsItsFinishAndDoesNothing) {
     auto t = Trainer::resume(dir);
     EXPECT_EQ(t->state(), RunState::Finished);
     EXPECT_EQ(t->step(), 50);
+    EXPECT_EQ(Trainer::resume(dir)->state(), RunState::Finished);  // it holds no lock
     EXPECT_FALSE(t->step_once());
     t->checkpoint();  // nothing to write
     RunControl control;
