@@ -20,15 +20,15 @@ namespace fragaria::app {
 namespace {
 
 struct TrainOptions {
-  std::string scene, algo, out, config_file, resume, transfer_from, schedule_file;
+  std::string scene, algo, out, config_file, resume, transfer_from, schedule_file, fork;
   std::string transfer = "networks,buffer";
   std::vector<std::string> sets;
   std::int64_t seed = 0, steps = 0;
-  int epochs = 0, threads = 0;
+  int epochs = 0, threads = 0, at_epoch = 0;
   bool list_settings = false;
   // Which of the numeric options were given (their values are checked only then).
   const CLI::Option *seed_given = nullptr, *steps_given = nullptr, *epochs_given = nullptr,
-                    *threads_given = nullptr;
+                    *threads_given = nullptr, *at_given = nullptr;
 };
 
 // The numeric options given on the command line must be in range; CLI11's own range
@@ -160,6 +160,12 @@ void add_train_command(CLI::App& cli, Runner& run) {
   cmd->add_option("--schedule", o->schedule_file,
                   "Live changes to apply: lines of 'STEP key=value'");
   cmd->add_option("--resume", o->resume, "Continue a stopped or killed run from its checkpoint");
+  cmd->add_option("--fork", o->fork,
+                  "Start a new run (--out) from a checkpoint of this run, with --set changes "
+                  "applied there as live changes");
+  o->at_given = cmd->add_option("--at", o->at_epoch,
+                                "With --fork: the checkpoint of the end of this epoch (kept with "
+                                "train.keep_checkpoints; default: the latest checkpoint)");
   cmd->add_option("--transfer-from", o->transfer_from,
                   "Start from a finished run's networks and replay buffer");
   cmd->add_option("--transfer", o->transfer, "What to transfer: networks,buffer (or one)");
@@ -175,7 +181,32 @@ void add_train_command(CLI::App& cli, Runner& run) {
       std::vector<rl::ParamChange> schedule;
       if (!o->schedule_file.empty()) schedule = rl::read_schedule(o->schedule_file);
       std::unique_ptr<rl::Trainer> trainer;
-      if (!o->resume.empty()) {
+      if (o->at_given->count() > 0 && o->fork.empty())
+        throw InputError("--at EPOCH: only with --fork DIR");
+      if (!o->fork.empty()) {
+        const bool other = !o->resume.empty() || !o->config_file.empty() || !o->scene.empty() ||
+                           !o->algo.empty() || !o->transfer_from.empty() ||
+                           o->seed_given->count() > 0 || o->steps_given->count() > 0 ||
+                           o->epochs_given->count() > 0;
+        if (other) {
+          throw InputError(
+              "--fork continues another run with its configuration and --set's live changes; "
+              "--resume, --scene, --algo, --seed, --steps, --epochs, --config and "
+              "--transfer-from do not apply (--out, --at, --set, --schedule and --threads do)");
+        }
+        if (o->out.empty()) throw InputError("--fork: --out DIR is required (the new run)");
+        if (o->at_given->count() > 0 && o->at_epoch < 1)
+          throw InputError("--at " + std::to_string(o->at_epoch) + ": expected an epoch, 1 or more");
+        rl::ForkOptions fork;
+        fork.parent = o->fork;
+        if (o->at_given->count() > 0) fork.at_epoch = o->at_epoch;
+        for (const auto& s : o->sets) fork.settings.push_back(input::split_assignment(s, "--set"));
+        if (o->threads_given->count() > 0) fork.threads = o->threads;
+        trainer = rl::Trainer::fork(fork, o->out, std::move(schedule));
+        std::printf("forked %s at step %lld into %s\n", o->fork.c_str(),
+                    static_cast<long long>(trainer->step()), o->out.c_str());
+        std::fflush(stdout);
+      } else if (!o->resume.empty()) {
         const bool other = !o->out.empty() || !o->sets.empty() || !o->config_file.empty() ||
                            !o->scene.empty() || !o->algo.empty() || !o->transfer_from.empty() ||
                            o->seed_given->count() > 0 || o->steps_given->count() > 0 ||

@@ -1,5 +1,6 @@
 target_sources(fragaria_rl PRIVATE
   binary_io.cpp
+  checkpoints.cpp
   metrics.cpp
   progress.cpp
   run_files.cpp

@@ -27,6 +27,9 @@ struct TrainParams {
   int steps_per_epoch = 1980;  // 200,000 / 101
   int epochs = 111;            // 219,780 steps
   int checkpoint_every_epochs = 1;
+  // Epoch checkpoints kept beside the latest (checkpoint/epoch-N.bin), for forks at an
+  // earlier epoch (`train --fork DIR --at N`); 0 keeps only the latest.
+  int keep_checkpoints = 0;
   // Learner threads: 0 picks automatic_threads() (below) when the run starts;
   // results do not depend on it.
   int threads = 0;
@@ -60,6 +63,9 @@ struct TrainParams {
     v.field("epochs", s.epochs).range(1, 1e6).label("epochs").doc("epochs of the run");
     v.field("checkpoint_every_epochs", s.checkpoint_every_epochs).range(0, 1e6)
         .label("checkpoint every").doc("epochs between checkpoints (0: only at the end)");
+    v.field("keep_checkpoints", s.keep_checkpoints).range(0, 1e6).label("keep checkpoints")
+        .doc("epoch checkpoints kept beside the latest as checkpoint/epoch-N.bin, the newest N, "
+             "for `train --fork DIR --at N` (0: only the latest; each costs a checkpoint's size)");
     v.field("threads", s.threads).range(0, 64).label("threads")
         .doc("learner threads (0: automatic, the processors the run may use, at most 2; more than the cores is slower)");
     v.field("log_contacts", s.log_contacts).label("log contacts")

@@ -18,6 +18,7 @@
 #include "rl/agents/agent.h"
 #include "rl/agents/replay_buffer.h"
 #include "rl/experiment/binary_io.h"
+#include "rl/experiment/checkpoints.h"
 #include "rl/experiment/experiment_config.h"
 #include "rl/experiment/run_files.h"
 #include "rl/rundir/events.h"
@@ -66,6 +67,57 @@ std::uint64_t estimated_run_bytes(const ExperimentConfig& c, int obs_dim, int ac
   const std::uint64_t per = sizeof(float) * (2ull * obs_dim + act_dim + 2);
   // The checkpoint and its temporary copy, plus logs and networks.
   return 2 * transitions * per + (64ull << 20);
+}
+
+// Where a checkpoint stands: the first fields of its trainer state.
+struct CheckpointPoint {
+  std::int64_t step = 0;
+  int epochs = 0;
+};
+
+CheckpointPoint checkpoint_point(const BlobFile& file, const fs::path& what) {
+  std::istringstream in(file.at("state", what));
+  try {
+    if (read_pod<std::uint32_t>(in) != kStateVersion)
+      throw InputError("unsupported trainer state version");
+    CheckpointPoint p;
+    p.step = read_pod<std::int64_t>(in);
+    p.epochs = read_pod<int>(in);
+    return p;
+  } catch (const std::invalid_argument& e) {
+    throw InputError(what.string() + ": " + e.what());
+  }
+}
+
+// The checkpoint of `parent` that a fork at `at_epoch` starts from (the latest without one).
+fs::path fork_checkpoint(const fs::path& parent, std::optional<int> at_epoch) {
+  const fs::path latest = latest_checkpoint(parent);
+  std::error_code ec;
+  if (!at_epoch) {
+    if (!fs::exists(latest, ec))
+      throw InputError(parent.string() + ": has no checkpoint yet (" +
+                       (fs::path(kCheckpointDir) / kCheckpointFile).string() + "): nothing to fork");
+    return latest;
+  }
+  const auto kept = kept_checkpoints(parent);
+  if (const auto it = kept.find(*at_epoch); it != kept.end()) return it->second;
+  std::string there;
+  if (fs::exists(latest, ec)) {
+    const BlobFile file = BlobFile::load(latest);
+    const CheckpointPoint p = checkpoint_point(file, latest);
+    const ExperimentConfig c = config_from_toml(file.at("config", latest), latest.string());
+    if (p.epochs == *at_epoch && p.step == static_cast<std::int64_t>(p.epochs) * c.train.steps_per_epoch)
+      return latest;
+    there = "the latest, at step " + std::to_string(p.step) + " (" + std::to_string(p.epochs) +
+            " epochs done)";
+  }
+  for (const auto& [e, path] : kept) {
+    there += (there.empty() ? "" : ", ") + std::string("epoch ") + std::to_string(e);
+  }
+  throw InputError(parent.string() + ": --at " + std::to_string(*at_epoch) +
+                   ": no checkpoint of epoch " + std::to_string(*at_epoch) + " (it has " +
+                   (there.empty() ? std::string("none") : there) +
+                   "; train.keep_checkpoints = N keeps the newest N epochs' checkpoints)");
 }
 
 }  // namespace
@@ -426,7 +478,16 @@ struct Trainer::Impl {
     }
     const bool last = epochs_done >= cfg.train.epochs;
     const int every = cfg.train.checkpoint_every_epochs;
-    if ((last || (every > 0 && epochs_done % every == 0)) && !write_checkpoint()) return;
+    if ((last || (every > 0 && epochs_done % every == 0))) {
+      if (!write_checkpoint()) return;
+      try {
+        keep_epoch_checkpoint(dir, epochs_done, cfg.train.keep_checkpoints);
+      } catch (const std::exception& e) {
+        fail("step " + std::to_string(step) + ": " + e.what() + "; training stopped, " +
+             kept_checkpoint());
+        return;
+      }
+    }
     if (last) {
       state = RunState::Finished;
       event(JsonLine(step, "finish").add("epochs", epochs_done));
@@ -780,6 +841,70 @@ std::unique_ptr<Trainer> Trainer::resume(const fs::path& run_dir, std::vector<Pa
   }
   check_schedule(impl->cfg, impl->schedule, impl->schedule_next);
   impl->event(JsonLine(impl->step, "resume").add("epoch", impl->epochs_done));
+  return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
+}
+
+std::unique_ptr<Trainer> Trainer::fork(const ForkOptions& fork, const fs::path& out_dir,
+                                       std::vector<ParamChange> schedule) {
+  std::error_code ec;
+  if (!fs::is_directory(fork.parent, ec))
+    throw InputError(fork.parent.string() + ": no such run directory");
+  if (fork.threads < 0 || fork.threads > 64)
+    throw InputError("--threads " + std::to_string(fork.threads) + ": expected 1 to 64");
+  const fs::path ckpt = fork_checkpoint(fork.parent, fork.at_epoch);
+  const BlobFile file = BlobFile::load(ckpt);
+  const CheckpointPoint point = checkpoint_point(file, ckpt);
+  ExperimentConfig config = config_from_toml(file.at("config", ckpt), ckpt.string());
+  if (fork.threads > 0) config.train.threads = fork.threads;
+
+  // Everything is checked before anything is written: the fork's settings as live changes
+  // at the fork step, then the schedule's changes from there on, from what they leave.
+  std::vector<ParamChange> changes;
+  for (const auto& [key, value] : fork.settings)
+    changes.push_back({key, value, point.step, "--set " + key + "=" + value});
+  check_schedule(config, changes);
+  std::size_t first = 0;
+  while (first < schedule.size() && schedule[first].at_step < point.step) ++first;
+  {
+    BoundConfig after(config);
+    for (const auto& c : changes) after.settings.set_live(c.key, c.value, c.origin);
+    check_schedule(after.config, schedule, first);
+  }
+  if (point.epochs >= config.train.epochs)
+    throw InputError(ckpt.string() + ": the checkpoint of the run's last epoch (" +
+                     std::to_string(point.epochs) + " of train.epochs = " +
+                     std::to_string(config.train.epochs) +
+                     "): a fork of it would have nothing to train; fork an earlier epoch "
+                     "(train.keep_checkpoints keeps them)");
+
+  auto impl = std::make_unique<Impl>();
+  impl->dir = out_dir;
+  impl->build(config);
+  check_output_directory(out_dir, false,
+                         estimated_run_bytes(impl->cfg, impl->env->observation_size(),
+                                             impl->env->action_size()));
+  try {
+    impl->lock = RunLock::acquire(out_dir);
+    copy_run_files(fork.parent, out_dir);
+    // config.toml is what the parent began with (its checkpoint keeps a copy).
+    if (const auto began = file.blobs.find("run_config"); began != file.blobs.end())
+      write_file_atomic(out_dir / kConfigFile, began->second);
+    impl->run_config = input::read_input_file(out_dir / kConfigFile, "run configuration");
+    impl->schedule = std::move(schedule);
+    impl->restore(file, ckpt);
+    impl->schedule_next = first;
+    impl->restore_dashboard();
+    impl->event(JsonLine(impl->step, "fork")
+                    .add("parent", fs::absolute(fork.parent).lexically_normal().string())
+                    .add("epoch", impl->epochs_done)
+                    .add("checkpoint", fs::absolute(ckpt).lexically_normal().string()));
+    for (const auto& c : changes) impl->apply_change(c, "fork", true);
+    if (!impl->write_checkpoint()) throw std::runtime_error(impl->failure);
+  } catch (...) {
+    impl.reset();
+    fs::remove_all(out_dir, ec);
+    throw;
+  }
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
 }
 

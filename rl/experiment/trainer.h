@@ -15,6 +15,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/input/settings.h"
@@ -38,6 +39,19 @@ struct TransferOptions {
   std::filesystem::path from;  // empty: no transfer
   bool networks = true;        // actor, critics, target critics, entropy coefficient
   bool buffer = true;          // the replay buffer (the offline dataset)
+};
+
+// Where a fork starts (`train --fork`): a checkpoint of another run and the settings it
+// changes there.
+struct ForkOptions {
+  std::filesystem::path parent;  // the run to fork
+  // The checkpoint written at the end of this epoch (a kept one, train.keep_checkpoints, or
+  // the latest when it is that epoch's); none: the parent's latest checkpoint.
+  std::optional<int> at_epoch;
+  // Live settings ("reward.delta1", "80") applied at the fork step, in order, as live
+  // changes are (logged as "param" lines with source "fork").
+  std::vector<std::pair<std::string, std::string>> settings;
+  int threads = 0;  // learner threads of the fork, 0: the parent's train.threads
 };
 
 // Flags another thread may set while run() goes on.
@@ -97,6 +111,16 @@ class Trainer {
   // nothing is written (its finish event stays).
   static std::unique_ptr<Trainer> resume(const std::filesystem::path& run_dir,
                                          std::vector<ParamChange> schedule = {});
+  // A new run in `out_dir` that continues another from one of its checkpoints (networks,
+  // optimiser states, buffer, counters, generators, and the logs up to it) exactly as the
+  // parent would have, with `fork.settings` applied at the fork step: every setting checked
+  // as a live change is, then `schedule`'s changes at steps from the fork step on. The
+  // events log gets a "fork" line naming the parent, the epoch and the step (read_fork), and
+  // the new run checkpoints at once. Throws InputError on bad input (a missing run or
+  // checkpoint, an epoch with no checkpoint, a refused setting) before anything is written.
+  static std::unique_ptr<Trainer> fork(const ForkOptions& fork,
+                                       const std::filesystem::path& out_dir,
+                                       std::vector<ParamChange> schedule = {});
   ~Trainer();
   Trainer(const Trainer&) = delete;
   Trainer& operator=(const Trainer&) = delete;

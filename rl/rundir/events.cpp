@@ -151,4 +151,22 @@ std::vector<LiveChange> read_live_changes(const fs::path& run_dir) {
   return changes;
 }
 
+std::optional<ForkPoint> read_fork(const fs::path& run_dir) {
+  std::optional<ForkPoint> fork;
+  for (const Event& e : read_events(run_dir)) {
+    if (e.type != "fork") continue;
+    const std::string where =
+        (run_dir / kEventsFile).string() + ":" + std::to_string(e.line_number) + ": ";
+    ForkPoint f;
+    f.step = e.step;
+    f.parent = e.get("parent");
+    if (f.parent.empty()) throw InputError(where + "a \"fork\" line without \"parent\"");
+    if (!whole_number(e.get("epoch"), f.epoch))
+      throw InputError(where + "a \"fork\" line without a whole \"epoch\" >= 0");
+    f.checkpoint = e.get("checkpoint");
+    fork = f;
+  }
+  return fork;
+}
+
 }  // namespace fragaria::rl

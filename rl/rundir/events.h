@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -74,5 +75,20 @@ struct LiveChange {
 // resumed run never had them). Read as read_events; also throws InputError for a "param"
 // line without `key` or `value`.
 std::vector<LiveChange> read_live_changes(const std::filesystem::path& run_dir);
+
+// Where a forked run (`train --fork`) began: its "fork" line, written once when the fork
+// was made, after the parent's lines up to the checkpoint it started from.
+struct ForkPoint {
+  std::string parent;       // the parent run's directory, absolute
+  std::int64_t step = 0;    // environment steps at the fork (the checkpoint's)
+  std::int64_t epoch = 0;   // epochs the parent had finished there
+  std::string checkpoint;   // the parent's checkpoint file it started from
+};
+
+// The fork point of the run in `run_dir`: the last "fork" line of its events.jsonl (a fork
+// of a fork holds its parent's too, before it); nothing for a run that was not forked. Throws
+// std::invalid_argument (InputError) like read_live_changes for a damaged line, and for a
+// "fork" line without `parent` or a whole `epoch`.
+std::optional<ForkPoint> read_fork(const std::filesystem::path& run_dir);
 
 }  // namespace fragaria::rl

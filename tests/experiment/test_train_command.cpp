@@ -321,4 +321,65 @@ TEST(TrainCommand, ASecondProcessOnARunIsRefusedAndTheFirstsFilesStayWhole) {
   fs::remove(second);
 }
 
+// `train --fork DIR --at EPOCH --set k=v --out NEW`: an epoch without a checkpoint exits 2
+// naming it and writes nothing; a fork of a kept epoch trains on with the change logged.
+TEST(TrainCommand, ForkAtAnEpochWithAChange) {
+  if (kBinary.empty()) GTEST_SKIP() << "the fragaria binary is not built";
+  const fs::path parent = scratch("fork-parent"), out = scratch("fork"),
+                 log = scratch("fork.log");
+  auto args = train_args(parent, 3);
+  args.insert(args.end(), {"--set", "train.keep_checkpoints=2"});
+  ASSERT_EQ(run(args, log), 0) << slurp(log);
+
+  EXPECT_EQ(run({"train", "--fork", parent.string(), "--at", "1", "--out", out.string()}, log), 2);
+  EXPECT_NE(slurp(log).find(": --at 1: no checkpoint of epoch 1 (it has the latest, at step 180 "
+                            "(3 epochs done), epoch 2, epoch 3;"),
+            std::string::npos)
+      << slurp(log);
+  EXPECT_FALSE(fs::exists(out));
+  // The latest is the last epoch's: nothing would be left to train.
+  EXPECT_EQ(run({"train", "--fork", parent.string(), "--out", out.string()}, log), 2);
+  EXPECT_NE(slurp(log).find("a fork of it would have nothing to train"), std::string::npos)
+      << slurp(log);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run({"train", "--fork", parent.string(), "--scene", "scenes/four.toml", "--out",
+                 out.string()},
+                log),
+            2);
+  EXPECT_NE(slurp(log).find("--fork continues another run"), std::string::npos) << slurp(log);
+  EXPECT_EQ(run({"train", "--at", "3", "--out", out.string()}, log), 2);
+  EXPECT_NE(slurp(log).find("--at EPOCH: only with --fork DIR"), std::string::npos) << slurp(log);
+
+  // From epoch 2's end (step 120) with delta1 = 80: the first two epochs are the parent's.
+  EXPECT_EQ(run({"train", "--fork", parent.string(), "--at", "2", "--set", "reward.delta1=80",
+                 "--out", out.string()},
+                log),
+            0)
+      << slurp(log);
+  EXPECT_NE(slurp(log).find("forked " + parent.string() + " at step 120 into " + out.string()),
+            std::string::npos)
+      << slurp(log);
+  const std::string events = slurp(out / "events.jsonl");
+  EXPECT_NE(events.find("{\"step\":120,\"type\":\"fork\",\"parent\":\"" +
+                        fs::absolute(parent).lexically_normal().string() + "\",\"epoch\":2,"),
+            std::string::npos)
+      << events;
+  EXPECT_NE(events.find("{\"step\":120,\"type\":\"param\",\"key\":\"reward.delta1\","
+                        "\"value\":80.0,\"previous\":100.0,\"source\":\"fork\"}"),
+            std::string::npos)
+      << events;
+  const std::string mine = slurp(out / "epochs.csv"), theirs = slurp(parent / "epochs.csv");
+  const auto two_rows = [](const std::string& s) {
+    std::size_t at = 0;
+    for (int line = 0; line < 3; ++line) at = s.find('\n', at) + 1;
+    return s.substr(0, at);
+  };
+  EXPECT_EQ(two_rows(mine), two_rows(theirs));
+  EXPECT_NE(mine, theirs);
+  EXPECT_EQ(std::count(mine.begin(), mine.end(), '\n'), 4);
+  fs::remove_all(parent);
+  fs::remove_all(out);
+  fs::remove(log);
+}
+
 }  // namespace
