@@ -1,11 +1,13 @@
 // `fragaria plot`: the paper's figures from run directories.
 //   plot grasp      Figure 7, final grasp points (episodes.csv) of one or more runs
-//   plot curves     Figures 6 and 9, mean learning curves (epochs.csv) of groups of runs
+//   plot curves     Figures 6 and 9, mean learning curves (epochs.csv, learner.csv) of groups
+//                   of runs, or runs side by side (a fork and its parent) with their changes
 //   plot confusion  Figure 8, contacts by target and angle error (contacts.csv)
 // The CSVs are read here and handed to the renderer as plain numbers.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -24,6 +26,7 @@
 #include "rl/rundir/contacts.h"
 #include "rl/rundir/episodes.h"
 #include "rl/rundir/events.h"
+#include "rl/rundir/learner.h"
 
 namespace fragaria::app {
 namespace {
@@ -128,6 +131,7 @@ int run_grasp(const GraspArgs& args) {
 
 struct CurvesArgs {
   std::vector<std::string> groups;
+  std::vector<std::string> runs;  // each its own line, named by its folder
   std::vector<std::string> metrics = {"success_rate", "reward"};
   std::string x = "epoch";
   std::string out;
@@ -139,22 +143,36 @@ struct CurvesArgs {
 };
 
 // A run's live changes as marks on the x axis of `group`'s colour, one per change (the
-// seeds of a group that changed alike share one mark).
+// seeds of a group that changed alike share one mark), and a fork's start (read_fork). A
+// fork's log holds its parent's changes before the fork point: those share the mark of
+// any run drawn with the same change at the same step (the parent's).
 void add_change_marks(const fs::path& run, const rl::EpochsLog& log, bool x_in_steps,
                       std::size_t group, std::vector<render::CurveMark>& marks) {
   if (log.steps_per_epoch <= 0) return;
   const fs::path dir = fs::is_regular_file(run) ? run.parent_path() : run;
+  const auto x_of = [&](std::int64_t step) {
+    return x_in_steps ? static_cast<double>(step)
+                      : static_cast<double>(step) / static_cast<double>(log.steps_per_epoch);
+  };
+  const auto fork = rl::read_fork(dir);
   for (const auto& change : rl::read_live_changes(dir)) {
     render::CurveMark mark;
-    mark.x = x_in_steps
-                 ? static_cast<double>(change.step)
-                 : static_cast<double>(change.step) / static_cast<double>(log.steps_per_epoch);
+    mark.x = x_of(change.step);
     mark.series = group;
     mark.label = change.key + " = " + change.value;
+    const bool inherited = fork && change.step < fork->step;
     const bool known = std::any_of(marks.begin(), marks.end(), [&](const render::CurveMark& m) {
-      return m.series == mark.series && m.x == mark.x && m.label == mark.label;
+      return (m.series == mark.series || inherited) && m.x == mark.x && m.label == mark.label;
     });
     if (!known) marks.push_back(std::move(mark));
+  }
+  if (fork) {
+    render::CurveMark mark;
+    mark.x = x_of(fork->step);
+    mark.series = group;
+    mark.label = "fork of " + fs::path(fork->parent).filename().string() + " (epoch " +
+                 std::to_string(fork->epoch) + ")";
+    marks.push_back(std::move(mark));
   }
 }
 
@@ -191,6 +209,15 @@ std::string y_label_of(const std::string& column) {
   if (column == "collision" || column == "collsion") return "collision steps (cumulative)";
   if (column == "timeout" || column == "outtime") return "truncated episodes (cumulative)";
   if (column == "first_success") return "step of the first successful episode";
+  if (column == "critic_loss") return "critic loss (mean over the epoch's updates)";
+  if (column == "actor_loss") return "actor loss (mean over the epoch's updates)";
+  if (column == "alpha_loss") return "entropy-coefficient loss (mean over the epoch's updates)";
+  if (column == "entropy") return "entropy, mean -log pi of the sampled actions";
+  if (column == "dl2_term") return "DL2 term, mean pairwise quantile spread (Eq. 16)";
+  if (column == "alpha") return "entropy coefficient alpha at the epoch's end";
+  if (column == "lambda") return "DL2 weight lambda (Eq. 17)";
+  if (column == "steps_per_s") return "environment steps per second";
+  if (column == "updates_per_s") return "gradient updates per second";
   return column;
 }
 std::string panel_title_of(const std::string& column) {
@@ -200,17 +227,41 @@ std::string panel_title_of(const std::string& column) {
   return column;
 }
 
+// True for a column of learner.csv (not of epochs.csv).
+bool learner_metric(const std::string& column) {
+  return column != "epoch" && std::find(rl::kLearnerColumns.begin(), rl::kLearnerColumns.end(),
+                                        column) != rl::kLearnerColumns.end();
+}
+
+// The learner's rows of a run, for a learner.csv metric.
+std::vector<rl::LearnerRow> learner_rows(const fs::path& run) {
+  const fs::path dir = fs::is_regular_file(run) ? run.parent_path() : run;
+  const fs::path file = dir / rl::kLearnerFile;
+  if (!fs::exists(file))
+    throw InputError(file.string() +
+                     ": no such file (a run from before learner.csv, or the authors' logs, "
+                     "has only epochs.csv's columns)");
+  auto rows = rl::read_learner(file);
+  if (rows.empty()) throw InputError(file.string() + ": no rows (no epoch has ended yet)");
+  return rows;
+}
+
 int run_curves(const CurvesArgs& args) {
   require_png(args.out);
-  if (args.groups.empty())
-    throw InputError("plot curves: give at least one --group NAME=DIR");
+  if (args.groups.empty() && args.runs.empty())
+    throw InputError("plot curves: give at least one --group NAME=DIR or --run DIR");
   if (args.metrics.empty()) throw InputError("--metric: give at least one column");
   for (const auto& column : args.metrics) {
     if (column == "epoch") throw InputError("--metric epoch: that is the x axis");
+    if (learner_metric(column)) continue;
     try {
       rl::epoch_value(rl::EpochRow{}, column);
     } catch (const std::invalid_argument& e) {
-      throw InputError(std::string("--metric: ") + e.what());
+      std::string learner;
+      for (const auto name : rl::kLearnerColumns)
+        if (name != "epoch") learner += (learner.empty() ? "" : ", ") + std::string(name);
+      throw InputError(std::string("--metric: ") + e.what() + "; or one of learner.csv's: " +
+                       learner);
     }
   }
   if (args.x != "epoch" && args.x != "steps")
@@ -225,18 +276,30 @@ int run_curves(const CurvesArgs& args) {
   struct Group {
     std::string name;
     std::vector<rl::EpochsLog> runs;
+    std::vector<std::vector<rl::LearnerRow>> learner;  // each run's, for learner metrics
   };
+  const bool any_learner = std::any_of(args.metrics.begin(), args.metrics.end(), learner_metric);
   std::vector<Group> groups;
   std::set<std::string> names;
   std::set<std::int64_t> steps_per_epoch;
   std::vector<render::CurveMark> marks;
-  for (const auto& text : args.groups) {
+  // Each --run is a group of one, named by its folder.
+  std::vector<std::string> group_texts = args.groups;
+  for (const auto& run : args.runs) {
+    if (run.empty()) throw InputError("--run: empty path");
+    if (!fs::is_directory(run)) throw InputError("--run " + run + ": no such run directory");
+    std::string name = fs::path(run).lexically_normal().filename().string();
+    if (name.empty()) name = fs::path(run).lexically_normal().parent_path().filename().string();
+    group_texts.push_back(name + "=" + run);
+  }
+  for (const auto& text : group_texts) {
     auto [name, runs] = parse_group(text);
     if (!names.insert(name).second)
-      throw InputError("--group '" + text + "': a second group named '" + name +
+      throw InputError("--group '" + text + "': a second group or run named '" + name +
                                   "' (give one group its runs as NAME=DIR,DIR,...)");
-    Group g{name, {}};
+    Group g{name, {}, {}};
     for (const auto& run : runs) {
+      if (any_learner) g.learner.push_back(learner_rows(run));
       rl::EpochsLog log = rl::read_epochs(rl::find_epochs_file(run), rl::EpochsReading::kFinished);
       if (log.rows.empty())
         throw InputError(log.file.string() +
@@ -258,9 +321,24 @@ int run_curves(const CurvesArgs& args) {
     panel.title = "(" + std::string(1, static_cast<char>('a' + p)) + ") " + panel_title_of(column);
     for (const auto& g : groups) {
       std::vector<std::vector<double>> xs, ys, raw_ys;
-      for (const auto& log : g.runs) {
+      for (std::size_t r = 0; r < g.runs.size(); ++r) {
+        const auto& log = g.runs[r];
         std::vector<double> x, y;
-        for (std::size_t i = 0; i < log.rows.size(); ++i) {
+        if (learner_metric(column)) {
+          // An epoch without updates (before learning starts) has no loss: no point.
+          const auto& rows = g.learner[r];
+          for (std::size_t i = 0; i < rows.size(); ++i) {
+            const double v = rl::learner_value(rows[i], column);
+            if (!std::isfinite(v)) continue;
+            x.push_back(args.x == "epoch" ? static_cast<double>(i + 1)
+                                          : static_cast<double>(rows[i].epoch));
+            y.push_back(v);
+          }
+          if (x.empty())
+            throw InputError(log.file.parent_path().string() + ": learner.csv has no " + column +
+                             " yet (no epoch with updates)");
+        }
+        for (std::size_t i = 0; !learner_metric(column) && i < log.rows.size(); ++i) {
           x.push_back(args.x == "epoch" ? static_cast<double>(i + 1)
                                         : static_cast<double>(log.rows[i].epoch));
           y.push_back(rl::epoch_value(log.rows[i], column));
@@ -270,8 +348,11 @@ int run_curves(const CurvesArgs& args) {
         ys.push_back(render::smooth_ema(y, args.smooth));
         raw_ys.push_back(std::move(y));
       }
-      const std::string label = g.name + " (" + std::to_string(g.runs.size()) +
-                                (g.runs.size() == 1 ? " seed)" : " seeds)");
+      const bool one_run = static_cast<std::size_t>(&g - groups.data()) >= args.groups.size();
+      const std::string label =
+          one_run ? g.name
+                  : g.name + " (" + std::to_string(g.runs.size()) +
+                        (g.runs.size() == 1 ? " seed)" : " seeds)");
       render::CurveSeries series = render::mean_and_standard_error(label, xs, ys);
       if (args.smooth > 0.0)
         series.raw_mean = render::mean_and_standard_error(label, xs, raw_ys).mean;
@@ -293,8 +374,12 @@ int run_curves(const CurvesArgs& args) {
   if (args.smooth > 0.0)
     options.note += "\nsmoothed: each seed's EMA, weight " + rl::format_number(args.smooth) +
                     " (as TensorBoard); faint: the unsmoothed mean";
-  if (!marks.empty()) options.note += "\ndashed: the runs' live changes (events.jsonl)";
+  if (!marks.empty())
+    options.note += "\ndashed: the runs' live changes and fork points (events.jsonl)";
   const std::size_t marked = marks.size();
+  const std::size_t fork_marks = static_cast<std::size_t>(
+      std::count_if(marks.begin(), marks.end(),
+                    [](const render::CurveMark& m) { return m.label.rfind("fork of ", 0) == 0; }));
   options.marks = std::move(marks);
   // One column is one plot with the figure's title; several are panels (a), (b), ... under it.
   if (panels.size() == 1) {
@@ -303,10 +388,13 @@ int run_curves(const CurvesArgs& args) {
   }
   const render::Image image = render::plot_curve_panels(panels, options);
   render::write_png(image, args.out);
-  std::printf("wrote %s (%dx%d, %zu group%s, %zu panel%s, %zu live change%s marked)\n",
+  std::string forks;
+  if (fork_marks > 0)
+    forks = ", " + std::to_string(fork_marks) + " fork point" + (fork_marks == 1 ? "" : "s");
+  std::printf("wrote %s (%dx%d, %zu group%s, %zu panel%s, %zu live change%s%s marked)\n",
               args.out.c_str(), image.width, image.height, groups.size(),
-              groups.size() == 1 ? "" : "s", panels.size(), panels.size() == 1 ? "" : "s", marked,
-              marked == 1 ? "" : "s");
+              groups.size() == 1 ? "" : "s", panels.size(), panels.size() == 1 ? "" : "s",
+              marked - fork_marks, marked - fork_marks == 1 ? "" : "s", forks.c_str());
   return 0;
 }
 
@@ -375,11 +463,15 @@ void add_plot_command(CLI::App& cli, Runner& run) {
       "0, as the tables), one line per group; (a) success rate and (b) reward by default");
   c->add_option("--group", curves->groups,
                 "NAME=DIR[,DIR...]: one line (a method, or a K of Figure 9); a DIR of run "
-                "folders counts as all of them; ours or the authors' logs")
-      ->required();
+                "folders counts as all of them; ours or the authors' logs");
+  c->add_option("--run", curves->runs,
+                "DIR: one run, its own line named by its folder (repeatable: a fork beside its "
+                "parent, with the fork point and each run's changes marked)");
   c->add_option("--metric", curves->metrics,
-                "epochs columns, one panel each ((a), (b), ...): success_rate, reward, "
-                "angle_error, ... (the authors' names too)")
+                "columns, one panel each ((a), (b), ...): epochs.csv's success_rate, reward, "
+                "angle_error, ... (the authors' names too) or learner.csv's critic_loss, "
+                "actor_loss, alpha_loss, entropy, dl2_term, alpha, lambda, updates, "
+                "epoch_updates, steps_per_s, updates_per_s")
       ->delimiter(',')
       ->capture_default_str();
   c->add_option("--x", curves->x, "x axis: epoch or steps (environment steps)")

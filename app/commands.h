@@ -26,6 +26,8 @@ void add_report_command(CLI::App& cli, Runner& run);
 void add_summary_command(CLI::App& cli, Runner& run);
 // fragaria rescore --run DIR --set key=value (app/cmd_rescore.cpp)
 void add_rescore_command(CLI::App& cli, Runner& run);
+// fragaria schedule --run DIR: its live changes as a --schedule file (app/cmd_schedule.cpp)
+void add_schedule_command(CLI::App& cli, Runner& run);
 // fragaria sweep plan|run|submit|status|task (app/cmd_sweep.cpp)
 void add_sweep_command(CLI::App& cli, Runner& run);
 

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   fragaria::app::add_report_command(cli, run);
   fragaria::app::add_summary_command(cli, run);
   fragaria::app::add_rescore_command(cli, run);
+  fragaria::app::add_schedule_command(cli, run);
   fragaria::app::add_rollout_command(cli, run);
   fragaria::app::add_render_command(cli, run);
   fragaria::app::add_plot_command(cli, run);

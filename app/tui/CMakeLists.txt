@@ -3,7 +3,7 @@
 # training session (the real trainer once the picking world and the learners build).
 add_library(fragaria_tui_model STATIC params_panel.cpp charts.cpp canvas.cpp layout.cpp scene_editor.cpp
             tui_model.cpp views.cpp dashboard_view.cpp dialog_view.cpp editor_view.cpp
-            runs_view.cpp)
+            runs_view.cpp rescore_preview.cpp)
 target_include_directories(fragaria_tui_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fragaria_tui_model PUBLIC fragaria_sim fragaria_rl fragaria_options)
 

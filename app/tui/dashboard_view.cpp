@@ -140,11 +140,28 @@ void draw_episode(Canvas& cv, const Rect& r, const rl::TrainerSnapshot& snap, bo
 }
 
 void draw_learner(Canvas& cv, const Rect& r, const rl::TrainerSnapshot& snap, bool controllable) {
-  cv.title_rule(r.row, r.col, r.width, pick_title(Panel::Learner, {"Learner"}, r.width));
   if (!controllable) {
-    draw_lines(cv, r, {"(shown only while training here)"}, kDimStyle);
+    // A watched run: its learner.csv's newest row (the means of that epoch's updates).
+    cv.title_rule(r.row, r.col, r.width,
+                  pick_title(Panel::Learner, {"Learner (learner.csv, last epoch)", "Learner"},
+                             r.width));
+    if (snap.learner.empty()) {
+      draw_lines(cv, r, {"no learner.csv rows yet"}, kDimStyle);
+      return;
+    }
+    const rl::LearnerRow& l = snap.learner.back();
+    draw_lines(cv, r,
+               pack({item("critic loss", fmt("%.4g", l.critic_loss)),
+                     item("actor loss", fmt("%.4g", l.actor_loss)),
+                     item("updates", std::to_string(l.updates)), item("alpha", fmt("%.4g", l.alpha)),
+                     item("lambda", fmt("%.3g", l.lambda)), item("DL2 term", fmt("%.3g", l.dl2_term)),
+                     item("entropy", fmt("%.4g", l.entropy)),
+                     item("epoch", std::to_string(snap.learner.size()))},
+                    r.width - 2),
+               kNormal);
     return;
   }
+  cv.title_rule(r.row, r.col, r.width, pick_title(Panel::Learner, {"Learner"}, r.width));
   draw_lines(
       cv, r,
       pack({item("critic loss", fmt("%.4g", snap.critic_loss)),

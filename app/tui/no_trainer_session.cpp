@@ -17,4 +17,9 @@ std::unique_ptr<TrainingSession> start_session(const SessionRequest&) {
       "`fragaria tui --watch RUN_DIR` work");
 }
 
+std::unique_ptr<TrainingSession> fork_session(const rl::ForkOptions&,
+                                              const std::filesystem::path&) {
+  throw std::runtime_error("this fragaria was built without the trainer: it cannot fork a run");
+}
+
 }  // namespace fragaria::app::tui

@@ -53,6 +53,8 @@ void draw_runs(Canvas& cv, const Rect& body, const TuiModel& model, const ViewFa
     const std::string ar = any ? format_number("%.0f", s.epochs.back().reward) : "-";
     std::string state = run.controllable ? run_state_name(s.state) : "watching";
     if (run.current) state += ", shown";
+    if (!run.fork_parent.empty())
+      state += ", fork of " + run.fork_parent + " at " + std::to_string(run.fork_step);
     char line[240];
     std::snprintf(line, sizeof line, "%s %-2d %-*s %-8s %8lld %7s %5s %8s  %s",
                   i == choice ? ">" : " ", i + 1, name_w, name.c_str(), s.algo.c_str(),
@@ -85,6 +87,13 @@ void draw_runs(Canvas& cv, const Rect& body, const TuiModel& model, const ViewFa
           *facts.runs[i].snap, success ? EpochMetric::SuccessRate : EpochMetric::Reward);
       s.values = data.values;
       s.change_epochs = data.change_epochs;
+      // A fork's start is marked as its changes are (its --set changes apply there).
+      const auto& snap = *facts.runs[i].snap;
+      if (facts.runs[i].fork_step >= 0 && snap.progress.epochs > 0) {
+        const std::int64_t per_epoch =
+            std::max<std::int64_t>(1, snap.progress.total_steps / snap.progress.epochs);
+        s.change_epochs.push_back(static_cast<int>(facts.runs[i].fork_step / per_epoch));
+      }
       chart.series.push_back(std::move(s));
     }
     chart.points = true;  // one run too, as the list's glyph shows it
@@ -98,8 +107,9 @@ void draw_runs(Canvas& cv, const Rect& body, const TuiModel& model, const ViewFa
     std::string title =
         success ? "Success rate PS (%) of every run" : "Reward per epoch of every run";
     if (model.smoothing > 0) title += "  EMA " + format_number("%.2g", model.smoothing);
-    const std::string legend = facts.unicode ? "  \u25b2 live change, in the run's colour"
-                                             : "  ^ live change, in the run's colour";
+    const std::string legend = facts.unicode
+                                   ? "  \u25b2 live change or fork, in the run's colour"
+                                   : "  ^ live change or fork, in the run's colour";
     if (utf8_length(title + legend) + 4 <= body.width) title += legend;
     cv.title_rule(top, body.col, body.width, title);
     draw_epoch_chart(cv, {top + 1, body.col, height - 1, body.width - 1}, chart);

@@ -24,7 +24,9 @@
 #include "app/tui/keys.h"
 #include "app/tui/layout.h"
 #include "app/tui/tui_model.h"
+#include "app/tui/rescore_preview.h"
 #include "app/tui/views.h"
+#include "rl/rundir/events.h"
 #include "sim/scene_file.h"
 #include "sim/input/input_error.h"
 #include "rl/rundir/layout.h"
@@ -147,6 +149,32 @@ std::optional<Job> spawn_self(const std::vector<std::string>& args, std::string 
   return job;
 }
 
+// Where the TUI puts a fork of `parent`: "<parent>-fork1", or the first "-forkN" free.
+std::filesystem::path fork_dir(const std::filesystem::path& parent) {
+  const std::filesystem::path base = parent.lexically_normal();
+  std::string name = base.filename().string();
+  if (name.empty()) name = base.parent_path().filename().string();
+  for (int i = 1;; ++i) {
+    const std::filesystem::path dir =
+        base.parent_path() / (name + "-fork" + std::to_string(i));
+    std::error_code ec;
+    if (!std::filesystem::exists(dir, ec)) return dir;
+  }
+}
+
+// The newest "checkpoint" event of `snap` at `step` or later.
+bool checkpointed_since(const rl::TrainerSnapshot& snap, std::int64_t step) {
+  for (auto it = snap.recent_events.rbegin(); it != snap.recent_events.rend(); ++it) {
+    std::string type, at;
+    for (const auto& [k, v] : event_fields(*it)) {
+      if (k == "type") type = v;
+      if (k == "step") at = v;
+    }
+    if (type == "checkpoint" && !at.empty() && std::atoll(at.c_str()) >= step) return true;
+  }
+  return false;
+}
+
 // A run the TUI holds. While it is the one shown, its panel, applied changes and pause
 // state live in the model (and `last_event` in the Screen); the others keep theirs here.
 struct HeldRun {
@@ -156,6 +184,14 @@ struct HeldRun {
   std::vector<AppliedChange> changes;
   std::string last_event;
   bool paused = false;
+  std::optional<rl::ForkPoint> fork;  // where it was forked from (its events.jsonl)
+};
+
+// A fork asked for: made once run `run` has checkpointed at `step` or later.
+struct PendingFork {
+  int run = -1;
+  std::int64_t step = 0;
+  std::vector<std::pair<std::string, std::string>> changes;
 };
 
 struct Screen {
@@ -166,6 +202,11 @@ struct Screen {
   TrainingSession* session = nullptr;  // runs[shown].session (null: none)
   rl::TrainerSnapshot snap;            // its latest snapshot
   std::vector<Job> jobs;
+  std::optional<PendingFork> pending_fork;
+  // The shown run's last recorded episodes, for the panel's re-score (re-read every 2 s).
+  std::vector<rl::RescoreInput> rescore_inputs;
+  std::string rescore_dir;
+  Clock::time_point rescore_loaded{};
   std::string last_event;  // the newest event line of the shown run already followed
   bool unicode = true;
   bool colors = false;
@@ -210,6 +251,11 @@ struct Screen {
                                                            const std::string& text) {
       return checker->check_change(key, text);
     });
+    try {
+      r.fork = rl::read_fork(s->run_dir());
+    } catch (const std::exception&) {
+      r.fork.reset();  // a damaged log: the run is shown without its fork point
+    }
     r.session = std::move(s);
     runs.push_back(std::move(r));
     model.run_count = static_cast<int>(runs.size());
@@ -235,6 +281,37 @@ struct Screen {
         follow_events(r.snap, r.params, r.changes, r.last_event, false);
       }
     }
+    if (pending_fork && checkpointed_since(runs[pending_fork->run].snap, pending_fork->step)) {
+      const PendingFork f = *std::exchange(pending_fork, std::nullopt);
+      make_fork(f.run, f.changes);
+    }
+  }
+
+  // Forks run `index` from its latest checkpoint into a folder beside it and shows the fork;
+  // both go on, one learner thread for the fork.
+  void make_fork(int index, const std::vector<std::pair<std::string, std::string>>& changes) {
+    const std::filesystem::path parent = runs[index].session->run_dir();
+    rl::ForkOptions f;
+    f.parent = parent;
+    f.settings = changes;
+    f.threads = 1;
+    const std::filesystem::path out = fork_dir(parent);
+    std::unique_ptr<TrainingSession> forked;
+    try {
+      forked = fork_session(f, out);
+    } catch (const std::exception& e) {
+      model.status = std::string("cannot fork: ") + e.what();
+      return;
+    }
+    // The typed values went to the fork: the parent's panel shows its own again.
+    if (index == shown) panel_revert(model.params);
+    attach(std::move(forked));
+    std::string with;
+    for (const auto& [k, v] : changes) with += (with.empty() ? " with " : ", ") + k + " = " + v;
+    model.status = "forked run " + std::to_string(index + 1) + " at step " +
+                   std::to_string(snap.progress.step) + " into " + out.string() + with +
+                   "; both go on (Runs lists them)";
+    model.tab = Tab::Dashboard;
   }
 
   std::string run_scene() const {
@@ -382,6 +459,24 @@ struct Screen {
           model.status = "run " + std::to_string(c.run + 1) + " stopped with a checkpoint";
         }
         break;
+      case Kind::ForkRun: {
+        if (pending_fork) {
+          model.status = "a fork is being made already (waiting for the run's checkpoint)";
+          break;
+        }
+        const rl::RunState state = snap.state;
+        const bool training = session->controllable() && (state == rl::RunState::Running ||
+                                                          state == rl::RunState::Paused);
+        if (!training) {  // a watched, finished or stopped run: from its latest checkpoint
+          make_fork(shown, c.changes);
+          break;
+        }
+        session->checkpoint_now();
+        pending_fork = PendingFork{shown, snap.progress.step, c.changes};
+        model.status = "fork: checkpointing run " + std::to_string(shown + 1) + " at step " +
+                       std::to_string(snap.progress.step) + " ...";
+        break;
+      }
       case Kind::ApplyParams:
         session->apply(c.changes);
         panel_mark_sent(model.params, c.changes);
@@ -537,15 +632,34 @@ struct Screen {
     return std::nullopt;
   }
 
+  static constexpr int kRescoreEpisodes = 10;
+
+  void load_rescore_inputs() {
+    if (!session) return;
+    const std::string dir = session->run_dir().string();
+    if (dir == rescore_dir && Clock::now() - rescore_loaded < std::chrono::seconds(2)) return;
+    rescore_dir = dir;
+    rescore_loaded = Clock::now();
+    try {
+      rescore_inputs = rl::recorded_episodes(dir, kRescoreEpisodes);
+    } catch (const std::exception&) {
+      rescore_inputs.clear();  // no episode_terms.csv (an older run): nothing to re-score
+    }
+  }
+
   void draw_params(int top, int bottom) {
     const auto& p = model.params;
     int row = top;
     box_title(row++, 0, COLS, "Live parameters (Enter edit, a apply, u revert)");
     text(row++, 2, "parameter            typed        applied", COLS - 4, A_DIM);
-    // The DL2 schedule's plot below takes up to 11 rows when the run has DL2.
+    // While reward weights are typed, the recorded episodes re-scored under them take the
+    // place below the list; else the DL2 schedule's plot takes up to 11 rows (with DL2).
+    load_rescore_inputs();
+    const RescorePreview preview = preview_rescore(p, rescore_inputs);
     const ParamField* lambda0_field = panel_field(p, "dl2.lambda0");
     const bool dl2 = lambda0_field && lambda0_field->unavailable.empty();
-    const int list_rows = std::max(3, bottom - row - (dl2 ? 11 : 2));
+    const int below = !preview.typed.empty() ? 4 + kRescoreEpisodes : dl2 ? 11 : 2;
+    const int list_rows = std::max(3, bottom - row - below);
     const int n = static_cast<int>(p.fields.size());
     const int first = std::clamp(p.focused - list_rows / 2, 0, std::max(0, n - list_rows));
     if (n == 0) text(row, 2, "no live settings (no training run)", COLS - 4, A_DIM);
@@ -585,6 +699,17 @@ struct Screen {
            COLS - 4, A_DIM);
     }
     ++row;
+    if (!preview.typed.empty()) {
+      const auto lines = rescore_preview_lines(preview, COLS - 4, bottom - row);
+      for (std::size_t i = 0; i < lines.size() && row < bottom; ++i) {
+        if (i == 0) {
+          box_title(row++, 0, COLS, lines[0]);
+        } else {
+          text(row++, 2, lines[i], COLS - 4, i == 1 || i + 1 == lines.size() ? A_DIM : A_NORMAL);
+        }
+      }
+      return;
+    }
     if (!lambda0_field) return;
     if (!dl2) {
       box_title(row++, 0, COLS,
@@ -623,8 +748,14 @@ struct Screen {
     facts.scene_file = run_scene();
     if (model.overlay == Overlay::QuitConfirm) facts.checkpoint_step = checkpoint_step();
     for (int i = 0; i < static_cast<int>(runs.size()); ++i)
-      facts.runs.push_back(
-          {i == shown ? &snap : &runs[i].snap, i == shown, runs[i].session->controllable()});
+    {
+      RunFacts run{i == shown ? &snap : &runs[i].snap, i == shown, runs[i].session->controllable()};
+      if (const auto& f = runs[i].fork) {
+        run.fork_parent = std::filesystem::path(f->parent).filename().string();
+        run.fork_step = f->step;
+      }
+      facts.runs.push_back(run);
+    }
     if (session) {
       // The event log's length (for scrolling) at the width the dashboard gives it.
       const Rect body = body_rect(canvas);

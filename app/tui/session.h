@@ -52,6 +52,11 @@ bool training_available();
 // Starts (or resumes) a run on its own thread. Throws InputError on bad input,
 // std::runtime_error when the build cannot train.
 std::unique_ptr<TrainingSession> start_session(const SessionRequest& request);
+// Forks a run (rl::Trainer::fork: from `fork.parent`'s latest checkpoint unless
+// `fork.at_epoch`, with `fork.settings` applied at the fork step) into `out_dir` and trains
+// the fork on its own thread. Throws InputError on bad input (nothing is written then).
+std::unique_ptr<TrainingSession> fork_session(const rl::ForkOptions& fork,
+                                              const std::filesystem::path& out_dir);
 // Watches a run directory that another process writes (or a finished run): epochs.csv,
 // episodes.csv, events.jsonl and config.toml, re-read at most once a second. Read-only.
 // Throws InputError when `run_dir` holds no run (no config.toml or epochs.csv).

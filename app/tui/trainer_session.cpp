@@ -118,4 +118,11 @@ std::unique_ptr<TrainingSession> start_session(const SessionRequest& request) {
   return std::make_unique<TrainerSession>(std::move(trainer), scene);
 }
 
+std::unique_ptr<TrainingSession> fork_session(const rl::ForkOptions& fork,
+                                              const std::filesystem::path& out_dir) {
+  auto trainer = rl::Trainer::fork(fork, out_dir);
+  const std::string scene = trainer->setting("train.scene");
+  return std::make_unique<TrainerSession>(std::move(trainer), scene);
+}
+
 }  // namespace fragaria::app::tui

@@ -254,6 +254,8 @@ const std::vector<std::string>& help_lines() {
       "  g          render the grasp plot of the run to a PNG",
       "  n          new run: any algorithm, this run's values kept or not, this",
       "             run stopped or going on beside it",
+      "  F          fork the shown run here: a new run beside it, with the",
+      "             parameters typed (not applied) as its changes at the fork",
       "",
       "Dashboard",
       "  1-7        a panel full screen (its number; the same key, 0 or Esc: all)",
@@ -377,6 +379,17 @@ std::vector<Command> tui_key(TuiModel& m, int key) {
       m.overlay = Overlay::NewRun;
       m.new_run_scene.clear();
       return {};
+    case 'F': {
+      // The typed values go to the fork as its changes (the run itself keeps its own).
+      std::string error;
+      Command c{Kind::ForkRun};
+      c.changes = panel_pending_changes(m.params, &error);
+      if (!error.empty()) {
+        m.status = "fork: the typed values are not all valid (" + error + "); fix or revert them (u)";
+        return {};
+      }
+      return need_session(m, std::move(c));
+    }
     default:
       break;
   }

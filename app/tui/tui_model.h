@@ -33,6 +33,8 @@ struct Command {
                    // current run with a checkpoint unless `keep_running`
     ShowRun,       // show run `run` (the runs tab's order) on the dashboard and panel
     StopRun,       // stop run `run` with a checkpoint (it stays listed)
+    ForkRun,       // fork the shown run at its step (a new run beside it, shown), with
+                   // `changes` (the panel's typed values) applied at the fork
     ApplyParams,   // send `changes` to the running trainer
     SaveScene,     // the editor saved (done in the model); nothing else to do
     PreviewScene,  // render the editor's layout as it is (unsaved, problems marked) to a PNG

@@ -21,6 +21,8 @@ struct RunFacts {
   const rl::TrainerSnapshot* snap = nullptr;
   bool current = false;       // the one the dashboard shows
   bool controllable = true;   // false: watched
+  std::string fork_parent;     // a fork: its parent's folder name ("" for a run not forked)
+  std::int64_t fork_step = -1;  // ... and the step it was forked at
 };
 
 // What the views know besides the model: the attached run and how it is attached.

@@ -93,6 +93,13 @@ class WatchSession final : public TrainingSession {
       s.epochs = snap_.epochs;
       epochs_error = e.what();
     }
+    // learner.csv (a run from before it, or the authors' logs, has none): the same rules.
+    try {
+      if (fs::exists(dir_ / rl::kLearnerFile)) s.learner = rl::read_learner(dir_ / rl::kLearnerFile);
+    } catch (const InputError& e) {
+      if (!watching_) throw;
+      s.learner = snap_.learner;
+    }
     if (!s.epochs.empty()) {
       s.current = s.epochs.back();
       s.progress.step = s.epochs.back().epoch;

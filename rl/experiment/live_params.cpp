@@ -70,4 +70,15 @@ void check_schedule(const ExperimentConfig& config, const std::vector<ParamChang
   }
 }
 
+std::string format_schedule(const std::vector<LiveChange>& changes, const std::string& title) {
+  std::string out = "# " + title + "\n";
+  for (const auto& c : changes) {
+    if (c.value.find_first_of("#\r\n") != std::string::npos || c.key.find_first_of("#=\r\n ") != std::string::npos)
+      throw InputError("the change of " + c.key + " at step " + std::to_string(c.step) + " to '" +
+                       c.value + "' cannot be written as a schedule line");
+    out += std::to_string(c.step) + " " + c.key + "=" + c.value + "\n";
+  }
+  return out;
+}
+
 }  // namespace fragaria::rl

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "rl/rundir/events.h"
+
 namespace fragaria::rl {
 
 struct ExperimentConfig;
@@ -45,5 +47,11 @@ std::vector<ParamChange> read_schedule(const std::filesystem::path& path);
 // SettingError naming the change's origin (the schedule's file and line), key and value.
 void check_schedule(const ExperimentConfig& config, const std::vector<ParamChange>& schedule,
                     std::size_t first = 0);
+
+// A schedule file (read_schedule's format) holding `changes` in order, one `STEP key=value`
+// line each, after a `#` line saying `title`: trained from the same config.toml, it applies
+// each change at the step the run applied it (`fragaria schedule`). Throws InputError for a
+// value that a schedule line cannot hold (a line end or a `#`).
+std::string format_schedule(const std::vector<LiveChange>& changes, const std::string& title);
 
 }  // namespace fragaria::rl

@@ -78,6 +78,25 @@ RescoreResult rescore(const std::vector<RescoreInput>& episodes, const sim::Rewa
   return out;
 }
 
+std::vector<RescoreInput> recorded_episodes(const std::filesystem::path& run_dir, int last,
+                                            std::int64_t* recorded) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path terms_file = run_dir / kEpisodeTermsFile;
+  if (!fs::exists(terms_file, ec))
+    throw std::invalid_argument(run_dir.string() + ": no " + std::string(kEpisodeTermsFile) +
+                                " (the run was made before episodes' reward terms were recorded)");
+  const auto terms = read_episode_terms(terms_file);
+  if (recorded) *recorded = static_cast<std::int64_t>(terms.size());
+  const std::size_t first =
+      last > 0 && terms.size() > static_cast<std::size_t>(last) ? terms.size() - last : 0;
+  std::vector<RescoreInput> inputs;
+  for (std::size_t i = first; i < terms.size(); ++i)
+    inputs.push_back({terms[i].episode, terms[i].episode_return, terms[i].factors,
+                      terms[i].sums.collision});
+  return inputs;
+}
+
 RunRescore rescore_run(const std::filesystem::path& run_dir,
                        const std::vector<std::pair<std::string, std::string>>& changes, int last) {
   namespace fs = std::filesystem;
@@ -109,18 +128,7 @@ RunRescore rescore_run(const std::filesystem::path& run_dir,
     bound.settings.set(key, value, "--set");
   }
   out.weights = bound.config.env.reward;
-  const fs::path terms_file = run_dir / kEpisodeTermsFile;
-  if (!fs::exists(terms_file, ec))
-    throw std::invalid_argument(run_dir.string() + ": no " + std::string(kEpisodeTermsFile) +
-                                " (the run was made before episodes' reward terms were recorded)");
-  const auto terms = read_episode_terms(terms_file);
-  out.recorded_episodes = static_cast<std::int64_t>(terms.size());
-  const std::size_t first =
-      last > 0 && terms.size() > static_cast<std::size_t>(last) ? terms.size() - last : 0;
-  std::vector<RescoreInput> inputs;
-  for (std::size_t i = first; i < terms.size(); ++i)
-    inputs.push_back({terms[i].episode, terms[i].episode_return, terms[i].factors,
-                      terms[i].sums.collision});
+  const std::vector<RescoreInput> inputs = recorded_episodes(run_dir, last, &out.recorded_episodes);
   out.result = rescore(inputs, out.base, out.weights);
   return out;
 }

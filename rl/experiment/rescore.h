@@ -50,6 +50,12 @@ double rescored_return(const RescoreInput& e, const sim::RewardParams& p);
 RescoreResult rescore(const std::vector<RescoreInput>& episodes, const sim::RewardParams& base,
                       const sim::RewardParams& weights);
 
+// The last `last` (0: all) episodes of the run's episode_terms.csv as re-score inputs, and
+// in `recorded` (when given) how many it holds. Throws std::invalid_argument for a missing
+// or damaged file.
+std::vector<RescoreInput> recorded_episodes(const std::filesystem::path& run_dir, int last,
+                                            std::int64_t* recorded = nullptr);
+
 // A run's recorded episodes (episode_terms.csv, the last `last` of them; 0: all) re-scored
 // with `changes` ("reward.delta1", "80") over the weights the run has now (its checkpoint's
 // settings, live changes included; config.toml's before its first checkpoint). Throws

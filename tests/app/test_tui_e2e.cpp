@@ -10,11 +10,15 @@
 //    screen; the scene editor tab moves a fruit and saves. Skipped (with the reason) when
 //    the binary was built without the trainer.
 //  - Locked: `fragaria tui --run DIR` on a run another process holds is refused, exit 2.
+//  - Re-score and fork: delta1 = 80 typed (not applied) re-scores the recorded episodes on
+//    the panel; F forks the run with it; the fork trains beside its parent, the runs tab
+//    lists both with the fork point, and `plot curves` draws both with the fork marked.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -411,6 +415,87 @@ TEST(TuiEndToEnd, NewRunBesideTheCurrentOne) {
     EXPECT_NE(cfg.find("delta1 = 80"), std::string::npos) << cfg;
   }
   EXPECT_EQ(tqc_checkpoints, 1);
+  fs::remove_all(dir);
+}
+
+TEST(TuiEndToEnd, ReScoreTypedWeightsThenForkWithThem) {
+  if (const auto why = skip_reason("tui"); !why.empty()) GTEST_SKIP() << why;
+  if (shell(quote(FRAGARIA_BINARY) + " tui --help").out.find("training: available") ==
+      std::string::npos)
+    GTEST_SKIP() << "FRAGARIA_BINARY was built without the trainer";
+  const fs::path dir = scratch_scene("fork");
+  const fs::path run = dir / "run", fork = dir / "run-fork1";
+  const fs::path config = dir / "short.toml";
+  std::ofstream(config) << "[train]\nscene = \"" << (dir / "four.toml").string()
+                        << "\"\nalgo = \"drfw-tqc\"\nsteps_per_epoch = 100\nepochs = 50\n";
+  Tmux t;
+  ASSERT_TRUE(t.start("cd " + quote(dir.string()) + " && " + quote(FRAGARIA_BINARY) +
+                          " tui --config " + quote(config.string()) + " --run " +
+                          quote(run.string()),
+                      160, 48));
+  ASSERT_TRUE(t.wait_for("steps/s", 60)) << t.screen();
+  // Two episodes recorded (episode_terms.csv: the header and two rows).
+  bool recorded = false;
+  for (int i = 0; i < 1200 && !recorded; ++i) {
+    const std::string terms = read_file(run / "episode_terms.csv");
+    recorded = std::count(terms.begin(), terms.end(), '\n') >= 3;
+    if (!recorded) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(recorded) << read_file(run / "episode_terms.csv");
+  t.keys("Tab");
+  ASSERT_TRUE(t.wait_for("Live parameters", 5)) << t.screen();
+  t.keys("8 0 Enter");  // delta1 = 80, typed, not applied
+  ASSERT_TRUE(t.wait_for("Re-score, nothing applied: the last", 10)) << t.screen();
+  EXPECT_NE(t.screen().find("recorded episodes under delta1 (distance) = 80"), std::string::npos)
+      << t.screen();
+  EXPECT_NE(t.screen().find("episode  recorded  re-scored    change  rank"), std::string::npos)
+      << t.screen();
+  EXPECT_TRUE(t.wait_for("moved rank, Spearman's rho", 5)) << t.screen();
+  EXPECT_EQ(read_file(run / "events.jsonl").find("\"reward.delta1\""), std::string::npos);
+
+  t.keys("F");  // the run forks with the typed delta1; it keeps its own
+  ASSERT_TRUE(t.wait_for("both go on (Runs lists them)", 90)) << t.screen();
+  const std::string events = read_file(fork / "events.jsonl");
+  EXPECT_NE(events.find("\"type\":\"fork\",\"parent\":\"" + run.string() + "\""),
+            std::string::npos)
+      << events;
+  EXPECT_NE(events.find("\"key\":\"reward.delta1\",\"value\":80.0,\"previous\":100.0,"
+                        "\"source\":\"fork\""),
+            std::string::npos)
+      << events;
+  EXPECT_EQ(read_file(run / "events.jsonl").find("\"reward.delta1\""), std::string::npos);
+  t.keys("Tab");  // the fork's panel: delta1 80 applied
+  EXPECT_TRUE(t.wait_for("delta1 (distance)    80.0         80.0", 10)) << t.screen();
+  t.keys("Tab");  // Runs: both, the fork said
+  ASSERT_TRUE(t.wait_for("fork of run at", 10)) << t.screen();
+  EXPECT_NE(t.screen().find(" 1  run "), std::string::npos) << t.screen();
+  EXPECT_NE(t.screen().find(" 2  run-fork1 "), std::string::npos) << t.screen();
+  EXPECT_NE(t.screen().find("live change or fork"), std::string::npos) << t.screen();
+  // Both train on: the parent's epochs grow after the fork too.
+  const auto epochs = [](const fs::path& r) {
+    const std::string s = read_file(r / "epochs.csv");
+    return std::count(s.begin(), s.end(), '\n');
+  };
+  const auto parent_then = epochs(run), fork_then = epochs(fork);
+  bool both = false;
+  for (int i = 0; i < 1200 && !both; ++i) {
+    both = epochs(run) > parent_then && epochs(fork) > fork_then;
+    if (!both) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_TRUE(both) << epochs(run) << " " << epochs(fork);
+  t.keys("q");
+  ASSERT_TRUE(t.wait_for("Checkpoint the 2 runs", 5)) << t.screen();
+  t.keys("y");
+  EXPECT_TRUE(t.wait_exit(90)) << t.screen();
+
+  // Compared in a PNG: both runs, the fork point and its change marked.
+  const fs::path png = dir / "compare.png";
+  const Result plot = shell(quote(FRAGARIA_BINARY) + " plot curves --run " + quote(run.string()) +
+                            " --run " + quote(fork.string()) + " --out " + quote(png.string()));
+  EXPECT_EQ(plot.code, 0) << plot.out;
+  EXPECT_NE(plot.out.find("2 groups, 2 panels, 1 live change, 1 fork point marked"), std::string::npos)
+      << plot.out;
+  EXPECT_TRUE(fs::exists(png));
   fs::remove_all(dir);
 }
 

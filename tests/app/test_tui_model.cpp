@@ -250,6 +250,35 @@ TEST(TuiModel, UndoRevertsTheLastAppliedChangeAsANewOne) {
   EXPECT_NE(m.status.find("reverted the typed values"), std::string::npos);
 }
 
+// F forks the shown run; the typed (valid) values go with the fork as its changes, and an
+// invalid typed value stops it with a message.
+TEST(TuiModel, ForkTakesTheTypedValues) {
+  TuiModel none;
+  EXPECT_TRUE(tui_key(none, 'F').empty());
+  EXPECT_NE(none.status.find("no training run"), std::string::npos) << none.status;
+
+  TuiModel m = with_session();
+  auto c = tui_key(m, 'F');
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].kind, Kind::ForkRun);
+  EXPECT_TRUE(c[0].changes.empty());
+
+  m.tab = Tab::Params;
+  m.params.focused = index_of(m, "reward.delta1");
+  keys(m, {'8', '0', key::kEnter});
+  c = tui_key(m, 'F');
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].kind, Kind::ForkRun);
+  ASSERT_EQ(c[0].changes.size(), 1u);
+  EXPECT_EQ(c[0].changes[0], (std::pair<std::string, std::string>("reward.delta1", "80")));
+
+  m.params.focused = index_of(m, "reward.delta2");
+  keys(m, {'-', key::kEnter});  // "-": not a number
+  EXPECT_TRUE(tui_key(m, 'F').empty());
+  EXPECT_NE(m.status.find("fork: the typed values are not all valid"), std::string::npos)
+      << m.status;
+}
+
 TEST(TuiModel, HelpListsEveryKey) {
   std::string help;
   for (const auto& l : help_lines()) {
@@ -262,7 +291,7 @@ TEST(TuiModel, HelpListsEveryKey) {
         "Enter",        "Esc",       "left/right", "  a ",       "  u ",    "[ ]",
         "arrows, hjkl", "PgUp/PgDn", "  f ",       "< >",        "a  u  L", "x, Delete",
         "z  undo",      "  m ",      "  w ",       "  v ",       "t  train",  "1-7",
-        "J K"}) {
+        "J K",          "  F "}) {
     EXPECT_NE(help.find(k), std::string::npos) << "help lacks " << k;
   }
   TuiModel m;

@@ -245,6 +245,73 @@ TEST_P(AtEverySize, RunsTabListsAndOverlaysEveryRun) {
   EXPECT_EQ(c[0].kind, Command::Kind::StopRun);
 }
 
+// A fork beside its parent: the list says whose fork it is and where, and its chart marks
+// the fork's epoch in its colour (step 2000 of 100-step epochs: the 21st epoch, index 20).
+TEST_P(AtEverySize, RunsTabMarksAFork) {
+  const auto [w, h] = GetParam();
+  auto parent = snapshot(false);
+  auto fork = snapshot(false);
+  fork.run_dir = "runs/r1-fork1";
+  ViewFacts facts;
+  facts.snap = &parent;
+  RunFacts forked{&fork, false, true};
+  forked.fork_parent = "r1";
+  forked.fork_step = 2000;
+  facts.runs = {{&parent, true, true}, forked};
+  TuiModel m = model_with_run();
+  m.run_count = 2;
+  m.tab = Tab::Runs;
+  Canvas cv(w, h);
+  draw_screen(cv, m, facts);
+  // At 80 columns the state column is cut after "fork of r".
+  EXPECT_TRUE(contains(cv, w >= 160 ? "running, fork of r1 at 2000" : "running, fork of r"))
+      << cv.to_string();
+  EXPECT_TRUE(contains(cv, "live change or fork")) << cv.to_string();
+  int fork_marks = 0, parent_marks = 0;
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
+      if (cv.at(r, c).glyph != U'\u25b2') continue;
+      fork_marks += cv.at(r, c).style.color == run_style(1).color;
+      parent_marks += cv.at(r, c).style.color == run_style(0).color;
+    }
+  EXPECT_EQ(fork_marks, 2);  // one on each chart
+  EXPECT_EQ(parent_marks, 0) << cv.to_string();  // the parent changed nothing
+}
+
+// A watched run's learner panel shows learner.csv's newest row (a trained run's shows the
+// trainer's figures).
+TEST_P(AtEverySize, WatchedRunShowsTheLearnerFile) {
+  const auto [w, h] = GetParam();
+  auto snap = snapshot();
+  ViewFacts facts;
+  facts.snap = &snap;
+  facts.controllable = false;
+  {
+    Canvas cv(w, h);
+    draw_screen(cv, model_with_run(), facts);
+    EXPECT_TRUE(contains(cv, "no learner.csv rows yet")) << cv.to_string();
+  }
+  rl::LearnerRow row;
+  row.epoch = 3000;
+  row.updates = 2960;
+  row.critic_loss = 0.8125;
+  row.actor_loss = -12.5;
+  row.alpha = 0.0625;
+  row.lambda = 0.00125;
+  row.dl2_term = 3.5;
+  row.entropy = 1.75;
+  snap.learner.assign(30, row);
+  Canvas cv(w, h);
+  draw_screen(cv, model_with_run(), facts);
+  for (const char* t : {"critic loss 0.8125", "actor loss -12.5", "alpha 0.0625",
+                        "updates 2960"})
+    EXPECT_TRUE(contains(cv, t)) << t << "\n" << cv.to_string();
+  if (w >= 160) {
+    for (const char* t : {"lambda 0.00125", "DL2 term 3.5", "entropy 1.75", "epoch 30"})
+      EXPECT_TRUE(contains(cv, t)) << t << "\n" << cv.to_string();
+  }
+}
+
 TEST(Views, AnEmptyEventLogTakesTwoRows) {
   const auto snap = snapshot(false);
   Canvas cv(240, 70);

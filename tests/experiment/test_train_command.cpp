@@ -19,6 +19,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rl/experiment/experiment_config.h"
+#include "rl/experiment/trainer.h"
+
 extern char** environ;
 
 namespace {
@@ -379,6 +382,68 @@ TEST(TrainCommand, ForkAtAnEpochWithAChange) {
   EXPECT_EQ(std::count(mine.begin(), mine.end(), '\n'), 4);
   fs::remove_all(parent);
   fs::remove_all(out);
+  fs::remove(log);
+}
+
+// `fragaria schedule --run DIR`: the live changes of a run made from the TUI's queue and a
+// fork, as a schedule file; `train --config DIR/config.toml --schedule FILE` trains the very
+// run again (epochs.csv and episodes.csv byte for byte).
+TEST(ScheduleCommand, ExportedScheduleReproducesTheRun) {
+  if (kBinary.empty()) GTEST_SKIP() << "the fragaria binary is not built";
+  const fs::path parent = scratch("sched-parent"), fork = scratch("sched-fork"),
+                 again = scratch("sched-again"), file = scratch("sched.txt"),
+                 log = scratch("sched.log");
+  {
+    fragaria::rl::ExperimentConfig c;
+    c.train.scene = "scenes/four.toml";
+    c.train.algo = "drfw-tqc";
+    c.train.seed = 4;
+    c.train.steps_per_epoch = 60;
+    c.train.epochs = 3;
+    c.agent.common.hidden_units = 32;
+    c.agent.common.batch_size = 16;
+    c.agent.common.learning_starts = 20;
+    c.agent.common.buffer_size = 5000;
+    auto t = fragaria::rl::Trainer::create(c, parent);
+    // Changes as the TUI sends them, at steps 50 and 75 (and a refused one, not logged).
+    while (t->step() < 50) t->step_once();
+    t->param_queue().push({"reward.delta1", "70", 0, "the TUI"});
+    t->param_queue().push({"agent.learning_rate", "-1", 0, "the TUI"});
+    while (t->step() < 75) t->step_once();
+    t->param_queue().push({"gfwn.groups", "2", 0, "the TUI"});
+    t->param_queue().push({"reward.d_phi_m", "0.05", 0, "the TUI"});
+    while (t->step() < 120) t->step_once();
+    t->checkpoint();
+  }
+  // The fork adds its own change at step 120 and runs to the end.
+  ASSERT_EQ(run({"train", "--fork", parent.string(), "--set", "reward.delta2=35", "--out",
+                 fork.string()},
+                log),
+            0)
+      << slurp(log);
+  ASSERT_EQ(run({"schedule", "--run", fork.string(), "--out", file.string()}, log), 0)
+      << slurp(log);
+  EXPECT_NE(slurp(log).find("wrote " + file.string() + " (4 live changes)"), std::string::npos)
+      << slurp(log);
+  const std::string schedule = slurp(file);
+  EXPECT_NE(schedule.find("\n50 reward.delta1=70.0\n75 gfwn.groups=2\n75 reward.d_phi_m=0.05\n"
+                          "120 reward.delta2=35.0\n"),
+            std::string::npos)
+      << schedule;
+  ASSERT_EQ(run({"train", "--config", (fork / "config.toml").string(), "--schedule",
+                 file.string(), "--out", again.string()},
+                log),
+            0)
+      << slurp(log);
+  const std::string epochs = slurp(fork / "epochs.csv");
+  EXPECT_EQ(std::count(epochs.begin(), epochs.end(), '\n'), 4);
+  EXPECT_EQ(slurp(again / "epochs.csv"), epochs);
+  EXPECT_EQ(slurp(again / "episodes.csv"), slurp(fork / "episodes.csv"));
+
+  EXPECT_EQ(run({"schedule", "--run", (parent / "nope").string()}, log), 2);
+  EXPECT_NE(slurp(log).find("nope: no such run directory"), std::string::npos) << slurp(log);
+  for (const auto& p : {parent, fork, again}) fs::remove_all(p);
+  fs::remove(file);
   fs::remove(log);
 }
 

@@ -147,6 +147,53 @@ TEST_F(CmdPlotTest, UnknownMetricIsNamed) {
   EXPECT_NE(r.output.find("sucess_rate"), std::string::npos) << r.output;
 }
 
+// --run draws runs side by side: a fork (its events.jsonl: the parent's change at 8,000,
+// then its fork line at 16,000 and its own change there) beside its parent; the parent's
+// change shares one mark, the fork's start and its change are marked in its colour. A
+// learner.csv column is a metric too; an epoch without updates has no point.
+TEST_F(CmdPlotTest, RunsSideBySideWithTheForkMarkedAndLearnerColumns) {
+  const fs::path parent = scratch() / "a", fork = scratch() / "a-fork1";
+  for (const auto& run : {parent, fork}) {
+    fs::create_directories(run);
+    fs::copy_file(kData + "/tqc/seed_1/epochs.csv", run / "epochs.csv");
+    std::ofstream learner(run / "learner.csv");
+    learner << "epoch,updates,epoch_updates,critic_loss,actor_loss,alpha_loss,entropy,dl2_term,"
+               "alpha,lambda,steps_per_s,updates_per_s\n"
+               "4000,0,0,,,,0,0,1,0,100,0\n"
+               "8000,3900,3900,2.5,-4,0.1,1.5,0,0.5,0,100,90\n"
+               "12000,7900,4000,2.0,-6,0.05,1.25,0,0.25,0,100,90\n";
+  }
+  const std::string parent_change =
+      "{\"step\":8000,\"type\":\"param\",\"key\":\"reward.delta2\",\"value\":3}\n";
+  std::ofstream(parent / "events.jsonl") << "{\"step\":0,\"type\":\"start\"}\n" << parent_change;
+  std::ofstream(fork / "events.jsonl")
+      << "{\"step\":0,\"type\":\"start\"}\n" << parent_change
+      << "{\"step\":16000,\"type\":\"fork\",\"parent\":\"" << parent.string()
+      << "\",\"epoch\":4,\"checkpoint\":\"x\"}\n"
+         "{\"step\":16000,\"type\":\"param\",\"key\":\"reward.delta1\",\"value\":80.0,"
+         "\"previous\":100.0,\"source\":\"fork\"}\n";
+  const fs::path out = scratch() / "fork.png";
+  Result r = fragaria("plot curves --run " + parent.string() + " --run " + fork.string() +
+                      " --metric success_rate,critic_loss --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("2 groups, 2 panels, 2 live changes, 1 fork point marked"),
+            std::string::npos)
+      << r.output;
+  EXPECT_TRUE(fs::exists(out));
+  r = fragaria("plot curves --run " + parent.string() + " --metric critic_los --out " +
+               out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("or one of learner.csv's: updates, epoch_updates, critic_loss"),
+            std::string::npos)
+      << r.output;
+  fs::remove(fork / "learner.csv");
+  r = fragaria("plot curves --run " + parent.string() + " --run " + fork.string() +
+               " --metric alpha --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find((fork / "learner.csv").string() + ": no such file"), std::string::npos)
+      << r.output;
+}
+
 TEST_F(CmdPlotTest, LiveChangesAreMarkedAndCurvesSmoothed) {
   // tqc/seed_1 (epochs every 4,000 steps) with a change at step 18,000 (epoch 4.5) and one
   // undone by a resume from the checkpoint at 24,000; seed_2 changed alike: one mark.
