@@ -370,7 +370,9 @@ int run_curves(const CurvesArgs& args) {
                               " environment steps each)"
                         : "epoch";
   options.legend_title = args.legend_title;
-  options.note = "lines: mean over seeds; bands: +/- standard error, sd (ddof 0) / sqrt(n)";
+  options.note = args.groups.empty()
+                     ? "lines: one run each"
+                     : "lines: mean over seeds; bands: +/- standard error, sd (ddof 0) / sqrt(n)";
   if (args.smooth > 0.0)
     options.note += "\nsmoothed: each seed's EMA, weight " + rl::format_number(args.smooth) +
                     " (as TensorBoard); faint: the unsmoothed mean";

@@ -308,8 +308,10 @@ struct Screen {
     attach(std::move(forked));
     std::string with;
     for (const auto& [k, v] : changes) with += (with.empty() ? " with " : ", ") + k + " = " + v;
+    const auto& point = runs.back().fork;
     model.status = "forked run " + std::to_string(index + 1) + " at step " +
-                   std::to_string(snap.progress.step) + " into " + out.string() + with +
+                   (point ? std::to_string(point->step) : std::string("?")) + " into " +
+                   out.string() + with +
                    "; both go on (Runs lists them)";
     model.tab = Tab::Dashboard;
   }

@@ -455,6 +455,7 @@ TEST(TuiEndToEnd, ReScoreTypedWeightsThenForkWithThem) {
 
   t.keys("F");  // the run forks with the typed delta1; it keeps its own
   ASSERT_TRUE(t.wait_for("both go on (Runs lists them)", 90)) << t.screen();
+  EXPECT_EQ(t.screen().find("forked run 1 at step 0 "), std::string::npos) << t.screen();
   const std::string events = read_file(fork / "events.jsonl");
   EXPECT_NE(events.find("\"type\":\"fork\",\"parent\":\"" + run.string() + "\""),
             std::string::npos)
