@@ -12,11 +12,9 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <numbers>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -38,6 +36,7 @@
 #include "sim/scene_random.h"
 #include "sim/world.h"
 #include "sim/input/input_error.h"
+#include "sim/input/text_file.h"
 
 namespace fragaria::app {
 namespace {
@@ -111,11 +110,8 @@ std::vector<sim::VisualInstance> problem_pins(const std::vector<Eigen::Vector3d>
 
 // The scene file as written, its problems listed and its items with problems pinned.
 std::vector<sim::VisualInstance> scene_with_problems_marked(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file + ": cannot open the scene file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  const sim::SceneSpec spec = sim::parse_scene(text.str(), file);  // syntax: still an error
+  const sim::SceneSpec spec =
+      sim::parse_scene(input::read_input_file(file, "scene file"), file);  // syntax: still an error
   const auto problems = sim::check_scene(spec);
   std::vector<Eigen::Vector3d> marked;
   for (const auto& p : problems) {

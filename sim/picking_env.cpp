@@ -38,13 +38,6 @@ void require_valid(const char* section, const Params& p) {
 
 }  // namespace
 
-EnvParams scene_env_params(const SceneSpec& spec) {
-  EnvParams p;
-  p.reward = spec.reward;
-  p.grasp = spec.grasp;
-  return p;
-}
-
 void validate(const EnvParams& p) {
   require_valid(kEnvSection, p);
   validate(p.reward);

@@ -109,7 +109,12 @@ void validate(const GraspParams& p);
 
 // The environment's parameters for a scene: the defaults with the scene's [reward] and
 // [grasp] sections (the layer a run's configuration starts from, docs/settings.md).
-EnvParams scene_env_params(const SceneSpec& spec);
+inline EnvParams scene_env_params(const SceneSpec& spec) {
+  EnvParams p;
+  p.reward = spec.reward;
+  p.grasp = spec.grasp;
+  return p;
+}
 
 // Everything one step reports. Vectors keep their capacity between steps.
 struct StepResult {

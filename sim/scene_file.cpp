@@ -874,8 +874,7 @@ ParseOutcome parse_collecting(std::string_view toml_text, const fs::path& file) 
   if (const auto at = input::non_ascii_outside_strings(toml_text)) {
     out.problems.push_back(
         {label + ":" + std::to_string(at->line) + ":" + std::to_string(at->column), "", "",
-         "TOML syntax: a character outside ASCII outside a string or comment (TOML allows them "
-         "only there)"});
+         std::string("TOML syntax: ") + input::kNonAsciiMessage});
     return out;
   }
   toml::table root;

@@ -24,3 +24,8 @@ foreach(area sim rl rundir analysis experiment render app)
     add_subdirectory(${area})
   endif()
 endforeach()
+
+# The readers under libFuzzer, when clang has it (tests/fuzz/).
+if(TARGET fragaria_sim)
+  include(fuzz.cmake)
+endif()

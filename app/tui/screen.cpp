@@ -29,6 +29,7 @@
 #include "rl/rundir/events.h"
 #include "sim/scene_file.h"
 #include "sim/input/input_error.h"
+#include "sim/input/text_file.h"
 #include "rl/rundir/layout.h"
 
 extern char** environ;
@@ -821,14 +822,11 @@ int run_screen(const ScreenOptions& options) {
                                  : screen.session            ? screen.session->scene_file()
                                                              : "";
   if (!scene_file.empty() && (options.open_editor || std::filesystem::exists(scene_file))) {
-    std::ifstream in(scene_file, std::ios::binary);
-    if (!in) throw InputError(scene_file + ": cannot open the scene file");
-    std::ostringstream body;
-    body << in.rdbuf();
+    const std::string body = input::read_input_file(scene_file, "scene file");
     // A scene with semantic problems still opens: the editor shows them in place. One that
     // does not parse is an error for `scene edit`; the dashboard opens without the editor.
     try {
-      screen.model.editor = make_scene_editor(sim::parse_scene(body.str(), scene_file), scene_file);
+      screen.model.editor = make_scene_editor(sim::parse_scene(body, scene_file), scene_file);
     } catch (const std::invalid_argument&) {
       if (options.open_editor) throw;
     }

@@ -1,4 +1,4 @@
-set(fragaria_agent_sources agent.cpp ddpg.cpp losses.cpp networks.cpp replay_buffer.cpp sac.cpp
+set(fragaria_agent_sources agent.cpp config.cpp ddpg.cpp losses.cpp networks.cpp replay_buffer.cpp sac.cpp
     soft_agent.cpp tqc.cpp)
 target_sources(fragaria_rl PRIVATE ${fragaria_agent_sources})
 # See rl/nn/CMakeLists.txt: false warnings from GCC 12's AVX-512 intrinsics.

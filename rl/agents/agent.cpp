@@ -1,4 +1,4 @@
-// Variant names, configuration checks, the agent factory and the thread setting.
+// Configuration checks, the agent factory and the thread setting.
 #include "rl/agents/agent.h"
 
 #include "rl/agents/ddpg.h"
@@ -16,12 +16,6 @@ namespace fragaria::rl::agents {
 
 namespace {
 
-std::string joined_variants() {
-  std::string out;
-  for (const auto& name : variant_names()) out += (out.empty() ? "" : ", ") + name;
-  return out;
-}
-
 [[noreturn]] void bad(const std::string& key, const std::string& value,
                       const std::string& expected) {
   throw std::invalid_argument(key + " = " + value + ": expected " + expected);
@@ -33,28 +27,6 @@ std::string str(double v) {
 }
 
 }  // namespace
-
-const std::vector<std::string>& variant_names() {
-  static const std::vector<std::string> names{"tqc",      "tqc+dl2", "tqc+gfwn",
-                                              "drfw-tqc", "sac",     "ddpg"};
-  return names;
-}
-
-void apply_variant_flags(std::string_view variant, AgentConfig& config) {
-  bool known = false;
-  for (const auto& name : variant_names()) known = known || name == variant;
-  if (!known)
-    throw std::invalid_argument("unknown agent variant '" + std::string(variant) +
-                                "': expected one of " + joined_variants());
-  config.gfwn.enabled = variant == "tqc+gfwn" || variant == "drfw-tqc";
-  config.dl2.enabled = variant == "tqc+dl2" || variant == "drfw-tqc";
-}
-
-AgentConfig config_for_variant(std::string_view variant) {
-  AgentConfig config;
-  apply_variant_flags(variant, config);
-  return config;
-}
 
 void validate(const AgentConfig& c, int act_dim) {
   const auto& a = c.common;

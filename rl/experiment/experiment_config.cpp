@@ -11,6 +11,7 @@
 
 #include "sim/input/input_error.h"
 #include "sim/input/number_text.h"
+#include "sim/input/text_file.h"
 #include "sim/scene_file.h"
 
 namespace fragaria::rl {
@@ -235,6 +236,14 @@ std::string settings_reference() {
          "anything is written; a `--schedule` file is checked whole, line by line in step "
          "order, before the run starts. A live change that the trainer refuses is logged as "
          "an `error` event and changes nothing.\n\n"
+         "A `--config` file, a scene and a `--schedule` file are read only when each is a "
+         "regular file of at most "
+      << (input::kMaxInputFileBytes >> 20)
+      << " MiB: a folder, or a device such as `/dev/zero`, is refused at once (exit code 2, "
+         "naming the file). In TOML text, a character outside ASCII is allowed only inside "
+         "a string or a comment (and not right after a backslash), since toml++ 3.3.0 reaches "
+         "undefined behaviour on some of them elsewhere; the refusal names the file, line and "
+         "column.\n\n"
          "Rules between settings:\n\n"
          "- GFWN's K (`gfwn.groups`) divides `agent.hidden_units`, and `gfwn.norm_groups` "
          "(0: K) divides `agent.hidden_units` / K (with 256 units and norm_groups = 0, K is "

@@ -25,7 +25,11 @@ std::vector<ParamChange> ParamQueue::drain() {
 }
 
 std::vector<ParamChange> read_schedule(const std::filesystem::path& path) {
-  std::istringstream in(input::read_input_file(path, "schedule"));
+  return parse_schedule(input::read_input_file(path, "schedule"), path.string());
+}
+
+std::vector<ParamChange> parse_schedule(std::string_view text, const std::string& origin) {
+  std::istringstream in{std::string(text)};
   std::vector<ParamChange> out;
   std::string line;
   int line_no = 0;
@@ -36,7 +40,7 @@ std::vector<ParamChange> read_schedule(const std::filesystem::path& path) {
     const auto first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos) continue;
     line = line.substr(first, line.find_last_not_of(" \t\r") - first + 1);
-    const std::string where = path.string() + ":" + std::to_string(line_no);
+    const std::string where = origin + ":" + std::to_string(line_no);
     const auto space = line.find_first_of(" \t");
     if (space == std::string::npos) {
       throw InputError(where + ": '" + line + "': expected STEP KEY=VALUE");

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rl/rundir/events.h"
@@ -40,6 +41,9 @@ class ParamQueue {
 // with its FILE:LINE. Throws InputError naming the file, line and text. The keys and values
 // are checked against a run's configuration by check_schedule.
 std::vector<ParamChange> read_schedule(const std::filesystem::path& path);
+
+// The same for a schedule's text, its lines named ORIGIN:LINE.
+std::vector<ParamChange> parse_schedule(std::string_view text, const std::string& origin);
 
 // Checks every change of `schedule` from index `first` on, in order, as the trainer will
 // apply it to a run with `config`: a live setting that applies to the run, a valid value

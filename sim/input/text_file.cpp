@@ -25,8 +25,10 @@ std::string read_input_file(const fs::path& path, std::string_view what, std::si
                  ")");
   }
   const auto too_big = [&] {
-    return refuse("larger than " + std::to_string(max_bytes >> 20) + " MiB, the limit for a " +
-                  kind);
+    const bool mib = max_bytes >= (1u << 20) && max_bytes % (1u << 20) == 0;
+    const std::string limit =
+        mib ? std::to_string(max_bytes >> 20) + " MiB" : std::to_string(max_bytes) + " bytes";
+    return refuse("larger than " + limit + ", the limit for a " + kind);
   };
   const auto size = fs::file_size(path, ec);
   if (!ec && size > max_bytes) throw too_big();
@@ -55,6 +57,9 @@ std::optional<TextPosition> non_ascii_outside_strings(std::string_view s) {
   const auto starts = [&](std::size_t i, std::string_view what) {
     return s.compare(i, what.size(), what) == 0;
   };
+  const auto at = [&](std::size_t i) {
+    return TextPosition{line, static_cast<int>(i - line_start) + 1};
+  };
   for (std::size_t i = 0; i < s.size(); ++i) {
     const char c = s[i];
     if (c == '\n') {
@@ -67,9 +72,7 @@ std::optional<TextPosition> non_ascii_outside_strings(std::string_view s) {
     }
     switch (in) {
       case In::Code:
-        if (static_cast<unsigned char>(c) >= 0x80) {
-          return TextPosition{line, static_cast<int>(i - line_start) + 1};
-        }
+        if (static_cast<unsigned char>(c) >= 0x80) return at(i);
         if (c == '#') {
           in = In::Comment;
         } else if (starts(i, "\"\"\"")) {
@@ -89,6 +92,7 @@ std::optional<TextPosition> non_ascii_outside_strings(std::string_view s) {
       case In::Basic:
         if (c == '\\') {
           if (i + 1 < s.size() && s[i + 1] != '\n') ++i;  // an escaped character
+          if (static_cast<unsigned char>(s[i]) >= 0x80) return at(i);  // no such escape
         } else if (c == '"') {
           in = In::Code;
         }
@@ -98,7 +102,19 @@ std::optional<TextPosition> non_ascii_outside_strings(std::string_view s) {
         break;
       case In::MultiBasic:
         if (c == '\\') {
-          if (i + 1 < s.size() && s[i + 1] != '\n') ++i;
+          // toml++ asks whether the character after a backslash is whitespace, and after a
+          // line-ending backslash whether each character is, up to the first that is not:
+          // that one must be ASCII (TOML has no escape outside ASCII either).
+          std::size_t j = i + 1;
+          while (j < s.size() && (s[j] == ' ' || s[j] == '\t' || s[j] == '\r' || s[j] == '\n')) {
+            if (s[j] == '\n') {
+              ++line;
+              line_start = j + 1;
+            }
+            ++j;
+          }
+          if (j < s.size() && static_cast<unsigned char>(s[j]) >= 0x80) return at(j);
+          i = j == i + 1 ? j : j - 1;  // past the escaped character or the skipped blanks
         } else if (starts(i, "\"\"\"")) {
           // Up to two more quotes may close it ("""a""""" is a, then "").
           i += 2;
@@ -121,9 +137,7 @@ std::optional<TextPosition> non_ascii_outside_strings(std::string_view s) {
 void check_toml_text(std::string_view toml_text, std::string_view origin) {
   if (const auto at = non_ascii_outside_strings(toml_text)) {
     throw InputError(std::string(origin) + ":" + std::to_string(at->line) + ":" +
-                     std::to_string(at->column) +
-                     ": a character outside ASCII outside a string or comment (TOML allows "
-                     "them only in strings and comments)");
+                     std::to_string(at->column) + ": " + kNonAsciiMessage);
   }
 }
 

@@ -26,13 +26,22 @@ struct TextPosition {
 };
 
 // TOML allows characters outside ASCII only in strings and comments. toml++ 3.3.0 (Debian 12)
-// reaches undefined behaviour (TOML_UNREACHABLE in is_non_ascii_horizontal_whitespace) for
-// some of them elsewhere, e.g. `x = [0.6, 0.â`, so TOML text is checked with this before it
-// is parsed. Returns the first such character's position, or nothing when there is none.
+// asks whether such a character is whitespace in more places than that, and for U+00A1..
+// U+0499 that question reaches undefined behaviour (TOML_UNREACHABLE in
+// is_non_ascii_horizontal_whitespace): outside strings (`x = [0.6, 0.â`), after a backslash
+// in a multi-line basic string ("""\â""") and as the first character after a line-ending
+// backslash. So TOML text is checked with this before it is parsed: a character outside
+// ASCII outside a string or comment, or as the first character other than blanks after a
+// backslash in a basic string (TOML has no such escape), is refused. Returns the first such
+// character's position, or nothing when there is none.
 std::optional<TextPosition> non_ascii_outside_strings(std::string_view toml_text);
 
-// The same as a check: throws InputError "ORIGIN:LINE:COLUMN: a character outside ASCII
-// outside a string or comment (TOML allows them only there)".
+// The message for such a character, after "ORIGIN:LINE:COLUMN: ".
+inline constexpr const char* kNonAsciiMessage =
+    "a character outside ASCII outside a string or comment, or after a backslash (TOML "
+    "allows them only in strings and comments)";
+
+// The same as a check: throws InputError "ORIGIN:LINE:COLUMN: " + kNonAsciiMessage.
 void check_toml_text(std::string_view toml_text, std::string_view origin);
 
 }  // namespace fragaria::input

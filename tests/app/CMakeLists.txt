@@ -11,3 +11,4 @@ fragaria_test(test_tui_model SOURCES test_tui_model.cpp LIBS fragaria_tui_model 
 fragaria_test(test_tui_views SOURCES test_tui_views.cpp LIBS fragaria_tui_model)
 fragaria_test(test_tui_rescore_preview SOURCES test_rescore_preview.cpp LIBS fragaria_tui_model fragaria_rl)
 fragaria_test(test_tui_e2e SOURCES test_tui_e2e.cpp LIBS fragaria_tui_model TIMEOUT 240)
+fragaria_test(test_input_files SOURCES test_input_files.cpp TIMEOUT 240)

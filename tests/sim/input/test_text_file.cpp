@@ -29,7 +29,7 @@ TEST(ReadInputFile, OnlyRegularFilesOfLimitedSize) {
   const fs::path file = dir / "a.toml";
   std::ofstream(file) << "name = \"a\"\n";
   EXPECT_EQ(read_input_file(file, "scene file"), "name = \"a\"\n");
-  EXPECT_EQ(refusal(file, 4), file.string() + ": larger than 0 MiB, the limit for a scene file");
+  EXPECT_EQ(refusal(file, 4), file.string() + ": larger than 4 bytes, the limit for a scene file");
   EXPECT_EQ(refusal(dir), dir.string() + ": is a folder, not a scene file");
   EXPECT_EQ(refusal(dir / "none.toml"), (dir / "none.toml").string() + ": no such scene file");
   // A device is refused at once instead of read until memory runs out.
@@ -53,7 +53,26 @@ TEST(TomlGuard, NonAsciiOnlyInStringsAndComments) {
   ASSERT_TRUE(next);
   EXPECT_EQ(next->line, 2);
   EXPECT_EQ(next->column, 5);
-  EXPECT_THROW(check_toml_text("x = \xe2\x80\x83 1", "f.toml"), InputError);
+  // After a backslash in a basic string: the escaped character, and the first one after a
+  // line-ending backslash (toml++ asks whether they are whitespace).
+  const auto escaped = non_ascii_outside_strings("a = \"\"\"x\\\xc3\xa2\"\"\"\n");
+  ASSERT_TRUE(escaped);
+  EXPECT_EQ(escaped->column, 10);
+  const auto line_end = non_ascii_outside_strings("a = \"\"\"x\\ \r\n\n \t\xc3\xa2\"\"\"\n");
+  ASSERT_TRUE(line_end);
+  EXPECT_EQ(line_end->line, 3);
+  EXPECT_EQ(line_end->column, 3);
+  EXPECT_TRUE(non_ascii_outside_strings("a = \"\\\xc3\xa2\"\n"));
+  // Past a line-ending backslash's blanks, the string goes on (and closes) as before.
+  EXPECT_FALSE(non_ascii_outside_strings("a = \"\"\"x\\\n  y\xc3\xa2\\\"\"\"\"\n# \xc3\xa2\n"));
+  EXPECT_FALSE(non_ascii_outside_strings("a = \"\"\"x\\\n\"\"\"\nb = '\xc3\xa2'\n"));
+  EXPECT_TRUE(non_ascii_outside_strings("a = \"\"\"x\\\n\"\"\"\nb = \xc3\xa2\n"));
+  try {
+    check_toml_text("x = 1\ny = \xe2\x80\x83 1", "f.toml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), std::string("f.toml:2:5: ") + kNonAsciiMessage);
+  }
   // Text the guard passes parses (or fails) cleanly.
   EXPECT_NO_THROW(toml::parse("name = \"fraise \xc3\xa2\"\n"));
 }
