@@ -264,23 +264,26 @@ void BM_TwoCoresAtOnce(benchmark::State& state, std::string variant) {
 }
 
 // The same for the FMA loop alone (registers only, no memory): whether the two cores' vector
-// units run at full speed together. fma_two_cores_over_one = 2 t_alone / t_pair (wall).
+// units run at full speed together. Both cases run the loop in threads started for it and
+// joined (the same start cost, and the join keeps the work inside the timed span):
+// fma_two_cores_over_one = 2 t_alone / t_pair (wall).
 void BM_FmaTwoCoresAtOnce(benchmark::State& state) {
-  constexpr long kIterations = 200000;
+  constexpr long kIterations = 4000000;  // about 20 ms, so a thread's start does not count
   float sink_a = 0, sink_b = 0;
-  auto wall_loop = [](float* sink) {
+  auto timed = [&](bool pair) {
     const auto t0 = Clock::now();
-    fma_loop_seconds(kIterations, sink);
+    std::thread a([&] { fma_loop_seconds(kIterations, &sink_a); });
+    if (pair) {
+      std::thread b([&] { fma_loop_seconds(kIterations, &sink_b); });
+      b.join();
+    }
+    a.join();
     return std::chrono::duration<double>(Clock::now() - t0).count();
   };
   double alone = 0, pair = 0;
   for (auto _ : state) {
-    alone += wall_loop(&sink_a);
-    const auto t0 = Clock::now();
-    std::thread other([&] { wall_loop(&sink_b); });
-    wall_loop(&sink_a);
-    other.join();
-    pair += std::chrono::duration<double>(Clock::now() - t0).count();
+    alone += timed(false);
+    pair += timed(true);
   }
   benchmark::DoNotOptimize(sink_a + sink_b);
   state.counters["fma_two_cores_over_one"] = 2.0 * alone / pair;
