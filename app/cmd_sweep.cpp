@@ -31,7 +31,7 @@ struct SweepOptions {
   // plan
   std::string methods = "tqc,tqc+dl2,tqc+gfwn,drfw-tqc,sac,ddpg";
   std::string seeds = "0-29";
-  std::string scene, out, transfer_from;
+  std::string scene, config, out, transfer_from;
   std::vector<std::string> sets, grids;
   // run / submit / status / task
   std::string dir;
@@ -50,15 +50,20 @@ void on_stop_signal(int) {
 
 // The configuration of one run, resolved the way `fragaria train` would: defaults, the
 // scene's task sections, then each override, every value and rule checked.
-rl::ResolvedConfig resolve_overrides(const std::vector<rl::Override>& overrides) {
+rl::ResolvedConfig resolve_overrides(const std::string& config_file,
+                                     const std::vector<rl::Override>& overrides) {
 #ifdef FRAGARIA_HAS_TRAINER
-  // The same resolution and checks as `fragaria train` (the scene's task sections
-  // included); the runs start in the planning folder, so the scene path is read from here.
+  // The same resolution and checks as `fragaria train --config` (the scene's task
+  // sections included); the runs start in the planning folder, so paths are read from here.
   rl::ConfigSources sources;
+  sources.config_file = config_file;
   sources.assignments = overrides;
   const rl::BoundConfig b(rl::resolve_config(sources));
   return {b.settings.to_toml(), b.config.train.epochs, b.config.train.steps_per_epoch};
 #else
+  if (!config_file.empty())
+    throw InputError("--config " + config_file +
+                     ": this build has no trainer to resolve a configuration file with");
   return rl::overrides_only_config(overrides);
 #endif
 }
@@ -75,13 +80,21 @@ int plan(const SweepOptions& o) {
     }
     req.scene = fs::absolute(o.scene).lexically_normal().string();  // runs may start elsewhere
   }
+  if (!o.config.empty()) {
+    std::error_code ec;
+    if (!fs::is_regular_file(o.config, ec)) throw InputError("--config " + o.config + ": no such file");
+    req.config_file = fs::absolute(o.config).lexically_normal().string();
+  }
   req.workdir = fs::current_path().string();
   req.sets = o.sets;
   for (const auto& g : o.grids) req.grid.push_back(rl::parse_grid_axis(g, "--grid"));
   std::optional<rl::SweepManifest> source;
   if (!o.transfer_from.empty()) source = rl::read_manifest(o.transfer_from);
+  const auto resolve = [&req](const std::vector<rl::Override>& overrides) {
+    return resolve_overrides(req.config_file, overrides);
+  };
   rl::SweepManifest m =
-      rl::plan_sweep(req, resolve_overrides, source ? &*source : nullptr, o.transfer_from);
+      rl::plan_sweep(req, resolve, source ? &*source : nullptr, o.transfer_from);
 #ifndef FRAGARIA_HAS_TRAINER
   m.configs_resolved = false;
   std::fprintf(stderr,
@@ -139,6 +152,9 @@ void add_sweep_command(CLI::App& cli, Runner& run) {
   p->add_option("--seeds", o->seeds, "Seeds: ranges and lists such as 0-29 or 0,3,5-7")
       ->capture_default_str();
   p->add_option("--scene", o->scene, "Scene file of every run (default: the trainer's)");
+  p->add_option("--config", o->config,
+                "A configuration file under every run's method, seed, --set and --grid values, "
+                "as `train --config` reads it (e.g. scenes/configs/authors.toml)");
   p->add_option("--out", o->out, "Sweep directory to create")->required();
   p->add_option("--set", o->sets, "Setting of every run: section.key=value (repeatable)");
   p->add_option("--grid", o->grids,

@@ -281,6 +281,7 @@ SweepManifest plan_sweep(const SweepPlanRequest& request, const ConfigResolver& 
   m.seeds = request.seeds;
   m.sets = request.sets;
   m.grid = request.grid;
+  m.config_file = request.config_file;
   m.workdir = request.workdir;
   if (source) m.transfer_from = fs::absolute(source_dir).lexically_normal().string();
 
@@ -378,6 +379,7 @@ std::string manifest_to_toml(const SweepManifest& m) {
   std::vector<std::string> grid;
   for (const auto& a : m.grid) grid.push_back(a.key + "=" + join(a.values, ","));
   out << "grid = " << string_array(grid) << "\n";
+  out << "config_file = " << toml_quote(m.config_file) << "\n";
   out << "transfer_from = " << toml_quote(m.transfer_from) << "\n";
   out << "workdir = " << toml_quote(m.workdir) << "\n";
   out << "configs_resolved = " << (m.configs_resolved ? "true" : "false") << "\n";
@@ -436,6 +438,7 @@ SweepManifest manifest_from_toml(std::string_view text, std::string_view origin)
   for (const auto& g : strings_at(sweep, "grid", origin, "sweep")) {
     m.grid.push_back(parse_grid_axis(g, std::string(origin) + ": sweep.grid"));
   }
+  m.config_file = sweep["config_file"].value_or<std::string>("");
   m.transfer_from = sweep["transfer_from"].value_or<std::string>("");
   m.workdir = sweep["workdir"].value_or<std::string>("");
   m.configs_resolved = sweep["configs_resolved"].value_or(true);

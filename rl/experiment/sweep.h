@@ -70,6 +70,7 @@ struct SweepManifest {
   std::vector<std::int64_t> seeds;
   std::vector<std::string> sets;  // "key=value" as given
   std::vector<GridAxis> grid;
+  std::string config_file;       // --config: absolute, or empty (the runs' configs hold it)
   std::string transfer_from;     // absolute source sweep directory, or empty
   std::string workdir;           // where relative paths (the scene) are read from
   bool configs_resolved = true;  // false: only the overrides (no trainer in the build)
@@ -81,6 +82,7 @@ struct SweepPlanRequest {
   std::vector<std::string> methods;
   std::vector<std::int64_t> seeds;
   std::string scene;              // empty: the default scene
+  std::string config_file;        // --config (absolute): under the method, seed and sets
   std::vector<std::string> sets;  // "key=value", applied in order after method/seed
   std::vector<GridAxis> grid;     // crossed; applied after the sets
   std::string workdir;            // absolute; the trainers run there

@@ -550,7 +550,8 @@ int run_sweep_local(const fs::path& sweep_dir, const LocalRunOptions& opt) {
         failed[i] = true;
         AttemptRecord a;
         a.index = run.index;
-        a.exit_code = 1;
+        // Refused as bad input (a run another process holds): 2, as `train` would exit.
+        a.exit_code = dynamic_cast<const InputError*>(&e) ? 2 : 1;
         a.reason = e.what();
         a.backend = "local";
         append_line(sweep_dir / "attempts.jsonl", attempt_to_json(a));

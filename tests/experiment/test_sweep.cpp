@@ -183,6 +183,7 @@ TEST(Manifest, RoundTripsEveryField) {
   req.seeds = {3, 4};
   req.scene = "scenes/four.toml";
   req.sets = {"agent.batch_size=16"};
+  req.config_file = "/home/me/configs/authors \"world\".toml";
   req.grid = {parse_grid_axis("dl2.delta1=0.5,1", "--grid")};
   SweepManifest src = plan_sweep(req, fake_resolve);
   SweepManifest m = plan_sweep(req, fake_resolve, &src, "/abs/src");
@@ -198,6 +199,7 @@ TEST(Manifest, RoundTripsEveryField) {
   ASSERT_EQ(back.grid.size(), 1u);
   EXPECT_EQ(back.grid[0].values, (std::vector<std::string>{"0.5", "1"}));
   EXPECT_EQ(back.transfer_from, "/abs/src");
+  EXPECT_EQ(back.config_file, "/home/me/configs/authors \"world\".toml");
   EXPECT_EQ(back.workdir, "/home/me/fragaria");
   ASSERT_EQ(back.runs.size(), m.runs.size());
   for (std::size_t i = 0; i < m.runs.size(); ++i) {

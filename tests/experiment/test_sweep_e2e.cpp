@@ -9,6 +9,7 @@
 
 #include <fstream>
 
+#include "rl/rundir/run_lock.h"
 #include "tests/experiment/sweep_test_util.h"
 
 using namespace sweep_test;
@@ -182,6 +183,78 @@ TEST(SweepLocalE2E, FailedRunHasItsReasonAndIsNotRetriedUnlessAsked) {
   EXPECT_NE(read_file(log).find("broken.toml"), std::string::npos) << read_file(log);
   EXPECT_FALSE(fs::exists(root / "bad"));
   EXPECT_EQ(run({kBinary, "sweep", "run", (root / "nothing").string()}, {}, log), 2);
+  fs::remove_all(root);
+}
+
+// `sweep plan --config FILE`: the file lies under every run's method, seed and --set (as
+// with `train --config`), the manifest names it, and a missing file or a bad value in it
+// stops the plan with exit 2 naming the file and key, writing nothing.
+TEST(SweepPlanE2E, AConfigFileUnderEveryRun) {
+  const fs::path root = scratch("sweep_plan_config");
+  fs::create_directories(root);
+  const fs::path log = root / "log.txt";
+  {
+    std::ofstream(root / "base.toml") << "[train]\nscene = \"" << kScene
+                                      << "\"\nepochs = 7\n[reward]\ndelta1 = 80.0\n"
+                                         "delta2 = 90.0\n[agent]\nhidden_units = 64\n";
+  }
+  ASSERT_EQ(run({kBinary, "sweep", "plan", "--methods", "tqc,drfw-tqc", "--seeds", "0-1",
+                 "--config", (root / "base.toml").string(), "--set", "reward.delta2=95",
+                 "--out", (root / "sw").string()},
+                {}, log),
+            0)
+      << read_file(log);
+  const std::string manifest = read_file(root / "sw" / "sweep.toml");
+  EXPECT_NE(manifest.find("config_file = \"" + (root / "base.toml").string() + "\""),
+            std::string::npos)
+      << manifest;
+  for (const char* name : {"tqc/seed-0", "drfw-tqc/seed-1"}) {
+    const std::string c = read_file(root / "sw" / "configs" / (std::string(name) + ".toml"));
+    EXPECT_NE(c.find("delta1 = 80.0"), std::string::npos) << name << "\n" << c;
+    EXPECT_NE(c.find("delta2 = 95.0"), std::string::npos) << c;  // --set over the file
+    EXPECT_NE(c.find("epochs = 7"), std::string::npos) << c;
+    EXPECT_NE(c.find("hidden_units = 64"), std::string::npos) << c;
+  }
+  EXPECT_NE(read_file(root / "sw" / "configs" / "drfw-tqc" / "seed-1.toml").find("seed = 1"),
+            std::string::npos);
+  EXPECT_EQ(run({kBinary, "sweep", "plan", "--seeds", "0", "--config",
+                 (root / "missing.toml").string(), "--out", (root / "bad").string()},
+                {}, log),
+            2);
+  EXPECT_NE(read_file(log).find("missing.toml: no such file"), std::string::npos) << read_file(log);
+  {
+    std::ofstream(root / "negative.toml") << "[reward]\ndelta1 = -5.0\n";
+  }
+  EXPECT_EQ(run({kBinary, "sweep", "plan", "--seeds", "0", "--scene", kScene, "--config",
+                 (root / "negative.toml").string(), "--out", (root / "bad").string()},
+                {}, log),
+            2);
+  EXPECT_NE(read_file(log).find("negative.toml"), std::string::npos) << read_file(log);
+  EXPECT_NE(read_file(log).find("reward.delta1"), std::string::npos) << read_file(log);
+  EXPECT_FALSE(fs::exists(root / "bad"));
+  fs::remove_all(root);
+}
+
+// A run that another process holds is refused by the runner: its attempt records exit 2
+// (bad input, as `train` exits on it) with the reason, the other runs go on, and the held
+// run's folder is left as it is.
+TEST(SweepLocalE2E, AHeldRunIsRefusedWithExitTwo) {
+  const fs::path root = scratch("sweep_e2e_held");
+  const fs::path log = root / "log.txt";
+  const TrainerChoice t = fake_trainer(kFake, 2, 20);
+  const Sweep sw = plan(root / "sweep", t, "tqc", "0-1", log);
+  ASSERT_EQ(sw.runs.size(), 2u);
+  fs::create_directories(sw.runs[0]);
+  std::ofstream(sw.runs[0] / "config.toml") << "[train]\n";
+  {
+    const fragaria::rl::RunLock held = fragaria::rl::RunLock::acquire(sw.runs[0]);
+    EXPECT_EQ(run({kBinary, "sweep", "run", sw.dir.string(), "--jobs", "1"}, t.env, log), 1);
+  }
+  const std::string attempts = read_file(sw.dir / "attempts.jsonl");
+  EXPECT_NE(attempts.find("\"index\":0,\"exit_code\":2,"), std::string::npos) << attempts;
+  EXPECT_NE(attempts.find("is being written by process"), std::string::npos) << attempts;
+  EXPECT_EQ(read_file(sw.runs[0] / "config.toml"), "[train]\n");
+  EXPECT_TRUE(fs::exists(sw.runs[1] / "epochs.csv"));
   fs::remove_all(root);
 }
 
