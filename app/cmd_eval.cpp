@@ -7,6 +7,7 @@
 
 #include "app/cli_checks.h"
 #include "app/commands.h"
+#include "rl/experiment/evaluation.h"
 #include "rl/experiment/trainer.h"
 
 namespace fragaria::app {

@@ -29,6 +29,7 @@
 #include "render/video.h"
 #include "rl/experiment/replay.h"
 #include "rl/experiment/run_files.h"
+#include "rl/experiment/evaluation.h"
 #include "rl/experiment/trainer.h"
 #include "rl/rundir/actions.h"
 #include "sim/picking_env.h"

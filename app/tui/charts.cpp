@@ -238,14 +238,20 @@ void draw_epoch_chart(Canvas& canvas, const Rect& area, const EpochChart& chart)
   auto value_row = [&](double v) {
     return std::clamp(static_cast<int>(std::ceil(fraction(v) * bar_rows)) - 1, 0, bar_rows - 1);
   };
-  // Marks: the columns of the epochs in which a live change applied, and whose.
+  // Marks: the columns of the epochs in which a live change applied or a fork started, and
+  // whose (a fork's mark wins its column).
   std::vector<int> mark_series(plot_w, -1);
+  std::vector<bool> fork_mark(plot_w, false);
+  const auto mark = [&](int k, int e, bool fork) {
+    if (e < 0 || e >= total) return;
+    const int c = epoch_columns(e, total, plot_w).first;
+    if (c >= plot_w || (fork_mark[c] && !fork)) return;
+    mark_series[c] = k;
+    fork_mark[c] = fork;
+  };
   for (int k = 0; k < static_cast<int>(chart.series.size()); ++k) {
-    for (int e : chart.series[k].change_epochs) {
-      if (e < 0 || e >= total) continue;
-      const int c = epoch_columns(e, total, plot_w).first;
-      if (c < plot_w) mark_series[c] = k;
-    }
+    for (int e : chart.series[k].change_epochs) mark(k, e, false);
+    mark(k, chart.series[k].fork_epoch, true);
   }
   auto mark_style = [&](int k, std::uint8_t attrs) {
     return Style{bars ? Color::Accent : chart.series[k].color, attrs};
@@ -328,7 +334,8 @@ void draw_epoch_chart(Canvas& canvas, const Rect& area, const EpochChart& chart)
   }
   for (int c = 0; c < plot_w; ++c) {
     if (mark_series[c] >= 0) {
-      canvas.put(axis_row, plot_col + c, glyph(u, U'\u25b2', '^'),
+      canvas.put(axis_row, plot_col + c,
+                 fork_mark[c] ? glyph(u, U'\u25c6', 'F') : glyph(u, U'\u25b2', '^'),
                  mark_style(mark_series[c], attr::kBold));
     } else {
       canvas.put(axis_row, plot_col + c,

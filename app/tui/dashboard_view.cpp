@@ -112,7 +112,7 @@ void draw_lines(Canvas& cv, const Rect& r, const std::vector<std::string>& lines
     cv.text(r.row + 1 + i, r.col + 1, lines[i], r.width - 2, style);
 }
 
-void draw_episode(Canvas& cv, const Rect& r, const rl::TrainerSnapshot& snap, bool controllable) {
+void draw_episode(Canvas& cv, const Rect& r, const rl::TrainerSnapshot& snap) {
   cv.title_rule(
       r.row, r.col, r.width,
       pick_title(Panel::Episode, {"Last episode: reward terms", "Last episode"}, r.width));
@@ -128,8 +128,8 @@ void draw_episode(Canvas& cv, const Rect& r, const rl::TrainerSnapshot& snap, bo
             item("picks", std::to_string(e.picks) + "/" + std::to_string(e.targets)),
             e.success ? "success" : "", e.truncated ? "truncated" : ""},
            w);
-  if (!controllable) {
-    lines.push_back("(reward terms are not in the run's files)");
+  if (!snap.episode_terms) {
+    lines.push_back("(no episode_terms.csv)");
   } else {
     for (auto& l : pack({item("r_dis", fmt("%.1f", e.r_dis)), item("r_tru", fmt("%.1f", e.r_tru)),
                          item("r_col", fmt("%.1f", e.r_col)), item("r_suc", fmt("%.1f", e.r_suc))},
@@ -275,7 +275,7 @@ void draw_dashboard(Canvas& cv, const Rect& body, const TuiModel& model, const V
         draw_chart_panel(cv, r, panel, model, facts);
         break;
       case Panel::Episode:
-        draw_episode(cv, r, snap, facts.controllable);
+        draw_episode(cv, r, snap);
         break;
       case Panel::Learner:
         draw_learner(cv, r, snap, facts.controllable);

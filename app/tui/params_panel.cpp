@@ -34,6 +34,10 @@ ParamPanel make_param_panel(const std::vector<input::SettingState>& settings, Pa
     f.text = f.applied = s.value;
     panel.fields.push_back(std::move(f));
   }
+  // The task's and the learner's settings first (the reward weights at the top), the run's
+  // own (train.threads) after them.
+  std::stable_partition(panel.fields.begin(), panel.fields.end(),
+                        [](const ParamField& f) { return f.key.rfind("train.", 0) != 0; });
   return panel;
 }
 

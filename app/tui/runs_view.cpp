@@ -87,12 +87,12 @@ void draw_runs(Canvas& cv, const Rect& body, const TuiModel& model, const ViewFa
           *facts.runs[i].snap, success ? EpochMetric::SuccessRate : EpochMetric::Reward);
       s.values = data.values;
       s.change_epochs = data.change_epochs;
-      // A fork's start is marked as its changes are (its --set changes apply there).
+      // A fork's start has its own mark (its changes apply there too).
       const auto& snap = *facts.runs[i].snap;
       if (facts.runs[i].fork_step >= 0 && snap.progress.epochs > 0) {
         const std::int64_t per_epoch =
             std::max<std::int64_t>(1, snap.progress.total_steps / snap.progress.epochs);
-        s.change_epochs.push_back(static_cast<int>(facts.runs[i].fork_step / per_epoch));
+        s.fork_epoch = static_cast<int>(facts.runs[i].fork_step / per_epoch);
       }
       chart.series.push_back(std::move(s));
     }
@@ -108,8 +108,8 @@ void draw_runs(Canvas& cv, const Rect& body, const TuiModel& model, const ViewFa
         success ? "Success rate PS (%) of every run" : "Reward per epoch of every run";
     if (model.smoothing > 0) title += "  EMA " + format_number("%.2g", model.smoothing);
     const std::string legend = facts.unicode
-                                   ? "  \u25b2 live change or fork, in the run's colour"
-                                   : "  ^ live change or fork, in the run's colour";
+                                   ? "  \u25b2 live change, \u25c6 fork, in the run's colour"
+                                   : "  ^ live change, F fork, in the run's colour";
     if (utf8_length(title + legend) + 4 <= body.width) title += legend;
     cv.title_rule(top, body.col, body.width, title);
     draw_epoch_chart(cv, {top + 1, body.col, height - 1, body.width - 1}, chart);

@@ -288,8 +288,23 @@ struct Screen {
     }
   }
 
+  // Runs side by side get a core each: run `index`, while it trains, goes on with one
+  // learner thread (a live change of train.threads, logged in its events like any other).
+  // Returns the status line's note ("" when it has one already or does not train).
+  std::string one_learner_thread(int index) {
+    HeldRun& r = runs[index];
+    if (!r.session->controllable()) return "";
+    const rl::RunState state = r.snap.state;
+    if (state != rl::RunState::Running && state != rl::RunState::Paused) return "";
+    const auto it = std::find_if(r.snap.settings.begin(), r.snap.settings.end(),
+                                 [](const input::SettingState& s) { return s.key == "train.threads"; });
+    if (it == r.snap.settings.end() || it->value == "1") return "";
+    r.session->apply({{"train.threads", "1"}});
+    return ", run " + std::to_string(index + 1) + " now with one learner thread";
+  }
+
   // Forks run `index` from its latest checkpoint into a folder beside it and shows the fork;
-  // both go on, one learner thread for the fork.
+  // both go on with one learner thread each.
   void make_fork(int index, const std::vector<std::pair<std::string, std::string>>& changes) {
     const std::filesystem::path parent = runs[index].session->run_dir();
     rl::ForkOptions f;
@@ -310,10 +325,11 @@ struct Screen {
     std::string with;
     for (const auto& [k, v] : changes) with += (with.empty() ? " with " : ", ") + k + " = " + v;
     const auto& point = runs.back().fork;
+    const std::string threads = one_learner_thread(index);
     model.status = "forked run " + std::to_string(index + 1) + " at step " +
                    (point ? std::to_string(point->step) : std::string("?")) + " into " +
                    out.string() + with +
-                   "; both go on (Runs lists them)";
+                   "; both go on (Runs lists them)" + threads;
     model.tab = Tab::Dashboard;
   }
 
@@ -426,7 +442,7 @@ struct Screen {
         else if (session)
           request.scene_file = session->scene_file();
         request.settings = c.changes;
-        // Side by side, each learner gets one core (the setting is the process's).
+        // Side by side, each learner gets one core.
         if (c.keep_running) request.settings.emplace_back("train.threads", "1");
         const int previous = shown;
         std::unique_ptr<TrainingSession> started;
@@ -442,7 +458,8 @@ struct Screen {
           runs[previous].session->stop(true);
           note = "; run " + std::to_string(previous + 1) + " stopped with a checkpoint";
         } else if (previous >= 0) {
-          note = "; run " + std::to_string(previous + 1) + " goes on (Runs lists both)";
+          note = "; run " + std::to_string(previous + 1) + " goes on (Runs lists both)" +
+                 one_learner_thread(previous);
         }
         model.status = "training " + snap.algo + " on " + session->scene_file() + " in " +
                        session->run_dir().string() + note;

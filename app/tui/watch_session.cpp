@@ -110,21 +110,17 @@ class WatchSession final : public TrainingSession {
 
     // As with epochs.csv: a row or line being written waits for the next reload, damage
     // found later keeps what was read before.
-    std::deque<rl::EpisodeRecord> recent;
+    rl::RecentEpisodes recent;
     try {
-      std::error_code ec;
-      if (fs::exists(dir_ / rl::kEpisodesFile, ec)) {
-        for (const rl::EpisodeRecord& e : rl::read_episodes(dir_ / rl::kEpisodesFile)) {
-          recent.push_back(e);
-          if (recent.size() > 20) recent.pop_front();
-        }
-      }
+      recent = rl::read_recent_episodes(dir_, rl::kRecentEpisodes);
     } catch (const std::invalid_argument& e) {
       if (!watching_) throw InputError(e.what());
-      recent = snap_.recent_episodes;
+      recent.episodes = snap_.recent_episodes;
+      recent.with_terms = snap_.episode_terms;
       if (epochs_error.empty()) epochs_error = e.what();
     }
-    s.recent_episodes = std::move(recent);
+    s.recent_episodes = std::move(recent.episodes);
+    s.episode_terms = recent.with_terms;
 
     try {
       for (const rl::Event& e : rl::read_events(dir_)) {

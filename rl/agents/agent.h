@@ -100,6 +100,10 @@ class Agent {
   /// an invalid K (the settings schema validates every value first: K divides hidden_units,
   /// and norm_groups, 0 meaning K, divides hidden_units / K).
   virtual LiveEffect apply_live(const AgentConfig& config) = 0;
+  /// Threads of the updates from the next one on (the calling thread and threads - 1
+  /// helpers, rl/nn/workers.h; DDPG's update has one). Results do not depend on it.
+  /// Throws std::invalid_argument for threads < 1.
+  virtual void set_threads(int threads) = 0;
   /// Entropy coefficient now (0 for DDPG).
   virtual double alpha() const = 0;
 

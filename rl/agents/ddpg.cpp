@@ -223,6 +223,11 @@ void DdpgAgent::load_networks_from(const Agent& other_agent) {
   policy_stale_ = true;
 }
 
+void DdpgAgent::set_threads(int threads) {
+  if (threads < 1) throw std::invalid_argument("set_threads: expected 1 or more, not " +
+                                               std::to_string(threads));
+}
+
 LiveEffect DdpgAgent::apply_live(const AgentConfig& config) {
   AgentConfig next = config;
   apply_variant_flags(variant_, next);

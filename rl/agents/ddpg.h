@@ -33,6 +33,7 @@ class DdpgAgent final : public Agent {
   void load(std::istream& in) override;
   void load_networks_from(const Agent& other) override;
   LiveEffect apply_live(const AgentConfig& config) override;
+  void set_threads(int threads) override;
   double alpha() const override { return 0.0; }
   std::int64_t macs_per_update() const override;
 

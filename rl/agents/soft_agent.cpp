@@ -132,6 +132,14 @@ void SoftAgentBase::random_action(std::span<float> action) {
   }
 }
 
+void SoftAgentBase::set_threads(int threads) {
+  if (threads < 1) throw std::invalid_argument("set_threads: expected 1 or more, not " +
+                                               std::to_string(threads));
+  if (threads == threads_) return;
+  threads_ = threads;
+  workers_.reset();  // the next update makes a team of the new size
+}
+
 nn::Workers& team_for(std::unique_ptr<nn::Workers>& workers, int threads) {
   if (!workers) workers = std::make_unique<nn::Workers>(threads);
   return *workers;

@@ -84,6 +84,7 @@ class SoftAgentBase : public Agent {
   void load(std::istream& in) override;
   void load_networks_from(const Agent& other) override;
   LiveEffect apply_live(const AgentConfig& config) override;
+  void set_threads(int threads) override;
   double alpha() const override;
   std::int64_t macs_per_update() const override;
 

@@ -30,8 +30,7 @@ struct TrainParams {
   // Epoch checkpoints kept beside the latest (checkpoint/epoch-N.bin), for forks at an
   // earlier epoch (`train --fork DIR --at N`); 0 keeps only the latest.
   int keep_checkpoints = 0;
-  // Learner threads: 0 picks automatic_threads() (below) when the run starts;
-  // results do not depend on it.
+  // Learner threads: 0 picks automatic_threads() (below); results do not depend on it.
   int threads = 0;
   bool log_contacts = true;    // contacts.csv
   // epochs.csv's reset_count counts the resets that began an episode in the epoch, as the
@@ -66,8 +65,10 @@ struct TrainParams {
     v.field("keep_checkpoints", s.keep_checkpoints).range(0, 1e6).label("keep checkpoints")
         .doc("epoch checkpoints kept beside the latest as checkpoint/epoch-N.bin, the newest N, "
              "for `train --fork DIR --at N` (0: only the latest; each costs a checkpoint's size)");
-    v.field("threads", s.threads).range(0, 64).label("threads")
-        .doc("learner threads (0: automatic, the processors the run may use, at most 2; more than the cores is slower)");
+    v.field("threads", s.threads).range(0, 64).live().label("threads")
+        .doc("learner threads (0: automatic, the processors the run may use, at most 2; more than "
+             "the cores is slower); live: from the next update, e.g. 1 when a fork or another "
+             "job shares the cores");
     v.field("log_contacts", s.log_contacts).label("log contacts")
         .doc("write contacts.csv (the confusion matrix's data)");
     v.field("count_resets", s.count_resets).label("count resets")

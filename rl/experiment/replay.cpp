@@ -7,6 +7,7 @@
 
 #include "rl/experiment/experiment_config.h"
 #include "rl/experiment/run_files.h"
+#include "rl/rundir/layout.h"
 #include "sim/picking_env.h"
 #include "sim/scene_file.h"
 
@@ -19,7 +20,7 @@ void require_run(const fs::path& run_dir) {
   std::error_code ec;
   if (!fs::is_directory(run_dir, ec))
     throw std::invalid_argument(run_dir.string() + ": no such run directory");
-  if (!fs::is_regular_file(run_dir / "config.toml", ec))
+  if (!fs::is_regular_file(run_dir / kConfigFile, ec))
     throw std::invalid_argument(run_dir.string() + ": not a run directory (no config.toml)");
 }
 
@@ -59,7 +60,7 @@ EpisodeRecord replay_actions(const fs::path& run_dir, const EpisodeActions& reco
                              const FrameFn& on_frame) {
   require_run(run_dir);
   BoundConfig bound;
-  bound.settings.load_toml_file(run_dir / "config.toml");
+  bound.settings.load_toml_file(run_dir / kConfigFile);
   agents::apply_variant_flags(bound.config.train.algo, bound.config.agent);
   const std::string origin = (run_dir / kActionsFile).string() + ", episode " +
                              std::to_string(record.episode);

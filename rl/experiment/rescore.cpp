@@ -8,6 +8,7 @@
 #include "rl/experiment/binary_io.h"
 #include "rl/experiment/experiment_config.h"
 #include "rl/rundir/episode_terms.h"
+#include "rl/rundir/layout.h"
 
 namespace fragaria::rl {
 
@@ -104,11 +105,11 @@ RunRescore rescore_run(const std::filesystem::path& run_dir,
   if (!fs::is_directory(run_dir, ec))
     throw std::invalid_argument(run_dir.string() + ": no such run directory");
   BoundConfig bound;
-  const fs::path ckpt = run_dir / "checkpoint" / "checkpoint.bin";
+  const fs::path ckpt = run_dir / kCheckpointDir / kCheckpointFile;
   if (fs::exists(ckpt, ec)) {
     bound.settings.load_toml(BlobFile::load(ckpt).at("config", ckpt), ckpt.string());
-  } else if (fs::exists(run_dir / "config.toml", ec)) {
-    bound.settings.load_toml_file(run_dir / "config.toml");
+  } else if (fs::exists(run_dir / kConfigFile, ec)) {
+    bound.settings.load_toml_file(run_dir / kConfigFile);
   } else {
     throw std::invalid_argument(run_dir.string() + ": not a run directory (no config.toml)");
   }

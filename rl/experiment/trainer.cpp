@@ -191,7 +191,7 @@ struct Trainer::Impl {
     const int act_dim = env->action_size();
     const Eigen::VectorXf high =
         Eigen::VectorXf::Constant(act_dim, static_cast<float>(cfg.env.action_limit_rad));
-    agents::set_num_threads(cfg.train.threads > 0 ? cfg.train.threads : automatic_threads());
+    agents::set_num_threads(learner_threads());
     const auto seed = static_cast<std::uint64_t>(cfg.train.seed);
     agent = agents::make_agent(cfg.train.algo, obs_dim, act_dim, -high, high, cfg.agent, seed);
     buffer = std::make_unique<agents::ReplayBuffer>(
@@ -225,6 +225,7 @@ struct Trainer::Impl {
     // The log was cut back to the checkpoint at a row's end: every row in it is whole.
     snap.epochs = read_epochs(dir / kEpochsFile, EpochsReading::kFinished).rows;
     snap.learner = read_learner(dir / kLearnerFile);
+    snap.recent_episodes = read_recent_episodes(dir, kRecentEpisodes).episodes;
     for (const Event& e : read_events(dir)) {
       if (e.type == "param") snap.change_steps.push_back(e.step);
       snap.recent_events.push_back(e.line);
@@ -255,6 +256,11 @@ struct Trainer::Impl {
     touching.clear();
   }
 
+  // The learner threads train.threads asks for (0: automatic).
+  int learner_threads() const {
+    return cfg.train.threads > 0 ? cfg.train.threads : automatic_threads();
+  }
+
   // Applies one live change; returns false (with an event) when it is refused.
   bool apply_change(const ParamChange& change, const char* source, bool log) {
     const std::string& key = change.key;
@@ -269,6 +275,9 @@ struct Trainer::Impl {
         env->set_reward_params(cfg.env.reward);
       } else if (section == sim::kGraspSection) {
         env->set_grasp_params(cfg.env.grasp);
+      } else if (key == "train.threads") {
+        agent->set_threads(learner_threads());
+        effect = "learner threads: " + std::to_string(learner_threads());
       } else {
         effect = apply_agent_live();
       }
@@ -366,7 +375,7 @@ struct Trainer::Impl {
     {
       std::lock_guard lock(snapshot_mutex);
       snap.recent_episodes.push_back(e);
-      while (snap.recent_episodes.size() > 20) snap.recent_episodes.pop_front();
+      while (snap.recent_episodes.size() > kRecentEpisodes) snap.recent_episodes.pop_front();
     }
     ++episode;
     begin_episode();
@@ -374,7 +383,7 @@ struct Trainer::Impl {
 
   // What a failed run leaves to resume from.
   std::string kept_checkpoint() const {
-    const fs::path ckpt = dir / "checkpoint" / "checkpoint.bin";
+    const fs::path ckpt = dir / kCheckpointDir / kCheckpointFile;
     if (!fs::exists(ckpt)) return "and no checkpoint had been written yet (nothing to resume)";
     return "the last good checkpoint (" + ckpt.string() + ") is kept";
   }
@@ -635,7 +644,7 @@ struct Trainer::Impl {
       }
       {
         BoundConfig base;
-        base.settings.load_toml_file(dir / "config.toml");
+        base.settings.load_toml_file(dir / kConfigFile);
         records.set_base(base.settings);
       }
 
@@ -686,10 +695,10 @@ struct Trainer::Impl {
       touching = saved_touching;
       rng_from_text(episode_seeds, rng);
 
-      epochs_log = AppendLog::open_at(dir / "epochs.csv", epochs_bytes);
-      episodes_log = AppendLog::open_at(dir / "episodes.csv", episodes_bytes);
-      contacts_log = AppendLog::open_at(dir / "contacts.csv", contacts_bytes);
-      events_log = AppendLog::open_at(dir / "events.jsonl", events_bytes);
+      epochs_log = AppendLog::open_at(dir / kEpochsFile, epochs_bytes);
+      episodes_log = AppendLog::open_at(dir / kEpisodesFile, episodes_bytes);
+      contacts_log = AppendLog::open_at(dir / kContactsFile, contacts_bytes);
+      events_log = AppendLog::open_at(dir / kEventsFile, events_bytes);
       // Its own event, written after the file (older checkpoints: within events_bytes).
       if (const auto e = file.blobs.find("event"); e != file.blobs.end()) event_line(e->second);
       const auto blob = file.blobs.find("records");
@@ -749,7 +758,7 @@ std::unique_ptr<Trainer> Trainer::create(const ExperimentConfig& config, const f
   std::unique_ptr<agents::Agent> source_agent;
   std::unique_ptr<agents::ReplayBuffer> source_buffer;
   if (!transfer.from.empty()) {
-    const fs::path ckpt = transfer.from / "checkpoint" / "checkpoint.bin";
+    const fs::path ckpt = transfer.from / kCheckpointDir / kCheckpointFile;
     const BlobFile file = BlobFile::load(ckpt);
     BoundConfig source(config_from_toml(file.at("config", ckpt), ckpt.string()));
     const int obs_dim = impl->env->observation_size();
@@ -790,10 +799,10 @@ std::unique_ptr<Trainer> Trainer::create(const ExperimentConfig& config, const f
   impl->lock = RunLock::acquire(out_dir);
   impl->run_config = impl->bound.settings.to_toml();
   write_file_atomic(out_dir / kConfigFile, impl->run_config);
-  impl->epochs_log = AppendLog::create(out_dir / "epochs.csv", kEpochsHeader);
-  impl->episodes_log = AppendLog::create(out_dir / "episodes.csv", kEpisodesHeader);
-  impl->contacts_log = AppendLog::create(out_dir / "contacts.csv", kContactsHeader);
-  impl->events_log = AppendLog::create(out_dir / "events.jsonl", "");
+  impl->epochs_log = AppendLog::create(out_dir / kEpochsFile, kEpochsHeader);
+  impl->episodes_log = AppendLog::create(out_dir / kEpisodesFile, kEpisodesHeader);
+  impl->contacts_log = AppendLog::create(out_dir / kContactsFile, kContactsHeader);
+  impl->events_log = AppendLog::create(out_dir / kEventsFile, "");
   impl->records.create(out_dir, impl->bound.settings);
   impl->event(JsonLine(0, "start").add("algo", impl->cfg.train.algo)
                   .add("scene", impl->cfg.train.scene).add("seed", impl->cfg.train.seed));
@@ -818,7 +827,7 @@ std::unique_ptr<Trainer> Trainer::resume(const fs::path& run_dir, std::vector<Pa
   if (!fs::is_directory(run_dir, ec)) {
     throw InputError(run_dir.string() + ": no such run directory");
   }
-  const fs::path ckpt = run_dir / "checkpoint" / "checkpoint.bin";
+  const fs::path ckpt = run_dir / kCheckpointDir / kCheckpointFile;
   if (!fs::exists(ckpt, ec)) {
     throw InputError(run_dir.string() +
                                 ": has no checkpoint yet (checkpoint/checkpoint.bin); start "
@@ -1002,147 +1011,6 @@ std::optional<input::SettingProblem> Trainer::check_change(const std::string& ke
 TrainerSnapshot Trainer::snapshot() const {
   std::lock_guard lock(impl_->snapshot_mutex);
   return impl_->snap;
-}
-
-namespace {
-
-// A finished or stopped run's configuration, environment and actor, for
-// evaluation and replays.
-struct LoadedRun {
-  BoundConfig bound;
-  std::unique_ptr<sim::PickingEnv> env;
-  std::unique_ptr<agents::Agent> agent;
-};
-
-std::unique_ptr<LoadedRun> load_run(const fs::path& run_dir, std::uint64_t seed,
-                                    const std::string& scene_override,
-                                    const fs::path& checkpoint = {}) {
-  std::error_code ec;
-  if (!fs::is_directory(run_dir, ec)) {
-    throw InputError(run_dir.string() + ": no such run directory");
-  }
-  const fs::path ckpt = checkpoint.empty() ? run_dir / "checkpoint" / "checkpoint.bin" : checkpoint;
-  if (!fs::exists(ckpt, ec)) {
-    throw InputError(checkpoint.empty()
-                                    ? run_dir.string() + ": has no checkpoint (checkpoint/checkpoint.bin)"
-                                    : ckpt.string() + ": no such checkpoint");
-  }
-  const BlobFile file = BlobFile::load(ckpt);
-  auto run = std::make_unique<LoadedRun>();
-  ExperimentConfig& c = run->bound.config;
-  c = config_from_toml(file.at("config", ckpt), ckpt.string());
-  if (!scene_override.empty()) c.train.scene = scene_override;
-  const sim::SceneSpec scene = sim::load_scene(c.train.scene);
-  run->env = std::make_unique<sim::PickingEnv>(scene, c.env,
-                                               static_cast<std::uint64_t>(c.train.seed));
-  const int act_dim = run->env->action_size();
-  const Eigen::VectorXf high =
-      Eigen::VectorXf::Constant(act_dim, static_cast<float>(c.env.action_limit_rad));
-  run->agent = agents::make_agent(c.train.algo, run->env->observation_size(), act_dim, -high,
-                                  high, c.agent, seed);
-  std::istringstream a(file.at("agent", ckpt));
-  run->agent->load(a);
-  return run;
-}
-
-}  // namespace
-
-EvalResult evaluate_run(const fs::path& run_dir, int episodes, bool deterministic,
-                        std::uint64_t seed, const std::string& scene_override) {
-  if (episodes < 1) throw InputError("--episodes must be at least 1");
-  auto run = load_run(run_dir, seed, scene_override);
-  sim::PickingEnv& env = *run->env;
-  agents::Agent* agent = run->agent.get();
-  const int act_dim = env.action_size();
-
-  EvalResult out;
-  std::mt19937_64 seeds(seed);
-  std::vector<float> obs, action(static_cast<std::size_t>(act_dim));
-  double angle_sum = 0, steps_sum = 0, return_sum = 0;
-  int picks_total = 0, angle_count = 0;
-  for (int ep = 0; ep < episodes; ++ep) {
-    EpisodeRecord rec;
-    rec.episode = ep;
-    rec.seed = seeds();
-    const auto& o = env.reset(rec.seed);
-    obs.assign(o.begin(), o.end());
-    double ep_angle = 0;
-    int ep_picks = 0;
-    while (true) {
-      agent->act(obs, action, deterministic);
-      const sim::StepResult& r = env.step(action);
-      ++rec.steps;
-      rec.episode_return += r.reward;
-      for (double e : r.pick_angle_errors_rad) {
-        ep_angle += e;
-        ++ep_picks;
-      }
-      if (r.terminated || r.truncated) {
-        record_ending(rec, r, env.target_count());
-        break;
-      }
-      obs.assign(r.observation.begin(), r.observation.end());
-    }
-    rec.mean_angle_error = ep_picks > 0 ? ep_angle / ep_picks : std::nan("");
-    angle_sum += ep_angle;
-    angle_count += ep_picks;
-    picks_total += rec.picks;
-    steps_sum += rec.steps;
-    return_sum += rec.episode_return;
-    out.successes += rec.success ? 1 : 0;
-    out.records.push_back(rec);
-  }
-  out.episodes = episodes;
-  out.success_rate = static_cast<double>(out.successes) / episodes;
-  out.picks_per_episode = static_cast<double>(picks_total) / episodes;
-  out.mean_angle_error = angle_count > 0 ? angle_sum / angle_count : std::nan("");
-  out.mean_steps = steps_sum / episodes;
-  out.mean_return = return_sum / episodes;
-  return out;
-}
-
-}  // namespace fragaria::rl
-
-namespace fragaria::rl {
-
-EpisodeRecord replay_episode(const fs::path& run_dir, std::int64_t episode, bool deterministic,
-                             const std::function<void(const sim::PickingEnv&)>& on_frame,
-                             const fs::path& checkpoint) {
-  // The episode's seed, from episodes.csv.
-  std::error_code ec;
-  if (!fs::is_directory(run_dir, ec))
-    throw InputError(run_dir.string() + ": no such run directory");
-  const fs::path episodes_csv = run_dir / kEpisodesFile;
-  std::optional<std::uint64_t> seed;
-  const auto rows = read_episodes(episodes_csv);
-  for (const auto& r : rows)
-    if (r.episode == episode) seed = r.seed;
-  if (!seed) {
-    throw InputError(episodes_csv.string() + ": no episode " + std::to_string(episode) +
-                     " (the run has " + std::to_string(rows.size()) + " ended episodes)");
-  }
-  auto run = load_run(run_dir, *seed, "", checkpoint);
-  sim::PickingEnv& env = *run->env;
-  EpisodeRecord rec;
-  rec.episode = episode;
-  rec.seed = *seed;
-  const auto& o = env.reset(*seed);
-  std::vector<float> obs(o.begin(), o.end());
-  std::vector<float> action(static_cast<std::size_t>(env.action_size()));
-  on_frame(env);
-  while (true) {
-    run->agent->act(obs, action, deterministic);
-    const sim::StepResult& r = env.step(action);
-    ++rec.steps;
-    rec.episode_return += r.reward;
-    on_frame(env);
-    if (r.terminated || r.truncated) {
-      record_ending(rec, r, env.target_count());
-      break;
-    }
-    obs.assign(r.observation.begin(), r.observation.end());
-  }
-  return rec;
 }
 
 }  // namespace fragaria::rl

@@ -65,6 +65,9 @@ struct RunControl {
 
 enum class RunState { Running, Paused, Finished, Stopped, Failed };
 
+// The episodes a snapshot keeps (TrainerSnapshot::recent_episodes).
+inline constexpr std::size_t kRecentEpisodes = 20;
+
 // What the dashboard shows; copied out under a lock.
 struct TrainerSnapshot {
   std::string algo, scene, run_dir;
@@ -75,7 +78,9 @@ struct TrainerSnapshot {
   std::vector<EpochRow> epochs;        // every finished epoch
   std::vector<LearnerRow> learner;     // the learner's figures of each (learner.csv)
   EpochRow current;                    // the epoch in progress, as it stands
-  std::deque<EpisodeRecord> recent_episodes;  // newest last, at most 20
+  std::deque<EpisodeRecord> recent_episodes;  // newest last, at most kRecentEpisodes
+  bool episode_terms = true;  // recent_episodes carry their reward terms (a watched run's
+                              // logs without episode_terms.csv: false)
   std::deque<std::string> recent_events;      // newest last, at most 50
   std::vector<std::int64_t> change_steps;     // steps at which a live change applied
   double critic_loss = 0, actor_loss = 0, alpha = 0, lambda = 0, dl2_term = 0;
@@ -160,28 +165,5 @@ class Trainer {
   explicit Trainer(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
-
-// Evaluation of a trained actor without learning (`fragaria eval`).
-struct EvalResult {
-  int episodes = 0;
-  int successes = 0;
-  double success_rate = 0.0;
-  double picks_per_episode = 0.0;
-  double mean_angle_error = 0.0;  // over all picks; NaN when none
-  double mean_steps = 0.0;
-  double mean_return = 0.0;
-  std::vector<EpisodeRecord> records;
-};
-EvalResult evaluate_run(const std::filesystem::path& run_dir, int episodes, bool deterministic,
-                        std::uint64_t seed, const std::string& scene_override = "");
-
-// Runs episode `episode`'s reset (the seed episodes.csv records for it) with the actor of
-// `checkpoint` (default: the run's checkpoint/checkpoint.bin), deterministic unless told
-// otherwise: what that actor does from there, not the recorded episode (replay.h replays
-// that). `on_frame(env)` is called after the reset and after every step.
-EpisodeRecord replay_episode(const std::filesystem::path& run_dir, std::int64_t episode,
-                             bool deterministic,
-                             const std::function<void(const sim::PickingEnv&)>& on_frame,
-                             const std::filesystem::path& checkpoint = {});
 
 }  // namespace fragaria::rl

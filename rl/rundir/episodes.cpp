@@ -2,8 +2,10 @@
 
 #include <array>
 #include <cmath>
+#include <unordered_map>
 
 #include "rl/experiment/run_files.h"
+#include "rl/rundir/episode_terms.h"
 #include "rl/rundir/number_csv.h"
 
 namespace fragaria::rl {
@@ -65,6 +67,36 @@ std::vector<EpisodeRecord> read_episodes(const std::filesystem::path& file) {
     e.grasp_correct = flag(16);
     e.mean_angle_error = t.number(i, 17, true);
     out.push_back(e);
+  }
+  return out;
+}
+
+RecentEpisodes read_recent_episodes(const std::filesystem::path& run_dir, std::size_t count) {
+  RecentEpisodes out;
+  std::error_code ec;
+  if (count == 0 || !std::filesystem::exists(run_dir / kEpisodesFile, ec)) return out;
+  std::vector<EpisodeRecord> all = read_episodes(run_dir / kEpisodesFile);
+  const std::size_t first = all.size() > count ? all.size() - count : 0;
+  out.episodes.assign(all.begin() + static_cast<std::ptrdiff_t>(first), all.end());
+  if (out.episodes.empty() || !std::filesystem::exists(run_dir / kEpisodeTermsFile, ec))
+    return out;
+  std::unordered_map<std::int64_t, EpisodeTerms> terms;
+  for (const EpisodeTerms& t : read_episode_terms(run_dir / kEpisodeTermsFile)) {
+    if (t.episode >= out.episodes.front().episode) terms[t.episode] = t;
+  }
+  out.with_terms = true;
+  for (EpisodeRecord& e : out.episodes) {
+    const auto it = terms.find(e.episode);
+    if (it == terms.end()) {
+      out.with_terms = false;
+      continue;
+    }
+    e.r_dis = it->second.sums.distance;
+    e.r_tru = it->second.sums.truncation;
+    e.r_col = it->second.sums.collision;
+    e.r_suc = it->second.sums.success;
+    e.factors = it->second.factors;
+    e.touch_steps = it->second.touch_steps;
   }
   return out;
 }

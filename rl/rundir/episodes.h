@@ -3,7 +3,9 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -46,5 +48,15 @@ std::string format_episode_row(const EpisodeRecord& e);
 // Reads episodes.csv (a live run's row still being written is left out). Throws
 // std::invalid_argument naming the file, line and column.
 std::vector<EpisodeRecord> read_episodes(const std::filesystem::path& file);
+
+// The newest `count` episodes of a run directory (episodes.csv), newest last, each with its
+// reward-term sums, factors and touch counts from episode_terms.csv where that file holds
+// the episode: what a dashboard shows of a resumed, forked or watched run.
+struct RecentEpisodes {
+  std::deque<EpisodeRecord> episodes;
+  bool with_terms = false;  // every one of them found in episode_terms.csv
+};
+// A run without episodes.csv gives none. Throws std::invalid_argument as the readers do.
+RecentEpisodes read_recent_episodes(const std::filesystem::path& run_dir, std::size_t count);
 
 }  // namespace fragaria::rl

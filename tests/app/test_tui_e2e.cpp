@@ -465,13 +465,22 @@ TEST(TuiEndToEnd, ReScoreTypedWeightsThenForkWithThem) {
             std::string::npos)
       << events;
   EXPECT_EQ(read_file(run / "events.jsonl").find("\"reward.delta1\""), std::string::npos);
+  // Side by side on two cores: the parent goes on with one learner thread, a logged change.
+  bool one_thread = false;
+  for (int i = 0; i < 300 && !one_thread; ++i) {
+    one_thread = read_file(run / "events.jsonl")
+                     .find("\"key\":\"train.threads\",\"value\":1,\"previous\":0") !=
+                 std::string::npos;
+    if (!one_thread) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_TRUE(one_thread) << read_file(run / "events.jsonl");
   t.keys("Tab");  // the fork's panel: delta1 80 applied
   EXPECT_TRUE(t.wait_for("delta1 (distance)    80.0         80.0", 10)) << t.screen();
   t.keys("Tab");  // Runs: both, the fork said
   ASSERT_TRUE(t.wait_for("fork of run at", 10)) << t.screen();
   EXPECT_NE(t.screen().find(" 1  run "), std::string::npos) << t.screen();
   EXPECT_NE(t.screen().find(" 2  run-fork1 "), std::string::npos) << t.screen();
-  EXPECT_NE(t.screen().find("live change or fork"), std::string::npos) << t.screen();
+  EXPECT_NE(t.screen().find(" fork, in the run's colour"), std::string::npos) << t.screen();
   // Both train on: the parent's epochs grow after the fork too.
   const auto epochs = [](const fs::path& r) {
     const std::string s = read_file(r / "epochs.csv");
@@ -494,7 +503,8 @@ TEST(TuiEndToEnd, ReScoreTypedWeightsThenForkWithThem) {
   const Result plot = shell(quote(FRAGARIA_BINARY) + " plot curves --run " + quote(run.string()) +
                             " --run " + quote(fork.string()) + " --out " + quote(png.string()));
   EXPECT_EQ(plot.code, 0) << plot.out;
-  EXPECT_NE(plot.out.find("2 groups, 2 panels, 1 live change, 1 fork point marked"), std::string::npos)
+  // The changes: the fork's delta1 and the parent's learner threads (labelled as such).
+  EXPECT_NE(plot.out.find("2 groups, 2 panels, 2 live changes, 1 fork point marked"), std::string::npos)
       << plot.out;
   EXPECT_TRUE(fs::exists(png));
   fs::remove_all(dir);

@@ -266,16 +266,41 @@ TEST_P(AtEverySize, RunsTabMarksAFork) {
   // At 80 columns the state column is cut after "fork of r".
   EXPECT_TRUE(contains(cv, w >= 160 ? "running, fork of r1 at 2000" : "running, fork of r"))
       << cv.to_string();
-  EXPECT_TRUE(contains(cv, "live change or fork")) << cv.to_string();
-  int fork_marks = 0, parent_marks = 0;
+  if (w >= 160) EXPECT_TRUE(contains(cv, " fork, in the run's colour")) << cv.to_string();
+  int fork_marks = 0, parent_marks = 0, change_marks = 0;
   for (int r = 0; r < h; ++r)
     for (int c = 0; c < w; ++c) {
-      if (cv.at(r, c).glyph != U'\u25b2') continue;
+      const bool run_colour = cv.at(r, c).style.color == run_style(0).color ||
+                              cv.at(r, c).style.color == run_style(1).color;
+      change_marks += cv.at(r, c).glyph == U'\u25b2' && run_colour;  // not the legend's
+      if (cv.at(r, c).glyph != U'\u25c6') continue;
       fork_marks += cv.at(r, c).style.color == run_style(1).color;
       parent_marks += cv.at(r, c).style.color == run_style(0).color;
     }
-  EXPECT_EQ(fork_marks, 2);  // one on each chart
-  EXPECT_EQ(parent_marks, 0) << cv.to_string();  // the parent changed nothing
+  EXPECT_EQ(fork_marks, 2);  // one on each chart, its own glyph
+  EXPECT_EQ(parent_marks, 0) << cv.to_string();  // the parent was not forked
+  EXPECT_EQ(change_marks, 0) << cv.to_string();  // neither run changed a setting live
+}
+
+// The last episode's reward terms: shown when the episodes carry them (a trained run, or a
+// watched one with episode_terms.csv), else the panel says they are not in the files.
+TEST_P(AtEverySize, LastEpisodeShowsItsTermsWhenTheFilesHaveThem) {
+  const auto [w, h] = GetParam();
+  auto snap = snapshot();
+  snap.recent_episodes.back().r_dis = -1234.5;
+  ViewFacts facts;
+  facts.snap = &snap;
+  facts.controllable = false;
+  {
+    Canvas cv(w, h);
+    draw_screen(cv, model_with_run(), facts);
+    EXPECT_TRUE(contains(cv, "r_dis -1234.5")) << cv.to_string();
+  }
+  snap.episode_terms = false;
+  Canvas cv(w, h);
+  draw_screen(cv, model_with_run(), facts);
+  EXPECT_TRUE(contains(cv, "(no episode_terms.csv)")) << cv.to_string();
+  EXPECT_FALSE(contains(cv, "r_dis")) << cv.to_string();
 }
 
 // A watched run's learner panel shows learner.csv's newest row (a trained run's shows the

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <deque>
 #include <filesystem>
 #include <cmath>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include "sim/input/input_error.h"
 #include "rl/agents/replay_buffer.h"
 #include "rl/experiment/binary_io.h"
+#include "rl/experiment/evaluation.h"
 #include "rl/experiment/experiment_config.h"
 #include "sim/picking_env.h"
 
@@ -154,6 +156,48 @@ TEST(Trainer, ResumeKeepsLiveValuesAndTheDashboardHistory) {
   EXPECT_EQ(s.change_steps, (std::vector<std::int64_t>{30, 40}));
   EXPECT_FALSE(s.recent_events.empty());
   fs::remove_all(dir);
+}
+
+// A resumed run's dashboard and a fork's show the episodes that ended before, with their
+// reward terms (episodes.csv joined with episode_terms.csv), not an empty panel until the
+// next episode ends. 20-step episodes: five of them in 100 steps.
+TEST(Trainer, AResumedOrForkedRunShowsItsLastEpisodes) {
+  const fs::path dir = scratch("resume_episodes"), fork_dir = scratch("fork_episodes");
+  ExperimentConfig c = small_config("tqc", 50, 4);
+  c.env.max_steps = 20;
+  std::deque<EpisodeRecord> before;
+  {
+    auto t = Trainer::create(c, dir);
+    while (t->step() < 100) ASSERT_TRUE(t->step_once());  // two epochs, checkpointed
+    before = t->snapshot().recent_episodes;
+  }
+  ASSERT_EQ(before.size(), 5u);
+  const auto same = [&](const std::deque<EpisodeRecord>& shown) {
+    ASSERT_EQ(shown.size(), before.size());
+    for (std::size_t i = 0; i < before.size(); ++i) {
+      EXPECT_EQ(shown[i].episode, before[i].episode);
+      EXPECT_EQ(shown[i].steps, 20);
+      EXPECT_DOUBLE_EQ(shown[i].episode_return, before[i].episode_return);
+      EXPECT_DOUBLE_EQ(shown[i].r_dis, before[i].r_dis);
+      EXPECT_DOUBLE_EQ(shown[i].r_tru, before[i].r_tru);
+      EXPECT_NE(shown[i].r_dis, 0.0);
+      EXPECT_EQ(shown[i].factors.steps, 20);
+    }
+  };
+  {
+    auto resumed = Trainer::resume(dir);
+    const TrainerSnapshot s = resumed->snapshot();
+    same(s.recent_episodes);
+    EXPECT_TRUE(s.episode_terms);
+  }
+  ForkOptions f;
+  f.parent = dir;
+  f.settings = {{"reward.delta1", "80"}};
+  auto forked = Trainer::fork(f, fork_dir);
+  same(forked->snapshot().recent_episodes);
+  forked.reset();
+  fs::remove_all(dir);
+  fs::remove_all(fork_dir);
 }
 
 TEST(Trainer, RefusesLiveChangesToPartsTheVariantLacks) {

@@ -15,6 +15,7 @@
 #include "rl/experiment/binary_io.h"
 #include "rl/experiment/experiment_config.h"
 #include "rl/rundir/contacts.h"
+#include "rl/rundir/episode_terms.h"
 #include "rl/rundir/episodes.h"
 #include "rl/rundir/epochs.h"
 #include "rl/rundir/events.h"
@@ -156,6 +157,49 @@ TEST_F(RoundTrip, EpisodesCsv) {
   EXPECT_TRUE(rows[1].success && rows[1].terminated && !rows[1].truncated);
   EXPECT_TRUE(std::isnan(rows[1].mean_angle_error));
   EXPECT_EQ(format_episode_row(rows[1]), format_episode_row(b));
+}
+
+// The newest episodes of a run joined with their reward terms: 25 episodes, the newest 20
+// kept; episode_terms.csv lacking one of them (or missing) says so.
+TEST_F(RoundTrip, RecentEpisodesJoinTheirTerms) {
+  std::string episodes = std::string(kEpisodesHeader) + "\n";
+  std::string terms = episode_terms_header() + "\n";
+  for (int i = 0; i < 25; ++i) {
+    EpisodeRecord e;
+    e.episode = i;
+    e.steps = 10 + i;
+    e.episode_return = -1.5 * i;
+    episodes += format_episode_row(e) + "\n";
+    EpisodeTerms t;
+    t.episode = i;
+    t.episode_return = e.episode_return;
+    t.sums.distance = -2.0 * i;
+    t.sums.truncation = 0.5 * i;
+    t.factors.steps = e.steps;
+    t.touch_steps[2] = i % 3;
+    if (i != 22) terms += format_episode_terms_row(t) + "\n";
+  }
+  EXPECT_TRUE(read_recent_episodes(dir_, 20).episodes.empty());  // no episodes.csv
+  write(kEpisodesFile, episodes);
+  RecentEpisodes r = read_recent_episodes(dir_, 20);
+  ASSERT_EQ(r.episodes.size(), 20u);
+  EXPECT_FALSE(r.with_terms);  // no episode_terms.csv
+  EXPECT_EQ(r.episodes.front().episode, 5);
+  EXPECT_EQ(r.episodes.back().episode, 24);
+  EXPECT_EQ(r.episodes.back().r_dis, 0.0);
+  write(kEpisodeTermsFile, terms);
+  r = read_recent_episodes(dir_, 20);
+  EXPECT_FALSE(r.with_terms);  // episode 22 has no row
+  EXPECT_EQ(r.episodes[0].r_dis, -10.0);
+  EXPECT_EQ(r.episodes[0].r_tru, 2.5);
+  EXPECT_EQ(r.episodes[0].factors.steps, 15);
+  EXPECT_EQ(r.episodes[0].touch_steps[2], 2);
+  EXPECT_EQ(r.episodes[17].r_dis, 0.0);  // episode 22
+  EXPECT_EQ(r.episodes[19].r_dis, -48.0);
+  r = read_recent_episodes(dir_, 2);
+  ASSERT_EQ(r.episodes.size(), 2u);
+  EXPECT_TRUE(r.with_terms);  // 23 and 24 both have rows
+  EXPECT_EQ(r.episodes[0].episode_return, -34.5);
 }
 
 TEST_F(RoundTrip, ContactsCsv) {
