@@ -51,14 +51,47 @@ std::unique_ptr<LoadedRun> load_run(const fs::path& run_dir, std::uint64_t seed,
   const sim::SceneSpec scene = sim::load_scene(c.train.scene);
   run->env = std::make_unique<sim::PickingEnv>(scene, c.env,
                                                static_cast<std::uint64_t>(c.train.seed));
-  const int act_dim = run->env->action_size();
-  const Eigen::VectorXf high =
-      Eigen::VectorXf::Constant(act_dim, static_cast<float>(c.env.action_limit_rad));
-  run->agent = agents::make_agent(c.train.algo, run->env->observation_size(), act_dim, -high,
-                                  high, c.agent, seed);
+  run->agent = make_run_agent(c, run->env->observation_size(), run->env->action_size(), seed);
   std::istringstream a(file.at("agent", ckpt));
   run->agent->load(a);
   return run;
+}
+
+// One episode of `agent` from the reset of `seed`, recorded (its picks' angle errors summed
+// into `angle_sum` and counted in `picks`); `on_frame` after the reset and every step.
+EpisodeRecord act_episode(sim::PickingEnv& env, agents::Agent& agent, std::int64_t episode,
+                          std::uint64_t seed, bool deterministic,
+                          const std::function<void(const sim::PickingEnv&)>& on_frame,
+                          double& angle_sum, int& picks) {
+  EpisodeRecord rec;
+  rec.episode = episode;
+  rec.seed = seed;
+  const auto& o = env.reset(seed);
+  std::vector<float> obs(o.begin(), o.end());
+  std::vector<float> action(static_cast<std::size_t>(env.action_size()));
+  if (on_frame) on_frame(env);
+  double ep_angle = 0;
+  int ep_picks = 0;
+  while (true) {
+    agent.act(obs, action, deterministic);
+    const sim::StepResult& r = env.step(action);
+    ++rec.steps;
+    rec.episode_return += r.reward;
+    for (double e : r.pick_angle_errors_rad) {
+      ep_angle += e;
+      ++ep_picks;
+    }
+    if (on_frame) on_frame(env);
+    if (r.terminated || r.truncated) {
+      record_ending(rec, r, env.target_count());
+      break;
+    }
+    obs.assign(r.observation.begin(), r.observation.end());
+  }
+  rec.mean_angle_error = ep_picks > 0 ? ep_angle / ep_picks : std::nan("");
+  angle_sum += ep_angle;
+  picks += ep_picks;
+  return rec;
 }
 
 }  // namespace
@@ -67,41 +100,13 @@ EvalResult evaluate_run(const fs::path& run_dir, int episodes, bool deterministi
                         std::uint64_t seed, const std::string& scene_override) {
   if (episodes < 1) throw InputError("--episodes must be at least 1");
   auto run = load_run(run_dir, seed, scene_override);
-  sim::PickingEnv& env = *run->env;
-  agents::Agent* agent = run->agent.get();
-  const int act_dim = env.action_size();
-
   EvalResult out;
   std::mt19937_64 seeds(seed);
-  std::vector<float> obs, action(static_cast<std::size_t>(act_dim));
   double angle_sum = 0, steps_sum = 0, return_sum = 0;
   int picks_total = 0, angle_count = 0;
   for (int ep = 0; ep < episodes; ++ep) {
-    EpisodeRecord rec;
-    rec.episode = ep;
-    rec.seed = seeds();
-    const auto& o = env.reset(rec.seed);
-    obs.assign(o.begin(), o.end());
-    double ep_angle = 0;
-    int ep_picks = 0;
-    while (true) {
-      agent->act(obs, action, deterministic);
-      const sim::StepResult& r = env.step(action);
-      ++rec.steps;
-      rec.episode_return += r.reward;
-      for (double e : r.pick_angle_errors_rad) {
-        ep_angle += e;
-        ++ep_picks;
-      }
-      if (r.terminated || r.truncated) {
-        record_ending(rec, r, env.target_count());
-        break;
-      }
-      obs.assign(r.observation.begin(), r.observation.end());
-    }
-    rec.mean_angle_error = ep_picks > 0 ? ep_angle / ep_picks : std::nan("");
-    angle_sum += ep_angle;
-    angle_count += ep_picks;
+    const EpisodeRecord rec = act_episode(*run->env, *run->agent, ep, seeds(), deterministic, {},
+                                          angle_sum, angle_count);
     picks_total += rec.picks;
     steps_sum += rec.steps;
     return_sum += rec.episode_return;
@@ -134,27 +139,10 @@ EpisodeRecord replay_episode(const fs::path& run_dir, std::int64_t episode, bool
                      " (the run has " + std::to_string(rows.size()) + " ended episodes)");
   }
   auto run = load_run(run_dir, *seed, "", checkpoint);
-  sim::PickingEnv& env = *run->env;
-  EpisodeRecord rec;
-  rec.episode = episode;
-  rec.seed = *seed;
-  const auto& o = env.reset(*seed);
-  std::vector<float> obs(o.begin(), o.end());
-  std::vector<float> action(static_cast<std::size_t>(env.action_size()));
-  on_frame(env);
-  while (true) {
-    run->agent->act(obs, action, deterministic);
-    const sim::StepResult& r = env.step(action);
-    ++rec.steps;
-    rec.episode_return += r.reward;
-    on_frame(env);
-    if (r.terminated || r.truncated) {
-      record_ending(rec, r, env.target_count());
-      break;
-    }
-    obs.assign(r.observation.begin(), r.observation.end());
-  }
-  return rec;
+  double angle_sum = 0;
+  int picks = 0;
+  return act_episode(*run->env, *run->agent, episode, *seed, deterministic, on_frame, angle_sum,
+                     picks);
 }
 
 }  // namespace fragaria::rl

@@ -24,6 +24,7 @@
 #include "rl/rundir/events.h"
 #include "rl/experiment/replay.h"
 #include "rl/experiment/run_records.h"
+#include "rl/experiment/trainer_state.h"
 #include "rl/rundir/contacts.h"
 #include "rl/rundir/episode_terms.h"
 #include "rl/rundir/layout.h"
@@ -37,7 +38,6 @@ namespace fragaria::rl {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-static constexpr std::uint32_t kStateVersion = 1;
 
 namespace {
 
@@ -45,18 +45,6 @@ fs::path resolve_scene(const std::string& scene, const fs::path& base) {
   fs::path p(scene);
   if (p.is_relative() && !fs::exists(p) && !base.empty() && fs::exists(base / p)) p = base / p;
   return p;
-}
-
-std::string rng_text(const std::mt19937_64& rng) {
-  std::ostringstream s;
-  s << rng;
-  return s.str();
-}
-
-void rng_from_text(std::mt19937_64& rng, const std::string& text) {
-  std::istringstream s(text);
-  s >> rng;
-  if (!s) throw InputError("damaged generator state");
 }
 
 // Replay-buffer and checkpoint size estimate for the disk-space check.
@@ -70,20 +58,9 @@ std::uint64_t estimated_run_bytes(const ExperimentConfig& c, int obs_dim, int ac
 }
 
 // Where a checkpoint stands: the first fields of its trainer state.
-struct CheckpointPoint {
-  std::int64_t step = 0;
-  int epochs = 0;
-};
-
 CheckpointPoint checkpoint_point(const BlobFile& file, const fs::path& what) {
-  std::istringstream in(file.at("state", what));
   try {
-    if (read_pod<std::uint32_t>(in) != kStateVersion)
-      throw InputError("unsupported trainer state version");
-    CheckpointPoint p;
-    p.step = read_pod<std::int64_t>(in);
-    p.epochs = read_pod<int>(in);
-    return p;
+    return decode_checkpoint_point(file.at("state", what));
   } catch (const std::invalid_argument& e) {
     throw InputError(what.string() + ": " + e.what());
   }
@@ -136,37 +113,18 @@ struct Trainer::Impl {
 
   AppendLog epochs_log, episodes_log, contacts_log, events_log;
   RunRecords records;  // actions.bin, episode_terms.csv, learner.csv
-  EpochMetrics metrics;
-  std::mt19937_64 episode_seeds;  // the seed of each reset
-
-  // Counters
-  std::int64_t step = 0;
-  int epochs_done = 0;
-  std::int64_t episode = 0;
+  // Counters, the episode in progress, the seeds of the resets, the schedule's position:
+  // what a checkpoint keeps of the trainer (rl/experiment/trainer_state.h).
+  TrainerState st;
   RunState state = RunState::Running;
   std::string failure;
-
-  // The episode in progress (what a resume replays).
-  std::uint64_t episode_seed = 0;
-  std::int64_t episode_start_step = 0;
-  std::vector<float> episode_actions;
-  struct EpisodeChange {
-    int episode_step;
-    std::string key, value;
-  };
-  std::vector<EpisodeChange> episode_changes;
-  std::string episode_start_config;  // settings at the episode's reset
-  std::vector<std::pair<std::string, std::string>> episode_start_settings;  // ... unlike config.toml's
-  EpisodeRecord running;             // sums so far
-  double episode_angle_sum = 0;
-  int episode_picks = 0;
-
-  std::vector<float> obs, action;
-  std::vector<std::pair<int, int>> touching, touching_now;  // (fruit, kind) pairs last step
+  // The settings of the episode in progress's reset that differ from config.toml's.
+  std::vector<std::pair<std::string, std::string>> episode_start_settings;
+  std::vector<float> action;
+  std::vector<std::pair<int, int>> touching_now;  // (fruit, kind) pairs of this step
 
   ParamQueue queue;
   std::vector<ParamChange> schedule;
-  std::size_t schedule_next = 0;
 
   // Rates
   Clock::time_point epoch_clock = Clock::now();
@@ -186,19 +144,17 @@ struct Trainer::Impl {
     scene = sim::load_scene(scene_path);
     env = std::make_unique<sim::PickingEnv>(scene, cfg.env,
                                             static_cast<std::uint64_t>(cfg.train.seed));
-    metrics = EpochMetrics(cfg.train.count_resets);
+    st.metrics = EpochMetrics(cfg.train.count_resets);
     const int obs_dim = env->observation_size();
     const int act_dim = env->action_size();
-    const Eigen::VectorXf high =
-        Eigen::VectorXf::Constant(act_dim, static_cast<float>(cfg.env.action_limit_rad));
     agents::set_num_threads(learner_threads());
     const auto seed = static_cast<std::uint64_t>(cfg.train.seed);
-    agent = agents::make_agent(cfg.train.algo, obs_dim, act_dim, -high, high, cfg.agent, seed);
+    agent = make_run_agent(cfg, obs_dim, act_dim, seed);
     buffer = std::make_unique<agents::ReplayBuffer>(
         static_cast<std::size_t>(cfg.agent.common.buffer_size), obs_dim, act_dim,
         seed ^ 0x9e3779b97f4a7c15ull);
-    episode_seeds.seed(seed * 0x2545f4914f6cdd1dull + 1);
-    obs.assign(static_cast<std::size_t>(obs_dim), 0.f);
+    st.episode_seeds.seed(seed * 0x2545f4914f6cdd1dull + 1);
+    st.now.obs.assign(static_cast<std::size_t>(obs_dim), 0.f);
     action.assign(static_cast<std::size_t>(act_dim), 0.f);
     snap.algo = cfg.train.algo;
     snap.scene = cfg.train.scene;
@@ -242,18 +198,10 @@ struct Trainer::Impl {
   }
 
   void begin_episode() {
-    episode_seed = episode_seeds();
-    episode_start_step = step;
-    episode_actions.clear();
-    episode_changes.clear();
-    episode_start_config = bound.settings.to_toml();
+    const std::uint64_t seed = st.episode_seeds();
+    std::string config = bound.settings.to_toml();
     episode_start_settings = records.changed_settings(bound.settings);
-    const std::vector<float>& o = env->reset(episode_seed);
-    obs.assign(o.begin(), o.end());
-    running = EpisodeRecord{};
-    episode_angle_sum = 0;
-    episode_picks = 0;
-    touching.clear();
+    st.now.begin(seed, st.step, std::move(config), env->reset(seed));
   }
 
   // The learner threads train.threads asks for (0: automatic).
@@ -265,7 +213,7 @@ struct Trainer::Impl {
   bool apply_change(const ParamChange& change, const char* source, bool log) {
     const std::string& key = change.key;
     const std::string origin = (change.origin.empty() ? std::string(source) : change.origin) +
-                               " at step " + std::to_string(step);
+                               " at step " + std::to_string(st.step);
     try {
       const std::string previous_json = bound.settings.get_toml(key);
       bound.settings.set_live(key, change.value, origin);
@@ -281,21 +229,21 @@ struct Trainer::Impl {
       } else {
         effect = apply_agent_live();
       }
-      episode_changes.push_back({static_cast<int>(step - episode_start_step), key, change.value});
+      st.now.changes.push_back({static_cast<int>(st.step - st.now.start_step), key, change.value});
       if (log) {
-        JsonLine line(step, "param");
+        JsonLine line(st.step, "param");
         line.add("key", key).add_raw("value", bound.settings.get_toml(key))
             .add_raw("previous", previous_json).add("source", source);
         if (!effect.empty()) line.add("note", effect);
         event(line);
         std::lock_guard lock(snapshot_mutex);
-        snap.change_steps.push_back(step);
+        snap.change_steps.push_back(st.step);
       }
       publish_settings();
       return true;
     } catch (const input::SettingError& e) {
       if (log) {
-        event(JsonLine(step, "error").add("key", key).add("value", change.value)
+        event(JsonLine(st.step, "error").add("key", key).add("value", change.value)
                   .add("message", e.what()));
       }
       return false;
@@ -308,8 +256,8 @@ struct Trainer::Impl {
   std::string apply_agent_live() { return agent->apply_live(cfg.agent).note; }
 
   void apply_due_changes() {
-    while (schedule_next < schedule.size() && schedule[schedule_next].at_step <= step) {
-      const auto& c = schedule[schedule_next++];
+    while (st.schedule_next < schedule.size() && schedule[st.schedule_next].at_step <= st.step) {
+      const auto& c = schedule[st.schedule_next++];
       apply_change(c, "schedule", true);
     }
     for (const auto& c : queue.drain()) apply_change(c, "tui", true);
@@ -328,13 +276,13 @@ struct Trainer::Impl {
       if (seen) continue;
       touching_now.push_back(key);
       bool before = false;
-      for (const auto& t : touching) before = before || t == key;
+      for (const auto& t : st.now.touching) before = before || t == key;
       if (before || !cfg.train.log_contacts) continue;
       const bool target = c.kind == sim::ContactKind::TargetFruit;
       contacts_log.write_line(format_contact_row(
-          {step, episode, c.object_index, target, false, r.angle_error_rad, c.arm_link}));
+          {st.step, st.episode, c.object_index, target, false, r.angle_error_rad, c.arm_link}));
     }
-    std::swap(touching, touching_now);
+    std::swap(st.now.touching, touching_now);
     if (!cfg.train.log_contacts) return;
     for (std::size_t i = 0; i < r.picked_fruits.size(); ++i) {
       const double err =
@@ -343,41 +291,41 @@ struct Trainer::Impl {
       // was a touch pick of another ripe fruit (the authors' option).
       const bool target = r.grasp_attempted && i == 0;
       contacts_log.write_line(
-          format_contact_row({step, episode, r.picked_fruits[i], target, true, err, -1}));
+          format_contact_row({st.step, st.episode, r.picked_fruits[i], target, true, err, -1}));
     }
   }
 
   // The episode so far as actions.bin records it.
   EpisodeActions episode_record() const {
     EpisodeActions a;
-    a.episode = episode;
-    a.seed = episode_seed;
-    a.start_step = episode_start_step;
+    a.episode = st.episode;
+    a.seed = st.now.seed;
+    a.start_step = st.now.start_step;
     a.action_size = static_cast<int>(action.size());
     a.start_settings = episode_start_settings;
-    for (const auto& c : episode_changes) a.changes.push_back({c.episode_step, c.key, c.value});
-    a.actions = episode_actions;
+    for (const auto& c : st.now.changes) a.changes.push_back({c.episode_step, c.key, c.value});
+    a.actions = st.now.actions;
     return a;
   }
 
   void end_episode(const sim::StepResult& r) {
-    EpisodeRecord& e = running;
-    e.episode = episode;
-    e.seed = episode_seed;
-    e.start_step = episode_start_step;
-    e.steps = static_cast<int>(step - episode_start_step);
+    EpisodeRecord& e = st.now.sums;
+    e.episode = st.episode;
+    e.seed = st.now.seed;
+    e.start_step = st.now.start_step;
+    e.steps = static_cast<int>(st.step - st.now.start_step);
     record_ending(e, r, env->target_count());
-    e.mean_angle_error = episode_picks > 0 ? episode_angle_sum / episode_picks : std::nan("");
+    e.mean_angle_error = st.now.picks > 0 ? st.now.angle_sum / st.now.picks : std::nan("");
     episodes_log.write_line(format_episode_row(e));
     records.end_episode(e, episode_record());
-    metrics.on_episode_end(r.success, r.truncated, step);
+    st.metrics.on_episode_end(r.success, r.truncated, st.step);
     agent->on_episode_end();
     {
       std::lock_guard lock(snapshot_mutex);
       snap.recent_episodes.push_back(e);
       while (snap.recent_episodes.size() > kRecentEpisodes) snap.recent_episodes.pop_front();
     }
-    ++episode;
+    ++st.episode;
     begin_episode();
   }
 
@@ -391,7 +339,7 @@ struct Trainer::Impl {
   void fail(const std::string& message) {
     failure = message;
     state = RunState::Failed;
-    event(JsonLine(step, "error").add("message", message));
+    event(JsonLine(st.step, "error").add("message", message));
     lock = RunLock{};  // it writes no more: the run may be resumed while this one is shown
     std::lock_guard lock(snapshot_mutex);
     snap.state = state;
@@ -404,13 +352,13 @@ struct Trainer::Impl {
         {"alpha loss", s.alpha_loss}, {"dl2 term", s.dl2_term}};
     for (const auto& [name, v] : values) {
       if (!std::isfinite(v)) {
-        fail("step " + std::to_string(step) + ": the " + name + " is " + input::format_real(v) +
+        fail("step " + std::to_string(st.step) + ": the " + name + " is " + input::format_real(v) +
              "; training stopped, " + kept_checkpoint());
         return false;
       }
     }
     if (!s.finite) {
-      fail("step " + std::to_string(step) +
+      fail("step " + std::to_string(st.step) +
            ": a network weight became NaN or infinite; training stopped, " + kept_checkpoint());
       return false;
     }
@@ -420,63 +368,52 @@ struct Trainer::Impl {
   bool step_once() {
     if (state == RunState::Failed || state == RunState::Finished) return false;
     apply_due_changes();
-    if (step < cfg.agent.common.learning_starts) {
+    if (st.step < cfg.agent.common.learning_starts) {
       agent->random_action(action);
     } else {
-      agent->act(obs, action, false);
+      agent->act(st.now.obs, action, false);
     }
     const sim::StepResult& r = env->step(action);
-    episode_actions.insert(episode_actions.end(), action.begin(), action.end());
-    buffer->add(obs, action, static_cast<float>(r.reward), r.observation, r.terminated);
-    ++step;
-    metrics.on_step(r.reward, r.collision_count, r.pick_angle_errors_rad);
-    running.episode_return += r.reward;
-    running.r_dis += r.terms.distance;
-    running.r_tru += r.terms.truncation;
-    running.r_col += r.terms.collision;
-    running.r_suc += r.terms.success;
-    running.factors += r.factors;
-    add_touch_steps(r.contacts, running.touch_steps);
-    for (double a : r.pick_angle_errors_rad) {
-      episode_angle_sum += a;
-      ++episode_picks;
-    }
+    buffer->add(st.now.obs, action, static_cast<float>(r.reward), r.observation, r.terminated);
+    ++st.step;
+    st.metrics.on_step(r.reward, r.collision_count, r.pick_angle_errors_rad);
+    st.now.add_step(action, r);
     log_contacts(r);
     if (r.terminated || r.truncated) {
       end_episode(r);
     } else {
-      obs.assign(r.observation.begin(), r.observation.end());
+      st.now.obs.assign(r.observation.begin(), r.observation.end());
     }
     const auto& common = cfg.agent.common;
-    if (step > common.learning_starts && step % common.train_freq == 0) {
+    if (st.step > common.learning_starts && st.step % common.train_freq == 0) {
       for (int g = 0; g < common.gradient_steps; ++g) {
-        last_stats = agent->update(*buffer, step);
+        last_stats = agent->update(*buffer, st.step);
         if (!check_stats(last_stats)) return false;
         records.on_update(last_stats.critic_loss, last_stats.actor_loss, last_stats.alpha_loss,
                           last_stats.entropy, last_stats.dl2_term, last_stats.lambda);
       }
     }
-    if (step % cfg.train.steps_per_epoch == 0) end_epoch();
+    if (st.step % cfg.train.steps_per_epoch == 0) end_epoch();
     return state != RunState::Failed && state != RunState::Finished;
   }
 
   void end_epoch() {
-    const EpochRow row = metrics.close_epoch(step);
+    const EpochRow row = st.metrics.close_epoch(st.step);
     epochs_log.write_line(format_epoch_row(row));
-    ++epochs_done;
+    ++st.epochs_done;
     const auto now = Clock::now();
     const double dt = std::chrono::duration<double>(now - epoch_clock).count();
     if (dt > 0) {
-      steps_per_s = static_cast<double>(step - epoch_clock_step) / dt;
+      steps_per_s = static_cast<double>(st.step - epoch_clock_step) / dt;
       updates_per_s = static_cast<double>(agent->update_count() - epoch_clock_updates) / dt;
     }
     epoch_clock = now;
-    epoch_clock_step = step;
+    epoch_clock_step = st.step;
     epoch_clock_updates = agent->update_count();
-    const LearnerRow learner = records.end_epoch(step, agent->update_count(), agent->alpha(),
+    const LearnerRow learner = records.end_epoch(st.step, agent->update_count(), agent->alpha(),
                                                  steps_per_s, updates_per_s);
     if (!agent->parameters_finite()) {
-      fail("step " + std::to_string(step) +
+      fail("step " + std::to_string(st.step) +
            ": a network weight became NaN or infinite; training stopped, " + kept_checkpoint());
       return;
     }
@@ -485,30 +422,30 @@ struct Trainer::Impl {
       snap.epochs.push_back(row);
       snap.learner.push_back(learner);
     }
-    const bool last = epochs_done >= cfg.train.epochs;
+    const bool last = st.epochs_done >= cfg.train.epochs;
     const int every = cfg.train.checkpoint_every_epochs;
-    if ((last || (every > 0 && epochs_done % every == 0))) {
+    if ((last || (every > 0 && st.epochs_done % every == 0))) {
       if (!write_checkpoint()) return;
       try {
-        keep_epoch_checkpoint(dir, epochs_done, cfg.train.keep_checkpoints);
+        keep_epoch_checkpoint(dir, st.epochs_done, cfg.train.keep_checkpoints);
       } catch (const std::exception& e) {
-        fail("step " + std::to_string(step) + ": " + e.what() + "; training stopped, " +
+        fail("step " + std::to_string(st.step) + ": " + e.what() + "; training stopped, " +
              kept_checkpoint());
         return;
       }
     }
     if (last) {
       state = RunState::Finished;
-      event(JsonLine(step, "finish").add("epochs", epochs_done));
+      event(JsonLine(st.step, "finish").add("epochs", st.epochs_done));
       lock = RunLock{};  // it writes no more
     }
   }
 
   ProgressState progress() const {
     ProgressState p;
-    p.step = step;
+    p.step = st.step;
     p.total_steps = cfg.train.total_steps();
-    p.epoch = epochs_done;
+    p.epoch = st.epochs_done;
     p.epochs = cfg.train.epochs;
     p.steps_per_s = steps_per_s;
     p.updates_per_s = updates_per_s;
@@ -521,45 +458,6 @@ struct Trainer::Impl {
   }
 
   // ---- checkpoints -----------------------------------------------------------
-  std::string state_blob() const {
-    std::ostringstream out;
-    write_pod(out, kStateVersion);
-    write_pod(out, step);
-    write_pod(out, epochs_done);
-    write_pod(out, episode);
-    write_pod(out, episode_seed);
-    write_pod(out, episode_start_step);
-    write_vector(out, episode_actions);
-    write_pod<std::uint64_t>(out, episode_changes.size());
-    for (const auto& c : episode_changes) {
-      write_pod(out, c.episode_step);
-      write_string(out, c.key);
-      write_string(out, c.value);
-    }
-    write_string(out, episode_start_config);
-    write_pod(out, running.episode_return);
-    write_pod(out, running.r_dis);
-    write_pod(out, running.r_tru);
-    write_pod(out, running.r_col);
-    write_pod(out, running.r_suc);
-    write_pod(out, episode_angle_sum);
-    write_pod(out, episode_picks);
-    write_vector(out, obs);
-    write_pod<std::uint64_t>(out, touching.size());
-    for (const auto& t : touching) {
-      write_pod(out, t.first);
-      write_pod(out, t.second);
-    }
-    metrics.save(out);
-    write_string(out, rng_text(episode_seeds));
-    write_pod<std::uint64_t>(out, schedule_next);
-    write_pod(out, epochs_log.bytes());
-    write_pod(out, episodes_log.bytes());
-    write_pod(out, contacts_log.bytes());
-    write_pod(out, events_log.bytes());
-    return std::move(out).str();
-  }
-
   // The checkpoint's file first, then its event, so that an event names a checkpoint in
   // place. The checkpoint records the events log's length before its event and the event
   // itself, which a resume writes again there: a crash between the two loses nothing, and a
@@ -567,12 +465,13 @@ struct Trainer::Impl {
   // the run with an error event (the last good checkpoint stays): false then.
   bool write_checkpoint() {
     if (nothing_to_do) return true;
-    const std::string line = JsonLine(step, "checkpoint").add("epoch", epochs_done).str();
+    const std::string line = JsonLine(st.step, "checkpoint").add("epoch", st.epochs_done).str();
     BlobFile file;
     file.blobs["config"] = bound.settings.to_toml();
     file.blobs["run_config"] = run_config;
     file.blobs["event"] = line;
-    file.blobs["state"] = state_blob();
+    st.logs = {epochs_log.bytes(), episodes_log.bytes(), contacts_log.bytes(), events_log.bytes()};
+    file.blobs["state"] = encode_trainer_state(st);
     std::ostringstream a, b;
     agent->save(a);
     buffer->save(b);
@@ -588,7 +487,7 @@ struct Trainer::Impl {
       fs::create_directories(dir / kCheckpointDir);
       file.save_atomic(dir / kCheckpointDir / kCheckpointFile);
     } catch (const std::exception& e) {
-      fail("step " + std::to_string(step) + ": cannot write the checkpoint (" + e.what() +
+      fail("step " + std::to_string(st.step) + ": cannot write the checkpoint (" + e.what() +
            "); training stopped, " + kept_checkpoint());
       return false;
     }
@@ -596,48 +495,18 @@ struct Trainer::Impl {
     return true;
   }
 
+  // Takes the checkpoint's state: the logs cut back to its lengths, the agent and buffer
+  // loaded, and the episode in progress replayed from its seed to the same world.
   void restore(const BlobFile& file, const fs::path& what) {
-    std::istringstream in(file.at("state", what));
     try {
-      if (read_pod<std::uint32_t>(in) != kStateVersion) {
-        throw InputError("unsupported trainer state version");
-      }
-      step = read_pod<std::int64_t>(in);
-      epochs_done = read_pod<int>(in);
-      episode = read_pod<std::int64_t>(in);
-      episode_seed = read_pod<std::uint64_t>(in);
-      episode_start_step = read_pod<std::int64_t>(in);
-      const auto actions = read_vector<float>(in);
-      std::vector<EpisodeChange> changes(read_pod<std::uint64_t>(in));
-      for (auto& c : changes) {
-        c.episode_step = read_pod<int>(in);
-        c.key = read_string(in);
-        c.value = read_string(in);
-      }
-      const std::string start_config = read_string(in);
-      EpisodeRecord sums;
-      sums.episode_return = read_pod<double>(in);
-      sums.r_dis = read_pod<double>(in);
-      sums.r_tru = read_pod<double>(in);
-      sums.r_col = read_pod<double>(in);
-      sums.r_suc = read_pod<double>(in);
-      const double angle_sum = read_pod<double>(in);
-      const int picks = read_pod<int>(in);
-      const auto saved_obs = read_vector<float>(in);
-      std::vector<std::pair<int, int>> saved_touching(read_pod<std::uint64_t>(in));
-      for (auto& t : saved_touching) {
-        t.first = read_pod<int>(in);
-        t.second = read_pod<int>(in);
-      }
-      metrics.load(in);
-      const std::string rng = read_string(in);
-      schedule_next = read_pod<std::uint64_t>(in);
-      const auto epochs_bytes = read_pod<std::uint64_t>(in);
-      const auto episodes_bytes = read_pod<std::uint64_t>(in);
-      const auto contacts_bytes = read_pod<std::uint64_t>(in);
-      const auto events_bytes = read_pod<std::uint64_t>(in);
+      TrainerState saved = decode_trainer_state(file.at("state", what), cfg.train.count_resets);
+      st.step = saved.step;
+      st.epochs_done = saved.epochs_done;
+      st.episode = saved.episode;
+      st.schedule_next = saved.schedule_next;
+      st.metrics = saved.metrics;
       // A finished run is left as it is: its logs end with its finish.
-      if (epochs_done >= cfg.train.epochs) {
+      if (st.epochs_done >= cfg.train.epochs) {
         state = RunState::Finished;
         nothing_to_do = true;
         return;
@@ -655,50 +524,45 @@ struct Trainer::Impl {
       // Replay the episode in progress from its seed, with the settings it began
       // with and the changes it saw, to reach the same simulator state.
       const std::string final_config = bound.settings.to_toml();
-      bound.settings.load_toml(start_config, what.string() + " (episode start)");
+      EpisodeInProgress& now = saved.now;
+      bound.settings.load_toml(now.start_config, what.string() + " (episode start)");
       episode_start_settings = records.changed_settings(bound.settings);
       env->set_reward_params(cfg.env.reward);
       env->set_grasp_params(cfg.env.grasp);
-      const std::vector<float>& o = env->reset(episode_seed);
+      const std::vector<float>& o = env->reset(now.seed);
       std::vector<float> replay_obs(o.begin(), o.end());
       const std::size_t act_dim = action.size();
-      const std::size_t n = actions.size() / act_dim;
+      const std::size_t n = now.actions.size() / act_dim;
       std::size_t next_change = 0;
       for (std::size_t i = 0; i < n; ++i) {
-        while (next_change < changes.size() &&
-               changes[next_change].episode_step <= static_cast<int>(i)) {
-          bound.settings.assign(changes[next_change].key, changes[next_change].value, "replay");
+        while (next_change < now.changes.size() &&
+               now.changes[next_change].episode_step <= static_cast<int>(i)) {
+          const EpisodeChange& c = now.changes[next_change];
+          bound.settings.assign(c.key, c.value, "replay");
           env->set_reward_params(cfg.env.reward);
           env->set_grasp_params(cfg.env.grasp);
           ++next_change;
         }
-        const auto& r = env->step(std::span<const float>(actions.data() + i * act_dim, act_dim));
+        const auto& r =
+            env->step(std::span<const float>(now.actions.data() + i * act_dim, act_dim));
         replay_obs.assign(r.observation.begin(), r.observation.end());
-        sums.factors += r.factors;  // not in the state: the replay gives them again
-        add_touch_steps(r.contacts, sums.touch_steps);
+        now.sums.factors += r.factors;  // not in the state: the replay gives them again
+        add_touch_steps(r.contacts, now.sums.touch_steps);
       }
       bound.settings.load_toml(final_config, what.string());
       env->set_reward_params(cfg.env.reward);
       env->set_grasp_params(cfg.env.grasp);
-      if (replay_obs != saved_obs) {
+      if (replay_obs != now.obs) {
         throw std::runtime_error(
             "replaying the episode in progress did not reach the checkpointed state (the "
             "scene file or the build changed since the checkpoint)");
       }
-      obs = saved_obs;
-      episode_actions = actions;
-      episode_changes = changes;
-      episode_start_config = start_config;
-      running = sums;
-      episode_angle_sum = angle_sum;
-      episode_picks = picks;
-      touching = saved_touching;
-      rng_from_text(episode_seeds, rng);
+      st = std::move(saved);
 
-      epochs_log = AppendLog::open_at(dir / kEpochsFile, epochs_bytes);
-      episodes_log = AppendLog::open_at(dir / kEpisodesFile, episodes_bytes);
-      contacts_log = AppendLog::open_at(dir / kContactsFile, contacts_bytes);
-      events_log = AppendLog::open_at(dir / kEventsFile, events_bytes);
+      epochs_log = AppendLog::open_at(dir / kEpochsFile, st.logs.epochs);
+      episodes_log = AppendLog::open_at(dir / kEpisodesFile, st.logs.episodes);
+      contacts_log = AppendLog::open_at(dir / kContactsFile, st.logs.contacts);
+      events_log = AppendLog::open_at(dir / kEventsFile, st.logs.events);
       // Its own event, written after the file (older checkpoints: within events_bytes).
       if (const auto e = file.blobs.find("event"); e != file.blobs.end()) event_line(e->second);
       const auto blob = file.blobs.find("records");
@@ -778,10 +642,7 @@ std::unique_ptr<Trainer> Trainer::create(const ExperimentConfig& config, const f
       }
     }
     if (transfer.networks) {
-      const Eigen::VectorXf high = Eigen::VectorXf::Constant(
-          act_dim, static_cast<float>(source.config.env.action_limit_rad));
-      source_agent = agents::make_agent(source.config.train.algo, obs_dim, act_dim, -high, high,
-                                        source.config.agent, 0);
+      source_agent = make_run_agent(source.config, obs_dim, act_dim, 0);
       std::istringstream a(file.at("agent", ckpt));
       source_agent->load(a);
       if (source_agent->obs_dim() != obs_dim || source_agent->act_dim() != act_dim) {
@@ -848,8 +709,8 @@ std::unique_ptr<Trainer> Trainer::resume(const fs::path& run_dir, std::vector<Pa
     impl->lock = RunLock{};  // it writes nothing
     return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
   }
-  check_schedule(impl->cfg, impl->schedule, impl->schedule_next);
-  impl->event(JsonLine(impl->step, "resume").add("epoch", impl->epochs_done));
+  check_schedule(impl->cfg, impl->schedule, impl->st.schedule_next);
+  impl->event(JsonLine(impl->st.step, "resume").add("epoch", impl->st.epochs_done));
   return std::unique_ptr<Trainer>(new Trainer(std::move(impl)));
 }
 
@@ -901,11 +762,11 @@ std::unique_ptr<Trainer> Trainer::fork(const ForkOptions& fork, const fs::path& 
     impl->run_config = input::read_input_file(out_dir / kConfigFile, "run configuration");
     impl->schedule = std::move(schedule);
     impl->restore(file, ckpt);
-    impl->schedule_next = first;
+    impl->st.schedule_next = first;
     impl->restore_dashboard();
-    impl->event(JsonLine(impl->step, "fork")
+    impl->event(JsonLine(impl->st.step, "fork")
                     .add("parent", fs::absolute(fork.parent).lexically_normal().string())
-                    .add("epoch", impl->epochs_done)
+                    .add("epoch", impl->st.epochs_done)
                     .add("checkpoint", fs::absolute(ckpt).lexically_normal().string()));
     for (const auto& c : changes) impl->apply_change(c, "fork", true);
     if (!impl->write_checkpoint()) throw std::runtime_error(impl->failure);
@@ -921,13 +782,13 @@ RunState Trainer::run(RunControl& control, const ProgressFn& on_progress) {
   Impl& m = *impl_;
   auto last_report = Clock::now();
   m.epoch_clock = Clock::now();
-  m.epoch_clock_step = m.step;
+  m.epoch_clock_step = m.st.step;
   m.epoch_clock_updates = m.agent->update_count();
   while (m.state != RunState::Finished && m.state != RunState::Failed) {
     if (control.stop.load()) {
       const bool keep = control.checkpoint_on_stop.load();
       if (keep && !m.write_checkpoint()) break;
-      m.event(JsonLine(m.step, "stop")
+      m.event(JsonLine(m.st.step, "stop")
                   .add("message", keep ? "stopped on request, checkpointed"
                                        : "stopped on request without a checkpoint"));
       m.state = RunState::Stopped;
@@ -946,17 +807,17 @@ RunState Trainer::run(RunControl& control, const ProgressFn& on_progress) {
       }
       control.single_steps.fetch_sub(1);
     }
-    const int epochs_before = m.epochs_done;
+    const int epochs_before = m.st.epochs_done;
     m.step_once();
     const auto now = Clock::now();
-    const bool epoch_end = m.epochs_done != epochs_before;
+    const bool epoch_end = m.st.epochs_done != epochs_before;
     if (epoch_end || now - last_report > std::chrono::milliseconds(100)) {
       last_report = now;
       if (!epoch_end) {
         // Rates within the epoch so far.
         const double dt = std::chrono::duration<double>(now - m.epoch_clock).count();
         if (dt > 0.5) {
-          m.steps_per_s = static_cast<double>(m.step - m.epoch_clock_step) / dt;
+          m.steps_per_s = static_cast<double>(m.st.step - m.epoch_clock_step) / dt;
           m.updates_per_s =
               static_cast<double>(m.agent->update_count() - m.epoch_clock_updates) / dt;
         }
@@ -965,7 +826,7 @@ RunState Trainer::run(RunControl& control, const ProgressFn& on_progress) {
       {
         std::lock_guard lock(m.snapshot_mutex);
         m.snap.progress = p;
-        m.snap.current = m.metrics.peek(m.step);
+        m.snap.current = m.st.metrics.peek(m.st.step);
         m.snap.state = control.paused.load() ? RunState::Paused : m.state;
         m.snap.critic_loss = m.last_stats.critic_loss;
         m.snap.actor_loss = m.last_stats.actor_loss;
@@ -988,7 +849,7 @@ RunState Trainer::run(RunControl& control, const ProgressFn& on_progress) {
 bool Trainer::step_once() { return impl_->step_once(); }
 void Trainer::checkpoint() { impl_->write_checkpoint(); }
 ParamQueue& Trainer::param_queue() { return impl_->queue; }
-std::int64_t Trainer::step() const { return impl_->step; }
+std::int64_t Trainer::step() const { return impl_->st.step; }
 std::int64_t Trainer::total_steps() const { return impl_->cfg.train.total_steps(); }
 const fs::path& Trainer::run_dir() const { return impl_->dir; }
 const std::string& Trainer::failure() const { return impl_->failure; }
