@@ -5,9 +5,37 @@
 #include "rl/experiment/binary_io.h"
 #include "rl/experiment/live_params.h"
 #include "sim/input/settings.h"
+#include "rl/rundir/contacts.h"
 #include "rl/rundir/episode_terms.h"
+#include "rl/rundir/epochs.h"
+#include "rl/rundir/events.h"
 
 namespace fragaria::rl {
+
+RunLogs RunLogs::create(const std::filesystem::path& dir) {
+  RunLogs l;
+  l.epochs = AppendLog::create(dir / kEpochsFile, kEpochsHeader);
+  l.episodes = AppendLog::create(dir / kEpisodesFile, kEpisodesHeader);
+  l.contacts = AppendLog::create(dir / kContactsFile, kContactsHeader);
+  l.events = AppendLog::create(dir / kEventsFile, "");
+  return l;
+}
+
+RunLogs RunLogs::open_at(const std::filesystem::path& dir, const LogLengths& lengths) {
+  RunLogs l;
+  l.epochs = AppendLog::open_at(dir / kEpochsFile, lengths.epochs);
+  l.episodes = AppendLog::open_at(dir / kEpisodesFile, lengths.episodes);
+  l.contacts = AppendLog::open_at(dir / kContactsFile, lengths.contacts);
+  l.events = AppendLog::open_at(dir / kEventsFile, lengths.events);
+  return l;
+}
+
+void RunLogs::sync() {
+  epochs.sync();
+  episodes.sync();
+  contacts.sync();
+  events.sync();
+}
 namespace fs = std::filesystem;
 
 namespace {

@@ -24,6 +24,26 @@ namespace fragaria::rl {
 
 using input::Settings;
 
+// The logs' lengths at a checkpoint: a resume cuts each log back to them.
+struct LogLengths {
+  std::uint64_t epochs = 0, episodes = 0, contacts = 0, events = 0;
+};
+
+// The paper's logs of a run, written line by line: epochs.csv, episodes.csv, contacts.csv
+// and events.jsonl (rl/rundir gives their names and rows).
+struct RunLogs {
+  AppendLog epochs, episodes, contacts, events;
+
+  // A new run's: each file made with its header.
+  static RunLogs create(const std::filesystem::path& dir);
+  // A resumed run's: each file cut back to its length at the checkpoint.
+  static RunLogs open_at(const std::filesystem::path& dir, const LogLengths& lengths);
+  LogLengths lengths() const {
+    return {epochs.bytes(), episodes.bytes(), contacts.bytes(), events.bytes()};
+  }
+  void sync();  // fsync of each: what they hold survives a crash
+};
+
 class RunRecords {
  public:
   // A new run in `dir`: creates the three files. `settings` are the run's as config.toml

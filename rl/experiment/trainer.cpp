@@ -111,7 +111,7 @@ struct Trainer::Impl {
   std::unique_ptr<agents::Agent> agent;
   std::unique_ptr<agents::ReplayBuffer> buffer;
 
-  AppendLog epochs_log, episodes_log, contacts_log, events_log;
+  RunLogs logs;        // epochs.csv, episodes.csv, contacts.csv, events.jsonl
   RunRecords records;  // actions.bin, episode_terms.csv, learner.csv
   // Counters, the episode in progress, the seeds of the resets, the schedule's position:
   // what a checkpoint keeps of the trainer (rl/experiment/trainer_state.h).
@@ -191,7 +191,7 @@ struct Trainer::Impl {
 
   void event(const JsonLine& line) { event_line(line.str()); }
   void event_line(const std::string& line) {
-    events_log.write_line(line);
+    logs.events.write_line(line);
     std::lock_guard lock(snapshot_mutex);
     snap.recent_events.push_back(line);
     while (snap.recent_events.size() > 50) snap.recent_events.pop_front();
@@ -279,7 +279,7 @@ struct Trainer::Impl {
       for (const auto& t : st.now.touching) before = before || t == key;
       if (before || !cfg.train.log_contacts) continue;
       const bool target = c.kind == sim::ContactKind::TargetFruit;
-      contacts_log.write_line(format_contact_row(
+      logs.contacts.write_line(format_contact_row(
           {st.step, st.episode, c.object_index, target, false, r.angle_error_rad, c.arm_link}));
     }
     std::swap(st.now.touching, touching_now);
@@ -290,7 +290,7 @@ struct Trainer::Impl {
       // A grasp's pick is of the target it was judged on; any other pick in the step
       // was a touch pick of another ripe fruit (the authors' option).
       const bool target = r.grasp_attempted && i == 0;
-      contacts_log.write_line(
+      logs.contacts.write_line(
           format_contact_row({st.step, st.episode, r.picked_fruits[i], target, true, err, -1}));
     }
   }
@@ -316,7 +316,7 @@ struct Trainer::Impl {
     e.steps = static_cast<int>(st.step - st.now.start_step);
     record_ending(e, r, env->target_count());
     e.mean_angle_error = st.now.picks > 0 ? st.now.angle_sum / st.now.picks : std::nan("");
-    episodes_log.write_line(format_episode_row(e));
+    logs.episodes.write_line(format_episode_row(e));
     records.end_episode(e, episode_record());
     st.metrics.on_episode_end(r.success, r.truncated, st.step);
     agent->on_episode_end();
@@ -399,7 +399,7 @@ struct Trainer::Impl {
 
   void end_epoch() {
     const EpochRow row = st.metrics.close_epoch(st.step);
-    epochs_log.write_line(format_epoch_row(row));
+    logs.epochs.write_line(format_epoch_row(row));
     ++st.epochs_done;
     const auto now = Clock::now();
     const double dt = std::chrono::duration<double>(now - epoch_clock).count();
@@ -470,7 +470,7 @@ struct Trainer::Impl {
     file.blobs["config"] = bound.settings.to_toml();
     file.blobs["run_config"] = run_config;
     file.blobs["event"] = line;
-    st.logs = {epochs_log.bytes(), episodes_log.bytes(), contacts_log.bytes(), events_log.bytes()};
+    st.logs = logs.lengths();
     file.blobs["state"] = encode_trainer_state(st);
     std::ostringstream a, b;
     agent->save(a);
@@ -479,10 +479,7 @@ struct Trainer::Impl {
     file.blobs["buffer"] = std::move(b).str();
     file.blobs["records"] = records.checkpoint_blob();
     try {
-      epochs_log.sync();
-      episodes_log.sync();
-      contacts_log.sync();
-      events_log.sync();
+      logs.sync();
       records.sync();
       fs::create_directories(dir / kCheckpointDir);
       file.save_atomic(dir / kCheckpointDir / kCheckpointFile);
@@ -559,10 +556,7 @@ struct Trainer::Impl {
       }
       st = std::move(saved);
 
-      epochs_log = AppendLog::open_at(dir / kEpochsFile, st.logs.epochs);
-      episodes_log = AppendLog::open_at(dir / kEpisodesFile, st.logs.episodes);
-      contacts_log = AppendLog::open_at(dir / kContactsFile, st.logs.contacts);
-      events_log = AppendLog::open_at(dir / kEventsFile, st.logs.events);
+      logs = RunLogs::open_at(dir, st.logs);
       // Its own event, written after the file (older checkpoints: within events_bytes).
       if (const auto e = file.blobs.find("event"); e != file.blobs.end()) event_line(e->second);
       const auto blob = file.blobs.find("records");
@@ -660,10 +654,7 @@ std::unique_ptr<Trainer> Trainer::create(const ExperimentConfig& config, const f
   impl->lock = RunLock::acquire(out_dir);
   impl->run_config = impl->bound.settings.to_toml();
   write_file_atomic(out_dir / kConfigFile, impl->run_config);
-  impl->epochs_log = AppendLog::create(out_dir / kEpochsFile, kEpochsHeader);
-  impl->episodes_log = AppendLog::create(out_dir / kEpisodesFile, kEpisodesHeader);
-  impl->contacts_log = AppendLog::create(out_dir / kContactsFile, kContactsHeader);
-  impl->events_log = AppendLog::create(out_dir / kEventsFile, "");
+  impl->logs = RunLogs::create(out_dir);
   impl->records.create(out_dir, impl->bound.settings);
   impl->event(JsonLine(0, "start").add("algo", impl->cfg.train.algo)
                   .add("scene", impl->cfg.train.scene).add("seed", impl->cfg.train.seed));

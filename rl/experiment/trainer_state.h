@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "rl/experiment/metrics.h"
+#include "rl/experiment/run_records.h"
 #include "rl/rundir/episodes.h"
 
 namespace fragaria::sim {
@@ -46,11 +47,6 @@ struct EpisodeInProgress {
   // One step's action and what it gave (the touches are the trainer's, with its contacts log).
   void add_step(std::span<const float> action, const sim::StepResult& r);
   int steps(std::int64_t step_now) const { return static_cast<int>(step_now - start_step); }
-};
-
-// The logs' lengths at a checkpoint: a resume cuts each log back to them.
-struct LogLengths {
-  std::uint64_t epochs = 0, episodes = 0, contacts = 0, events = 0;
 };
 
 struct TrainerState {
