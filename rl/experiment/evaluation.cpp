@@ -12,6 +12,7 @@
 #include "rl/experiment/binary_io.h"
 #include "rl/experiment/experiment_config.h"
 #include "rl/experiment/replay.h"
+#include "rl/experiment/trainer.h"
 #include "rl/rundir/layout.h"
 #include "sim/input/input_error.h"
 #include "sim/picking_env.h"

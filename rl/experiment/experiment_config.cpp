@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "rl/agents/agent.h"
 #include "sim/input/input_error.h"
 #include "sim/input/number_text.h"
 #include "sim/input/text_file.h"
@@ -289,13 +288,6 @@ std::string settings_reference() {
         << cell(applies_to(key)) << " | " << cell(doc) << " |\n";
   }
   return out.str();
-}
-
-std::unique_ptr<agents::Agent> make_run_agent(const ExperimentConfig& config, int obs_dim,
-                                              int act_dim, std::uint64_t seed) {
-  const Eigen::VectorXf high =
-      Eigen::VectorXf::Constant(act_dim, static_cast<float>(config.env.action_limit_rad));
-  return agents::make_agent(config.train.algo, obs_dim, act_dim, -high, high, config.agent, seed);
 }
 
 }  // namespace fragaria::rl

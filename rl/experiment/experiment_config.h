@@ -10,17 +10,12 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include "sim/input/settings.h"
 #include "rl/agents/config.h"
 #include "sim/picking_env.h"
-
-namespace fragaria::rl::agents {
-class Agent;
-}
 
 namespace fragaria::rl {
 
@@ -157,12 +152,6 @@ void check_config(const ExperimentConfig& config, const std::string& origin);
 // checks it (check_config). Throws InputError naming `origin`.
 ExperimentConfig config_from_toml(std::string_view text, const std::string& origin);
 std::string config_to_toml(const ExperimentConfig& config);
-
-// The learner of a run of `config` in a world with these observation and action sizes
-// (actions in +-env.action_limit_rad): what the trainer trains, a transfer loads and an
-// evaluation acts with. Throws as agents::make_agent does.
-std::unique_ptr<agents::Agent> make_run_agent(const ExperimentConfig& config, int obs_dim,
-                                              int act_dim, std::uint64_t seed);
 
 // Whether the run's learner has the parts that some settings apply to.
 bool has_gfwn(const ExperimentConfig& config);

@@ -99,6 +99,13 @@ fs::path fork_checkpoint(const fs::path& parent, std::optional<int> at_epoch) {
 
 }  // namespace
 
+std::unique_ptr<agents::Agent> make_run_agent(const ExperimentConfig& config, int obs_dim,
+                                              int act_dim, std::uint64_t seed) {
+  const Eigen::VectorXf high =
+      Eigen::VectorXf::Constant(act_dim, static_cast<float>(config.env.action_limit_rad));
+  return agents::make_agent(config.train.algo, obs_dim, act_dim, -high, high, config.agent, seed);
+}
+
 struct Trainer::Impl {
   BoundConfig bound;
   ExperimentConfig& cfg = bound.config;

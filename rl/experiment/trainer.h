@@ -30,6 +30,10 @@ namespace fragaria::sim {
 class PickingEnv;
 }
 
+namespace fragaria::rl::agents {
+class Agent;
+}
+
 namespace fragaria::rl {
 
 struct ExperimentConfig;
@@ -64,6 +68,12 @@ struct RunControl {
 };
 
 enum class RunState { Running, Paused, Finished, Stopped, Failed };
+
+// The learner of a run of `config` in a world with these observation and action sizes
+// (actions in +-env.action_limit_rad): what the trainer trains, a transfer loads and an
+// evaluation acts with. Throws as agents::make_agent does.
+std::unique_ptr<agents::Agent> make_run_agent(const ExperimentConfig& config, int obs_dim,
+                                              int act_dim, std::uint64_t seed);
 
 // The episodes a snapshot keeps (TrainerSnapshot::recent_episodes).
 inline constexpr std::size_t kRecentEpisodes = 20;
