@@ -23,10 +23,10 @@ enum class AxisUnit { Plain, Percent };
 struct ChartSeries {
   std::vector<double> values;      // one per finished epoch, the first epoch first
   std::vector<int> change_epochs;  // 0-based epochs in which a live change applied
-  int fork_epoch = -1;             // 0-based epoch at which the run was forked (-1: none)
   Color color = Color::Good;
   char32_t glyph = U'\u2022';  // its points when several series share a chart
   char ascii = '*';            // the same without Unicode
+  int fork_epoch = -1;         // 0-based epoch at which the run was forked (-1: none)
 };
 
 struct EpochChart {

@@ -195,6 +195,11 @@ struct PendingFork {
   std::vector<std::pair<std::string, std::string>> changes;
 };
 
+// A frame every 250 ms while nothing is typed (a key is answered at once): the trainer
+// publishes its state every 100 ms, and more frames would take more of the training's CPU
+// (docs/performance.md, "TUI") without showing more.
+constexpr int kFrameMs = 250;
+
 struct Screen {
   const ScreenOptions& options;
   TuiModel model;
@@ -800,14 +805,14 @@ struct Screen {
         interrupted = true;
         return 130;
       }
-      const int ch = getch();  // waits at most 100 ms (timeout below)
+      const int ch = getch();  // waits at most one frame (timeout below)
       if (ch != ERR && ch != KEY_RESIZE) {
         // Keys pressed while the terminal is too small still work (q quits).
         for (const auto& command : tui_key(model, translate_key(ch))) {
           if (!execute(command)) return 0;
         }
       }
-      if (!runs.empty() && Clock::now() - last_snapshot >= std::chrono::milliseconds(100)) {
+      if (!runs.empty() && Clock::now() - last_snapshot >= std::chrono::milliseconds(kFrameMs)) {
         refresh();
         last_snapshot = Clock::now();
       }
@@ -861,7 +866,7 @@ int run_screen(const ScreenOptions& options) {
   keypad(stdscr, TRUE);
   curs_set(0);
   set_escdelay(25);
-  timeout(100);
+  timeout(kFrameMs);
   if (has_colors()) {
     start_color();
     use_default_colors();

@@ -93,7 +93,7 @@ TEST(Schedule, CheckedInOrderAgainstTheRunsSettings) {
             "s:3: reward.delta1 = -5.0: expected 0 to 10000");
   EXPECT_EQ(message({{"agent.hidden_units", "64", 10, "s:4"}})
                 .find("s:4: agent.hidden_units = '64': cannot change while a run trains (these "
-                      "can: reward.delta1, "),
+                      "can: train.threads, reward.delta1, "),
             0u);
   config.train.algo = "sac";
   EXPECT_EQ(message({{"dl2.lambda0", "0.01", 10, "s:5"}}),
