@@ -15,6 +15,7 @@
 #include "rl/experiment/experiment_config.h"
 #include "tests/experiment/run_test_util.h"
 #include "rl/experiment/trainer.h"
+#include "rl/experiment/trainer_state.h"
 #include "rl/rundir/layout.h"
 #include "rl/rundir/learner.h"
 
@@ -131,6 +132,88 @@ TEST(RunRecords, EveryFileTheTrainerWritesIsARunFile) {
   EXPECT_FALSE(is_run_file("epochs.csv.bak"));
   EXPECT_FALSE(is_run_file(""));
   fs::remove_all(dir);
+}
+
+// The trainer's state through a checkpoint's blob: every field comes back (the episode's
+// factors and touches excepted: a resume's replay gives them), the metrics count resets as
+// the setting says, and a damaged or foreign blob is refused.
+TEST(TrainerState, EncodedAndDecodedEveryFieldComesBack) {
+  TrainerState s;
+  s.step = 12345;
+  s.epochs_done = 6;
+  s.episode = 41;
+  s.now.seed = 18446744073709551615ull;
+  s.now.start_step = 12300;
+  s.now.actions = {0.25f, -1.5f, 3e-8f};
+  s.now.changes = {{3, "reward.delta1", "80"}, {40, "gfwn.groups", "8"}};
+  s.now.start_config = "[reward]\ndelta1 = 100.0\n";
+  s.now.sums.episode_return = -123.456;
+  s.now.sums.r_dis = -100.5;
+  s.now.sums.r_tru = -2;
+  s.now.sums.r_col = -25;
+  s.now.sums.r_suc = 500;
+  s.now.sums.factors.steps = 45;  // not in the blob
+  s.now.angle_sum = 0.375;
+  s.now.picks = 2;
+  s.now.touching = {{1, 2}, {3, 0}};
+  s.now.obs = {1.f, 2.f};
+  s.metrics.on_step(-5.0, 1, {});
+  s.metrics.on_episode_end(true, false, 12000);
+  s.episode_seeds.seed(99);
+  s.episode_seeds.discard(7);
+  s.schedule_next = 2;
+  s.logs = {100, 200, 300, 400};
+  const std::string blob = encode_trainer_state(s);
+  const TrainerState b = decode_trainer_state(blob, true);
+  EXPECT_EQ(b.step, 12345);
+  EXPECT_EQ(b.epochs_done, 6);
+  EXPECT_EQ(b.episode, 41);
+  EXPECT_EQ(b.now.seed, s.now.seed);
+  EXPECT_EQ(b.now.start_step, 12300);
+  EXPECT_EQ(b.now.actions, s.now.actions);
+  ASSERT_EQ(b.now.changes.size(), 2u);
+  EXPECT_EQ(b.now.changes[1].episode_step, 40);
+  EXPECT_EQ(b.now.changes[1].key, "gfwn.groups");
+  EXPECT_EQ(b.now.changes[1].value, "8");
+  EXPECT_EQ(b.now.start_config, s.now.start_config);
+  EXPECT_EQ(b.now.sums.episode_return, -123.456);
+  EXPECT_EQ(b.now.sums.r_dis, -100.5);
+  EXPECT_EQ(b.now.sums.r_tru, -2);
+  EXPECT_EQ(b.now.sums.r_col, -25);
+  EXPECT_EQ(b.now.sums.r_suc, 500);
+  EXPECT_EQ(b.now.sums.factors.steps, 0);
+  EXPECT_EQ(b.now.angle_sum, 0.375);
+  EXPECT_EQ(b.now.picks, 2);
+  EXPECT_EQ(b.now.touching, s.now.touching);
+  EXPECT_EQ(b.now.obs, s.now.obs);
+  const EpochRow row = b.metrics.peek(12345);
+  EXPECT_EQ(row.reset_count, 1);
+  EXPECT_EQ(row.success_count, 1);
+  EXPECT_EQ(row.first_success, 12000);
+  EXPECT_EQ(row.reward, -5.0);
+  EXPECT_EQ(row.collision, 1);
+  // The metrics count as the setting says: at the step of an episode's end, counting resets
+  // leaves out the reset that follows it (the next epoch's).
+  for (const bool count_resets : {true, false}) {
+    TrainerState c = decode_trainer_state(blob, count_resets);
+    c.metrics.on_episode_end(false, false, 12400);
+    EXPECT_EQ(c.metrics.peek(12400).reset_count, count_resets ? 1 : 2);
+  }
+  std::mt19937_64 expected(99);
+  expected.discard(7);
+  std::mt19937_64 seeds = b.episode_seeds;
+  EXPECT_EQ(seeds(), expected());
+  EXPECT_EQ(b.schedule_next, 2u);
+  EXPECT_EQ(b.logs.events, 400u);
+  EXPECT_EQ(b.logs.episodes, 200u);
+  EXPECT_EQ(encode_trainer_state(b), blob);  // the same bytes again
+  const CheckpointPoint p = decode_checkpoint_point(blob);
+  EXPECT_EQ(p.step, 12345);
+  EXPECT_EQ(p.epochs, 6);
+  EXPECT_THROW(decode_trainer_state(blob.substr(0, blob.size() - 3), true), std::invalid_argument);
+  std::string other = blob;
+  other[0] = 2;  // another version
+  EXPECT_THROW(decode_checkpoint_point(other), std::invalid_argument);
 }
 
 }  // namespace
