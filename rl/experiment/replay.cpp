@@ -7,6 +7,7 @@
 
 #include "rl/experiment/experiment_config.h"
 #include "rl/experiment/run_files.h"
+#include "rl/rundir/episode_terms.h"
 #include "rl/rundir/layout.h"
 #include "sim/picking_env.h"
 #include "sim/scene_file.h"
@@ -56,6 +57,16 @@ void record_ending(EpisodeRecord& e, const sim::StepResult& r, int targets) {
   e.grasp_correct = r.final_grasp_correct;
 }
 
+void add_step_sums(EpisodeRecord& e, const sim::StepResult& r) {
+  e.episode_return += r.reward;
+  e.r_dis += r.terms.distance;
+  e.r_tru += r.terms.truncation;
+  e.r_col += r.terms.collision;
+  e.r_suc += r.terms.success;
+  e.factors += r.factors;
+  add_touch_steps(r.contacts, e.touch_steps);
+}
+
 EpisodeRecord replay_actions(const fs::path& run_dir, const EpisodeActions& record,
                              const FrameFn& on_frame) {
   require_run(run_dir);
@@ -96,12 +107,7 @@ EpisodeRecord replay_actions(const fs::path& run_dir, const EpisodeActions& reco
     const sim::StepResult& r =
         env.step(std::span<const float>(record.actions.data() + static_cast<std::size_t>(i) * n, n));
     ++out.steps;
-    out.episode_return += r.reward;
-    out.r_dis += r.terms.distance;
-    out.r_tru += r.terms.truncation;
-    out.r_col += r.terms.collision;
-    out.r_suc += r.terms.success;
-    out.factors += r.factors;
+    add_step_sums(out, r);
     for (const double a : r.pick_angle_errors_rad) {
       angle_sum += a;
       ++angle_count;

@@ -31,6 +31,8 @@ using FrameFn = std::function<void(const sim::PickingEnv&)>;
 // What an episode's last step says of it, into `e`: picks, targets, how it ended, the final
 // end-effector and target positions, whether the final grasp point was correct.
 void record_ending(EpisodeRecord& e, const sim::StepResult& last, int targets);
+// One step into an episode's sums: its return, reward terms, factors and touches.
+void add_step_sums(EpisodeRecord& e, const sim::StepResult& step);
 
 // Replays `record` on the run in `run_dir` (its config.toml and scene); `on_frame(env)`
 // after the reset and after every step. Returns the episode as the replay went (steps,

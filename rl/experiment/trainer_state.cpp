@@ -3,7 +3,7 @@
 #include <sstream>
 
 #include "rl/experiment/binary_io.h"
-#include "rl/rundir/episode_terms.h"
+#include "rl/experiment/replay.h"
 #include "sim/picking_env.h"
 
 namespace fragaria::rl {
@@ -34,13 +34,7 @@ void EpisodeInProgress::begin(std::uint64_t reset_seed, std::int64_t step, std::
 
 void EpisodeInProgress::add_step(std::span<const float> action, const sim::StepResult& r) {
   actions.insert(actions.end(), action.begin(), action.end());
-  sums.episode_return += r.reward;
-  sums.r_dis += r.terms.distance;
-  sums.r_tru += r.terms.truncation;
-  sums.r_col += r.terms.collision;
-  sums.r_suc += r.terms.success;
-  sums.factors += r.factors;
-  add_touch_steps(r.contacts, sums.touch_steps);
+  add_step_sums(sums, r);
   for (double a : r.pick_angle_errors_rad) {
     angle_sum += a;
     ++picks;
