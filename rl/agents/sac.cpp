@@ -47,12 +47,11 @@ UpdateStats SacAgent::update(const ReplayBuffer& buffer, std::int64_t) {
   const float gamma = static_cast<float>(config_.common.gamma);
   if (target_.rows() != rows || target_.cols() != 1) target_.resize(rows, 1);
   target_critics_.set_inputs(batch_.next_obs, next_actions());
-  workers.run(kTargetParts, [&](int part) {
-    const Rows part_rows = nn::split_rows(rows, part, kTargetParts);
-    for (int n = 0; n < n_critics; ++n) target_critics_.forward_rows(n, part_rows);
-    clipped_double_q_targets(target_critics_, batch_, next_log_prob(), alpha, gamma, part_rows,
-                             target_);
-  });
+  // Each target critic whole on one thread (its weights stay in that core's cache); the
+  // minimum over them is a few microseconds.
+  workers.run(n_critics, [&](int n) { target_critics_.forward_rows(n, {0, rows}); });
+  clipped_double_q_targets(target_critics_, batch_, next_log_prob(), alpha, gamma, {0, rows},
+                           target_);
 
   // Per critic: L_n = 1/2 mean_b (Q_n - y)^2 (summed over critics), its step and its target's
   // average, then the updated critic on (s, a~).

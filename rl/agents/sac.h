@@ -16,7 +16,6 @@ class SacAgent final : public SoftAgentBase {
   double configured_target_entropy(const AgentConfig& config) const override;
   void require_same_algorithm(const AgentConfig& next) const override;
 
-  static constexpr int kTargetParts = 2;
   Matrix target_;  // (batch x 1)
 };
 

@@ -87,7 +87,6 @@ void SoftAgentBase::rebind_actor() {
   actor_.set_gradient_slots(2);
   actor_params_ = actor_.params();
   actor_opt_.bind(actor_params_);
-  actor_split_ = nn::balanced_split(actor_params_);
   policy_ = actor_;
   policy_params_ = policy_.params();
   policy_stale_ = true;
@@ -167,17 +166,18 @@ void SoftAgentBase::forward_policy_and_critics(nn::Workers& workers) {
   ensure_shape(policy_actions_, 2 * batch, act_dim_);
   ensure_shape(policy_log_prob_, 2 * batch, 1);
   critics_.set_inputs(batch_.obs, actions_);
-  constexpr int kPolicyParts = 4, kCriticParts = 2;
-  workers.run(kPolicyParts + critics_.size() * kCriticParts, [&](int task) {
+  // The policy over 2B rows in four parts, each critic whole on one thread, so that its
+  // weights stay in one core's cache (split by rows, both cores read both critics' weights
+  // and the two halves took longer than the whole: docs/performance.md, "Two threads").
+  constexpr int kPolicyParts = 4;
+  workers.run(kPolicyParts + critics_.size(), [&](int task) {
     if (task < kPolicyParts) {
       const Rows rows = nn::split_rows(2 * batch, task, kPolicyParts);
       actor_.forward_rows(rows);
       squashed_gaussian_forward(actor_.mean(), actor_.raw_log_std(), stacked_eps_,
                                 policy_actions_, policy_log_prob_, rows);
     } else {
-      const int part = task - kPolicyParts;
-      critics_.forward_rows(part / kCriticParts,
-                            nn::split_rows(batch, part % kCriticParts, kCriticParts));
+      critics_.forward_rows(task - kPolicyParts, {0, batch});
     }
   });
 }
@@ -222,7 +222,7 @@ void SoftAgentBase::actor_step(nn::Workers& workers, float alpha) {
   squashed_gaussian_backward(actor_.mean(), actor_.raw_log_std(), stacked_eps_, grad_actions_,
                              grad_log_prob_, grad_mean_, grad_log_std_, rows);
   // The actor's backward pass over the rows of s in two parts (gradient slots 0 and 1, added
-  // in that order), then its optimiser step in two ranges of parameters.
+  // in that order), then its optimiser step.
   actor_.prepare_backward();
   workers.run(2, [&](int part) {
     const Rows half = nn::split_rows(batch, part, 2);
@@ -230,12 +230,9 @@ void SoftAgentBase::actor_step(nn::Workers& workers, float alpha) {
                          part);
   });
   actor_.add_gradient_slots();
-  workers.run(2, [&](int part) {
-    if (part == 0)
-      actor_opt_.step(0, actor_split_);
-    else
-      actor_opt_.step(actor_split_, actor_params_.size());
-  });
+  // One thread: the step is memory-bound (about 60 us), and split over two cores each half
+  // took as long as the whole, the gradients being in the other core's cache.
+  actor_opt_.step();
   policy_stale_ = true;
 }
 

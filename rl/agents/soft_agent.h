@@ -158,7 +158,6 @@ class SoftAgentBase : public Agent {
   std::vector<double> critic_losses_, critic_spreads_;  // per critic
   Matrix value_;
   Matrix obs1_, eps1_, action1_, log_prob1_;
-  std::size_t actor_split_ = 0;  // the actor's parameters [0, split) and [split, end)
 
  private:
   void write(nn::BinaryWriter& out) const;

@@ -65,11 +65,12 @@ UpdateStats TqcAgent::update(const ReplayBuffer& buffer, std::int64_t env_step) 
   const float gamma = static_cast<float>(config_.common.gamma);
   if (target_.rows() != rows || target_.cols() != kept_) target_.resize(rows, kept_);
   target_critics_.set_inputs(batch_.next_obs, next_actions());
+  // Each target critic whole on one thread (its weights stay in that core's cache), then
+  // the pooled selection over rows.
+  workers.run(n_critics, [&](int n) { target_critics_.forward_rows(n, {0, rows}); });
   workers.run(kTargetParts, [&](int part) {
-    const Rows part_rows = nn::split_rows(rows, part, kTargetParts);
-    for (int n = 0; n < n_critics; ++n) target_critics_.forward_rows(n, part_rows);
-    truncated_targets(target_critics_, batch_, next_log_prob(), alpha, gamma, kept_, part_rows,
-                      pooled_[part], target_);
+    truncated_targets(target_critics_, batch_, next_log_prob(), alpha, gamma, kept_,
+                      nn::split_rows(rows, part, kTargetParts), pooled_[part], target_);
   });
 
   // Per critic: Eqs. 13 to 15, averaged over the critics, plus Eqs. 16 to 18 with DL2; the

@@ -101,22 +101,6 @@ void copy_parameters(const std::vector<ParamView>& source, const std::vector<Par
   for (std::size_t i = 0; i < source.size(); ++i) *target[i].value = *source[i].value;
 }
 
-std::size_t balanced_split(std::span<const ParamView> params) {
-  Eigen::Index total = 0;
-  for (const auto& p : params) total += p.value->size();
-  std::size_t best = 0;
-  Eigen::Index left = 0, best_gap = total;
-  for (std::size_t i = 0; i <= params.size(); ++i) {
-    const Eigen::Index gap = std::abs(total - 2 * left);
-    if (gap < best_gap) {
-      best_gap = gap;
-      best = i;
-    }
-    if (i < params.size()) left += params[i].value->size();
-  }
-  return best;
-}
-
 bool all_finite(const std::vector<ParamView>& params) {
   for (const auto& p : params)
     if (!p.value->allFinite()) return false;

@@ -58,8 +58,6 @@ void polyak_update(std::span<const ParamView> source, std::span<const ParamView>
                    double tau);
 /// target = source, parameter by parameter.
 void copy_parameters(const std::vector<ParamView>& source, const std::vector<ParamView>& target);
-/// The index i that cuts params into [0, i) and [i, end) of element counts closest to equal.
-std::size_t balanced_split(std::span<const ParamView> params);
 /// True when no parameter holds a NaN or infinity.
 bool all_finite(const std::vector<ParamView>& params);
 

@@ -1,6 +1,7 @@
 // The phase team of an update (see workers.h).
 #include "rl/nn/workers.h"
 
+#include <chrono>
 #include <stdexcept>
 #include <string>
 
@@ -12,14 +13,30 @@ namespace fragaria::rl::nn {
 
 namespace {
 
-// A few microseconds of polling before sleeping: the serial steps between the phases of an
-// update are about that long, and a futex wake-up costs more.
-constexpr int kSpins = 400;
+// How long a thread polls before it sleeps. Waking a sleeping thread took 100 to 300 us on
+// the project's virtual machines (the idle vCPU is descheduled by the host), against the
+// 20 to 50 us serial steps between the phases of an update and the few hundred us by which
+// the two tasks of a phase can differ; 400 pauses (7 us there) slept at almost every phase
+// and made the helper late by 100 to 230 us per phase (docs/performance.md, "Two threads").
+constexpr auto kSpinTime = std::chrono::microseconds(200);
 
 inline void relax() {
 #if defined(__x86_64__)
   _mm_pause();
 #endif
+}
+
+// Polls `done()` for up to kSpinTime; true if it became true.
+template <class Done>
+bool spin_until(Done done) {
+  const auto until = std::chrono::steady_clock::now() + kSpinTime;
+  for (;;) {
+    for (int s = 0; s < 16; ++s) {
+      if (done()) return true;
+      relax();
+    }
+    if (std::chrono::steady_clock::now() >= until) return done();
+  }
 }
 
 constexpr std::uint64_t kLow = 0xFFFFFFFFull;
@@ -55,11 +72,11 @@ void Workers::run_erased(int count, void* task, Call call) {
   wake_.notify_all();
   work();
   // Wait for the tasks that helpers are still running.
-  std::uint32_t done = finished_.load(std::memory_order_acquire);
-  for (int s = 0; s < kSpins && done != static_cast<std::uint32_t>(count); ++s) {
-    relax();
+  std::uint32_t done = 0;
+  spin_until([&] {
     done = finished_.load(std::memory_order_acquire);
-  }
+    return done == static_cast<std::uint32_t>(count);
+  });
   while (done != static_cast<std::uint32_t>(count)) {
     finished_.wait(done, std::memory_order_acquire);
     done = finished_.load(std::memory_order_acquire);
@@ -87,7 +104,7 @@ void Workers::helper_loop() {
   // 0, the value at construction: a phase that began before this thread ran is not missed.
   std::uint32_t seen = 0;
   for (;;) {
-    for (int s = 0; s < kSpins && wake_.load(std::memory_order_acquire) == seen; ++s) relax();
+    spin_until([&] { return wake_.load(std::memory_order_acquire) != seen; });
     wake_.wait(seen, std::memory_order_acquire);
     seen = wake_.load(std::memory_order_acquire);
     if (stop_.load(std::memory_order_acquire)) return;
