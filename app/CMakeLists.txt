@@ -4,7 +4,7 @@ file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cp
 add_library(fragaria_cli STATIC suggest.cpp)
 target_include_directories(fragaria_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fragaria_cli PUBLIC CLI11::CLI11 PRIVATE fragaria_options)
-add_executable(fragaria main.cpp ${command_sources})
+add_executable(fragaria main.cpp run_groups.cpp ${command_sources})
 target_include_directories(fragaria PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(fragaria PRIVATE CLI11::CLI11 fragaria_cli fragaria_sim fragaria_rl
                                        fragaria_options)

@@ -17,9 +17,11 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/run_groups.h"
 #include "sim/input/input_error.h"
 #include "render/figures.h"
 #include "render/image.h"
+#include "rl/analysis/report.h"
 #include "rl/analysis/table_text.h"
 #include "rl/experiment/run_files.h"
 #include "rl/rundir/epochs.h"
@@ -176,29 +178,6 @@ void add_change_marks(const fs::path& run, const rl::EpochsLog& log, bool x_in_s
   }
 }
 
-// NAME=DIR[,DIR...]; a DIR without an epochs file (epochs.csv, or the authors'
-// epoch_stats.csv) but with run folders inside stands for those runs.
-std::pair<std::string, std::vector<fs::path>> parse_group(const std::string& text) {
-  const auto equals = text.find('=');
-  if (equals == std::string::npos || equals == 0 || equals + 1 == text.size())
-    throw InputError("--group '" + text + "': expected NAME=DIR[,DIR...]");
-  std::vector<fs::path> runs;
-  std::string rest = text.substr(equals + 1);
-  std::size_t start = 0;
-  while (start <= rest.size()) {
-    const auto comma = rest.find(',', start);
-    const std::string dir =
-        rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (!dir.empty()) {
-      for (auto& run : rl::find_runs(dir)) runs.push_back(std::move(run));
-    }
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  if (runs.empty()) throw InputError("--group '" + text + "': no run directories");
-  return {text.substr(0, equals), runs};
-}
-
 // The y axis of a column, with its unit, and a panel title in the paper's words.
 std::string y_label_of(const std::string& column) {
   if (column == "success_rate") return "picking success rate (successful / ended episodes)";
@@ -249,7 +228,7 @@ std::vector<rl::LearnerRow> learner_rows(const fs::path& run) {
 int run_curves(const CurvesArgs& args) {
   require_png(args.out);
   if (args.groups.empty() && args.runs.empty())
-    throw InputError("plot curves: give at least one --group NAME=DIR or --run DIR");
+    throw InputError("plot curves: give at least one --group NAME=PATTERN or --run DIR");
   if (args.metrics.empty()) throw InputError("--metric: give at least one column");
   for (const auto& column : args.metrics) {
     if (column == "epoch") throw InputError("--metric epoch: that is the x axis");
@@ -280,7 +259,6 @@ int run_curves(const CurvesArgs& args) {
   };
   const bool any_learner = std::any_of(args.metrics.begin(), args.metrics.end(), learner_metric);
   std::vector<Group> groups;
-  std::set<std::string> names;
   std::set<std::int64_t> steps_per_epoch;
   std::vector<render::CurveMark> marks;
   // Each --run is a group of one, named by its folder.
@@ -292,25 +270,28 @@ int run_curves(const CurvesArgs& args) {
     if (name.empty()) name = fs::path(run).lexically_normal().parent_path().filename().string();
     group_texts.push_back(name + "=" + run);
   }
-  for (const auto& text : group_texts) {
-    auto [name, runs] = parse_group(text);
-    if (!names.insert(name).second)
-      throw InputError("--group '" + text + "': a second group or run named '" + name +
-                                  "' (give one group its runs as NAME=DIR,DIR,...)");
+  const std::vector<NamedRuns> named = expand_groups(group_texts, false, "plot");
+  std::vector<fs::path> all;
+  for (const auto& g : named) all.insert(all.end(), g.runs.begin(), g.runs.end());
+  // One error names every refused file.
+  std::vector<rl::EpochsLog> logs = read_logs(all, RunReading::kCurves, "plot");
+  std::size_t next = 0;
+  for (const auto& [name, runs] : named) {
     Group g{name, {}, {}};
     for (const auto& run : runs) {
       if (any_learner) g.learner.push_back(learner_rows(run));
-      rl::EpochsLog log = rl::read_epochs(rl::find_epochs_file(run), rl::EpochsReading::kFinished);
-      if (log.rows.empty())
-        throw InputError(log.file.string() +
-                                    ": no rows (the run has not logged any epochs yet)");
-      for (const auto& note : log.notes)
-        std::fprintf(stderr, "fragaria plot: note: %s\n", note.c_str());
+      rl::EpochsLog log = std::move(logs[next++]);
       steps_per_epoch.insert(log.steps_per_epoch);
       if (!args.no_changes) add_change_marks(run, log, args.x == "steps", groups.size(), marks);
       g.runs.push_back(std::move(log));
     }
     groups.push_back(std::move(g));
+  }
+  {
+    std::vector<rl::RunGroup> as_groups;
+    for (const auto& g : groups) as_groups.push_back({g.name, g.runs});
+    for (const auto& note : rl::comparability_notes(as_groups))
+      std::fprintf(stderr, "fragaria plot: note: %s\n", note.c_str());
   }
 
   std::vector<render::CurvePanel> panels;
@@ -464,7 +445,8 @@ void add_plot_command(CLI::App& cli, Runner& run) {
       "Figures 6 and 9: per epoch, the mean over seeds with a standard-error band (sd with ddof "
       "0, as the tables), one line per group; (a) success rate and (b) reward by default");
   c->add_option("--group", curves->groups,
-                "NAME=DIR[,DIR...]: one line (a method, or a K of Figure 9); a DIR of run "
+                "NAME=PATTERN[,PATTERN...]: one line (a method, or a K of Figure 9); each "
+                "PATTERN a run folder or a glob(3) pattern of them (quote it); a folder of run "
                 "folders counts as all of them; ours or the authors' logs");
   c->add_option("--run", curves->runs,
                 "DIR: one run, its own line named by its folder (repeatable: a fork beside its "

@@ -1,5 +1,4 @@
 // fragaria report: the paper's Tables 1 to 3 from groups of run directories.
-#include <glob.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
@@ -11,15 +10,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <memory>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "sim/input/input_error.h"
 #include "app/commands.h"
+#include "app/run_groups.h"
 #include "rl/analysis/report.h"
 #include "rl/experiment/run_files.h"
 #include "rl/experiment/sweep.h"
@@ -40,44 +38,11 @@ struct ReportArgs {
   std::string out;
 };
 
-// The runs of every path matching `pattern`, sorted; a pattern without wildcards names
-// itself, and a folder of run folders (the authors' folder of seeds) stands for them.
-// Throws when nothing matches.
-std::vector<std::filesystem::path> expand(const std::string& group, const std::string& pattern) {
-  glob_t matches{};
-  const int rc = ::glob(pattern.c_str(), GLOB_NOCHECK | GLOB_TILDE, nullptr, &matches);
-  std::vector<std::filesystem::path> paths;
-  if (rc == 0) {
-    for (std::size_t i = 0; i < matches.gl_pathc; ++i) paths.emplace_back(matches.gl_pathv[i]);
-  }
-  globfree(&matches);
-  // GLOB_NOCHECK returns the pattern itself when nothing matched.
-  std::vector<std::filesystem::path> runs;
-  for (auto& p : paths) {
-    if (!std::filesystem::exists(p)) continue;
-    for (auto& run : rl::find_runs(p)) runs.push_back(std::move(run));
-  }
-  if (runs.empty()) {
-    throw InputError("--group " + group + ": '" + pattern +
-                                "' matches no run directory (an empty group)");
-  }
-  return runs;
-}
-
 // Whether a group's name is the paper's method, however written ("DRFW-TQC", "drfw-tqc").
 bool is_drfw_name(const std::string& name) {
   std::string lower;
   for (const char c : name) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return lower == "drfw-tqc";
-}
-
-// A finished run through the one epochs reader; what it read as written but noted (the
-// authors' success rates above 1) goes to standard error, once per file.
-rl::EpochsLog read_noted(const std::filesystem::path& run) {
-  rl::EpochsLog log = rl::read_run(run);
-  for (const auto& note : log.notes)
-    std::fprintf(stderr, "fragaria report: note: %s\n", note.c_str());
-  return log;
 }
 
 // The report goes through rl::write_file_atomic (temporary file, flush, rename), so that a
@@ -102,6 +67,7 @@ std::vector<rl::RunGroup> sweep_report_groups(const std::string& dir, std::strin
     rl::RunGroup group;
     group.name = g.name;
     int unfinished = 0;
+    std::vector<std::filesystem::path> finished;
     for (const auto& run_dir : g.run_dirs) {
       const auto events = rl::read_events(run_dir);
       if (std::none_of(events.begin(), events.end(),
@@ -109,8 +75,9 @@ std::vector<rl::RunGroup> sweep_report_groups(const std::string& dir, std::strin
         ++unfinished;
         continue;
       }
-      group.runs.push_back(read_noted(run_dir));
+      finished.push_back(run_dir);
     }
+    group.runs = read_logs(finished, RunReading::kMetrics, "report");
     if (unfinished > 0) {
       std::fprintf(stderr, "fragaria report: %s: %d of %zu runs not finished, left out\n",
                    g.name.c_str(), unfinished, g.run_dirs.size());
@@ -126,32 +93,26 @@ std::vector<rl::RunGroup> sweep_report_groups(const std::string& dir, std::strin
 int run_report(const ReportArgs& args) {
   const auto format = rl::parse_report_format(args.format);
   // Groups in command-line order; the same name given twice adds patterns.
-  std::vector<std::string> order;
-  std::map<std::string, std::vector<std::filesystem::path>> paths;
-  for (const auto& spec : args.groups) {
-    const auto eq = spec.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size()) {
-      throw InputError("--group '" + spec + "': expected NAME=GLOB");
-    }
-    const std::string name = spec.substr(0, eq);
-    if (!paths.count(name)) order.push_back(name);
-    for (auto& p : expand(name, spec.substr(eq + 1))) paths[name].push_back(std::move(p));
-  }
+  const std::vector<NamedRuns> named = expand_groups(args.groups, true, "report");
   std::vector<rl::RunGroup> groups;
   std::string drfw;  // the group the paper's Table 2 is about, if there is one
   if (!args.sweep.empty()) groups = sweep_report_groups(args.sweep, drfw);
-  if (groups.empty() && order.empty()) {
+  if (groups.empty() && named.empty()) {
     throw InputError("give --group NAME=GLOB (repeatable) or --sweep DIR");
   }
-  for (const auto& name : order) {
-    rl::RunGroup g;
-    g.name = name;
-    std::set<std::filesystem::path> seen;
-    for (const auto& p : paths[name]) {
-      if (seen.insert(std::filesystem::weakly_canonical(p)).second) g.runs.push_back(read_noted(p));
-    }
-    groups.push_back(std::move(g));
+  // Every run of every group read before anything is reported: one error names every
+  // refused file.
+  std::vector<std::filesystem::path> all;
+  for (const auto& g : named) all.insert(all.end(), g.runs.begin(), g.runs.end());
+  std::vector<rl::EpochsLog> logs = read_logs(all, RunReading::kMetrics, "report");
+  std::size_t next = 0;
+  for (const auto& g : named) {
+    rl::RunGroup group;
+    group.name = g.name;
+    for (std::size_t i = 0; i < g.runs.size(); ++i) group.runs.push_back(std::move(logs[next++]));
+    groups.push_back(std::move(group));
   }
+
   rl::ReportOptions options;
   options.focus = args.focus;
   options.baseline = args.baseline;

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "app/run_groups.h"
 #include "rl/analysis/run_log.h"
 #include "rl/analysis/table_text.h"
 #include "rl/rundir/learner.h"
@@ -37,20 +38,22 @@ void add_summary_command(CLI::App& cli, Runner& run) {
       std::vector<rl::RunMetrics> metrics;
       std::vector<std::size_t> epochs;
       std::vector<std::optional<rl::LearnerRow>> learner;  // the last epoch's, if recorded
+      std::vector<std::filesystem::path> paths;
       for (const auto& d : *dirs) {
-        for (const auto& path : rl::find_runs(d)) {
-          const rl::EpochsLog log = rl::read_run(path);
-          for (const auto& note : log.notes)
-            std::fprintf(stderr, "fragaria summary: note: %s\n", note.c_str());
-          names.push_back(path.string());
-          metrics.push_back(rl::run_metrics(log));
-          epochs.push_back(log.epochs());
-          std::error_code ec;
-          const std::filesystem::path file = path / rl::kLearnerFile;
-          std::vector<rl::LearnerRow> rows;
-          if (std::filesystem::is_regular_file(file, ec)) rows = rl::read_learner(file);
-          learner.push_back(rows.empty() ? std::nullopt : std::optional(rows.back()));
-        }
+        for (auto& path : runs_of(d, "summary")) paths.push_back(std::move(path));
+      }
+      // Every run read first: one error names every refused file.
+      const std::vector<rl::EpochsLog> logs = read_logs(paths, RunReading::kMetrics, "summary");
+      for (std::size_t r = 0; r < paths.size(); ++r) {
+        const auto& path = paths[r];
+        names.push_back(path.string());
+        metrics.push_back(rl::run_metrics(logs[r]));
+        epochs.push_back(logs[r].epochs());
+        std::error_code ec;
+        const std::filesystem::path file = path / rl::kLearnerFile;
+        std::vector<rl::LearnerRow> rows;
+        if (std::filesystem::is_regular_file(file, ec)) rows = rl::read_learner(file);
+        learner.push_back(rows.empty() ? std::nullopt : std::optional(rows.back()));
       }
       std::size_t width = 3;
       for (const auto& n : names) width = std::max(width, n.size());

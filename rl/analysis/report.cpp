@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -147,6 +149,60 @@ TableDigits table_digits(Metric metric, bool transfer) {
   return {1, 3};
 }
 
+std::vector<std::string> comparability_notes(const std::vector<RunGroup>& groups) {
+  std::vector<std::string> notes;
+  // The same file in two groups.
+  std::map<std::filesystem::path, std::string> owner;
+  for (const auto& g : groups) {
+    for (const auto& run : g.runs) {
+      if (run.file.empty()) continue;
+      const auto key = std::filesystem::absolute(run.file).lexically_normal();
+      const auto [at, added] = owner.emplace(key, g.name);
+      if (!added && at->second != g.name)
+        notes.push_back(run.file.string() + " is in group '" + at->second + "' and in group '" +
+                        g.name + "'");
+    }
+  }
+  // Steps per epoch and epoch counts, "N (a, b)" for the distinct values of a set of runs.
+  const auto distinct = [](const std::vector<const EpochsLog*>& runs, auto value) {
+    std::set<std::int64_t> values;
+    for (const auto* r : runs) values.insert(value(*r));
+    return values;
+  };
+  const auto listed = [](const std::set<std::int64_t>& values) {
+    std::string text;
+    for (const auto v : values) text += (text.empty() ? "" : ", ") + std::to_string(v);
+    return text;
+  };
+  const auto steps = [](const EpochsLog& r) { return r.steps_per_epoch; };
+  const auto epochs = [](const EpochsLog& r) { return static_cast<std::int64_t>(r.epochs()); };
+  std::vector<const EpochsLog*> all;
+  bool within = false;
+  for (const auto& g : groups) {
+    std::vector<const EpochsLog*> runs;
+    for (const auto& r : g.runs) runs.push_back(&r);
+    all.insert(all.end(), runs.begin(), runs.end());
+    const auto s = distinct(runs, steps), e = distinct(runs, epochs);
+    if (s.size() > 1)
+      notes.push_back("group '" + g.name + "': its runs differ in steps per epoch (" + listed(s) +
+                      "), so their epochs are not the same stage of training");
+    if (e.size() > 1)
+      notes.push_back("group '" + g.name + "': its runs differ in length (" + listed(e) +
+                      " epochs), so their last 10 epochs are at different steps");
+    within = within || s.size() > 1 || e.size() > 1;
+  }
+  if (!within && groups.size() > 1) {
+    const auto s = distinct(all, steps), e = distinct(all, epochs);
+    std::string what;
+    if (s.size() > 1) what = "steps per epoch (" + listed(s) + ")";
+    if (e.size() > 1) what += (what.empty() ? "" : " and ") + std::string("length (") + listed(e) + " epochs)";
+    if (!what.empty())
+      notes.push_back("the groups differ in " + what +
+                      ": their last 10 epochs are at different steps of training");
+  }
+  return notes;
+}
+
 Report make_report(const std::vector<RunGroup>& groups, const ReportOptions& options) {
   if (groups.empty()) throw InputError("report: no groups given");
   std::set<std::string> names;
@@ -168,6 +224,7 @@ Report make_report(const std::vector<RunGroup>& groups, const ReportOptions& opt
   }
 
   Report report;
+  report.notes = comparability_notes(groups);
   report.transfer = options.transfer;
   report.focus = options.focus;
   report.baseline = options.baseline;
@@ -181,6 +238,24 @@ Report make_report(const std::vector<RunGroup>& groups, const ReportOptions& opt
       s.metrics[m] = {stats::mean(values), stats::standard_error(values, 0)};
     }
     report.table1.push_back(s);
+    // FS is the log's first_success, 0 for a run that never succeeded, and AE is 0 for a
+    // run that never picked: both count in the means as the paper's own tables count them,
+    // and both look better than they are, so the report says so.
+    std::size_t never = 0, no_pick = 0;
+    for (const auto& run : g.runs) {
+      if (run.rows.empty() || run.rows.back().first_success != 0) continue;
+      ++never;
+      if (run.rows.back().angle_error == 0) ++no_pick;
+    }
+    if (never > 0) {
+      std::string note = "group '" + g.name + "': " + std::to_string(never) + " of " +
+                         std::to_string(g.runs.size()) +
+                         " runs never succeeded; their FS is 0 (the logs' first_success) and "
+                         "counts in the mean, which is then not a time to first success";
+      if (no_pick > 0)
+        note += "; " + std::to_string(no_pick) + " of them never picked a fruit, so their AE is 0";
+      report.notes.push_back(note);
+    }
   }
 
   // Only groups of two or more runs are tested: with one seed there is no
@@ -223,9 +298,11 @@ Report make_report(const std::vector<RunGroup>& groups, const ReportOptions& opt
     }
   }
   if (options.all_pairs) {
+    // Every pair of the other groups that --versus keeps.
     for (std::size_t j = 0; j < testable.size(); ++j) {
       for (std::size_t i = 0; i < j; ++i) {
         if (static_cast<std::ptrdiff_t>(i) == at || static_cast<std::ptrdiff_t>(j) == at) continue;
+        if (!compared(testable[i]->name) || !compared(testable[j]->name)) continue;
         pairs.emplace_back(j, i);
       }
     }
@@ -239,7 +316,8 @@ Report make_report(const std::vector<RunGroup>& groups, const ReportOptions& opt
                            "' cannot be tested (use --all-pairs to compare the other groups)");
     return report;
   }
-  for (Metric m : kAllMetrics) test_metric(m, testable, pairs, table1_testable, options, report);
+  // In the order of Table 2's metrics, so that the omnibus rows read as Table 2 does.
+  for (Metric m : kTable2Metrics) test_metric(m, testable, pairs, table1_testable, options, report);
   // As the paper's Table 2 reads: each comparison in turn, its metrics PS, AR, AE, TO, FS.
   const auto pair_of = [&](const Comparison& c) {
     return std::find_if(pairs.begin(), pairs.end(),

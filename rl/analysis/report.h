@@ -93,6 +93,12 @@ struct Report {
   std::vector<std::string> notes;       // e.g. why a group cannot be tested
 };
 
+// What makes runs read together not comparable, each said once: a run given in two groups
+// (by its file's absolute normal path), runs of one group or of different groups that
+// differ in steps per epoch or in their number of epochs (their "last 10 epochs" are then
+// at different steps of training). Pure; empty when all runs agree.
+std::vector<std::string> comparability_notes(const std::vector<RunGroup>& groups);
+
 // Builds the tables. Throws std::invalid_argument for no groups, an empty group,
 // duplicate group names, neither or both of focus and baseline, a focus, baseline or
 // versus that is not a group. A group with a single run is reported in Table 1 and left out of the

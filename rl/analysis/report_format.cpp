@@ -179,7 +179,8 @@ std::string markdown(const Report& r) {
         << p_text(c.p_bonferroni, false) << " | " << shown(c.cohens_d, 2) << " |\n";
     }
     o << '\n' << table2_caption(r) << '\n';
-    o << "\n### The omnibus protocol per metric (beside Table 2)\n\n| Metric | Shapiro-Wilk p |"
+    o << "\n### The omnibus protocol per metric (beside Table " << (r.transfer ? 3 : 2)
+      << ")\n\n| Metric | Shapiro-Wilk p |"
          " Levene p | Omnibus test | Post hoc | Post hoc p | Why |\n"
          "|---|---|---|---|---|---|---|\n";
     for (const auto& om : r.omnibus) {
@@ -227,32 +228,45 @@ std::string exact(double v) {
 
 std::string csv(const Report& r) {
   std::ostringstream o;
+  // mean and versus_mean are Table 1's means (in a comparison's row, those its relative
+  // improvement is computed from); pooled_mean and versus_pooled_mean the means of the
+  // pooled last-10-epoch samples that its test compares.
   o << "table,group,versus,metric,runs,n,mean,standard_error,versus_mean,relative_improvement,"
        "relative_improvement_exact,p_value,p_bonferroni,comparisons,cohens_d,protocol_test,"
-       "protocol_p,note\n";
+       "protocol_p,note,pooled_mean,versus_pooled_mean\n";
+  const auto table1_mean = [&](const std::string& group, Metric metric) {
+    for (const auto& g : r.table1) {
+      if (g.name != group) continue;
+      for (std::size_t m = 0; m < kAllMetrics.size(); ++m)
+        if (kAllMetrics[m] == metric) return g.metrics[m].mean;
+    }
+    return std::nan("");
+  };
   const std::string t1 = r.transfer ? "3" : "1";
   const std::string t2 = r.transfer ? "3-tests" : "2";
   for (const auto& g : r.table1) {
     for (std::size_t m = 0; m < kAllMetrics.size(); ++m) {
       o << t1 << ',' << csv_cell(g.name) << ",," << metric_name(kAllMetrics[m]) << ',' << g.runs
         << ',' << g.runs << ',' << exact(g.metrics[m].mean) << ','
-        << exact(g.metrics[m].standard_error) << ",,,,,,,,,,\n";
+        << exact(g.metrics[m].standard_error) << ",,,,,,,,,,,,\n";
     }
   }
   for (const auto& c : r.comparisons) {
     o << t2 << ',' << csv_cell(c.group) << ',' << csv_cell(c.reference) << ','
-      << metric_name(c.metric) << ",," << c.n_group << ',' << exact(c.pooled_mean_group) << ",,"
-      << exact(c.pooled_mean_reference) << ',' << exact(c.relative_improvement) << ','
+      << metric_name(c.metric) << ",," << c.n_group << ','
+      << exact(table1_mean(c.group, c.metric)) << ",,"
+      << exact(table1_mean(c.reference, c.metric)) << ',' << exact(c.relative_improvement) << ','
       << exact(c.relative_improvement_exact) << ',' << exact(c.p_value) << ','
       << exact(c.p_bonferroni) << ',' << c.comparisons << ',' << exact(c.cohens_d) << ','
-      << csv_cell(c.protocol_test) << ',' << exact(c.protocol_p) << ",\n";
+      << csv_cell(c.protocol_test) << ',' << exact(c.protocol_p) << ",,"
+      << exact(c.pooled_mean_group) << ',' << exact(c.pooled_mean_reference) << "\n";
   }
   for (const auto& om : r.omnibus) {
     // The omnibus test's p in p_value, its post hoc in protocol_test.
     o << "omnibus,,," << metric_name(om.metric) << ",,,,,,,," << exact(om.p_value) << ",,,,"
-      << csv_cell(om.post_hoc) << ",," << csv_cell(om.test + ": " + om.reason) << '\n';
+      << csv_cell(om.post_hoc) << ",," << csv_cell(om.test + ": " + om.reason) << ",,\n";
   }
-  for (const auto& n : r.notes) o << "note,,,,,,,,,,,,,,,,," << csv_cell(n) << '\n';
+  for (const auto& n : r.notes) o << "note,,,,,,,,,,,,,,,,," << csv_cell(n) << ",,\n";
   return o.str();
 }
 

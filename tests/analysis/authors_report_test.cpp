@@ -273,6 +273,22 @@ TEST_F(AuthorsLogs, CsvHoldsTheExactValues) {
         EXPECT_TRUE(Near(number(i, "p_bonferroni"), ref.p_bonferroni, 1e-6));
         EXPECT_EQ(col(i, "comparisons"), "3");
         EXPECT_TRUE(Near(number(i, "cohens_d"), ref.cohens_d, 1e-9));
+        // mean and versus_mean: Table 1's, which the relative improvement is taken from;
+        // the pooled last-10-epoch means beside them (for PS, with every run 30 epochs long,
+        // the same value).
+        for (const auto& t1 : kTable1) {
+          if (std::string(t1.metric) != ref.metric) continue;
+          if (std::string(t1.group) == "DRFW-TQC") {
+            EXPECT_TRUE(Near(number(i, "mean"), t1.mean, 1e-12));
+            if (std::string(ref.metric) == "PS")
+              EXPECT_TRUE(Near(number(i, "pooled_mean"), t1.mean, 1e-12));
+          }
+          if (std::string(t1.group) == ref.versus) {
+            EXPECT_TRUE(Near(number(i, "versus_mean"), t1.mean, 1e-12));
+            if (std::string(ref.metric) == "PS")
+              EXPECT_TRUE(Near(number(i, "versus_pooled_mean"), t1.mean, 1e-12));
+          }
+        }
       }
     }
   }
@@ -434,6 +450,62 @@ TEST_F(AuthorsLogs, EveryDamageIsRefusedByReportSummaryAndPlot) {
       many.err.find("many-bad/epoch_stats.csv:21: column 'reward': empty cell\n  ... and 10 more"),
       std::string::npos)
       << many.err;
+}
+
+TEST_F(AuthorsLogs, EveryRefusedFileIsNamedInOneError) {
+  const std::string a = kAuthors + "/damaged/missing-row", b = kAuthors + "/damaged/blank-line";
+  const std::string first = a + "/epoch_stats.csv:16: column 'epoch': 31680: 1 epoch row missing";
+  const std::string second = b + "/epoch_stats.csv:22: a blank line before the last row";
+  const auto report = run("report --group 'ok=" + kAuthors + "/table1/TQC' --group 'a=" + a +
+                          "' --group 'b=" + b + "'");
+  EXPECT_EQ(report.exit_code, 2);
+  EXPECT_NE(report.err.find(first), std::string::npos) << report.err;
+  EXPECT_NE(report.err.find(second), std::string::npos) << report.err;
+  EXPECT_NE(report.err.find("(2 of 6 runs refused)"), std::string::npos) << report.err;
+  const auto summary = run("summary '" + a + "' '" + kAuthors + "/table1/TQC' '" + b + "'");
+  EXPECT_EQ(summary.exit_code, 2);
+  EXPECT_NE(summary.err.find(first), std::string::npos) << summary.err;
+  EXPECT_NE(summary.err.find(second), std::string::npos) << summary.err;
+  EXPECT_TRUE(summary.out.empty());
+  const auto plot = run("plot curves --group 'a=" + a + "' --group 'b=" + b + "' --out " +
+                        (dir_ / "bad.png").string());
+  EXPECT_EQ(plot.exit_code, 2);
+  EXPECT_NE(plot.err.find(first), std::string::npos) << plot.err;
+  EXPECT_NE(plot.err.find(second), std::string::npos) << plot.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bad.png"));
+}
+
+TEST_F(AuthorsLogs, AFolderOfSeedsSaysWhichFoldersHoldNoLog) {
+  // Two seeds, one of them without its log: the run is not left out unsaid.
+  const fs::path seeds = dir_ / "TQC";
+  fs::create_directories(seeds / "seed_1");
+  fs::create_directories(seeds / "seed_2");
+  fs::copy_file(kAuthors + "/table1/TQC/seed_1/epoch_stats.csv", seeds / "seed_1/epoch_stats.csv");
+  const std::string note = "note: " + seeds.string() +
+                           ": 1 of its 2 folders hold no epochs.csv or epoch_stats.csv and are "
+                           "left out: seed_2";
+  const auto summary = run("summary '" + seeds.string() + "'");
+  EXPECT_EQ(summary.exit_code, 0) << summary.err;
+  EXPECT_NE(summary.err.find("fragaria summary: " + note), std::string::npos) << summary.err;
+  const auto report = run("report --group 'a=" + seeds.string() + "' --group 'b=" + kAuthors +
+                          "/table1/SAC'");
+  EXPECT_EQ(report.exit_code, 0) << report.err;
+  EXPECT_NE(report.err.find("fragaria report: " + note), std::string::npos) << report.err;
+}
+
+TEST_F(AuthorsLogs, PlotCurvesExpandsGlobsAsTheReportDoes) {
+  // table1/TQC* is TQC, TQC+DL2 and TQC+GFWN: 12 seeds in one line.
+  const auto plot = run("plot curves --group 'tqc=" + kAuthors + "/table1/TQC*' --group 'sac=" +
+                        kAuthors + "/table1/SAC' --out " + (dir_ / "g.png").string());
+  EXPECT_EQ(plot.exit_code, 0) << plot.err;
+  EXPECT_TRUE(fs::exists(dir_ / "g.png"));
+  const auto none = run("plot curves --group 'x=" + kAuthors + "/table1/NOPE*' --out " +
+                        (dir_ / "n.png").string());
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("--group x: '" + kAuthors +
+                          "/table1/NOPE*' matches no run directory (an empty group)"),
+            std::string::npos)
+      << none.err;
 }
 
 }  // namespace

@@ -36,7 +36,11 @@ EpochsLog log_of(double level, double wiggle) {
 
 RunGroup group(const std::string& name, double level, int runs) {
   RunGroup g{name, {}};
-  for (int r = 0; r < runs; ++r) g.runs.push_back(log_of(level, 0.1 * (r + 1)));
+  for (int r = 0; r < runs; ++r) {
+    g.runs.push_back(log_of(level, 0.1 * (r + 1)));
+    g.runs.back().file = name + "/seed_" + std::to_string(r) + "/epoch_stats.csv";
+    g.runs.back().steps_per_epoch = 1980;
+  }
   return g;
 }
 
@@ -174,6 +178,79 @@ TEST(Report, AFocusGroupAgainstEachOther) {
   EXPECT_EQ(narrow.comparisons[0].comparisons, 1u);
   o.versus = {"C"};
   EXPECT_THROW(make_report({group("A", 1, 3), group("C", 2, 3)}, o), std::invalid_argument);
+}
+
+TEST(Report, VersusAlsoLimitsAllPairsAndTheOmnibusReadsAsTable2) {
+  ReportOptions o;
+  o.focus = "A";
+  o.versus = {"B", "C"};
+  o.all_pairs = true;
+  const std::vector<RunGroup> groups = {group("A", 1, 3), group("B", 1.5, 3), group("C", 2, 3),
+                                        group("D", 3, 3)};
+  const auto r = make_report(groups, o);
+  // A vs B, A vs C and the one pair of the kept others, C vs B; D is in no comparison.
+  ASSERT_EQ(r.comparisons.size(), 15u);
+  for (const auto& c : r.comparisons) {
+    EXPECT_NE(c.group, "D");
+    EXPECT_NE(c.reference, "D");
+    EXPECT_EQ(c.comparisons, 3u);
+  }
+  EXPECT_EQ(r.comparisons[10].group, "C");
+  EXPECT_EQ(r.comparisons[10].reference, "B");
+  ASSERT_EQ(r.omnibus.size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(r.omnibus[i].metric, kTable2Metrics[i]);
+  const std::string md = format_report(r, ReportFormat::kMarkdown);
+  EXPECT_NE(md.find("(beside Table 2)"), std::string::npos);
+  o.transfer = true;
+  const std::string t3 = format_report(make_report(groups, o), ReportFormat::kMarkdown);
+  EXPECT_NE(t3.find("(beside Table 3)"), std::string::npos) << t3;
+  EXPECT_EQ(t3.find("Table 2"), std::string::npos) << t3;
+}
+
+TEST(Report, RunsThatNeverSucceededAreSaid) {
+  ReportOptions o;
+  o.focus = "A";
+  std::vector<RunGroup> groups = {group("A", 1, 3), group("K16", 2, 3)};
+  for (std::size_t r = 0; r < 2; ++r)
+    for (auto& row : groups[1].runs[r].rows) row.first_success = 0;
+  for (auto& row : groups[1].runs[0].rows) row.angle_error = 0;
+  const auto rep = make_report(groups, o);
+  ASSERT_EQ(rep.notes.size(), 1u);
+  EXPECT_EQ(rep.notes[0],
+            "group 'K16': 2 of 3 runs never succeeded; their FS is 0 (the logs' first_success) "
+            "and counts in the mean, which is then not a time to first success; 1 of them never "
+            "picked a fruit, so their AE is 0");
+  // (0 + 0 + 2003) / 3: the zeros count.
+  EXPECT_DOUBLE_EQ(summary_of(rep, "K16").metrics[0].mean, 2003.0 / 3.0);
+}
+
+TEST(Report, RunsThatCannotBeComparedAreSaid) {
+  EXPECT_TRUE(comparability_notes({group("A", 1, 3), group("B", 2, 3)}).empty());
+  // The same file in two groups, however its path is written.
+  std::vector<RunGroup> twice = {group("A", 1, 2), group("B", 2, 2)};
+  twice[1].runs[1].file = "./A/x/../seed_1/epoch_stats.csv";
+  EXPECT_EQ(comparability_notes(twice),
+            std::vector<std::string>{"./A/x/../seed_1/epoch_stats.csv is in group 'A' and in "
+                                     "group 'B'"});
+  // Within a group: steps per epoch and lengths.
+  std::vector<RunGroup> mixed = {group("A", 1, 2), group("B", 2, 2)};
+  mixed[0].runs[1].steps_per_epoch = 200;
+  mixed[0].runs[1].rows.resize(10);
+  EXPECT_EQ(comparability_notes(mixed),
+            (std::vector<std::string>{
+                "group 'A': its runs differ in steps per epoch (200, 1980), so their epochs are "
+                "not the same stage of training",
+                "group 'A': its runs differ in length (10, 12 epochs), so their last 10 epochs "
+                "are at different steps"}));
+  // Between groups that each agree.
+  std::vector<RunGroup> between = {group("A", 1, 2), group("B", 2, 2)};
+  for (auto& run : between[1].runs) run.rows.resize(11);
+  EXPECT_EQ(comparability_notes(between),
+            std::vector<std::string>{"the groups differ in length (11, 12 epochs): their last 10 "
+                                     "epochs are at different steps of training"});
+  ReportOptions o;
+  o.focus = "A";
+  EXPECT_EQ(make_report(between, o).notes, comparability_notes(between));
 }
 
 TEST(Report, Table3RoundsFsToSteps) {
