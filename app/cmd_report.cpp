@@ -151,9 +151,19 @@ void add_report_command(CLI::App& cli, Runner& run) {
       "Bonferroni correction, Cohen's d; the omnibus protocol beside it), or Table 3 with "
       "--transfer. A run directory holds epochs.csv or the authors' epoch_stats.csv; a folder "
       "of run folders stands for them all. See docs/statistics.md.");
+  cmd->footer(
+      "The paper's rules (docs/statistics.md): PS, AR and AE are means of the last 10 epochs, FS "
+      "the final\nfirst_success and TO the final outtime of each run; ± is the standard error "
+      "sd(ddof 0) / sqrt(n)\nover the runs; printed values round half away from zero (278.5 "
+      "prints 279); relative improvements\nare taken from Table 1's printed means; p is the "
+      "uncorrected two-sided Mann-Whitney U on the pooled\nlast-10-epoch values, its Bonferroni "
+      "correction (x the comparisons made) a column of its own.\nThe authors' success_rate above "
+      "1 (up to 1.5) is read as written, with a note per file; a damaged\nlog (a missing or "
+      "repeated epoch row, a blank line, a repeated column or header, a bad cell) is\nrefused "
+      "with exit 2, every refused file named with its lines and columns.");
   cmd->add_option("--group", args->groups,
-                  "NAME=GLOB: a group of run directories (quote the glob; repeatable, the same "
-                  "NAME again adds more runs)");
+                  "NAME=PATTERN[,PATTERN...]: a group of run directories (quote each glob; "
+                  "repeatable, the same NAME again adds more runs)");
   cmd->add_option("--sweep", args->sweep,
                   "a sweep directory: its finished runs grouped by method and grid value");
   auto* focus = cmd->add_option(
