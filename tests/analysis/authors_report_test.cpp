@@ -133,11 +133,11 @@ const Table2Ref kTable2[] = {
 // Table 3 of tests/data/authors/transfer, as Markdown rows (FS in steps)
 const char* const kTable3Rows[] = {
     "| with | 44 | 114 | 0.115 | 62.17 ± 0.11 | 0.888 ± 0.008 |",
-    "| without | 21,992 | 286 | 0.242 | 39.62 ± 0.05 | 0.738 ± 0.015 |",
+    "| without | 21,992 | 285 | 0.233 | 39.70 ± 0.10 | 0.741 ± 0.009 |",
 };
 // Table 3's comparison, with against without: relative improvement of AR and PS
-constexpr double kTransferRelativePs = 0.20325203252032523;
-constexpr double kTransferRelativeAr = 0.5691569914184755;
+constexpr double kTransferRelativePs = 0.19838056680161947;
+constexpr double kTransferRelativeAr = 0.5659949622166247;
 // fragaria summary of table1/TQC: seed, AR, PS, AE, FS, TO as printed (1, 3, 4, 0, 0 decimals)
 const SummaryRef kSummary[] = {
     {"seed_1", "200826.9", "0.751", "0.2296", "17343", "278"},

@@ -185,7 +185,7 @@ fs::path synthetic_run(const fs::path& scene_dir) {
             "angle_error\n";
   for (int i = 1; i <= 30; ++i) {
     epochs << i * 100 << ",1,4," << std::min(1.0, i / 25.0) << "," << -2000 + 60 * i << "," << i
-           << "," << i << ",300,0.05\n";
+           << "," << i << ",50,0.05\n";
   }
   std::ofstream episodes(run / "episodes.csv");
   episodes << "episode,seed,start_step,steps,return,picks,targets,success,terminated,truncated,"

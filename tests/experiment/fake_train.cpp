@@ -61,6 +61,11 @@ std::uint64_t mix(std::uint64_t x) {  // splitmix64
   return x ^ (x >> 31);
 }
 
+// The numbers of a run's epoch (1-based), from its seed.
+std::uint64_t epoch_hash(std::int64_t seed, int epoch) {
+  return mix(static_cast<std::uint64_t>(seed) * 1000003u + static_cast<std::uint64_t>(epoch));
+}
+
 struct Run {
   fs::path dir;
   std::int64_t seed = 0;
@@ -197,15 +202,20 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "fragaria train: %s\n", msg.c_str());
       return 1;
     }
-    const std::uint64_t h = mix(static_cast<std::uint64_t>(r.seed) * 1000003u + r.epochs_done);
+    const std::uint64_t h = epoch_hash(r.seed, r.epochs_done);
     const int resets = 1 + static_cast<int>(h % 20),
               successes = static_cast<int>((h >> 8) % (resets + 1));
+    // collision and timeout are cumulative, as the trainer writes them.
+    long long collisions = 0, timeouts = 0;
+    for (int e = 1; e <= r.epochs_done; ++e) {
+      collisions += static_cast<long long>((epoch_hash(r.seed, e) >> 20) % 50);
+      timeouts += static_cast<long long>((epoch_hash(r.seed, e) >> 30) % 9);
+    }
     char row[256];
-    std::snprintf(row, sizeof row, "%lld,%d,%d,%.6f,%.3f,%d,%d,0,%.6f",
+    std::snprintf(row, sizeof row, "%lld,%d,%d,%.6f,%.3f,%lld,%lld,0,%.6f",
                   static_cast<long long>(step), successes, resets,
                   static_cast<double>(successes) / resets, static_cast<double>(h % 100000) / 7.0,
-                  static_cast<int>((h >> 20) % 50), static_cast<int>((h >> 30) % 9),
-                  static_cast<double>((h >> 40) % 1000) / 1000.0);
+                  collisions, timeouts, static_cast<double>((h >> 40) % 1000) / 1000.0);
     append(r.dir / "epochs.csv", row);
     checkpoint(r);
   }

@@ -38,8 +38,11 @@ def logistic(e, rise_epoch, width):
 def run(seed, final_ps, final_ar, final_ae, rise_epoch, first_epoch, outtime_per_epoch,
         start_ar=-60000.0, over_one=(), float_first=False, fs_step=None, last_rewards=None):
     """One seed's rows. `over_one`: epochs whose success_count exceeds reset_count by one.
-    `fs_step`: the first success's step (else drawn in `first_epoch`). `last_rewards`: the
-    rewards of the last 10 epochs, as given."""
+    `fs_step`: the first success's step (else drawn in `first_epoch`); no epoch before the
+    one holding it has a success. `last_rewards`: the rewards of the last 10 epochs, as
+    given."""
+    if fs_step is not None:
+        first_epoch = max(first_epoch, (fs_step - 1) // STEPS + 1)
     rng = np.random.default_rng(seed)
     rows = []
     collision = outtime = 0

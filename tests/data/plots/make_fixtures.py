@@ -32,7 +32,7 @@ def run(folder, seed, skill):
         rate = min(1.0, max(0.0, skill * (1 - math.exp(-e / 4)) + rng.uniform(-0.05, 0.05)))
         successes = round(rate * resets)
         epochs.append([e * 4000, successes, resets, round(successes / resets, 4),
-                       round(-20000 + 30000 * rate + rng.uniform(-500, 500), 1), 3 * e, e, 8000, 0.04])
+                       round(-20000 + 30000 * rate + rng.uniform(-500, 500), 1), 3 * e, e, 2500, 0.04])
     write(f"{folder}/epochs.csv", EPOCHS, epochs)
     episodes = []
     for i in range(60):
