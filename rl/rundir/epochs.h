@@ -47,7 +47,7 @@ std::string format_epoch_row(const EpochRow& row);
 double epoch_value(const EpochRow& row, std::string_view column);
 
 // A finished file is read whole; a live one (a run being trained, watched) may end in a
-// row still being written, without its newline, which is left out rather than refused.
+// row still being written, without its line end, which is left out rather than refused.
 enum class EpochsReading { kFinished, kLive };
 
 // The authors' success_rate exceeds 1 where an episode that ended after an epoch boundary
@@ -80,18 +80,34 @@ std::filesystem::path find_epochs_file(const std::filesystem::path& path);
 std::vector<std::filesystem::path> find_runs(const std::filesystem::path& path);
 
 // Reads an epochs.csv or epoch_stats.csv: columns found by name in any order (ours or the
-// authors' spellings). Every problem of the file is found (up to kMostListedProblems are
-// listed) and the file refused with std::invalid_argument, each problem naming the file,
-// the line and the column:
+// authors' spellings), cells as RFC 4180 writes them (a cell in double quotes may hold
+// commas and doubled quotes; spaces around a cell are not part of it), lines ended by LF
+// or CRLF, a UTF-8 byte-order mark before the header skipped (spreadsheets write one).
+// Every problem of the file is found (up to kMostListedProblems are listed) and the file
+// refused with std::invalid_argument, each problem once, naming the file, the line and
+// the column:
 //  - a cell that is empty, not a number, NaN or infinite; a count, step or epoch that is
 //    not a whole number >= 0; a success_rate below 0 or above kMostSuccessRate; a
 //    negative angle_error;
-//  - damage that would shift the last epochs: an epoch row missing or duplicated (the
-//    epoch column must rise by the same step from one row to the next, starting at that
-//    step), a blank line before the last row, a duplicated column name (or ours beside
-//    the authors' spelling), a header line again or a different one in the middle, a row
-//    with another number of cells than the header;
-//  - a missing column, and for a finished file a last row without its line end.
+//  - damage that would shift the last epochs: an epoch row missing or duplicated (row n's
+//    epoch must be n times the step, the most frequent rise; each row is judged against
+//    the rows in sequence before it and the next row, so that one wrong epoch names its
+//    own line only and a row refused for its cells is not also an epoch missing), a blank
+//    line before the last row, a duplicated column name (or ours beside the authors'
+//    spelling), a header line again or a different one in the middle, a row with another
+//    number of cells than the header, a quoted cell that holds a line break or is never
+//    closed (the lines it joins are one problem);
+//  - cumulative columns that go back: collision or timeout lower than on the row before,
+//    first_success changed once it is not 0 (the step most rows hold is the run's), or
+//    after its row's epoch;
+//  - a missing column; a header of one column (one problem saying which separator the file
+//    seems to use: ';', tabs); lines that end in CR only (one problem: the file reads as
+//    one line);
+//  - a last row without its line end in our own epochs.csv, read finished: the trainer
+//    ends every row it writes, so it is a row still being written or torn by a killed
+//    trainer. In any other file (the authors' epoch_stats.csv, a CSV given by name) such a
+//    row is read when it has all its cells and each passes, with a note; read live, it is
+//    left out of every file.
 // A success_rate above 1 is read as written and noted once in `notes`.
 EpochsLog read_epochs(const std::filesystem::path& file, EpochsReading reading);
 

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -379,6 +380,7 @@ TEST_F(AuthorsLogs, SummaryOfAFolderOfSeeds) {
 struct Damage {
   const char* folder;
   const char* message;  // after "<folder>/epoch_stats.csv"
+  int lines_named = 1;  // how many problems name a line of the file
 };
 
 // make_logs.py's damaged copies of table1/DRFW-TQC/seed_1 (line n + 1 holds epoch n).
@@ -394,10 +396,47 @@ const Damage kDamage[] = {
     {"header-change",
      ":19: the header changes in the middle of the file (column 6: 'collsion' on line 1, "
      "'collision' here)"},
-    {"no-line-end", ":31: the last row has no line end"},
-    {"bad-cells", ": 4 problems, the file is refused:"},
-    {"many-bad", ": 30 problems, the file is refused:"},
+    {"no-line-end",
+     ":31: the last row has no line end and 4 cells, the header has 9: a row cut short (is "
+     "the run finished?)"},
+    {"bad-cells", ": 4 problems, the file is refused:", 4},
+    {"many-bad", ": 30 problems, the file is refused:", 20},
+    {"semicolons",
+     ":1: the header line has one column; the file seems separated by ';' (an epochs file is "
+     "comma-separated)"},
+    {"tabs",
+     ":1: the header line has one column; the file seems separated by tabs (an epochs file is "
+     "comma-separated)"},
+    {"cr-line-ends",
+     ":1: lines end in CR only (old Mac line ends), so the file reads as one line: write it "
+     "with LF or CRLF line ends"},
+    {"quote-across-lines",
+     ":11: column 'reward': a quoted cell runs on to line 12 (a line break inside a cell is "
+     "not read)"},
+    {"epoch-off", ":12: column 'epoch': 21779: expected 21780 (epoch rows every 1980 steps)"},
+    {"short-row", ":14: 8 cells, the header has 9"},
+    {"collsion-falls",
+     ":15: column 'collsion': 33 after 300 on line 14: a cumulative count cannot fall"},
+    {"outtime-falls",
+     ":25: column 'outtime': 18 after 177 on line 24: a cumulative count cannot fall"},
+    {"first-success-changes",
+     ":20: column 'first_success': 9368 after 9386 on line 19: the first success's step, once "
+     "written, cannot change"},
+    {"first-success-late",
+     ":5: column 'first_success': 9386: after this row's epoch, 7920 (the first success cannot "
+     "come after the steps so far)"},
 };
+
+// How many times `text` names a line of `file` ("<file>:<digit>").
+int lines_named(const std::string& text, const std::string& file) {
+  int n = 0;
+  for (std::size_t at = text.find(file + ":"); at != std::string::npos;
+       at = text.find(file + ":", at + 1)) {
+    const std::size_t after = at + file.size() + 1;
+    n += after < text.size() && std::isdigit(static_cast<unsigned char>(text[after])) ? 1 : 0;
+  }
+  return n;
+}
 
 TEST_F(AuthorsLogs, EveryDamageIsRefusedByReportSummaryAndPlot) {
   for (const auto& d : kDamage) {
@@ -412,6 +451,8 @@ TEST_F(AuthorsLogs, EveryDamageIsRefusedByReportSummaryAndPlot) {
     const auto summary = run("summary '" + folder + "'");
     EXPECT_EQ(summary.exit_code, 2);
     EXPECT_NE(summary.err.find(expected), std::string::npos) << summary.err;
+    // Each problem once: no flood for a file's one cause, no follow-on for the rows after.
+    EXPECT_EQ(lines_named(summary.err, folder + "/epoch_stats.csv"), d.lines_named) << summary.err;
     const auto plot =
         run("plot curves --group 'bad=" + folder + "' --out " + (dir_ / "bad.png").string());
     EXPECT_EQ(plot.exit_code, 2);
@@ -434,6 +475,41 @@ TEST_F(AuthorsLogs, EveryDamageIsRefusedByReportSummaryAndPlot) {
       many.err.find("many-bad/epoch_stats.csv:21: column 'reward': empty cell\n  ... and 10 more"),
       std::string::npos)
       << many.err;
+}
+
+// The same seed as other tools write CSV: read as the source is, by summary, report and plot.
+TEST_F(AuthorsLogs, CsvAsOtherToolsWriteItReadsAsTheSource) {
+  const auto numbers = [](const std::string& out) {  // the summary's row after its name
+    std::istringstream row(out.substr(out.find('\n') + 1));
+    std::string name, cell, cells;
+    row >> name;
+    for (int i = 0; i < 6 && row >> cell; ++i) cells += cell + " ";
+    return cells;
+  };
+  const auto source = run("summary '" + kAuthors + "/table1/DRFW-TQC/seed_1'");
+  ASSERT_EQ(source.exit_code, 0) << source.err;
+  for (const char* format : {"byte-order-mark", "quoted", "crlf-no-line-end"}) {
+    SCOPED_TRACE(format);
+    const std::string folder = kAuthors + "/formats/" + format;
+    const auto summary = run("summary '" + folder + "'");
+    ASSERT_EQ(summary.exit_code, 0) << summary.err;
+    EXPECT_EQ(numbers(summary.out), numbers(source.out)) << summary.out << source.out;
+    const auto report =
+        run("report --group 'ok=" + kAuthors + "/table1/TQC' --group 'as=" + folder + "'");
+    EXPECT_EQ(report.exit_code, 0) << report.err;
+    const auto plot =
+        run("plot curves --group 'as=" + folder + "' --out " + (dir_ / "as.png").string());
+    EXPECT_EQ(plot.exit_code, 0) << plot.err;
+    EXPECT_TRUE(fs::exists(dir_ / "as.png"));
+    fs::remove(dir_ / "as.png");
+  }
+  // A last row without its line end, with all its cells: read, and said so.
+  const auto r = run("summary '" + kAuthors + "/formats/crlf-no-line-end'");
+  EXPECT_NE(r.err.find("fragaria summary: note: " + kAuthors +
+                       "/formats/crlf-no-line-end/epoch_stats.csv:31: the last row has no line "
+                       "end, read as it is (all its cells are there and each is a number)"),
+            std::string::npos)
+      << r.err;
 }
 
 }  // namespace

@@ -1,8 +1,12 @@
 #include "rl/experiment/metrics.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
 #include <sstream>
+#include <string>
 #include <vector>
 
 namespace fragaria::rl {
@@ -112,6 +116,44 @@ TEST(EpochMetrics, SaveLoadContinuesIdentically) {
   a.on_step(1.0, false, {});
   b.on_step(1.0, false, {});
   EXPECT_EQ(format_epoch_row(a.close_epoch(9)), format_epoch_row(b.close_epoch(9)));
+}
+
+// What the trainer writes, read by the one reader of epochs.csv: its cumulative columns
+// never fall and its first success keeps its step, within its epoch, whichever way resets
+// are counted and across a save and load.
+TEST(EpochMetrics, TheTrainersRowsPassTheReadersChecks) {
+  for (const bool count_resets : {false, true}) {
+    SCOPED_TRACE(count_resets ? "counting resets" : "counting episodes");
+    EpochMetrics m(count_resets);
+    std::string text = std::string(kEpochsHeader) + "\n";
+    std::int64_t step = 0;
+    for (int epoch = 1; epoch <= 12; ++epoch) {
+      for (int s = 0; s < 50; ++s) {
+        ++step;
+        m.on_step(-1.0, (step % 7 == 0) ? 2 : 0, std::vector<double>{0.1});
+        if (step % 9 == 0) m.on_episode_end(step > 230 && step % 2 == 0, step % 4 == 1, step);
+      }
+      text += format_epoch_row(m.close_epoch(step)) + "\n";
+      if (epoch == 6) {
+        std::stringstream saved;
+        m.save(saved);
+        EpochMetrics resumed(count_resets);
+        resumed.load(saved);
+        m = resumed;
+      }
+    }
+    const auto file = std::filesystem::temp_directory_path() /
+                      ("fragaria-metrics-" + std::to_string(::getpid()) + ".csv");
+    std::ofstream(file, std::ios::binary) << text;
+    const EpochsLog log = read_epochs(file, EpochsReading::kFinished);
+    std::filesystem::remove(file);
+    ASSERT_EQ(log.rows.size(), 12u);
+    EXPECT_EQ(log.steps_per_epoch, 50);
+    EXPECT_EQ(log.rows[3].first_success, 0);
+    EXPECT_EQ(log.rows[4].first_success, 234);  // the first even end after step 230
+    EXPECT_GT(log.rows.back().timeout, log.rows.front().timeout);
+    EXPECT_GT(log.rows.back().collision, log.rows.front().collision);
+  }
 }
 
 }  // namespace

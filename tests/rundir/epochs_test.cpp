@@ -37,6 +37,31 @@ class EpochsFile : public ::testing::Test {
   fs::path dir_;
 };
 
+// Rows of the authors' format, `epochs` of them every 1980 steps.
+std::string authors_rows(int epochs) {
+  std::string text =
+      "epoch,success_count,reset_count,success_rate,reward,collsion,outtime,first_success,"
+      "angle_error\n";
+  for (int e = 1; e <= epochs; ++e) {
+    text += std::to_string(1980 * e) + ",5,8,0.625,1200.5," + std::to_string(3 * e) + "," +
+            std::to_string(e) + ",611,0.2\n";
+  }
+  return text;
+}
+
+std::string replace_line(const std::string& text, int line, const std::string& with) {
+  std::string out;
+  int n = 0;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const auto end = text.find('\n', at);
+    ++n;
+    out += (n == line ? with : text.substr(at, end - at)) + "\n";
+    at = end + 1;
+  }
+  return out;
+}
+
 TEST_F(EpochsFile, WrittenRowsReadBack) {
   EpochRow a;
   a.epoch = 1980;
@@ -80,41 +105,146 @@ TEST_F(EpochsFile, TheAuthorsSpellingsInTheirOrder) {
 }
 
 TEST_F(EpochsFile, ARowBeingWrittenIsLeftOutWhenLiveOnly) {
+  // Our trainer ends every row it writes: epochs.csv's last row without its line end is a
+  // row still being written (or torn by a killed trainer), whole or not.
   const auto file =
       write("epochs.csv", std::string(kEpochsHeader) + "\n1980,1,4,0.25,10,0,0,0,0\n3960,1,4,0.2");
   EXPECT_EQ(read_epochs(file, EpochsReading::kLive).rows.size(), 1u);
   EXPECT_EQ(error_of(file), file.string() +
                                 ":3: the last row has no line end: a row still being written "
                                 "(is the run finished?)");
-  // A whole last row without its newline is still unfinished for a report.
-  const auto whole = write("whole.csv", std::string(kEpochsHeader) + "\n1980,1,4,0.25,10,0,0,0,0");
+  fs::create_directories(dir_ / "ours");
+  const auto whole =
+      write("ours/epochs.csv", std::string(kEpochsHeader) + "\n1980,1,4,0.25,10,0,0,0,0");
   EXPECT_EQ(read_epochs(whole, EpochsReading::kLive).rows.size(), 0u);
-  EXPECT_NE(error_of(whole).find("whole.csv:2: the last row has no line end"), std::string::npos);
+  EXPECT_EQ(error_of(whole), whole.string() +
+                                 ":2: the last row has no line end: a row still being written "
+                                 "(is the run finished?)");
 }
 
-// Rows of the authors' format, `epochs` of them every 1980 steps.
-std::string authors_rows(int epochs) {
-  std::string text =
-      "epoch,success_count,reset_count,success_rate,reward,collsion,outtime,first_success,"
-      "angle_error\n";
-  for (int e = 1; e <= epochs; ++e) {
-    text += std::to_string(1980 * e) + ",5,8,0.625,1200.5," + std::to_string(3 * e) + "," +
-            std::to_string(e) + ",611,0.2\n";
+TEST_F(EpochsFile, AnotherFilesLastRowWithoutItsLineEndIsReadWhenWhole) {
+  // The authors' epoch_stats.csv, or a CSV given by name: an editor or a script may leave
+  // the last line end out. A row with all its cells, each a number, is read, with a note.
+  const std::string rows =
+      "epoch,success_count,reset_count,success_rate,reward,collsion,outtime,"
+      "first_success,angle_error\r\n"
+      "1980,2,7,0.2857142857,-5120.25,31,4,0,0.3\r\n"
+      "3960,8,8,1.0,812.5,40,5,2301,0.25";
+  for (const char* name : {"epoch_stats.csv", "given.csv"}) {
+    SCOPED_TRACE(name);
+    const auto file = write(name, rows);
+    const EpochsLog log = read_epochs(file, EpochsReading::kFinished);
+    ASSERT_EQ(log.rows.size(), 2u);
+    EXPECT_EQ(log.rows[1].epoch, 3960);
+    EXPECT_EQ(log.rows[1].angle_error, 0.25);
+    ASSERT_EQ(log.notes.size(), 1u);
+    EXPECT_EQ(log.notes[0], file.string() +
+                                ":3: the last row has no line end, read as it is (all its cells "
+                                "are there and each is a number)");
+    // Live, it is still left for the next reading.
+    const EpochsLog live = read_epochs(file, EpochsReading::kLive);
+    EXPECT_EQ(live.rows.size(), 1u);
+    EXPECT_TRUE(live.notes.empty());
   }
-  return text;
+  // Cut short (to "3960,8,8,1.0,812.5"), or a cell that is not a number: refused.
+  auto file = write("epoch_stats.csv", rows.substr(0, rows.size() - 15));
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":3: the last row has no line end and 5 cells, the header has 9: "
+                                "a row cut short (is the run finished?)");
+  file = write("epoch_stats.csv", rows.substr(0, rows.size() - 4) + "0.2x");
+  EXPECT_EQ(error_of(file), file.string() + ":3: column 'angle_error': '0.2x' is not a number");
 }
 
-std::string replace_line(const std::string& text, int line, const std::string& with) {
-  std::string out;
-  int n = 0;
-  std::size_t at = 0;
-  while (at < text.size()) {
-    const auto end = text.find('\n', at);
-    ++n;
-    out += (n == line ? with : text.substr(at, end - at)) + "\n";
-    at = end + 1;
+TEST_F(EpochsFile, QuotedCellsAsRfc4180WritesThem) {
+  // Quoted names and numbers, and a column of text whose cells hold commas and doubled
+  // quotes (a spreadsheet's or pandas' export).
+  const auto file = write("epoch_stats.csv",
+                          "\"epoch\",\"success_count\",\"reset_count\",\"success_rate\",\"reward\","
+                          "\"collsion\",\"outtime\",\"first_success\",\"angle_error\",\"comment\"\n"
+                          "\"1980\",\"2\",\"7\",\"0.2857142857\",\"-5120.25\",\"31\",\"4\",\"0\","
+                          "\"0.3\",\"slow, then \"\"fast\"\"\"\n"
+                          "3960, \"8\" ,8,1.0,812.5,40,5,2301,0.25,\"a, b, c\"\n");
+  const EpochsLog log = read_epochs(file, EpochsReading::kFinished);
+  ASSERT_EQ(log.rows.size(), 2u);
+  EXPECT_EQ(log.rows[0].epoch, 1980);
+  EXPECT_EQ(log.rows[0].reward, -5120.25);
+  EXPECT_EQ(log.rows[0].collision, 31);
+  EXPECT_EQ(log.rows[1].success_count, 8);
+  EXPECT_EQ(log.rows[1].first_success, 2301);
+  EXPECT_TRUE(log.notes.empty());
+}
+
+TEST_F(EpochsFile, QuotesThatCannotBeReadAreOneProblem) {
+  // Six rows with a comment column; the damage is in one row's comment or reward.
+  std::string text = replace_line(authors_rows(6), 1,
+                                  "epoch,success_count,reset_count,success_rate,reward,collsion,"
+                                  "outtime,first_success,angle_error,comment");
+  for (int line = 2; line <= 7; ++line) {
+    const int e = line - 1;
+    text = replace_line(text, line,
+                        std::to_string(1980 * e) + ",5,8,0.625,1200.5," + std::to_string(3 * e) +
+                            "," + std::to_string(e) + ",611,0.2,ok");
   }
-  return out;
+  // A line break inside a quoted cell: lines 3 and 4 are one record, refused once, and the
+  // rows after it are in sequence.
+  std::string across = replace_line(text, 3, "3960,5,8,0.625,1200.5,6,2,611,0.2,\"two");
+  across = replace_line(across, 4, "lines\"");
+  auto file = write("epoch_stats.csv", across);
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":3: column 'comment': a quoted cell runs on to line 4 (a line "
+                                "break inside a cell is not read)");
+  file =
+      write("epoch_stats.csv", replace_line(text, 5, "7920,5,8,0.625,1200.5,12,4,611,0.2,\"open"));
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":5: column 'comment': a quote opened here is never closed (it "
+                                "runs to the end of the file)");
+  file =
+      write("epoch_stats.csv", replace_line(text, 4, "5940,5,8,0.625,\"1200\".5,9,3,611,0.2,ok"));
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":4: column 'reward': text after the closing quote (a quote "
+                                "inside a cell is written \"\")");
+  file = write("epoch_stats.csv", replace_line(text, 1, "epoch,\"success_count"));
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":1: column 2: a quote opened here is never closed (it runs to "
+                                "the end of the file)");
+}
+
+TEST_F(EpochsFile, AByteOrderMarkIsNotPartOfTheHeader) {
+  const auto file = write("epoch_stats.csv", "\xEF\xBB\xBF" + authors_rows(3));
+  const EpochsLog log = read_epochs(file, EpochsReading::kFinished);
+  ASSERT_EQ(log.rows.size(), 3u);
+  EXPECT_EQ(log.rows[2].epoch, 5940);
+}
+
+TEST_F(EpochsFile, OtherSeparatorsAndOldMacLineEndsAreOneProblem) {
+  const auto with = [](std::string text, char from, const std::string& to) {
+    std::string out;
+    for (const char c : text) out += c == from ? to : std::string(1, c);
+    return out;
+  };
+  auto file = write("epoch_stats.csv", with(authors_rows(12), ',', ";"));
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":1: the header line has one column; the file seems separated "
+                                "by ';' (an epochs file is comma-separated)");
+  // Quoted names too (a spreadsheet's export).
+  file = write("epoch_stats.csv", "\"epoch\";\"success_count\";\"reset_count\"\n1980;1;4\n");
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":1: the header line has one column; the file seems separated "
+                                "by ';' (an epochs file is comma-separated)");
+  file = write("epoch_stats.csv", with(authors_rows(12), ',', "\t"));
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":1: the header line has one column; the file seems separated "
+                                "by tabs (an epochs file is comma-separated)");
+  file = write("epoch_stats.csv", "epoch\n1980\n3960\n");
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":1: the header line has one column, 'epoch' (an epochs file has "
+                                "9, comma-separated: epoch,success_count,reset_count,"
+                                "success_rate,reward,collision,timeout,first_success,"
+                                "angle_error)");
+  file = write("epoch_stats.csv", with(authors_rows(12), '\n', "\r"));
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":1: lines end in CR only (old Mac line ends), so the file reads "
+                                "as one line: write it with LF or CRLF line ends");
 }
 
 TEST_F(EpochsFile, RatesAboveOneAreTheAuthorsAndNotedOnce) {
@@ -199,14 +329,100 @@ TEST_F(EpochsFile, AMissingOrDuplicatedEpochRowIsRefused) {
   EXPECT_EQ(error_of(file), file.string() +
                                 ":2: column 'epoch': 5940: 2 epoch rows missing at the start "
                                 "(epoch rows every 1980 steps)");
-  file = write("off.csv", replace_line(text, 5, "8000,5,8,0.625,1200.5,12,4,611,0.2"));
-  EXPECT_EQ(error_of(file), file.string() + ": 2 problems, the file is refused:\n  " +
-                                file.string() +
-                                ":5: column 'epoch': 8000: expected 7920 (epoch rows every "
-                                "1980 steps)\n  " +
-                                file.string() +
-                                ":6: column 'epoch': 9900: expected 9980 (epoch rows every "
+}
+
+TEST_F(EpochsFile, OneWrongEpochNamesItsOwnLineOnly) {
+  // Each row is judged against the sequence 1980, 3960, ...: the row after a wrong epoch
+  // is in it again and not named.
+  const std::string text = authors_rows(12);
+  auto file = write("off.csv", replace_line(text, 5, "8000,5,8,0.625,1200.5,12,4,611,0.2"));
+  EXPECT_EQ(
+      error_of(file),
+      file.string() + ":5: column 'epoch': 8000: expected 7920 (epoch rows every 1980 steps)");
+  // In step but far ahead, or the epoch before again: the next row goes on from line 4.
+  file = write("ahead.csv", replace_line(text, 5, "17820,5,8,0.625,1200.5,12,4,611,0.2"));
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":5: column 'epoch': 17820: expected 7920 (epoch rows every "
                                 "1980 steps)");
+  file = write("again.csv", replace_line(text, 5, "5940,5,8,0.625,1200.5,12,4,611,0.2"));
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":5: column 'epoch': 5940: expected 7920 (epoch rows every "
+                                "1980 steps)");
+  // An epoch that is not a number, a row short of a cell or with one too many: that row's
+  // problem only, not an epoch row missing after it.
+  file = write("text.csv", replace_line(text, 5, "79z0,5,8,0.625,1200.5,12,4,611,0.2"));
+  EXPECT_EQ(error_of(file), file.string() + ":5: column 'epoch': '79z0' is not a number");
+  file = write("short.csv", replace_line(text, 5, "7920,5,8,0.625,1200.5,12,4,611"));
+  EXPECT_EQ(error_of(file), file.string() + ":5: 8 cells, the header has 9");
+  file = write("long.csv", replace_line(text, 5, "7920,5,8,0.625,1200.5,12,4,611,0.2,0.2"));
+  EXPECT_EQ(error_of(file), file.string() + ":5: 10 cells, the header has 9");
+  // Two logs joined without the second header: named once, where the second begins (not
+  // again for its counts, which start over).
+  std::string joined = authors_rows(6);
+  joined += authors_rows(6).substr(joined.find('\n') + 1);
+  file = write("joined.csv", joined);
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":8: column 'epoch': 1980: expected 13860 (epoch rows every "
+                                "1980 steps)");
+}
+
+TEST_F(EpochsFile, CumulativeColumnsNeverFall) {
+  // authors_rows: collsion 3 e, outtime e, first_success 611 from the first row.
+  const std::string text = authors_rows(12);
+  auto file = write("fall.csv", replace_line(text, 6, "9900,5,8,0.625,1200.5,15,1,611,0.2"));
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":6: column 'outtime': 1 after 4 on line 5: a cumulative count "
+                                "cannot fall");
+  // Too high once: the row after it is named, with both values.
+  file = write("spike.csv", replace_line(text, 6, "9900,5,8,0.625,1200.5,999,5,611,0.2"));
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":7: column 'collsion': 18 after 999 on line 6: a cumulative "
+                                "count cannot fall");
+  // The same count again (an epoch without a collision) is not a fall.
+  EXPECT_EQ(
+      read_epochs(write("same.csv", replace_line(text, 6, "9900,5,8,0.625,1200.5,12,4,611,0.2")),
+                  EpochsReading::kFinished)
+          .rows[4]
+          .collision,
+      12);
+  // Our names are checked the same way.
+  file = write("epochs.csv", std::string(kEpochsHeader) +
+                                 "\n1980,1,4,0.25,10,5,1,0,0\n3960,1,4,0.25,10,4,1,0,0\n");
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":3: column 'collision': 4 after 5 on line 2: a cumulative count "
+                                "cannot fall");
+}
+
+TEST_F(EpochsFile, TheFirstSuccessKeepsItsStep) {
+  const std::string text = authors_rows(12);
+  auto file = write("changed.csv", replace_line(text, 8, "13860,5,8,0.625,1200.5,21,7,612,0.2"));
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":8: column 'first_success': 612 after 611 on line 7: the first "
+                                "success's step, once written, cannot change");
+  file = write("zero.csv", replace_line(text, 8, "13860,5,8,0.625,1200.5,21,7,0,0.2"));
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":8: column 'first_success': 0 after 611 on line 7: the first "
+                                "success's step, once written, cannot change");
+  // The step most rows hold is the run's: a wrong first row is the one named.
+  file = write("first.csv", replace_line(text, 2, "1980,5,8,0.625,1200.5,3,1,600,0.2"));
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":2: column 'first_success': 600, then 611 from line 3: the first "
+                                "success's step, once written, cannot change");
+  // 0 until the first success, then its step, which is not after the row's epoch.
+  std::string later = text;
+  for (int line = 2; line <= 13; ++line) {
+    const int e = line - 1;
+    later = replace_line(later, line,
+                         std::to_string(1980 * e) + ",5,8,0.625,1200.5," + std::to_string(3 * e) +
+                             "," + std::to_string(e) + "," + (e < 4 ? "0" : "7000") + ",0.2");
+  }
+  const EpochsLog log = read_epochs(write("later.csv", later), EpochsReading::kFinished);
+  EXPECT_EQ(log.rows[2].first_success, 0);
+  EXPECT_EQ(log.rows[3].first_success, 7000);  // in the epoch ending at step 7920
+  file = write("early.csv", replace_line(later, 4, "5940,5,8,0.625,1200.5,9,3,7000,0.2"));
+  EXPECT_EQ(error_of(file), file.string() +
+                                ":4: column 'first_success': 7000: after this row's epoch, 5940 "
+                                "(the first success cannot come after the steps so far)");
 }
 
 TEST_F(EpochsFile, BlankLinesHeadersAndColumnsThatShiftTheEpochs) {

@@ -18,6 +18,8 @@ table1/<method>/seed_<k>/      the six methods of Table 1, 4 seeds, 30 epochs
 gfwn/K<k>/seed_<k>/            the GFWN group study of Figure 9 (K = 16 never succeeds)
 transfer/<condition>/seed_<k>/ Table 3, with and without the transfer strategy
 damaged/<case>/                one damaged copy of table1/DRFW-TQC/seed_1 per damage case
+formats/<case>/                the same seed as other tools write CSV (a byte-order mark,
+                               quoted cells, CRLF without the last line end): read as it
 """
 import pathlib
 import shutil
@@ -108,7 +110,7 @@ def drfw_last_rewards(rng):
 
 
 def main():
-    for sub in ("table1", "gfwn", "transfer", "damaged"):
+    for sub in ("table1", "gfwn", "transfer", "damaged", "formats"):
         shutil.rmtree(HERE / sub, ignore_errors=True)
     drfw_rewards = drfw_last_rewards(np.random.default_rng(7))
     tqc_outtime = [278, 279, 278, 279]  # mean 278.5
@@ -149,10 +151,10 @@ def main():
     # Damage cases, each from table1/DRFW-TQC/seed_1 (line 1 the header, line n+1 epoch n).
     source = (HERE / "table1" / "DRFW-TQC" / "seed_1" / "epoch_stats.csv").read_text().splitlines()
 
-    def damaged(case, lines, end="\n"):
-        path = HERE / "damaged" / case / "epoch_stats.csv"
+    def damaged(case, lines, end="\n", sep="\n", folder="damaged"):
+        path = HERE / folder / case / "epoch_stats.csv"
         path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text("\n".join(lines) + end)
+        path.write_bytes((sep.join(lines) + end).encode("utf-8"))
 
     def cell(line, column, value):
         cells = line.split(",")
@@ -171,6 +173,31 @@ def main():
             [cell(source[9], 4, "nan")] + source[10:14] + [cell(source[14], 8, "0.2x")] +
             source[15:20] + [cell(source[20], 3, "1.6")] + source[21:])
     damaged("many-bad", [source[0]] + [cell(line, 4, "") for line in source[1:]])
+    # Other separators and line ends: one problem each, not one per column or cell.
+    damaged("semicolons", [line.replace(",", ";") for line in source])
+    damaged("tabs", [line.replace(",", "\t") for line in source])
+    damaged("cr-line-ends", source, end="\r", sep="\r")
+    # A quote opened in line 11's reward, closed in line 12's epoch: one record, refused once.
+    damaged("quote-across-lines", source[:10] + [cell(source[10], 4, '"' + source[10].split(",")[4]),
+                                                 cell(source[11], 0, source[11].split(",")[0] + '"')]
+            + source[12:])
+    # One wrong value or row: named alone, not the rows after it.
+    damaged("epoch-off", source[:11] + [cell(source[11], 0, "21779")] + source[12:])
+    damaged("short-row", source[:13] + [source[13].rsplit(",", 1)[0]] + source[14:])
+    # The cumulative columns: collsion and outtime never fall; first_success keeps its step,
+    # which is not after its row's epoch.
+    damaged("collsion-falls", source[:14] + [cell(source[14], 5, "33")] + source[15:])
+    damaged("outtime-falls", source[:24] + [cell(source[24], 6, "18")] + source[25:])
+    damaged("first-success-changes", source[:19] + [cell(source[19], 7, "9368")] + source[20:])
+    damaged("first-success-late", source[:4] + [cell(source[4], 7, "9386")] + source[5:])
+
+    # The same rows as other tools write CSV, each read as the source is.
+    def quoted(line, extra):
+        return ",".join('"' + c + '"' for c in line.split(",") + [extra])
+    damaged("byte-order-mark", ["\ufeff" + source[0]] + source[1:], folder="formats")
+    damaged("quoted", [quoted(source[0], "note")] +
+            [quoted(line, 'ok, ""as run""') for line in source[1:]], folder="formats")
+    damaged("crlf-no-line-end", source, end="", sep="\r\n", folder="formats")
 
 
 if __name__ == "__main__":
