@@ -348,11 +348,15 @@ int run_curves(const CurvesArgs& args) {
         ys.push_back(render::smooth_ema(y, args.smooth));
         raw_ys.push_back(std::move(y));
       }
+      // The legend says how many seeds there are and, where runs end early, how many go on.
       const bool one_run = static_cast<std::size_t>(&g - groups.data()) >= args.groups.size();
-      const std::string label =
-          one_run ? g.name
-                  : g.name + " (" + std::to_string(g.runs.size()) +
-                        (g.runs.size() == 1 ? " seed)" : " seeds)");
+      std::vector<std::size_t> epochs_per_run;
+      for (const auto& log : g.runs) epochs_per_run.push_back(log.rows.size());
+      const std::string seeds = render::seeds_text(epochs_per_run);
+      const std::string label = one_run ? g.name : g.name + " (" + seeds + ")";
+      if (p == 0 && !one_run && seeds.find(" after epoch ") != std::string::npos)
+        std::fprintf(stderr, "fragaria plot: note: group %s: %s; no band where one remains\n",
+                     g.name.c_str(), seeds.c_str());
       render::CurveSeries series = render::mean_and_standard_error(label, xs, ys);
       if (args.smooth > 0.0)
         series.raw_mean = render::mean_and_standard_error(label, xs, raw_ys).mean;
@@ -373,6 +377,12 @@ int run_curves(const CurvesArgs& args) {
   options.note = args.groups.empty()
                      ? "lines: one run each"
                      : "lines: mean over seeds; bands: +/- standard error, sd (ddof 0) / sqrt(n)";
+  const bool uneven = std::any_of(groups.begin(), groups.end(), [](const Group& g) {
+    return std::any_of(g.runs.begin(), g.runs.end(), [&](const rl::EpochsLog& log) {
+      return log.rows.size() != g.runs.front().rows.size();
+    });
+  });
+  if (!args.groups.empty() && uneven) options.note += "; no band where one seed remains";
   if (args.smooth > 0.0)
     options.note += "\nsmoothed: each seed's EMA, weight " + rl::format_number(args.smooth) +
                     " (as TensorBoard); faint: the unsmoothed mean";

@@ -13,7 +13,9 @@ add_library(fragaria_render STATIC
   demo_scene.cpp
   video.cpp
   plot_ticks.cpp
+  plot_text.cpp
   figure_grasp.cpp
+  curve_layout.cpp
   figure_curves.cpp
   figure_confusion.cpp)
 target_include_directories(fragaria_render PUBLIC ${PROJECT_SOURCE_DIR})

@@ -77,7 +77,7 @@ struct CurveSeries {
   std::vector<double> mean;            // mean over runs
   std::vector<double> standard_error;  // population sd (ddof 0) / sqrt(runs), as the paper's
                                        // tables; 0 for one run
-  std::vector<int> runs;               // how many runs had this epoch
+  std::vector<int> runs;               // how many runs had this epoch (no band under 2)
   std::vector<double> raw_mean;        // when smoothed: the unsmoothed mean, drawn faint
 };
 
@@ -87,6 +87,11 @@ struct CurveSeries {
 CurveSeries mean_and_standard_error(std::string name,
                                     const std::vector<std::vector<double>>& x_per_run,
                                     const std::vector<std::vector<double>>& y_per_run);
+
+// The legend's count of a group's seeds from each run's length in epochs: "3 seeds", or,
+// when runs end early, how many remain after each end: "3 seeds, 2 after epoch 10, 1 after
+// epoch 15" (where one remains there is no band). One run: "1 seed".
+std::string seeds_text(const std::vector<std::size_t>& epochs_per_run);
 
 // TensorBoard's scalar smoothing: an exponential moving average with weight `weight` in
 // [0, 1) (0: none), debiased so that it starts at the first value rather than at 0:
@@ -104,13 +109,13 @@ struct CurveMark {
 };
 
 struct CurveFigureOptions {
-  int width_px = 960;  // of one panel
+  int width_px = 960;  // of one panel; the figure's legend and note take their share of it
   int height_px = 600;
   std::string title;
   std::string x_label = "environment steps";
   std::string y_label;
-  std::string legend_title;      // a heading over the legend's entries, e.g. "K" (Figure 9)
-  std::string note;              // under the x axis, e.g. what the bands are ('\n': lines)
+  std::string legend_title;      // a heading before the legend's entries, e.g. "K" (Figure 9)
+  std::string note;              // at the bottom, e.g. what the bands are ('\n': lines)
   std::vector<CurveMark> marks;  // drawn in every panel
 };
 
@@ -121,13 +126,18 @@ struct PlotFrame {
   Eigen::Vector2d pixel(double x, double y) const;
 };
 
-// The i-th colour of the series palette.
-Rgb series_colour(std::size_t index);
-
-// Mean lines over shaded standard-error bands, one colour per series, legend,
-// labelled axes. Throws std::invalid_argument when there is no series or no point.
-Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptions& options = {},
-                  PlotFrame* frame = nullptr);
+// How series i is drawn, so that series stay apart for colour-blind readers and in
+// greyscale: a colour (8, from Okabe and Ito's and Paul Tol's colour-blind-safe palettes,
+// ordered so that the first six differ clearly also under simulated protanopia,
+// deuteranopia and tritanopia), a dash pattern and a marker (6 of each, in turn).
+enum class CurveMarker { kCircle, kSquare, kTriangle, kDiamond, kTriangleDown, kCross };
+struct SeriesStyle {
+  Rgb colour{};
+  std::vector<int> dash_px;  // lengths along the line, drawn and left out in turn; empty: solid
+  CurveMarker marker = CurveMarker::kCircle;
+};
+SeriesStyle series_style(std::size_t index);
+Rgb series_colour(std::size_t index);  // series_style(index).colour
 
 // One panel of a figure: its own title ("(a) picking success rate"), y label and series.
 struct CurvePanel {
@@ -136,12 +146,72 @@ struct CurvePanel {
   std::vector<CurveSeries> series;
 };
 
-// Panels side by side, each options.width_px x options.height_px and drawn as plot_curves
-// with the panel's title and y label (the paper's Figures 6 and 9: (a) success rate, (b)
-// reward), under options.title when it is set. `frames` receives each panel's frame in
-// figure pixels. Throws std::invalid_argument for no panel.
+// The layout of a curve figure, in figure pixels.
+struct PixelBox {
+  int x = 0, y = 0, width = 0, height = 0;
+  bool overlaps(const PixelBox& other) const;  // they share a pixel
+  bool inside(int image_width_px, int image_height_px) const;
+};
+
+// Lines of text at one scale filling `box`, each centred in it (or starting at its left);
+// a vertical block reads from bottom to top and `box` is its extent as drawn.
+struct TextBox {
+  std::vector<std::string> lines;
+  double scale = 0.5;
+  int thickness = 1;
+  bool vertical = false;
+  bool centred = true;
+  PixelBox box;
+};
+
+struct CurvePanelLayout {
+  PlotFrame frame;  // the axes and their data ranges
+  TextBox title, x_label, y_label;
+  std::vector<double> x_ticks, y_ticks;
+  double x_step = 1, y_step = 1;
+  std::vector<TextBox> x_tick_labels, y_tick_labels;
+  std::vector<TextBox> mark_labels;  // one per options.marks, in the strip above the axes
+};
+
+struct LegendEntryLayout {
+  PixelBox swatch;  // a stretch of the series' line, dashed as it, with its marker
+  TextBox name;
+};
+
+struct CurveFigureLayout {
+  int width_px = 0, height_px = 0;
+  TextBox title;  // over the panels; no lines when there is none
+  std::vector<CurvePanelLayout> panels;
+  PixelBox legend;  // the one legend of all panels, under them, its entries in a grid
+  TextBox legend_title;
+  std::vector<LegendEntryLayout> legend_entries;  // one per series
+  TextBox note;  // at the bottom: under the legend, or beside it on its left
+};
+
+// Where plot_curve_panels puts everything, without drawing: panels side by side, each
+// options.width_px x options.height_px, under options.title when it is set; under the
+// panels one legend for all of them, its entries in as many columns as fit, and the note
+// under it (or beside it, the legend then on the right, when that takes less height).
+// Panels share their series by index: the legend names series i as the panels do (names
+// that differ are joined with " / "). Text is wrapped, shrunk or at last shortened to fit,
+// never dropped; data stay inside the axes and no text overlaps another or the axes.
+// Throws std::invalid_argument for no panel, a panel without points, a mark of no series,
+// or a size too small to draw legibly (axes under 160 x 120 px, a legend entry wider than
+// the figure), naming the size of least area, at least as large as asked, that holds it.
+CurveFigureLayout lay_out_curve_figure(const std::vector<CurvePanel>& panels,
+                                       const CurveFigureOptions& options);
+
+// Panels side by side as laid out by lay_out_curve_figure: grid, ticks, labels, per series
+// a standard-error band (where two or more runs remain) under its mean line, dashed and
+// marked as series_style says, the faint unsmoothed mean when smoothed, the marks, one
+// legend and the note. `layout` receives the layout drawn.
 Image plot_curve_panels(const std::vector<CurvePanel>& panels, const CurveFigureOptions& options,
-                        std::vector<PlotFrame>* frames = nullptr);
+                        CurveFigureLayout* layout = nullptr);
+
+// One panel with options.title as its title and options.y_label, drawn as plot_curve_panels;
+// `frame` receives its axes.
+Image plot_curves(const std::vector<CurveSeries>& series, const CurveFigureOptions& options = {},
+                  PlotFrame* frame = nullptr);
 
 // ---- Figure 8: confusion matrix of picks --------------------------------------------------
 

@@ -1,6 +1,7 @@
 # The renderer's tests: headless (OSMesa), small images, a few seconds in all.
 fragaria_test(render_camera_test SOURCES test_camera.cpp LIBS fragaria_render)
 fragaria_test(render_plot_ticks_test SOURCES test_plot_ticks.cpp LIBS fragaria_render)
+fragaria_test(render_plot_text_test SOURCES test_plot_text.cpp LIBS fragaria_render)
 fragaria_test(render_image_test SOURCES test_image.cpp LIBS fragaria_render)
 fragaria_test(render_scene_renderer_test SOURCES test_scene_renderer.cpp LIBS fragaria_render)
 fragaria_test(render_figure_grasp_test SOURCES test_figure_grasp.cpp LIBS fragaria_render)

@@ -99,6 +99,49 @@ TEST_F(CmdPlotTest, Figure6FromTheAuthorsLogsHasTwoPanels) {
   EXPECT_NE(r.output.find("--x 'hours'"), std::string::npos) << r.output;
 }
 
+// Figure 6's six methods (the authors' format) at a small size: drawn at the size asked;
+// a size too small to draw legibly is refused with the smallest size that holds it.
+TEST_F(CmdPlotTest, SixMethodsAtSmallSizesOrTheSmallestSizeNamed) {
+  const std::string authors = std::string(FRAGARIA_SOURCE_DIR) + "/tests/data/authors/table1";
+  std::string groups;
+  for (const char* method : {"TQC", "TQC+DL2", "TQC+GFWN", "DRFW-TQC", "SAC", "DDPG"})
+    groups += std::string(" --group ") + method + "=" + authors + "/" + method;
+  const fs::path out = scratch() / "fig6.png";
+  Result r = fragaria("plot curves" + groups + " --size 500x350 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Image image = read_image(out);
+  EXPECT_EQ(image.width, 1000);
+  EXPECT_EQ(image.height, 350);
+  fs::remove(out);
+  r = fragaria("plot curves" + groups + " --size 200x150 --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("a panel of 200x150 px is too small"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the smallest size at least 200x150 is "), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// Runs of one group that end at different epochs: the note says how many seeds remain.
+TEST_F(CmdPlotTest, RunsOfDifferentLengthsAreNamed) {
+  const std::string authors = std::string(FRAGARIA_SOURCE_DIR) + "/tests/data/authors/table1";
+  const fs::path group = scratch() / "TQC";
+  fs::create_directories(group / "seed_1");
+  fs::create_directories(group / "seed_2");
+  fs::copy_file(authors + "/TQC/seed_1/epoch_stats.csv", group / "seed_1" / "epoch_stats.csv");
+  std::ifstream in(authors + "/TQC/seed_2/epoch_stats.csv");
+  std::ofstream short_run(group / "seed_2" / "epoch_stats.csv");
+  std::string line;
+  for (int row = 0; row <= 10 && std::getline(in, line); ++row) short_run << line << "\n";
+  short_run.close();
+  const fs::path out = scratch() / "uneven.png";
+  const Result r = fragaria("plot curves --group TQC=" + group.string() + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("group TQC: 2 seeds, 1 after epoch 10; no band where one remains"),
+            std::string::npos)
+      << r.output;
+  EXPECT_TRUE(fs::exists(out));
+}
+
 TEST_F(CmdPlotTest, ConfusionCountsTheKnownContacts) {
   // known/contacts.csv: target 0.01 (below), target 0.05 (at: above), non-target 0.02 (below).
   const fs::path out = scratch() / "fig8.png";
