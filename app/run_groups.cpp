@@ -114,7 +114,8 @@ std::vector<rl::EpochsLog> read_logs(const std::vector<fs::path>& runs, RunReadi
         if (log.rows.empty())
           throw InputError(log.file.string() + ": no rows (the run has not logged any epochs yet)");
       }
-      for (const auto& note : log.notes) std::fprintf(stderr, "fragaria %s: note: %s\n", command, note.c_str());
+      for (const auto& note : log.notes)
+        std::fprintf(stderr, "fragaria %s: note: %s\n", command, note.c_str());
       logs.push_back(std::move(log));
     } catch (const InputError& e) {
       refused.emplace_back(e.what());
@@ -125,8 +126,8 @@ std::vector<rl::EpochsLog> read_logs(const std::vector<fs::path>& runs, RunReadi
     for (std::size_t i = 0; i < refused.size() && i < kMostListedFiles; ++i)
       message += (i ? "\n" : "") + refused[i];
     if (refused.size() > kMostListedFiles)
-      message += "\n... and " + std::to_string(refused.size() - kMostListedFiles) +
-                 " more files refused";
+      message +=
+          "\n... and " + std::to_string(refused.size() - kMostListedFiles) + " more files refused";
     if (refused.size() > 1)
       message += "\n(" + std::to_string(refused.size()) + " of " + std::to_string(runs.size()) +
                  " runs refused)";

@@ -20,8 +20,7 @@ struct NamedRuns {
 // The runs `path` stands for (rl::find_runs: itself, or its sub-folders that hold an epochs
 // file). Sub-folders without one are named in a note on standard error, so that a seed
 // whose log is missing is not left out unsaid. Throws InputError when there is none.
-std::vector<std::filesystem::path> runs_of(const std::filesystem::path& path,
-                                           const char* command);
+std::vector<std::filesystem::path> runs_of(const std::filesystem::path& path, const char* command);
 
 // Parses --group NAME=PATTERN[,PATTERN...] options in order; the same NAME again adds runs
 // (when `same_name_adds`), else is refused. Each PATTERN is a glob(3) pattern (quoted on

@@ -168,7 +168,8 @@ void SoftAgentBase::forward_policy_and_critics(nn::Workers& workers) {
   critics_.set_inputs(batch_.obs, actions_);
   // The policy over 2B rows in four parts, each critic whole on one thread, so that its
   // weights stay in one core's cache (split by rows, both cores read both critics' weights
-  // and the two halves took longer than the whole: docs/performance.md, "Two threads").
+  // and the two halves took longer than the whole: docs/performance.md, "Two threads,
+  // again").
   constexpr int kPolicyParts = 4;
   workers.run(kPolicyParts + critics_.size(), [&](int task) {
     if (task < kPolicyParts) {

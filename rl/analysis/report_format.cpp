@@ -253,10 +253,9 @@ std::string csv(const Report& r) {
   }
   for (const auto& c : r.comparisons) {
     o << t2 << ',' << csv_cell(c.group) << ',' << csv_cell(c.reference) << ','
-      << metric_name(c.metric) << ",," << c.n_group << ','
-      << exact(table1_mean(c.group, c.metric)) << ",,"
-      << exact(table1_mean(c.reference, c.metric)) << ',' << exact(c.relative_improvement) << ','
-      << exact(c.relative_improvement_exact) << ',' << exact(c.p_value) << ','
+      << metric_name(c.metric) << ",," << c.n_group << ',' << exact(table1_mean(c.group, c.metric))
+      << ",," << exact(table1_mean(c.reference, c.metric)) << ',' << exact(c.relative_improvement)
+      << ',' << exact(c.relative_improvement_exact) << ',' << exact(c.p_value) << ','
       << exact(c.p_bonferroni) << ',' << c.comparisons << ',' << exact(c.cohens_d) << ','
       << csv_cell(c.protocol_test) << ',' << exact(c.protocol_p) << ",,"
       << exact(c.pooled_mean_group) << ',' << exact(c.pooled_mean_reference) << "\n";

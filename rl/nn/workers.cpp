@@ -17,7 +17,8 @@ namespace {
 // the project's virtual machines (the idle vCPU is descheduled by the host), against the
 // 20 to 50 us serial steps between the phases of an update and the few hundred us by which
 // the two tasks of a phase can differ; 400 pauses (7 us there) slept at almost every phase
-// and made the helper late by 100 to 230 us per phase (docs/performance.md, "Two threads").
+// and made the helper late by 100 to 230 us per phase (docs/performance.md, "Two threads,
+// again").
 constexpr auto kSpinTime = std::chrono::microseconds(200);
 
 inline void relax() {

@@ -528,16 +528,17 @@ TEST_F(AuthorsLogs, AFolderOfSeedsSaysWhichFoldersHoldNoLog) {
   const auto summary = run("summary '" + seeds.string() + "'");
   EXPECT_EQ(summary.exit_code, 0) << summary.err;
   EXPECT_NE(summary.err.find("fragaria summary: " + note), std::string::npos) << summary.err;
-  const auto report = run("report --group 'a=" + seeds.string() + "' --group 'b=" + kAuthors +
-                          "/table1/SAC'");
+  const auto report =
+      run("report --group 'a=" + seeds.string() + "' --group 'b=" + kAuthors + "/table1/SAC'");
   EXPECT_EQ(report.exit_code, 0) << report.err;
   EXPECT_NE(report.err.find("fragaria report: " + note), std::string::npos) << report.err;
 }
 
 TEST_F(AuthorsLogs, PlotCurvesExpandsGlobsAsTheReportDoes) {
   // table1/TQC* is TQC, TQC+DL2 and TQC+GFWN: 12 seeds in one line.
-  const auto plot = run("plot curves --group 'tqc=" + kAuthors + "/table1/TQC*' --group 'sac=" +
-                        kAuthors + "/table1/SAC' --out " + (dir_ / "g.png").string());
+  const auto plot =
+      run("plot curves --group 'tqc=" + kAuthors + "/table1/TQC*' --group 'sac=" + kAuthors +
+          "/table1/SAC' --out " + (dir_ / "g.png").string());
   EXPECT_EQ(plot.exit_code, 0) << plot.err;
   EXPECT_TRUE(fs::exists(dir_ / "g.png"));
   const auto none = run("plot curves --group 'x=" + kAuthors + "/table1/NOPE*' --out " +
