@@ -32,11 +32,10 @@ std::vector<fs::path> runs_of(const fs::path& path, const char* command) {
       names += (i ? ", " : "") + left_out[i];
     if (left_out.size() > 10) names += ", ... (" + std::to_string(left_out.size() - 10) + " more)";
     std::fprintf(stderr,
-                 "fragaria %s: note: %s: %zu of its %zu folders hold no %s or %s and are left "
-                 "out: %s\n",
+                 "fragaria %s: note: %s: %zu of its %zu folders %s no %s or %s, left out: %s\n",
                  command, path.string().c_str(), left_out.size(), left_out.size() + runs.size(),
-                 std::string(rl::kEpochsFile).c_str(), std::string(rl::kAuthorsEpochsFile).c_str(),
-                 names.c_str());
+                 left_out.size() == 1 ? "holds" : "hold", std::string(rl::kEpochsFile).c_str(),
+                 std::string(rl::kAuthorsEpochsFile).c_str(), names.c_str());
   }
   return runs;
 }

@@ -3,6 +3,7 @@
 #include "sim/input/input_error.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -99,8 +100,19 @@ bool map_columns(const std::vector<std::string>& header, Problems& problems,
                    "columns '" + ours + "' and '" + theirs + "' are the same column, given twice");
       ok = false;
     } else if (!has_ours && !has_theirs) {
-      problems.add(
-          1, "missing column '" + ours + "'" + (theirs.empty() ? "" : " (or '" + theirs + "')"));
+      // A name in other letter case is said, not guessed at: the names are lower case.
+      const auto lower = [](std::string t) {
+        for (char& ch : t) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+        return t;
+      };
+      std::string cased;
+      for (const auto& name : header)
+        if (lower(name) == ours || (!theirs.empty() && lower(name) == theirs)) cased = name;
+      problems.add(1, "missing column '" + ours + "'" +
+                          (theirs.empty() ? "" : " (or '" + theirs + "')") +
+                          (cased.empty() ? ""
+                                         : " (the header has '" + cased +
+                                               "': column names are lower case)"));
       ok = false;
     } else {
       index[c] = first_at.at(has_ours ? ours : theirs);

@@ -523,8 +523,8 @@ TEST_F(AuthorsLogs, AFolderOfSeedsSaysWhichFoldersHoldNoLog) {
   fs::create_directories(seeds / "seed_2");
   fs::copy_file(kAuthors + "/table1/TQC/seed_1/epoch_stats.csv", seeds / "seed_1/epoch_stats.csv");
   const std::string note = "note: " + seeds.string() +
-                           ": 1 of its 2 folders hold no epochs.csv or epoch_stats.csv and are "
-                           "left out: seed_2";
+                           ": 1 of its 2 folders holds no epochs.csv or epoch_stats.csv, left "
+                           "out: seed_2";
   const auto summary = run("summary '" + seeds.string() + "'");
   EXPECT_EQ(summary.exit_code, 0) << summary.err;
   EXPECT_NE(summary.err.find("fragaria summary: " + note), std::string::npos) << summary.err;

@@ -468,6 +468,18 @@ TEST_F(EpochsFile, BlankLinesHeadersAndColumnsThatShiftTheEpochs) {
   EXPECT_EQ(error_of(file), file.string() +
                                 ":1: columns 'collision' and 'collsion' are the same column, "
                                 "given twice");
+  // A name in another letter case is named, not matched.
+  file =
+      write("case.csv", replace_line(text, 1,
+                                     "Epoch,success_count,reset_count,success_rate,reward,COLLSION,"
+                                     "outtime,first_success,angle_error"));
+  EXPECT_EQ(error_of(file),
+            file.string() + ": 2 problems, the file is refused:\n  " + file.string() +
+                ":1: missing column 'epoch' (the header has 'Epoch': column names are lower "
+                "case)\n  " +
+                file.string() +
+                ":1: missing column 'collision' (or 'collsion') (the header has 'COLLSION': "
+                "column names are lower case)");
 }
 
 TEST_F(EpochsFile, BadCellsNameFileLineAndColumn) {
