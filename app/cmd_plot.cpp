@@ -252,13 +252,10 @@ int run_curves(const CurvesArgs& args) {
 
   // Every run through the one epochs reader (the checks of summary and report) before
   // anything is drawn.
-  struct Group {
-    std::string name;
-    std::vector<rl::EpochsLog> runs;
-    std::vector<std::vector<rl::LearnerRow>> learner;  // each run's, for learner metrics
-  };
   const bool any_learner = std::any_of(args.metrics.begin(), args.metrics.end(), learner_metric);
-  std::vector<Group> groups;
+  std::vector<rl::RunGroup> groups;
+  // Per group, each run's learner.csv rows, for learner metrics.
+  std::vector<std::vector<std::vector<rl::LearnerRow>>> learner;
   std::set<std::int64_t> steps_per_epoch;
   std::vector<render::CurveMark> marks;
   // Each --run is a group of one, named by its folder.
@@ -277,9 +274,10 @@ int run_curves(const CurvesArgs& args) {
   std::vector<rl::EpochsLog> logs = read_logs(all, RunReading::kCurves, "plot");
   std::size_t next = 0;
   for (const auto& [name, runs] : named) {
-    Group g{name, {}, {}};
+    rl::RunGroup g{name, {}};
+    learner.emplace_back();
     for (const auto& run : runs) {
-      if (any_learner) g.learner.push_back(learner_rows(run));
+      if (any_learner) learner.back().push_back(learner_rows(run));
       rl::EpochsLog log = std::move(logs[next++]);
       steps_per_epoch.insert(log.steps_per_epoch);
       if (!args.no_changes) add_change_marks(run, log, args.x == "steps", groups.size(), marks);
@@ -287,12 +285,8 @@ int run_curves(const CurvesArgs& args) {
     }
     groups.push_back(std::move(g));
   }
-  {
-    std::vector<rl::RunGroup> as_groups;
-    for (const auto& g : groups) as_groups.push_back({g.name, g.runs});
-    for (const auto& note : rl::comparability_notes(as_groups))
-      std::fprintf(stderr, "fragaria plot: note: %s\n", note.c_str());
-  }
+  for (const auto& note : rl::comparability_notes(groups))
+    std::fprintf(stderr, "fragaria plot: note: %s\n", note.c_str());
 
   std::vector<render::CurvePanel> panels;
   for (std::size_t p = 0; p < args.metrics.size(); ++p) {
@@ -307,7 +301,7 @@ int run_curves(const CurvesArgs& args) {
         std::vector<double> x, y;
         if (learner_metric(column)) {
           // An epoch without updates (before learning starts) has no loss: no point.
-          const auto& rows = g.learner[r];
+          const auto& rows = learner[static_cast<std::size_t>(&g - groups.data())][r];
           for (std::size_t i = 0; i < rows.size(); ++i) {
             const double v = rl::learner_value(rows[i], column);
             if (!std::isfinite(v)) continue;
@@ -358,7 +352,7 @@ int run_curves(const CurvesArgs& args) {
   options.note = args.groups.empty()
                      ? "lines: one run each"
                      : "lines: mean over seeds; bands: +/- standard error, sd (ddof 0) / sqrt(n)";
-  const bool uneven = std::any_of(groups.begin(), groups.end(), [](const Group& g) {
+  const bool uneven = std::any_of(groups.begin(), groups.end(), [](const rl::RunGroup& g) {
     return std::any_of(g.runs.begin(), g.runs.end(), [&](const rl::EpochsLog& log) {
       return log.rows.size() != g.runs.front().rows.size();
     });
