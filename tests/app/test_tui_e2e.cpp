@@ -91,6 +91,30 @@ class Tmux {
     }
     return false;
   }
+  // The line the cursor is on: the first whose first mark is '>'.
+  std::string cursor_line() {
+    std::istringstream lines(screen());
+    for (std::string line; std::getline(lines, line);) {
+      const auto first = line.find_first_not_of(' ');
+      if (first != std::string::npos && line[first] == '>') return line;
+    }
+    return {};
+  }
+  // Presses `key` until the cursor's line holds `text`, one press at a time: each press waits
+  // until the cursor has moved, so it never runs past the line it is looking for (a live
+  // screen changes by itself, so "the screen changed" would not say the key was read).
+  bool step_to(const std::string& text, const std::string& key, int presses) {
+    for (int i = 0; i < presses; ++i) {
+      const std::string before = cursor_line();
+      if (before.find(text) != std::string::npos) return true;
+      keys(key);
+      const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+      while (cursor_line() == before && std::chrono::steady_clock::now() < end) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    }
+    return cursor_line().find(text) != std::string::npos;
+  }
   bool alive() { return shell(tmux() + " has-session -t e2e").code == 0; }
   bool wait_exit(double seconds) {
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
@@ -278,9 +302,7 @@ TEST(TuiEndToEnd, WatchShowsARunDirectory) {
   // changes the run logged (delta1 = 250 at step 1000, K = 8 at step 2000).
   t.keys("Tab");
   EXPECT_TRUE(t.wait_for("delta1 (distance)    250.0        250.0", 5)) << t.screen();
-  for (int i = 0; i < 80 && t.screen().find(">K (GFWN groups)") == std::string::npos; ++i) {
-    t.keys("Down");
-  }
+  EXPECT_TRUE(t.step_to("K (GFWN groups)", "Down", 80)) << t.screen();
   EXPECT_TRUE(t.wait_for(">K (GFWN groups)      8            8", 5)) << t.screen();
   t.keys("Tab");  // the runs held: this one
   EXPECT_TRUE(t.wait_for("watching, shown", 5)) << t.screen();
@@ -319,10 +341,7 @@ TEST(TuiEndToEnd, TrainingLiveChangesAndSceneEditor) {
   ASSERT_TRUE(t.wait_for("Live parameters", 5)) << t.screen();
   t.keys("2 5 0 Enter");  // delta1 = 250
   // Down to K, wherever the declarations put it among the live settings.
-  for (int i = 0; i < 80 && t.screen().find(">K (GFWN groups)") == std::string::npos; ++i) {
-    t.keys("Down");
-  }
-  ASSERT_TRUE(t.wait_for(">K (GFWN groups)", 5)) << t.screen();
+  ASSERT_TRUE(t.step_to("K (GFWN groups)", "Down", 80)) << t.screen();
   t.keys("Right");  // 4 -> 8
   t.keys("a");
   ASSERT_TRUE(t.wait_for("sent 2 change(s)", 5)) << t.screen();
