@@ -320,6 +320,25 @@ void BM_Gemm(benchmark::State& state) {
 // One GFWN layer at batch 256 (256 features, K groups), forward only (phase 0) or forward
 // and backward with parameter and input gradients (phase 1), against a Linear(256 -> 256)
 // doing the same (phase 2 and 3): the layer's cost inside an actor update.
+// The layer as an update uses it: forward over s' and s (2 x 256 rows) in four parts with only
+// s kept for backward, then backward over s in two parts (gradient slots 0 and 1, added).
+void BM_GfwnLayerAsInAnUpdate(benchmark::State& state) {
+  std::mt19937_64 rng(5);
+  fragaria::rl::nn::Gfwn gfwn(256, 4, 4, rng);
+  gfwn.set_gradient_slots(2);
+  Eigen::MatrixXf x = Eigen::MatrixXf::Random(512, 256), dy = Eigen::MatrixXf::Random(512, 256);
+  Eigen::MatrixXf y, dx = Eigen::MatrixXf::Zero(512, 256);
+  for (auto _ : state) {
+    gfwn.resize(x, y);
+    gfwn.keep_for_backward({256, 512});
+    for (int part = 0; part < 4; ++part) gfwn.forward_rows(x, y, {128 * part, 128 * part + 128});
+    for (int part = 0; part < 2; ++part)
+      gfwn.backward_rows(dy, &dx, true, {256 + 128 * part, 384 + 128 * part}, part);
+    gfwn.add_gradient_slots();
+    benchmark::DoNotOptimize(dx.data());
+  }
+}
+
 void BM_GfwnLayer(benchmark::State& state) {
   const int groups = static_cast<int>(state.range(0));
   const int phase = static_cast<int>(state.range(1));
@@ -363,6 +382,7 @@ BENCHMARK(BM_FmaPeak)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_FmaTwoCoresAtOnce)->Unit(benchmark::kMicrosecond)->UseRealTime();
 // 0: Eigen x W^T; 1: y = x W^T + b, ReLU; 2: dx = dy W, mask; 3: dW = dy^T x; 4: dy^T, db.
 BENCHMARK(BM_Gemm)->DenseRange(0, 4)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_GfwnLayerAsInAnUpdate)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_GfwnLayer)
     ->ArgsProduct({{4}, {0, 1, 2, 3}})
     ->Args({8, 1})

@@ -59,6 +59,10 @@ void ActorTrunk::set_input(const Matrix& obs) {
   }
 }
 
+void ActorTrunk::keep_for_backward(Rows rows) {
+  if (gfwn_) gfwn_->keep_for_backward(rows);
+}
+
 void ActorTrunk::forward_rows(Rows rows) {
   first_.forward_rows(rows);
   if (gfwn_) gfwn_->forward_rows(first_.output(), gfwn_out_, rows);

@@ -32,6 +32,9 @@ class ActorTrunk {
 
   const Matrix& forward(const Matrix& obs);
   void set_input(const Matrix& obs);
+  /// After set_input: only these rows will go through backward (the GFWN layer keeps the
+  /// others' activations no longer than it needs them).
+  void keep_for_backward(Rows rows);
   void forward_rows(Rows rows);
   /// The output of the last forward.
   const Matrix& forward_output() const { return second_.output(); }
@@ -75,6 +78,8 @@ class GaussianActor {
   /// Fills mean() and raw_log_std() for the batch.
   void forward(const Matrix& obs);
   void set_input(const Matrix& obs);
+  /// After set_input: only these rows will go through backward.
+  void keep_for_backward(Rows rows) { trunk_.keep_for_backward(rows); }
   void forward_rows(Rows rows);
   const Matrix& mean() const { return mean_; }
   const Matrix& raw_log_std() const { return log_std_; }

@@ -163,6 +163,7 @@ void SoftAgentBase::sample(const ReplayBuffer& buffer) {
 void SoftAgentBase::forward_policy_and_critics(nn::Workers& workers) {
   const Eigen::Index batch = batch_rows();
   actor_.set_input(stacked_obs_);
+  actor_.keep_for_backward(current_rows());  // s' (the target's rows) needs no gradient
   ensure_shape(policy_actions_, 2 * batch, act_dim_);
   ensure_shape(policy_log_prob_, 2 * batch, 1);
   critics_.set_inputs(batch_.obs, actions_);

@@ -318,13 +318,22 @@ void GfwnT<Scalar>::set_norm_groups(int norm_groups) {
 template <class Scalar>
 void GfwnT<Scalar>::resize(const MatrixT<Scalar>& x, MatrixT<Scalar>& y) {
   const Eigen::Index batch = x.rows();
-  resize_if_needed(normalised_, batch, features_);
-  resize_if_needed(norm_out_, batch, features_);
+  resize_if_needed(norm_out_, batch, channels());
+  resize_if_needed(means_, batch, groups_ * norm_groups_);
   resize_if_needed(inv_std_, batch, groups_ * norm_groups_);
   resize_if_needed(weights_, batch, 2 * features_);
-  resize_if_needed(d_norm_out_, batch, features_);
-  resize_if_needed(d_z_, batch, 2 * features_);
   resize_if_needed(y, batch, features_);
+  input_ = &x;
+  kept_ = {0, batch};
+}
+
+template <class Scalar>
+void GfwnT<Scalar>::keep_for_backward(Rows rows) {
+  if (rows.begin < 0 || rows.end < rows.begin || rows.end > weights_.rows())
+    throw std::invalid_argument("GFWN: rows " + std::to_string(rows.begin) + ".." +
+                                std::to_string(rows.end) + " to keep are not within the batch of " +
+                                std::to_string(weights_.rows()));
+  kept_ = rows;
 }
 
 template <class Scalar>
@@ -335,7 +344,14 @@ void GfwnT<Scalar>::forward(const MatrixT<Scalar>& x, MatrixT<Scalar>& y) {
 
 template <class Scalar>
 void GfwnT<Scalar>::forward_rows(const MatrixT<Scalar>& x, MatrixT<Scalar>& y, Rows range) {
-  for (int k = 0; k < groups_; ++k) forward_group(k, x, y, range);
+  // The range's rows before, inside and after the kept ones.
+  const Eigen::Index cut_1 = std::clamp(kept_.begin, range.begin, range.end);
+  const Eigen::Index cut_2 = std::clamp(kept_.end, cut_1, range.end);
+  for (int k = 0; k < groups_; ++k) {
+    forward_group(k, x, y, {range.begin, cut_1}, false);
+    forward_group(k, x, y, {cut_1, cut_2}, true);
+    forward_group(k, x, y, {cut_2, range.end}, false);
+  }
 }
 
 // The row blocks of GFWN's fused passes. A full block has a size known at compile time, so
@@ -352,12 +368,24 @@ void for_row_blocks(Rows range, Body&& body) {
   if (r0 < range.end) body.template operator()<Eigen::Dynamic>(r0, range.end - r0);
 }
 
+// GroupNorm's output for one channel of a row block: n = (x - mean) inv_std, and the
+// affine n w + b. One function for the forward pass and for backward's recomputation, so
+// that both give the same floats.
+template <class Array, class Scalar>
+Array group_norm_affine(const Array& normalised, Scalar weight, Scalar bias) {
+  return normalised * weight + bias;
+}
+
 template <class Scalar>
 void GfwnT<Scalar>::forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scalar>& y,
-                                  Rows range) {
-  const int c = channels(), per_norm = c / norm_groups_, col0 = k * c, zcol0 = 2 * k * c;
-  const Scalar inv_per_norm = Scalar(1) / Scalar(per_norm);
+                                  Rows range, bool keep) {
   if (range.size() <= 0) return;
+  // col0: the group's columns of x and y. zcol0 and slot: where its branch outputs and row
+  // statistics go (group 0's place for rows not kept). GroupNorm's output goes to norm_out_
+  // (batch x c), shared by the groups: backward computes it again from x.
+  const int c = channels(), per_norm = c / norm_groups_, col0 = k * c;
+  const int slot = keep ? k : 0, zcol0 = 2 * slot * c;
+  const Scalar inv_per_norm = Scalar(1) / Scalar(per_norm);
 
   // GroupNorm of this group's channels.
   for_row_blocks(range, [&]<int N>(Eigen::Index r0, Eigen::Index n) {
@@ -370,13 +398,15 @@ void GfwnT<Scalar>::forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scala
       RowStat<Scalar, N> var = RowStat<Scalar, N>::Zero(n);
       for (int j = 0; j < per_norm; ++j) var += (rows(x, first + j).array() - mean).square();
       const RowStat<Scalar, N> inv_std = (var * inv_per_norm + eps_).rsqrt();
-      rows(inv_std_, k * norm_groups_ + g) = inv_std.matrix();
+      if (keep) {
+        rows(means_, slot * norm_groups_ + g) = mean.matrix();
+        rows(inv_std_, slot * norm_groups_ + g) = inv_std.matrix();
+      }
       for (int j = 0; j < per_norm; ++j) {
         const int channel = g * per_norm + j;
         const RowStat<Scalar, N> nj = (rows(x, first + j).array() - mean) * inv_std;
-        rows(normalised_, first + j) = nj.matrix();
-        rows(norm_out_, first + j) =
-            (nj * norm_weight_(0, channel) + norm_bias_(0, channel)).matrix();
+        rows(norm_out_, channel) =
+            group_norm_affine(nj, norm_weight_(0, channel), norm_bias_(0, channel)).matrix();
       }
     }
   });
@@ -384,13 +414,12 @@ void GfwnT<Scalar>::forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scala
   // Both branches in one product: z_k = n_k W^T + b (softmaxed in place below).
   const Eigen::Index batch = x.rows(), n = range.size();
   if constexpr (kFloat<Scalar>) {
-    gemm(n, 2 * c, c, norm_out_.data() + range.begin + col0 * batch, batch,
-         {branches_.weight.data(), 2 * c, 1}, weights_.data() + range.begin + zcol0 * batch, batch,
-         add_bias(branches_.bias.data()));
+    gemm(n, 2 * c, c, norm_out_.data() + range.begin, batch, {branches_.weight.data(), 2 * c, 1},
+         weights_.data() + range.begin + zcol0 * batch, batch, add_bias(branches_.bias.data()));
   } else {
     auto zk = weights_.block(range.begin, zcol0, n, 2 * c);
     zk.rowwise() = branches_.bias.row(0);
-    zk.noalias() += norm_out_.block(range.begin, col0, n, c) * branches_.weight.transpose();
+    zk.noalias() += norm_out_.block(range.begin, 0, n, c) * branches_.weight.transpose();
   }
 
   // Softmax of each branch over the group's channels, then y = gamma (w1 + w2) n.
@@ -413,9 +442,11 @@ void GfwnT<Scalar>::forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scala
     for (int j = 0; j < c; ++j) {
       const RowStat<Scalar, N> w1 = rows(weights_, zcol0 + j).array() * inv_sum[0];
       const RowStat<Scalar, N> w2 = rows(weights_, zcol0 + c + j).array() * inv_sum[1];
-      rows(weights_, zcol0 + j) = w1.matrix();
-      rows(weights_, zcol0 + c + j) = w2.matrix();
-      rows(y, col0 + j) = (scale * (w1 + w2) * rows(norm_out_, col0 + j).array()).matrix();
+      if (keep) {
+        rows(weights_, zcol0 + j) = w1.matrix();
+        rows(weights_, zcol0 + c + j) = w2.matrix();
+      }
+      rows(y, col0 + j) = (scale * (w1 + w2) * rows(norm_out_, j).array()).matrix();
     }
   });
 }
@@ -463,6 +494,11 @@ void GfwnT<Scalar>::backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, boo
 template <class Scalar>
 void GfwnT<Scalar>::backward_rows(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx,
                                   bool param_grads, Rows range, int slot) {
+  if (range.size() > 0 && (range.begin < kept_.begin || range.end > kept_.end))
+    throw std::logic_error("GFWN: backward over rows " + std::to_string(range.begin) + ".." +
+                           std::to_string(range.end) + ", but only rows " +
+                           std::to_string(kept_.begin) + ".." + std::to_string(kept_.end) +
+                           " were kept");
   for (int k = 0; k < groups_; ++k) backward_group(k, dy, dx, param_grads, range, slot);
   if (!param_grads) return;
   // The shared parameters' gradients of these rows, summed in group order.
@@ -489,60 +525,85 @@ void GfwnT<Scalar>::backward_rows(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx
 template <class Scalar>
 void GfwnT<Scalar>::backward_group(int k, const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx,
                                    bool param_grads, Rows range, int slot) {
-  const Eigen::Index batch = dy.rows(), n = range.size();
+  const Eigen::Index n = range.size();
   const int c = channels(), per_norm = c / norm_groups_, col0 = k * c, zcol0 = 2 * k * c;
   const Scalar scale = gamma(0, 0), inv_per_norm = Scalar(1) / Scalar(per_norm);
+  const MatrixT<Scalar>& x = *input_;
   Slot& s = slots_[static_cast<std::size_t>(slot)];
+  // The slot's scratch holds this group's rows of the range (row 0 = range.begin), the same
+  // for every group, so that it stays in the cache.
+  resize_if_needed(s.normalised, n, c);
+  resize_if_needed(s.norm_out, n, c);
+  resize_if_needed(s.d_norm_out, n, c);
+  resize_if_needed(s.d_z, n, 2 * c);
+
+  // GroupNorm's output again, from x and the forward's statistics (the same floats).
+  for_row_blocks(range, [&]<int N>(Eigen::Index r0, Eigen::Index n) {
+    auto rows = [&](auto& m, int col) { return m.col(col).template segment<N>(r0, n); };
+    auto local = [&](auto& m, int col) {
+      return m.col(col).template segment<N>(r0 - range.begin, n);
+    };
+    for (int g = 0; g < norm_groups_; ++g) {
+      const RowStat<Scalar, N> mean = rows(means_, k * norm_groups_ + g).array();
+      const RowStat<Scalar, N> inv_std = rows(inv_std_, k * norm_groups_ + g).array();
+      for (int j = 0; j < per_norm; ++j) {
+        const int channel = g * per_norm + j;
+        const RowStat<Scalar, N> nj = (rows(x, col0 + channel).array() - mean) * inv_std;
+        local(s.normalised, channel) = nj.matrix();
+        local(s.norm_out, channel) =
+            group_norm_affine(nj, norm_weight_(0, channel), norm_bias_(0, channel)).matrix();
+      }
+    }
+  });
 
   // out = g (w1 + w2) n. dL/dg = sum(dy (w1 + w2) n); dL/dw1 = dL/dw2 = g dy n; the direct
   // part of dL/dn is g dy (w1 + w2). Then each softmax's backward: dz = w (dw - sum(dw w)).
   Scalar grad_scale = 0;
   for_row_blocks(range, [&]<int N>(Eigen::Index r0, Eigen::Index n) {
     auto rows = [&](auto& m, int col) { return m.col(col).template segment<N>(r0, n); };
+    auto local = [&](auto& m, int col) {
+      return m.col(col).template segment<N>(r0 - range.begin, n);
+    };
     RowStat<Scalar, N> dot_1 = RowStat<Scalar, N>::Zero(n), dot_2 = RowStat<Scalar, N>::Zero(n);
     RowStat<Scalar, N> scale_part = RowStat<Scalar, N>::Zero(n);
     for (int j = 0; j < c; ++j) {
       const RowStat<Scalar, N> dyj = rows(dy, col0 + j).array();
-      const RowStat<Scalar, N> nj = rows(norm_out_, col0 + j).array();
+      const RowStat<Scalar, N> nj = local(s.norm_out, j).array();
       const RowStat<Scalar, N> w = rows(weights_, zcol0 + j).array() +
                                    rows(weights_, zcol0 + c + j).array();
       const RowStat<Scalar, N> dw = scale * dyj * nj;
       dot_1 += dw * rows(weights_, zcol0 + j).array();
       dot_2 += dw * rows(weights_, zcol0 + c + j).array();
-      rows(d_norm_out_, col0 + j) = (scale * dyj * w).matrix();
+      local(s.d_norm_out, j) = (scale * dyj * w).matrix();
       scale_part += dyj * w * nj;
     }
     if (param_grads) grad_scale += scale_part.sum();
     for (int j = 0; j < c; ++j) {
-      const RowStat<Scalar, N> dw =
-          scale * rows(dy, col0 + j).array() * rows(norm_out_, col0 + j).array();
-      rows(d_z_, zcol0 + j) = (rows(weights_, zcol0 + j).array() * (dw - dot_1)).matrix();
-      rows(d_z_, zcol0 + c + j) = (rows(weights_, zcol0 + c + j).array() * (dw - dot_2)).matrix();
+      const RowStat<Scalar, N> dw = scale * rows(dy, col0 + j).array() * local(s.norm_out, j).array();
+      local(s.d_z, j) = (rows(weights_, zcol0 + j).array() * (dw - dot_1)).matrix();
+      local(s.d_z, c + j) = (rows(weights_, zcol0 + c + j).array() * (dw - dot_2)).matrix();
     }
   });
 
   // Through the branches: dW_k = dz_k^T n_k, db_k = colsum dz_k, dn_k += dz_k W.
-  auto dnk = d_norm_out_.block(range.begin, col0, n, c);
+  auto dnk = s.d_norm_out.block(0, 0, n, c);
   if (param_grads) s.gamma_parts(k, 0) = grad_scale;
   if constexpr (kFloat<Scalar>) {
     if (param_grads) {
       resize_if_needed(s.dz_transposed, 2 * c, n);
-      transpose_with_column_sums(n, 2 * c, d_z_.data() + range.begin + zcol0 * batch, batch,
-                                 s.dz_transposed.data(), 2 * c,
+      transpose_with_column_sums(n, 2 * c, s.d_z.data(), n, s.dz_transposed.data(), 2 * c,
                                  s.branch_bias_parts.col(k).data());
-      gemm(2 * c, c, n, s.dz_transposed.data(), 2 * c,
-           {norm_out_.data() + range.begin + col0 * batch, 1, batch},
+      gemm(2 * c, c, n, s.dz_transposed.data(), 2 * c, {s.norm_out.data(), 1, n},
            s.branch_weight_parts[static_cast<std::size_t>(k)].data(), 2 * c, store());
     }
     if (n > 0)
-      gemm(n, c, 2 * c, d_z_.data() + range.begin + zcol0 * batch, batch,
-           {branches_.weight.data(), 1, 2 * c}, d_norm_out_.data() + range.begin + col0 * batch,
-           batch, accumulate());
+      gemm(n, c, 2 * c, s.d_z.data(), n, {branches_.weight.data(), 1, 2 * c}, s.d_norm_out.data(),
+           n, accumulate());
   } else {
-    const auto dzk = d_z_.block(range.begin, zcol0, n, 2 * c);
+    const auto dzk = s.d_z.block(0, 0, n, 2 * c);
     if (param_grads) {
       s.branch_weight_parts[static_cast<std::size_t>(k)].noalias() =
-          dzk.transpose() * norm_out_.block(range.begin, col0, n, c);
+          dzk.transpose() * s.norm_out.block(0, 0, n, c);
       s.branch_bias_parts.col(k) = dzk.colwise().sum().transpose();
     }
     dnk.noalias() += dzk * branches_.weight;
@@ -550,10 +611,7 @@ void GfwnT<Scalar>::backward_group(int k, const MatrixT<Scalar>& dy, MatrixT<Sca
 
   if (param_grads) {
     s.norm_weight_parts.col(k) =
-        (dnk.array() * normalised_.block(range.begin, col0, n, c).array())
-            .colwise()
-            .sum()
-            .transpose();
+        (dnk.array() * s.normalised.block(0, 0, n, c).array()).colwise().sum().transpose();
     s.norm_bias_parts.col(k) = dnk.colwise().sum().transpose();
   }
   if (dx == nullptr) return;
@@ -561,24 +619,25 @@ void GfwnT<Scalar>::backward_group(int k, const MatrixT<Scalar>& dy, MatrixT<Sca
   // within each (sample, statistic).
   for_row_blocks(range, [&]<int N>(Eigen::Index r0, Eigen::Index n) {
     auto rows = [&](auto& m, int col) { return m.col(col).template segment<N>(r0, n); };
+    auto local = [&](auto& m, int col) {
+      return m.col(col).template segment<N>(r0 - range.begin, n);
+    };
     for (int g = 0; g < norm_groups_; ++g) {
-      const int first = col0 + g * per_norm;
+      const int first = g * per_norm;
       RowStat<Scalar, N> mean_dn = RowStat<Scalar, N>::Zero(n);
       RowStat<Scalar, N> mean_dn_n = RowStat<Scalar, N>::Zero(n);
       for (int j = 0; j < per_norm; ++j) {
-        const RowStat<Scalar, N> dn =
-            rows(d_norm_out_, first + j).array() * norm_weight_(0, g * per_norm + j);
+        const RowStat<Scalar, N> dn = local(s.d_norm_out, first + j).array() * norm_weight_(0, first + j);
         mean_dn += dn;
-        mean_dn_n += dn * rows(normalised_, first + j).array();
+        mean_dn_n += dn * local(s.normalised, first + j).array();
       }
       mean_dn *= inv_per_norm;
       mean_dn_n *= inv_per_norm;
       const RowStat<Scalar, N> inv_std = rows(inv_std_, k * norm_groups_ + g).array();
       for (int j = 0; j < per_norm; ++j) {
-        const RowStat<Scalar, N> dn =
-            rows(d_norm_out_, first + j).array() * norm_weight_(0, g * per_norm + j);
-        rows(*dx, first + j) =
-            ((dn - mean_dn - rows(normalised_, first + j).array() * mean_dn_n) * inv_std)
+        const RowStat<Scalar, N> dn = local(s.d_norm_out, first + j).array() * norm_weight_(0, first + j);
+        rows(*dx, col0 + first + j) =
+            ((dn - mean_dn - local(s.normalised, first + j).array() * mean_dn_n) * inv_std)
                 .matrix();
       }
     }

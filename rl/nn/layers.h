@@ -150,12 +150,13 @@ class GroupNormT {
 /// (starting at 1). The groups are concatenated again. norm_groups = K reproduces the paper
 /// (statistics over c/K channels; at K = 16 that is one channel and the output collapses to 0).
 ///
-/// The layer is computed group by group, each group in place in its own column block: its
-/// GroupNorm and its softmax-and-weighting run as single fused passes over blocks of rows, with
-/// one matrix product between them (and three in the backward pass). With more than one
-/// thread (Eigen::nbThreads()), the groups run concurrently; the gradients of the shared
-/// parameters are summed over the groups in group order, so the result does not depend on the
-/// thread count. Same arithmetic as GroupNormT, LinearT and softmax_rows composed.
+/// The layer is computed group by group: its GroupNorm and its softmax-and-weighting run as
+/// single fused passes over blocks of rows, with one matrix product between them (and three
+/// in the backward pass). Callers may split a batch into parts of rows (forward_rows,
+/// backward_rows into gradient slots); the gradients of the shared parameters are summed over
+/// the groups in group order and over the slots in slot order, so the result does not depend
+/// on which thread computed a part. Same arithmetic as GroupNormT, LinearT and softmax_rows
+/// composed.
 template <class Scalar>
 class GfwnT {
  public:
@@ -172,13 +173,20 @@ class GfwnT {
   /// std::invalid_argument unless norm_groups divides channels().
   void set_norm_groups(int norm_groups);
 
-  /// x, y: (batch x features); y may not alias x.
+  /// x, y: (batch x features); y may not alias x. backward reads x again: it must stay alive
+  /// and unchanged until then.
   void forward(const MatrixT<Scalar>& x, MatrixT<Scalar>& y);
   /// Uses the activations of the last forward. Overwrites the parameter gradients when
   /// `param_grads`; writes dL/dx into *dx if not null.
   void backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, bool param_grads);
-  /// Sizes the activations and y for x's batch (before forward_rows).
+  /// Sizes the activations and y for x's batch (before forward_rows); every row is kept for
+  /// backward.
   void resize(const MatrixT<Scalar>& x, MatrixT<Scalar>& y);
+  /// After resize: only `rows` will go through backward. The other rows' activations are not
+  /// kept (each group's overwrite the first group's), so that a forward over rows that need
+  /// no gradient (a target's s') writes 1/K of the memory. Throws std::invalid_argument
+  /// unless `rows` lies within the batch.
+  void keep_for_backward(Rows rows);
   void forward_rows(const MatrixT<Scalar>& x, MatrixT<Scalar>& y, Rows rows);
   /// The rows' parameter gradients into gradient slot `slot`, their dL/dx rows into *dx
   /// (already batch x features) when not null.
@@ -193,25 +201,34 @@ class GfwnT {
   MatrixT<Scalar> gamma, grad_gamma;  // (1 x 1), the learnable scale
 
  private:
-  void forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scalar>& y, Rows rows);
+  // keep: rows of kept_ (statistics and branch outputs stored in group k's columns), else
+  // in group 0's.
+  void forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scalar>& y, Rows rows, bool keep);
   void backward_group(int k, const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, bool param_grads,
                       Rows rows, int slot);
 
   int features_ = 0, groups_ = 1, norm_groups_ = 1;
+  Rows kept_{0, 0};  // the rows whose activations backward may use
   Scalar eps_ = Scalar(1e-5);
   MatrixT<Scalar> norm_weight_, norm_bias_, grad_norm_weight_, grad_norm_bias_;  // (1 x c)
   LinearT<Scalar> branches_;  // both branches: Linear(c -> 2c)
-  // Saved by forward, batch-major like the input. Group k owns columns k*c..k*c+c-1 of the
-  // (batch x features) matrices and k*2c..k*2c+2c-1 of the (batch x 2 features) ones.
-  // weights_ holds the branches' outputs z_k = n_k W^T + b, then their softmaxes in place.
-  MatrixT<Scalar> normalised_, norm_out_, inv_std_, weights_;
-  MatrixT<Scalar> d_norm_out_, d_z_;
+  // Saved by forward for the kept rows, batch-major like the input: group k's branch outputs
+  // in columns k*2c..k*2c+2c-1 of weights_ (z_k = n_k W^T + b, then in place their
+  // softmaxes), its GroupNorm statistics in means_ and inv_std_.
+  // GroupNorm's output is not kept: norm_out_ (batch x c) holds one group's at a time, and
+  // backward computes it again from the input (which must stay alive and unchanged until
+  // then), so that less is written and read back from memory.
+  const MatrixT<Scalar>* input_ = nullptr;
+  MatrixT<Scalar> norm_out_, means_, inv_std_, weights_;
   // Per gradient slot: the groups' parts of the shared parameters' gradients (row or matrix k
-  // for group k), summed in group order into the slot, and dz_k^T of the part's rows.
+  // for group k), summed in group order into the slot, dz_k^T of the part's rows, and the
+  // part's scratch (its rows only, one group at a time): GroupNorm's normalised values and
+  // output, dL/d(norm output), dL/dz.
   struct Slot {
     std::vector<MatrixT<Scalar>> branch_weight_parts;
     MatrixT<Scalar> branch_bias_parts, norm_weight_parts, norm_bias_parts, gamma_parts;
     MatrixT<Scalar> dz_transposed;
+    MatrixT<Scalar> normalised, norm_out, d_norm_out, d_z;
     MatrixT<Scalar> norm_weight, norm_bias, branch_weight, branch_bias, gamma;  // slots >= 1
   };
   std::vector<Slot> slots_;

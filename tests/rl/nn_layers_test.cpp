@@ -363,6 +363,50 @@ TEST(Gfwn, FloatMatchesDoubleAndPartsMatchTheWholeBatch) {
   }
 }
 
+// An update's actor forward covers s' and s, and only s goes through backward: rows not kept
+// for backward give the same output, and the kept rows the same gradients, bit for bit, as when
+// every row is kept.
+TEST(Gfwn, RowsNotKeptForBackwardChangeNoResult) {
+  std::mt19937_64 rng(31);
+  Gfwn gfwn(64, 4, 2, rng);
+  auto params = float_params(gfwn);
+  *params[0].value = random_matrix(1, 16, rng).cast<float>();
+  *params[1].value = random_matrix(1, 16, rng, 0.3).cast<float>();
+  gfwn.set_gradient_slots(2);
+  const Matrix x = random_matrix(512, 64, rng, 2.0).cast<float>();
+  const Matrix dy = random_matrix(512, 64, rng).cast<float>();
+  const auto run = [&](bool keep_all, Matrix& y, Matrix& dx) {
+    dx.setZero(512, 64);
+    gfwn.resize(x, y);
+    if (!keep_all) gfwn.keep_for_backward({256, 512});
+    for (int part = 0; part < 4; ++part) gfwn.forward_rows(x, y, split_rows(512, part, 4));
+    for (int part = 0; part < 2; ++part)
+      gfwn.backward_rows(dy, &dx, true, {256 + 128 * part, 384 + 128 * part}, part);
+    gfwn.add_gradient_slots();
+    std::vector<Matrix> grads;
+    for (auto& p : params) grads.push_back(*p.grad);
+    return grads;
+  };
+  Matrix y_all, dx_all, y_kept, dx_kept;
+  const auto grads_all = run(true, y_all, dx_all);
+  const auto grads_kept = run(false, y_kept, dx_kept);
+  EXPECT_EQ(y_kept, y_all);
+  EXPECT_EQ(dx_kept, dx_all);
+  EXPECT_GT(dx_all.bottomRows(256).cwiseAbs().maxCoeff(), 0.0f);
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    EXPECT_EQ(grads_kept[i], grads_all[i]) << params[i].name;
+    EXPECT_GT(grads_all[i].cwiseAbs().maxCoeff(), 0.0f) << params[i].name;
+  }
+
+  // A backward over a row that was not kept is refused, as is a range outside the batch.
+  gfwn.resize(x, y_kept);
+  gfwn.keep_for_backward({256, 512});
+  gfwn.forward_rows(x, y_kept, {0, 512});
+  EXPECT_THROW(gfwn.backward_rows(dy, &dx_kept, true, {200, 300}, 0), std::logic_error);
+  EXPECT_THROW(gfwn.keep_for_backward({0, 513}), std::invalid_argument);
+  EXPECT_THROW(gfwn.keep_for_backward({-1, 10}), std::invalid_argument);
+}
+
 TEST(Gfwn, OutputWithUniformWeightsIsTwiceGammaTimesNormalised) {
   std::mt19937_64 rng(7);
   GfwnT<double> gfwn(8, 2, 1, rng);
