@@ -457,8 +457,6 @@ void GfwnT<Scalar>::set_gradient_slots(int slots) {
   slots_.resize(static_cast<std::size_t>(std::max(1, slots)));
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     Slot& s = slots_[i];
-    s.branch_weight_parts.resize(static_cast<std::size_t>(groups_));
-    for (auto& part : s.branch_weight_parts) resize_if_needed(part, 2 * c, c);
     resize_if_needed(s.branch_bias_parts, 2 * c, groups_);
     resize_if_needed(s.norm_weight_parts, c, groups_);
     resize_if_needed(s.norm_bias_parts, c, groups_);
@@ -501,20 +499,18 @@ void GfwnT<Scalar>::backward_rows(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx
                            " were kept");
   for (int k = 0; k < groups_; ++k) backward_group(k, dy, dx, param_grads, range, slot);
   if (!param_grads) return;
-  // The shared parameters' gradients of these rows, summed in group order.
+  // The shared parameters' gradients of these rows, summed in group order (the branches'
+  // weight gradient is summed by its products).
   Slot& s = slots_[static_cast<std::size_t>(slot)];
-  MatrixT<Scalar>& w = slot == 0 ? branches_.grad_weight : s.branch_weight;
   MatrixT<Scalar>& b = slot == 0 ? branches_.grad_bias : s.branch_bias;
   MatrixT<Scalar>& nw = slot == 0 ? grad_norm_weight_ : s.norm_weight;
   MatrixT<Scalar>& nb = slot == 0 ? grad_norm_bias_ : s.norm_bias;
   MatrixT<Scalar>& g = slot == 0 ? grad_gamma : s.gamma;
-  w = s.branch_weight_parts[0];
   b = s.branch_bias_parts.col(0).transpose();
   nw = s.norm_weight_parts.col(0).transpose();
   nb = s.norm_bias_parts.col(0).transpose();
   g(0, 0) = s.gamma_parts(0, 0);
   for (int k = 1; k < groups_; ++k) {
-    w += s.branch_weight_parts[static_cast<std::size_t>(k)];
     b += s.branch_bias_parts.col(k).transpose();
     nw += s.norm_weight_parts.col(k).transpose();
     nb += s.norm_bias_parts.col(k).transpose();
@@ -585,8 +581,10 @@ void GfwnT<Scalar>::backward_group(int k, const MatrixT<Scalar>& dy, MatrixT<Sca
     }
   });
 
-  // Through the branches: dW_k = dz_k^T n_k, db_k = colsum dz_k, dn_k += dz_k W.
+  // Through the branches: dW_k = dz_k^T n_k, db_k = colsum dz_k, dn_k += dz_k W. dW is the
+  // sum over the groups in group order: dW_0, then dW + dW_k.
   auto dnk = s.d_norm_out.block(0, 0, n, c);
+  MatrixT<Scalar>& grad_weight = slot == 0 ? branches_.grad_weight : s.branch_weight;
   if (param_grads) s.gamma_parts(k, 0) = grad_scale;
   if constexpr (kFloat<Scalar>) {
     if (param_grads) {
@@ -594,7 +592,7 @@ void GfwnT<Scalar>::backward_group(int k, const MatrixT<Scalar>& dy, MatrixT<Sca
       transpose_with_column_sums(n, 2 * c, s.d_z.data(), n, s.dz_transposed.data(), 2 * c,
                                  s.branch_bias_parts.col(k).data());
       gemm(2 * c, c, n, s.dz_transposed.data(), 2 * c, {s.norm_out.data(), 1, n},
-           s.branch_weight_parts[static_cast<std::size_t>(k)].data(), 2 * c, store());
+           grad_weight.data(), 2 * c, k == 0 ? store() : accumulate());
     }
     if (n > 0)
       gemm(n, c, 2 * c, s.d_z.data(), n, {branches_.weight.data(), 1, 2 * c}, s.d_norm_out.data(),
@@ -602,8 +600,10 @@ void GfwnT<Scalar>::backward_group(int k, const MatrixT<Scalar>& dy, MatrixT<Sca
   } else {
     const auto dzk = s.d_z.block(0, 0, n, 2 * c);
     if (param_grads) {
-      s.branch_weight_parts[static_cast<std::size_t>(k)].noalias() =
-          dzk.transpose() * s.norm_out.block(0, 0, n, c);
+      if (k == 0)
+        grad_weight.noalias() = dzk.transpose() * s.norm_out.block(0, 0, n, c);
+      else
+        grad_weight.noalias() += dzk.transpose() * s.norm_out.block(0, 0, n, c);
       s.branch_bias_parts.col(k) = dzk.colwise().sum().transpose();
     }
     dnk.noalias() += dzk * branches_.weight;

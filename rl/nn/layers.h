@@ -220,12 +220,11 @@ class GfwnT {
   // then), so that less is written and read back from memory.
   const MatrixT<Scalar>* input_ = nullptr;
   MatrixT<Scalar> norm_out_, means_, inv_std_, weights_;
-  // Per gradient slot: the groups' parts of the shared parameters' gradients (row or matrix k
-  // for group k), summed in group order into the slot, dz_k^T of the part's rows, and the
+  // Per gradient slot: the groups' parts of the shared parameters' gradients (row k for group
+  // k), summed in group order into the slot, dz_k^T of the part's rows, and the
   // part's scratch (its rows only, one group at a time): GroupNorm's normalised values and
   // output, dL/d(norm output), dL/dz.
   struct Slot {
-    std::vector<MatrixT<Scalar>> branch_weight_parts;
     MatrixT<Scalar> branch_bias_parts, norm_weight_parts, norm_bias_parts, gamma_parts;
     MatrixT<Scalar> dz_transposed;
     MatrixT<Scalar> normalised, norm_out, d_norm_out, d_z;
