@@ -182,8 +182,8 @@ class GfwnT {
   /// Sizes the activations and y for x's batch (before forward_rows); every row is kept for
   /// backward.
   void resize(const MatrixT<Scalar>& x, MatrixT<Scalar>& y);
-  /// After resize: only `rows` will go through backward. The other rows' activations are not
-  /// kept (each group's overwrite the first group's), so that a forward over rows that need
+  /// After resize: only `rows` will go through backward. The other rows' statistics are not
+  /// stored and their softmaxes share group 0's place, so that a forward over rows that need
   /// no gradient (a target's s') writes 1/K of the memory. Throws std::invalid_argument
   /// unless `rows` lies within the batch.
   void keep_for_backward(Rows rows);
@@ -201,8 +201,8 @@ class GfwnT {
   MatrixT<Scalar> gamma, grad_gamma;  // (1 x 1), the learnable scale
 
  private:
-  // keep: rows of kept_ (statistics and branch outputs stored in group k's columns), else
-  // in group 0's.
+  // keep: rows of kept_ (softmaxes in group k's columns of weights_, statistics stored);
+  // else softmaxes in group 0's columns and no statistics.
   void forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scalar>& y, Rows rows, bool keep);
   void backward_group(int k, const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, bool param_grads,
                       Rows rows, int slot);
@@ -220,8 +220,8 @@ class GfwnT {
   // then), so that less is written and read back from memory.
   const MatrixT<Scalar>* input_ = nullptr;
   MatrixT<Scalar> norm_out_, means_, inv_std_, weights_;
-  // Per gradient slot: the groups' parts of the shared parameters' gradients (row k for group
-  // k), summed in group order into the slot, dz_k^T of the part's rows, and the
+  // Per gradient slot: the groups' parts of the small shared parameters' gradients (row k
+  // for group k), summed in group order into the slot, dz_k^T of the part's rows, and the
   // part's scratch (its rows only, one group at a time): GroupNorm's normalised values and
   // output, dL/d(norm output), dL/dz.
   struct Slot {
