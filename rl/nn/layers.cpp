@@ -380,11 +380,11 @@ template <class Scalar>
 void GfwnT<Scalar>::forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scalar>& y,
                                   Rows range, bool keep) {
   if (range.size() <= 0) return;
-  // col0: the group's columns of x and y. zcol0 and slot: where its branch outputs and row
-  // statistics go (group 0's place for rows not kept). GroupNorm's output goes to norm_out_
-  // (batch x c), shared by the groups: backward computes it again from x.
+  // col0: the group's columns of x and y; zcol0: where its branch outputs and softmaxes go
+  // (group 0's place for rows not kept, whose statistics are not stored). GroupNorm's output
+  // goes to norm_out_ (batch x c), shared by the groups: backward computes it again from x.
   const int c = channels(), per_norm = c / norm_groups_, col0 = k * c;
-  const int slot = keep ? k : 0, zcol0 = 2 * slot * c;
+  const int zcol0 = 2 * (keep ? k : 0) * c;
   const Scalar inv_per_norm = Scalar(1) / Scalar(per_norm);
 
   // GroupNorm of this group's channels.
@@ -399,8 +399,8 @@ void GfwnT<Scalar>::forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scala
       for (int j = 0; j < per_norm; ++j) var += (rows(x, first + j).array() - mean).square();
       const RowStat<Scalar, N> inv_std = (var * inv_per_norm + eps_).rsqrt();
       if (keep) {
-        rows(means_, slot * norm_groups_ + g) = mean.matrix();
-        rows(inv_std_, slot * norm_groups_ + g) = inv_std.matrix();
+        rows(means_, k * norm_groups_ + g) = mean.matrix();
+        rows(inv_std_, k * norm_groups_ + g) = inv_std.matrix();
       }
       for (int j = 0; j < per_norm; ++j) {
         const int channel = g * per_norm + j;
