@@ -83,6 +83,7 @@ void ActorTrunk::prepare_backward() {
 }
 
 void ActorTrunk::backward_rows(const Matrix& grad_features, Rows rows, int slot) {
+  if (gfwn_) gfwn_->prefetch_for_backward(rows);
   second_.backward_rows(grad_features, &grad_mid_, true, rows, slot);
   if (gfwn_) {
     gfwn_->backward_rows(grad_mid_, &grad_gfwn_in_, true, rows, slot);

@@ -489,6 +489,27 @@ void GfwnT<Scalar>::backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, boo
   backward_rows(dy, dx, param_grads, {0, dy.rows()}, 0);
 }
 
+namespace {
+// A hint to fetch rows `range` of columns first..first+cols-1 of m into the L2 cache.
+template <class Scalar>
+void prefetch_block(const MatrixT<Scalar>& m, Rows range, int first, int cols) {
+  constexpr Eigen::Index kLine = 64 / sizeof(Scalar);
+  for (int j = first; j < first + cols; ++j) {
+    const Scalar* column = m.data() + j * m.rows();
+    for (Eigen::Index i = range.begin; i < range.end; i += kLine) __builtin_prefetch(column + i, 0, 2);
+  }
+}
+}  // namespace
+
+template <class Scalar>
+void GfwnT<Scalar>::prefetch_group(int k, const MatrixT<Scalar>* dy, Rows rows) const {
+  if (input_ == nullptr || rows.begin < kept_.begin || rows.end > kept_.end) return;
+  const int c = channels();
+  prefetch_block(weights_, rows, 2 * k * c, 2 * c);
+  prefetch_block(*input_, rows, k * c, c);
+  if (dy != nullptr) prefetch_block(*dy, rows, k * c, c);
+}
+
 template <class Scalar>
 void GfwnT<Scalar>::backward_rows(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx,
                                   bool param_grads, Rows range, int slot) {
@@ -497,7 +518,12 @@ void GfwnT<Scalar>::backward_rows(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx
                            std::to_string(range.end) + ", but only rows " +
                            std::to_string(kept_.begin) + ".." + std::to_string(kept_.end) +
                            " were kept");
-  for (int k = 0; k < groups_; ++k) backward_group(k, dy, dx, param_grads, range, slot);
+  for (int k = 0; k < groups_; ++k) {
+    // What the next group reads first (its softmaxes, dy and x), written long before this
+    // backward, is fetched into the L2 cache while this group's products run.
+    if (k + 1 < groups_) prefetch_group(k + 1, &dy, range);
+    backward_group(k, dy, dx, param_grads, range, slot);
+  }
   if (!param_grads) return;
   // The shared parameters' gradients of these rows, summed in group order (the branches'
   // weight gradient is summed by its products).

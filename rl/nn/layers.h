@@ -192,6 +192,10 @@ class GfwnT {
   /// (already batch x features) when not null.
   void backward_rows(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, bool param_grads, Rows rows,
                      int slot);
+  /// A hint, no result: starts fetching into the L2 cache what backward_rows over `rows` reads
+  /// first (group 0's softmaxes and input), written by the forward long before. Callers
+  /// give it while the layer above runs its backward.
+  void prefetch_for_backward(Rows rows) const { prefetch_group(0, nullptr, rows); }
   void set_gradient_slots(int slots);
   void add_gradient_slots();
   /// Parameters, in this order: norm.weight, norm.bias (1 x c), branches.weight (2c x c: rows
@@ -206,6 +210,8 @@ class GfwnT {
   void forward_group(int k, const MatrixT<Scalar>& x, MatrixT<Scalar>& y, Rows rows, bool keep);
   void backward_group(int k, const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, bool param_grads,
                       Rows rows, int slot);
+  // Cache hints for group k's softmaxes, input and (if not null) dy rows.
+  void prefetch_group(int k, const MatrixT<Scalar>* dy, Rows rows) const;
 
   int features_ = 0, groups_ = 1, norm_groups_ = 1;
   Rows kept_{0, 0};  // the rows whose activations backward may use
