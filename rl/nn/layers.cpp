@@ -21,6 +21,17 @@ void resize_if_needed(MatrixT<Scalar>& m, Eigen::Index rows, Eigen::Index cols) 
 template <class Scalar>
 constexpr bool kFloat = std::is_same_v<Scalar, float>;
 
+// A hint to fetch rows `range` of columns first..first+cols-1 of m into the L2 cache.
+template <class Scalar>
+void prefetch_block(const MatrixT<Scalar>& m, Rows range, int first, int cols) {
+  constexpr Eigen::Index kLine = 64 / sizeof(Scalar);
+  for (int j = first; j < first + cols; ++j) {
+    const Scalar* column = m.data() + j * m.rows();
+    for (Eigen::Index i = range.begin; i < range.end; i += kLine)
+      __builtin_prefetch(column + i, 0, 2);
+  }
+}
+
 }  // namespace
 
 Rows split_rows(Eigen::Index rows, int part, int parts) {
@@ -488,18 +499,6 @@ void GfwnT<Scalar>::backward(const MatrixT<Scalar>& dy, MatrixT<Scalar>* dx, boo
   if (slots_.empty()) set_gradient_slots(1);
   backward_rows(dy, dx, param_grads, {0, dy.rows()}, 0);
 }
-
-namespace {
-// A hint to fetch rows `range` of columns first..first+cols-1 of m into the L2 cache.
-template <class Scalar>
-void prefetch_block(const MatrixT<Scalar>& m, Rows range, int first, int cols) {
-  constexpr Eigen::Index kLine = 64 / sizeof(Scalar);
-  for (int j = first; j < first + cols; ++j) {
-    const Scalar* column = m.data() + j * m.rows();
-    for (Eigen::Index i = range.begin; i < range.end; i += kLine) __builtin_prefetch(column + i, 0, 2);
-  }
-}
-}  // namespace
 
 template <class Scalar>
 void GfwnT<Scalar>::prefetch_group(int k, const MatrixT<Scalar>* dy, Rows rows) const {
