@@ -294,14 +294,15 @@ int run_curves(const CurvesArgs& args) {
     render::CurvePanel panel;
     panel.y_label = y_label_of(column);
     panel.title = "(" + std::string(1, static_cast<char>('a' + p)) + ") " + panel_title_of(column);
-    for (const auto& g : groups) {
+    for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+      const rl::RunGroup& g = groups[gi];
       std::vector<std::vector<double>> xs, ys, raw_ys;
       for (std::size_t r = 0; r < g.runs.size(); ++r) {
         const auto& log = g.runs[r];
         std::vector<double> x, y;
         if (learner_metric(column)) {
           // An epoch without updates (before learning starts) has no loss: no point.
-          const auto& rows = learner[static_cast<std::size_t>(&g - groups.data())][r];
+          const auto& rows = learner[gi][r];
           for (std::size_t i = 0; i < rows.size(); ++i) {
             const double v = rl::learner_value(rows[i], column);
             if (!std::isfinite(v)) continue;

@@ -4,9 +4,10 @@
 // claims it first (the calling thread takes part), and returns when all have finished: one
 // synchronisation per phase. Tasks are claimed in increasing order. Between phases the helper
 // threads poll for 200 us (the gaps inside an update are shorter), then sleep (futex); a
-// helper that wakes late finds the tasks already taken and goes back to sleep, so a helper descheduled by another process costs the caller at most the task it
-// is running, never a whole phase. Results do not depend on which thread ran which task as
-// long as each task writes only its own outputs.
+// helper that wakes late finds the tasks already taken and goes back to sleep, so a helper
+// descheduled by another process costs the caller at most the task it is running, never a
+// whole phase. Results do not depend on which thread ran which task as long as each task
+// writes only its own outputs.
 #pragma once
 
 #include <atomic>
