@@ -140,31 +140,31 @@ void squashed_gaussian_forward(const MatrixT<Scalar>& mean, const MatrixT<Scalar
 }
 
 template <class Scalar>
-void squashed_gaussian_backward(const MatrixT<Scalar>& mean, const MatrixT<Scalar>& raw_log_std,
-                                const MatrixT<Scalar>& eps, const MatrixT<Scalar>& grad_a,
+void squashed_gaussian_backward(const MatrixT<Scalar>& raw_log_std, const MatrixT<Scalar>& eps,
+                                const MatrixT<Scalar>& a, const MatrixT<Scalar>& grad_a,
                                 const MatrixT<Scalar>& grad_log_prob, MatrixT<Scalar>& grad_mean,
                                 MatrixT<Scalar>& grad_raw_log_std) {
-  const Eigen::Index batch = mean.rows(), dims = mean.cols();
+  const Eigen::Index batch = a.rows(), dims = a.cols();
   if (grad_mean.rows() != batch || grad_mean.cols() != dims) grad_mean.resize(batch, dims);
   if (grad_raw_log_std.rows() != batch || grad_raw_log_std.cols() != dims)
     grad_raw_log_std.resize(batch, dims);
-  squashed_gaussian_backward(mean, raw_log_std, eps, grad_a, grad_log_prob, grad_mean,
+  squashed_gaussian_backward(raw_log_std, eps, a, grad_a, grad_log_prob, grad_mean,
                              grad_raw_log_std, nn::Rows{0, batch});
 }
 
 template <class Scalar>
-void squashed_gaussian_backward(const MatrixT<Scalar>& mean, const MatrixT<Scalar>& raw_log_std,
-                                const MatrixT<Scalar>& eps, const MatrixT<Scalar>& grad_a,
+void squashed_gaussian_backward(const MatrixT<Scalar>& raw_log_std, const MatrixT<Scalar>& eps,
+                                const MatrixT<Scalar>& a, const MatrixT<Scalar>& grad_a,
                                 const MatrixT<Scalar>& grad_log_prob, MatrixT<Scalar>& grad_mean,
                                 MatrixT<Scalar>& grad_raw_log_std, nn::Rows rows) {
-  const Eigen::Index dims = mean.cols();
+  const Eigen::Index dims = a.cols();
   for (Eigen::Index j = 0; j < dims; ++j)
     for (Eigen::Index b = rows.begin; b < rows.end; ++b) {
       const Scalar raw = raw_log_std(b, j);
       const Scalar log_std = std::clamp(raw, Scalar(kLogStdMin), Scalar(kLogStdMax));
       const Scalar std_dev = std::exp(log_std);
       const Scalar e = eps(b, j);
-      const Scalar t = std::tanh(mean(b, j) + std_dev * e);
+      const Scalar t = a(b, j);
       const Scalar one_minus_t2 = Scalar(1) - t * t;
       const Scalar glp = grad_log_prob(b, 0);
       // The Gaussian term's dependence on u cancels along the reparameterised path, leaving

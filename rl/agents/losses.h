@@ -52,17 +52,18 @@ template <class Scalar>
 void squashed_gaussian_forward(const MatrixT<Scalar>& mean, const MatrixT<Scalar>& raw_log_std,
                                const MatrixT<Scalar>& eps, MatrixT<Scalar>& a,
                                MatrixT<Scalar>& log_prob, nn::Rows rows);
-/// Backward of squashed_gaussian_forward (recomputing from the same inputs): given dL/da and
-/// dL/dlog_prob, writes dL/dmean and dL/draw_log_std (zero where the clamp is active).
+/// Backward of squashed_gaussian_forward: given the forward's actions `a` for the same
+/// inputs (a = tanh(u), so that u's squash is not computed again), dL/da and dL/dlog_prob,
+/// writes dL/dmean and dL/draw_log_std (zero where the clamp is active).
 template <class Scalar>
-void squashed_gaussian_backward(const MatrixT<Scalar>& mean, const MatrixT<Scalar>& raw_log_std,
-                                const MatrixT<Scalar>& eps, const MatrixT<Scalar>& grad_a,
+void squashed_gaussian_backward(const MatrixT<Scalar>& raw_log_std, const MatrixT<Scalar>& eps,
+                                const MatrixT<Scalar>& a, const MatrixT<Scalar>& grad_a,
                                 const MatrixT<Scalar>& grad_log_prob, MatrixT<Scalar>& grad_mean,
                                 MatrixT<Scalar>& grad_raw_log_std);
 /// The same for the rows `rows` only, the gradients already sized.
 template <class Scalar>
-void squashed_gaussian_backward(const MatrixT<Scalar>& mean, const MatrixT<Scalar>& raw_log_std,
-                                const MatrixT<Scalar>& eps, const MatrixT<Scalar>& grad_a,
+void squashed_gaussian_backward(const MatrixT<Scalar>& raw_log_std, const MatrixT<Scalar>& eps,
+                                const MatrixT<Scalar>& a, const MatrixT<Scalar>& grad_a,
                                 const MatrixT<Scalar>& grad_log_prob, MatrixT<Scalar>& grad_mean,
                                 MatrixT<Scalar>& grad_raw_log_std, nn::Rows rows);
 

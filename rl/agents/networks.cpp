@@ -116,6 +116,12 @@ void ActorTrunk::collect(std::vector<ParamView>& out) {
   second_.collect("trunk2.", out);
 }
 
+void ActorTrunk::collect_gradient_slot(int slot, std::vector<Matrix*>& out) {
+  first_.collect_gradient_slot(slot, out);
+  if (gfwn_) gfwn_->collect_gradient_slot(slot, out);
+  second_.collect_gradient_slot(slot, out);
+}
+
 void ActorTrunk::rebuild_gfwn(int groups, int norm_groups, std::mt19937_64& rng) {
   gfwn_ = std::make_unique<nn::Gfwn>(first_.out_features(), groups, norm_groups, rng);
 }
@@ -203,6 +209,14 @@ std::vector<ParamView> GaussianActor::params() {
   return out;
 }
 
+std::vector<Matrix*> GaussianActor::gradient_slot(int slot) {
+  std::vector<Matrix*> out;
+  trunk_.collect_gradient_slot(slot, out);
+  mean_head_.collect_gradient_slot(slot, out);
+  log_std_head_.collect_gradient_slot(slot, out);
+  return out;
+}
+
 std::int64_t GaussianActor::macs_per_sample() const {
   return trunk_.macs_per_sample() +
          2 * static_cast<std::int64_t>(trunk_.features()) * mean_head_.out_features();
@@ -285,12 +299,17 @@ void CriticEnsemble::backward_to_actions(int n, const Matrix& grad_output) {
 }
 
 void CriticEnsemble::sum_action_gradients(Eigen::Ref<Matrix> grad_actions) const {
-  // Summed in critic order, whatever the thread count.
+  sum_action_gradients(grad_actions, {0, grad_inputs_[0].rows()});
+}
+
+void CriticEnsemble::sum_action_gradients(Eigen::Ref<Matrix> grad_actions, Rows rows) const {
+  // Summed in critic order, whatever the thread count or the rows.
   for (int n = 0; n < size(); ++n) {
+    const auto part = grad_inputs_[n].rightCols(act_dim_).middleRows(rows.begin, rows.size());
     if (n == 0)
-      grad_actions = grad_inputs_[n].rightCols(act_dim_);
+      grad_actions = part;
     else
-      grad_actions += grad_inputs_[n].rightCols(act_dim_);
+      grad_actions += part;
   }
 }
 

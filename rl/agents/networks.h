@@ -45,6 +45,8 @@ class ActorTrunk {
   void set_gradient_slots(int slots);
   void add_gradient_slots();
   void collect(std::vector<ParamView>& out);
+  /// Slot `slot`'s (>= 1) gradients, in collect()'s order.
+  void collect_gradient_slot(int slot, std::vector<Matrix*>& out);
 
   bool has_gfwn() const { return gfwn_ != nullptr; }
   int gfwn_groups() const { return gfwn_ ? gfwn_->groups() : 0; }
@@ -90,6 +92,8 @@ class GaussianActor {
   void set_gradient_slots(int slots);
   void add_gradient_slots();
   std::vector<ParamView> params();
+  /// Slot `slot`'s (>= 1) gradients, in params()'s order: what add_gradient_slots adds.
+  std::vector<Matrix*> gradient_slot(int slot);
   ActorTrunk& trunk() { return trunk_; }
   const ActorTrunk& trunk() const { return trunk_; }
   std::int64_t macs_per_sample() const;
@@ -151,6 +155,8 @@ class CriticEnsemble {
   /// grad_actions (batch x act_dim) = the sum over critics of their dL/d(actions), in critic
   /// order.
   void sum_action_gradients(Eigen::Ref<Matrix> grad_actions) const;
+  /// The same for the batch's rows `rows` only: grad_actions is (rows.size() x act_dim).
+  void sum_action_gradients(Eigen::Ref<Matrix> grad_actions, Rows rows) const;
   /// Critic n's parameters: the range [first, last) of params().
   std::pair<std::size_t, std::size_t> parameter_range(int n) const;
   std::vector<ParamView> params();

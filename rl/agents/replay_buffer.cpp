@@ -35,6 +35,11 @@ void ReplayBuffer::add(std::span<const float> obs, std::span<const float> action
 }
 
 void ReplayBuffer::sample(int batch_size, Batch& out) const {
+  pick(batch_size, picked_, out);
+  gather(picked_, 0, batch_size, out);
+}
+
+void ReplayBuffer::pick(int batch_size, std::vector<std::size_t>& picked, Batch& out) const {
   auto shape = [batch_size](Eigen::MatrixXf& m, int cols) {
     if (m.rows() != batch_size || m.cols() != cols) m.resize(batch_size, cols);
   };
@@ -43,9 +48,15 @@ void ReplayBuffer::sample(int batch_size, Batch& out) const {
   shape(out.next_obs, obs_dim_);
   shape(out.rewards, 1);
   shape(out.terminated, 1);
-  std::uniform_int_distribution<std::size_t> pick(0, size_ - 1);
-  for (int b = 0; b < batch_size; ++b) {
-    const auto row = static_cast<Eigen::Index>(pick(rng_));
+  picked.resize(static_cast<std::size_t>(batch_size));
+  std::uniform_int_distribution<std::size_t> draw(0, size_ - 1);
+  for (std::size_t& row : picked) row = draw(rng_);
+}
+
+void ReplayBuffer::gather(const std::vector<std::size_t>& picked, Eigen::Index first,
+                          Eigen::Index last, Batch& out) const {
+  for (Eigen::Index b = first; b < last; ++b) {
+    const auto row = static_cast<Eigen::Index>(picked[static_cast<std::size_t>(b)]);
     out.obs.row(b) = obs_.row(row);
     out.actions.row(b) = actions_.row(row);
     out.next_obs.row(b) = next_obs_.row(row);

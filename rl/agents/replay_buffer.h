@@ -8,6 +8,7 @@
 #include <iosfwd>
 #include <random>
 #include <span>
+#include <vector>
 
 namespace fragaria::rl::agents {
 
@@ -28,6 +29,12 @@ class ReplayBuffer {
   /// Uniform sample with replacement of batch_size stored transitions (size() must be > 0),
   /// from the buffer's own generator; out is resized only when its shape differs.
   void sample(int batch_size, Batch& out) const;
+  /// sample() in two steps, so that threads can share the copying: pick() makes the
+  /// generator's draws of sample() (the batch's rows into `picked`) and sizes out; gather()
+  /// copies batch rows first .. last - 1 of them into out. The same batch as sample().
+  void pick(int batch_size, std::vector<std::size_t>& picked, Batch& out) const;
+  void gather(const std::vector<std::size_t>& picked, Eigen::Index first, Eigen::Index last,
+              Batch& out) const;
 
   std::size_t size() const { return size_; }
   std::size_t capacity() const { return capacity_; }
@@ -48,6 +55,7 @@ class ReplayBuffer {
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> obs_, actions_, next_obs_;
   Eigen::VectorXf rewards_, terminated_;
   mutable std::mt19937_64 rng_;
+  mutable std::vector<std::size_t> picked_;  // sample()'s rows
 };
 
 }  // namespace fragaria::rl::agents

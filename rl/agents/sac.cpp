@@ -35,7 +35,7 @@ UpdateStats SacAgent::update(const ReplayBuffer& buffer, std::int64_t) {
   const int n_critics = critics_.size();
   const Eigen::Index rows = batch_rows();
   const float inv_batch = 1.0f / static_cast<float>(rows);
-  sample(buffer);
+  sample(buffer, workers);
 
   // The policy's a' ~ pi(.|s') and a~ ~ pi(.|s), and the critics' Q_n(s, a).
   forward_policy_and_critics(workers);

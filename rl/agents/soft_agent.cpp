@@ -29,18 +29,41 @@ void ensure_shape(M& m, Eigen::Index rows, Eigen::Index cols) {
 
 }  // namespace
 
-void fill_standard_normal(Matrix& m, std::mt19937_64& rng) {
+namespace {
+
+// Box-Muller: values i and i + 1 (if below n) of data from two 64-bit draws.
+inline void box_muller(std::uint64_t draw_1, std::uint64_t draw_2, float* data, Eigen::Index i,
+                       Eigen::Index n) {
   constexpr double kTwoPi = 6.283185307179586476925;
   constexpr double kScale = 1.0 / 9007199254740992.0;  // 2^-53
-  float* data = m.data();
+  const double u1 = (static_cast<double>(draw_1 >> 11) + 1.0) * kScale;  // (0, 1]
+  const double u2 = static_cast<double>(draw_2 >> 11) * kScale;          // [0, 1)
+  const double r = std::sqrt(-2.0 * std::log(u1));
+  data[i] = static_cast<float>(r * std::cos(kTwoPi * u2));
+  if (i + 1 < n) data[i + 1] = static_cast<float>(r * std::sin(kTwoPi * u2));
+}
+
+}  // namespace
+
+void fill_standard_normal(Matrix& m, std::mt19937_64& rng) {
   const Eigen::Index n = m.size();
   for (Eigen::Index i = 0; i < n; i += 2) {
-    const double u1 = (static_cast<double>(rng() >> 11) + 1.0) * kScale;  // (0, 1]
-    const double u2 = static_cast<double>(rng() >> 11) * kScale;          // [0, 1)
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    data[i] = static_cast<float>(r * std::cos(kTwoPi * u2));
-    if (i + 1 < n) data[i + 1] = static_cast<float>(r * std::sin(kTwoPi * u2));
+    const std::uint64_t draw_1 = rng();
+    const std::uint64_t draw_2 = rng();
+    box_muller(draw_1, draw_2, m.data(), i, n);
   }
+}
+
+void draw_standard_normal(Eigen::Index n, std::mt19937_64& rng, std::vector<std::uint64_t>& draws) {
+  for (Eigen::Index i = 0; i < n; i += 2) {
+    draws.push_back(rng());
+    draws.push_back(rng());
+  }
+}
+
+void standard_normal_from(const std::uint64_t* draws, Matrix& m) {
+  const Eigen::Index n = m.size();
+  for (Eigen::Index i = 0; i < n; i += 2, draws += 2) box_muller(draws[0], draws[1], m.data(), i, n);
 }
 
 ActionBox::ActionBox(const Eigen::VectorXf& low_, const Eigen::VectorXf& high_)
@@ -48,8 +71,13 @@ ActionBox::ActionBox(const Eigen::VectorXf& low_, const Eigen::VectorXf& high_)
 
 void ActionBox::normalise(const Matrix& env_actions, Matrix& out) const {
   ensure_shape(out, env_actions.rows(), env_actions.cols());
+  normalise(env_actions, out, {0, env_actions.rows()});
+}
+
+void ActionBox::normalise(const Matrix& env_actions, Matrix& out, Rows rows) const {
   for (Eigen::Index j = 0; j < env_actions.cols(); ++j)
-    out.col(j) = (env_actions.col(j).array() - center(j)) / half_range(j);
+    out.col(j).segment(rows.begin, rows.size()) =
+        (env_actions.col(j).segment(rows.begin, rows.size()).array() - center(j)) / half_range(j);
 }
 
 void ActionBox::to_env(const float* normalised, float* env, int dims) const {
@@ -86,6 +114,7 @@ SoftAgentBase::SoftAgentBase(std::string variant, int obs_dim, int act_dim, cons
 void SoftAgentBase::rebind_actor() {
   actor_.set_gradient_slots(2);
   actor_params_ = actor_.params();
+  actor_slot_gradients_ = {actor_.gradient_slot(1)};
   actor_opt_.bind(actor_params_);
   policy_ = actor_;
   policy_params_ = policy_.params();
@@ -144,20 +173,30 @@ nn::Workers& team_for(std::unique_ptr<nn::Workers>& workers, int threads) {
   return *workers;
 }
 
-void SoftAgentBase::sample(const ReplayBuffer& buffer) {
+void SoftAgentBase::sample(const ReplayBuffer& buffer, nn::Workers& workers) {
   const int batch = config_.common.batch_size;
-  buffer.sample(batch, batch_);
-  box_.normalise(batch_.actions, actions_);
+  // The draws, in order: the batch's rows (the buffer's generator), then the noise of a'
+  // (for s') and of a~ (for s) from this agent's. The copying and the noise's arithmetic
+  // are then two tasks: half of the rows each, and the noise of s' on one, of s on the other.
+  buffer.pick(batch, picked_, batch_);
+  noise_draws_.clear();
+  draw_standard_normal(Eigen::Index{batch} * act_dim_, update_rng_, noise_draws_);
+  const std::size_t draws_per_noise = noise_draws_.size();
+  draw_standard_normal(Eigen::Index{batch} * act_dim_, update_rng_, noise_draws_);
+  ensure_shape(actions_, batch, act_dim_);
   ensure_shape(stacked_obs_, 2 * batch, obs_dim_);
-  stacked_obs_.topRows(batch) = batch_.next_obs;
-  stacked_obs_.bottomRows(batch) = batch_.obs;
-  // The noise of a' (for s') first, then of a~ (for s).
-  ensure_shape(eps_, batch, act_dim_);
   ensure_shape(stacked_eps_, 2 * batch, act_dim_);
-  fill_standard_normal(eps_, update_rng_);
-  stacked_eps_.topRows(batch) = eps_;
-  fill_standard_normal(eps_, update_rng_);
-  stacked_eps_.bottomRows(batch) = eps_;
+  for (Matrix& eps : eps_) ensure_shape(eps, batch, act_dim_);
+  workers.run(2, [&](int part) {
+    const Rows rows = nn::split_rows(batch, part, 2);
+    buffer.gather(picked_, rows.begin, rows.end, batch_);
+    box_.normalise(batch_.actions, actions_, rows);
+    stacked_obs_.middleRows(rows.begin, rows.size()) = batch_.next_obs.middleRows(rows.begin, rows.size());
+    stacked_obs_.middleRows(batch + rows.begin, rows.size()) = batch_.obs.middleRows(rows.begin, rows.size());
+    Matrix& eps = eps_[static_cast<std::size_t>(part)];
+    standard_normal_from(noise_draws_.data() + static_cast<std::size_t>(part) * draws_per_noise, eps);
+    stacked_eps_.middleRows(part * batch, batch) = eps;
+  });
 }
 
 void SoftAgentBase::forward_policy_and_critics(nn::Workers& workers) {
@@ -219,22 +258,25 @@ void SoftAgentBase::actor_step(nn::Workers& workers, float alpha) {
   ensure_shape(grad_log_prob_, 2 * batch, 1);
   ensure_shape(grad_mean_, 2 * batch, act_dim_);
   ensure_shape(grad_log_std_, 2 * batch, act_dim_);
-  critics_.sum_action_gradients(grad_actions_.bottomRows(batch));
-  grad_log_prob_.bottomRows(batch).setConstant(alpha * (1.0f / static_cast<float>(batch)));
-  squashed_gaussian_backward(actor_.mean(), actor_.raw_log_std(), stacked_eps_, grad_actions_,
-                             grad_log_prob_, grad_mean_, grad_log_std_, rows);
-  // The actor's backward pass over the rows of s in two parts (gradient slots 0 and 1, added
-  // in that order), then its optimiser step.
   actor_.prepare_backward();
+  // Over the rows of s in two parts: dJ/da~ summed over the critics, the squashing's backward
+  // (from the forward's a~), then the actor's backward pass (gradient slots 0 and 1, added
+  // in that order). Every step is row by row, so the parts do not depend on each other.
+  const float grad_log_prob = alpha * (1.0f / static_cast<float>(batch));
   workers.run(2, [&](int part) {
     const Rows half = nn::split_rows(batch, part, 2);
-    actor_.backward_rows(grad_mean_, grad_log_std_, {rows.begin + half.begin, rows.begin + half.end},
-                         part);
+    const Rows part_rows{rows.begin + half.begin, rows.begin + half.end};
+    critics_.sum_action_gradients(grad_actions_.middleRows(part_rows.begin, half.size()), half);
+    grad_log_prob_.middleRows(part_rows.begin, half.size()).setConstant(grad_log_prob);
+    squashed_gaussian_backward(actor_.raw_log_std(), stacked_eps_, policy_actions_, grad_actions_,
+                               grad_log_prob_, grad_mean_, grad_log_std_, part_rows);
+    actor_.backward_rows(grad_mean_, grad_log_std_, part_rows, part);
   });
-  actor_.add_gradient_slots();
-  // One thread: the step is memory-bound (about 60 us), and split over two cores each half
-  // took as long as the whole, the gradients being in the other core's cache.
-  actor_opt_.step();
+  // The optimiser's step in two halves of the parameters' elements, each adding slot 1 into
+  // slot 0 chunk by chunk before stepping it (the same floats as add_gradient_slots() and
+  // step() on one thread).
+  actor_opt_.begin_step();
+  workers.run(2, [&](int part) { actor_opt_.step_part(part, 2, actor_slot_gradients_); });
   policy_stale_ = true;
 }
 

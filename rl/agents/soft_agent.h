@@ -4,11 +4,13 @@
 // actor's step). tqc.cpp and sac.cpp each write their update top to bottom from these.
 //
 // Threads: an update is a few phases of independent tasks (rl/nn/workers.h), coarse enough
-// that two threads synchronise about five times per update: the policy's forward pass on
-// [s'; s] in four parts beside the critics' forward passes on (s, a) in two parts each; the
-// target critics in two parts of the batch; one task per critic for its loss, backward pass,
-// optimiser step, target average and its pass on the policy's actions; the actor's backward
-// pass in two parts of the batch, and its optimiser step in two parts. The parts are the same
+// that two threads synchronise about eight times per update: the minibatch's copying and its
+// noise's arithmetic in two parts (the generators' draws are made first, in order); the
+// policy's forward pass on [s'; s] in four parts beside one task per critic's forward pass on
+// (s, a); one task per target critic, then the truncated targets in two parts of the batch;
+// one task per critic for its loss, backward pass, optimiser step, target average and its
+// pass on the policy's actions; the actor's squashing and backward pass in two parts of the
+// batch, and its optimiser step in two parts of its parameters. The parts are the same
 // whatever the thread count, so the results are too.
 #pragma once
 
@@ -17,6 +19,7 @@
 #include "rl/nn/optim.h"
 #include "rl/nn/workers.h"
 
+#include <cstdint>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -35,12 +38,19 @@ namespace fragaria::rl::agents {
 /// Fills m with standard normal values (Box-Muller on the generator's 64-bit outputs, no
 /// cached state, so the generator alone is the state).
 void fill_standard_normal(Matrix& m, std::mt19937_64& rng);
+/// fill_standard_normal in two steps, so that threads can share the arithmetic: the
+/// generator's draws for n values (two per pair of values) appended to `draws`, then the
+/// values of m (m.size() = n) from them: the same floats.
+void draw_standard_normal(Eigen::Index n, std::mt19937_64& rng, std::vector<std::uint64_t>& draws);
+void standard_normal_from(const std::uint64_t* draws, Matrix& m);
 /// Maps environment actions to [-1, 1] and back.
 struct ActionBox {
   Eigen::VectorXf low, high, center, half_range;
   ActionBox() = default;
   ActionBox(const Eigen::VectorXf& low_, const Eigen::VectorXf& high_);
   void normalise(const Matrix& env_actions, Matrix& out) const;
+  /// The rows `rows` only, out already sized.
+  void normalise(const Matrix& env_actions, Matrix& out, Rows rows) const;
   void to_env(const float* normalised, float* env, int dims) const;
 };
 
@@ -106,7 +116,7 @@ class SoftAgentBase : public Agent {
   // The shared steps of an update, in the order the updates take them.
   /// The minibatch (s, a, r, done, s'), its actions normalised, [s'; s] stacked and the
   /// policy's noise for both (eps for s' drawn first).
-  void sample(const ReplayBuffer& buffer);
+  void sample(const ReplayBuffer& buffer, nn::Workers& workers);
   /// The policy on [s'; s], reparameterised: a' and a~ with their log-probabilities; beside
   /// it, the critics on the sampled (s, a). One phase.
   void forward_policy_and_critics(nn::Workers& workers);
@@ -142,6 +152,7 @@ class SoftAgentBase : public Agent {
 
   GaussianActor actor_, policy_;  // policy_: a copy for one-observation acting
   std::vector<ParamView> actor_params_, policy_params_;
+  std::vector<std::vector<Matrix*>> actor_slot_gradients_;  // the actor's gradient slot 1
   bool policy_stale_ = true;
   CriticEnsemble critics_, target_critics_;
   std::vector<ParamView> critic_params_, target_params_;
@@ -152,7 +163,10 @@ class SoftAgentBase : public Agent {
 
   // Workspaces, sized at the first update. The policy's rows are [s'; s] (2 batch rows).
   Batch batch_;
-  Matrix actions_, stacked_obs_, eps_, stacked_eps_, policy_actions_, policy_log_prob_;
+  Matrix actions_, stacked_obs_, stacked_eps_, policy_actions_, policy_log_prob_;
+  Matrix eps_[2];  // the noise of s' and of s, before stacking
+  std::vector<std::size_t> picked_;  // the batch's rows of the replay buffer
+  std::vector<std::uint64_t> noise_draws_;
   Matrix grad_actions_, grad_log_prob_, grad_mean_, grad_log_std_;
   std::vector<Matrix> grad_outputs_, critic_values_;  // per critic
   std::vector<double> critic_losses_, critic_spreads_;  // per critic

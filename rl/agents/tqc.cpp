@@ -53,7 +53,7 @@ UpdateStats TqcAgent::update(const ReplayBuffer& buffer, std::int64_t env_step) 
   const int n_critics = critics_.size(), quantiles = config_.tqc.n_quantiles;
   const Eigen::Index rows = batch_rows();
   const float inv_batch = 1.0f / static_cast<float>(rows);
-  sample(buffer);
+  sample(buffer, workers);
 
   // The policy's a' ~ pi(.|s') and a~ ~ pi(.|s), and the critics' quantiles of (s, a).
   forward_policy_and_critics(workers);

@@ -150,6 +150,13 @@ void LinearT<Scalar>::collect(const std::string& prefix, std::vector<ParamViewT<
   out.push_back({prefix + "bias", &bias, &grad_bias});
 }
 
+template <class Scalar>
+void LinearT<Scalar>::collect_gradient_slot(int slot, std::vector<MatrixT<Scalar>*>& out) {
+  Slot& s = slots_.at(static_cast<std::size_t>(slot - 1));
+  out.push_back(&s.weight);
+  out.push_back(&s.bias);
+}
+
 // ---------------------------------------------------------------------------------------
 // ReLU and softmax
 
@@ -677,6 +684,12 @@ void GfwnT<Scalar>::collect(const std::string& prefix, std::vector<ParamViewT<Sc
   out.push_back({prefix + "gamma", &gamma, &grad_gamma});
 }
 
+template <class Scalar>
+void GfwnT<Scalar>::collect_gradient_slot(int slot, std::vector<MatrixT<Scalar>*>& out) {
+  Slot& s = slots_.at(static_cast<std::size_t>(slot));
+  out.insert(out.end(), {&s.norm_weight, &s.norm_bias, &s.branch_weight, &s.branch_bias, &s.gamma});
+}
+
 // ---------------------------------------------------------------------------------------
 // MLP
 
@@ -776,6 +789,11 @@ template <class Scalar>
 void MlpT<Scalar>::collect(const std::string& prefix, std::vector<ParamViewT<Scalar>>& out) {
   for (std::size_t i = 0; i < layers_.size(); ++i)
     layers_[i].collect(prefix + "l" + std::to_string(i) + ".", out);
+}
+
+template <class Scalar>
+void MlpT<Scalar>::collect_gradient_slot(int slot, std::vector<MatrixT<Scalar>*>& out) {
+  for (auto& layer : layers_) layer.collect_gradient_slot(slot, out);
 }
 
 template <class Scalar>

@@ -83,6 +83,8 @@ class LinearT {
   /// grad += slot 1 + slot 2 + ... (in this order).
   void add_gradient_slots();
   void collect(const std::string& prefix, std::vector<ParamViewT<Scalar>>& out);
+  /// Slot `slot`'s (>= 1) gradients, in collect()'s order: what add_gradient_slots adds.
+  void collect_gradient_slot(int slot, std::vector<MatrixT<Scalar>*>& out);
 
   MatrixT<Scalar> weight, bias;            // (out x in), (1 x out)
   MatrixT<Scalar> grad_weight, grad_bias;  // same shapes
@@ -201,6 +203,8 @@ class GfwnT {
   /// Parameters, in this order: norm.weight, norm.bias (1 x c), branches.weight (2c x c: rows
   /// 0..c-1 branch 1, c..2c-1 branch 2), branches.bias (1 x 2c), gamma (1 x 1).
   void collect(const std::string& prefix, std::vector<ParamViewT<Scalar>>& out);
+  /// Slot `slot`'s (>= 1) gradients, in collect()'s order: what add_gradient_slots adds.
+  void collect_gradient_slot(int slot, std::vector<MatrixT<Scalar>*>& out);
 
   MatrixT<Scalar> gamma, grad_gamma;  // (1 x 1), the learnable scale
 
@@ -269,6 +273,7 @@ class MlpT {
   void set_gradient_slots(int slots);
   void add_gradient_slots();
   void collect(const std::string& prefix, std::vector<ParamViewT<Scalar>>& out);
+  void collect_gradient_slot(int slot, std::vector<MatrixT<Scalar>*>& out);
   /// Multiply-adds of one forward pass per sample (a backward with parameter gradients costs
   /// twice that, without them once).
   std::int64_t macs_per_sample() const;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace fragaria::rl::nn {
 
@@ -38,33 +39,76 @@ void Adam::step() {
   step(0, params_.size());
 }
 
+namespace {
+// The elements step() takes at a time: the parameter, its gradient and both moments of a
+// chunk stay in the L1 cache across the three vectorised statements.
+constexpr Eigen::Index kChunk = 1024;
+}  // namespace
+
 void Adam::step(std::size_t first, std::size_t last) {
-  const float b1 = static_cast<float>(beta1_), b2 = static_cast<float>(beta2_);
   for (std::size_t i = first; i < last; ++i) {
-    State& s = state_[i];
-    const Matrix& g = *params_[i].grad;
-    ++s.step;
-    // PyTorch computes the bias corrections in double and the update in the tensor's type.
-    const double bias_correction1 = 1.0 - std::pow(beta1_, static_cast<double>(s.step));
-    const double bias_correction2 = 1.0 - std::pow(beta2_, static_cast<double>(s.step));
-    const float step_size = static_cast<float>(learning_rate_ / bias_correction1);
-    const float inv_sqrt_bc2 = static_cast<float>(1.0 / std::sqrt(bias_correction2));
-    const float eps = static_cast<float>(eps_);
-    // The parameter, its gradient and both moments in chunks that stay in the L1 cache
-    // across the three vectorised statements.
-    constexpr Eigen::Index kChunk = 1024;
-    const Eigen::Index size = g.size();
-    for (Eigen::Index at = 0; at < size; at += kChunk) {
-      const Eigen::Index n = std::min(kChunk, size - at);
-      auto gc = Eigen::Map<const Eigen::ArrayXf>(g.data() + at, n);
-      auto mc = Eigen::Map<Eigen::ArrayXf>(s.m.data() + at, n);
-      auto vc = Eigen::Map<Eigen::ArrayXf>(s.v.data() + at, n);
-      auto pc = Eigen::Map<Eigen::ArrayXf>(params_[i].value->data() + at, n);
-      mc = b1 * mc + (1.0f - b1) * gc;
-      vc = b2 * vc + (1.0f - b2) * gc.square();
-      pc -= step_size * mc / (vc.sqrt() * inv_sqrt_bc2 + eps);
-    }
+    ++state_[i].step;
+    const Factors f = factors(i);
+    const Eigen::Index size = params_[i].grad->size();
+    for (Eigen::Index at = 0; at < size; at += kChunk)
+      step_chunk(i, at, std::min(kChunk, size - at), f);
   }
+}
+
+void Adam::begin_step() {
+  for (State& s : state_) ++s.step;
+}
+
+void Adam::step_part(int part, int parts, const std::vector<std::vector<Matrix*>>& added) {
+  for (const auto& slot : added)
+    if (slot.size() != params_.size())
+      throw std::invalid_argument("Adam::step_part: " + std::to_string(slot.size()) +
+                                  " added gradients for " + std::to_string(params_.size()) +
+                                  " parameters");
+  Eigen::Index total = 0;
+  for (const ParamView& p : params_) total += p.grad->size();
+  // Chunk by chunk in order; a chunk is this part's when its first element's place in the
+  // whole falls in the part's share [part total / parts, (part + 1) total / parts).
+  const Eigen::Index begin = total * part / parts, end = total * (part + 1) / parts;
+  Eigen::Index offset = 0;
+  for (std::size_t i = 0; i < params_.size(); ++i) {
+    Matrix& g = *params_[i].grad;
+    const Eigen::Index size = g.size();
+    const bool mine = offset < end && offset + size > begin;
+    const Factors f = mine ? factors(i) : Factors{};
+    for (Eigen::Index at = 0; mine && at < size; at += kChunk) {
+      if (offset + at < begin || offset + at >= end) continue;
+      const Eigen::Index n = std::min(kChunk, size - at);
+      for (const auto& slot : added)
+        if (slot[i] != nullptr)
+          Eigen::Map<Eigen::ArrayXf>(g.data() + at, n) +=
+              Eigen::Map<const Eigen::ArrayXf>(slot[i]->data() + at, n);
+      step_chunk(i, at, n, f);
+    }
+    offset += size;
+  }
+}
+
+Adam::Factors Adam::factors(std::size_t i) const {
+  // PyTorch computes the bias corrections in double and the update in the tensor's type.
+  const double step = static_cast<double>(state_[i].step);
+  const double bias_correction1 = 1.0 - std::pow(beta1_, step);
+  const double bias_correction2 = 1.0 - std::pow(beta2_, step);
+  return {static_cast<float>(beta1_), static_cast<float>(beta2_),
+          static_cast<float>(learning_rate_ / bias_correction1),
+          static_cast<float>(1.0 / std::sqrt(bias_correction2)), static_cast<float>(eps_)};
+}
+
+void Adam::step_chunk(std::size_t i, Eigen::Index at, Eigen::Index n, const Factors& f) {
+  State& s = state_[i];
+  const float b1 = f.beta1, b2 = f.beta2;
+  auto gc = Eigen::Map<const Eigen::ArrayXf>(params_[i].grad->data() + at, n);
+  auto mc = Eigen::Map<Eigen::ArrayXf>(s.m.data() + at, n);
+  auto vc = Eigen::Map<Eigen::ArrayXf>(s.v.data() + at, n);
+  auto pc = Eigen::Map<Eigen::ArrayXf>(params_[i].value->data() + at, n);
+  mc = b1 * mc + (1.0f - b1) * gc;
+  vc = b2 * vc + (1.0f - b2) * gc.square();
+  pc -= f.step_size * mc / (vc.sqrt() * f.inv_sqrt_bc2 + f.eps);
 }
 
 void Adam::save(BinaryWriter& out, const std::string& prefix) const {

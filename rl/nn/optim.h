@@ -31,6 +31,15 @@ class Adam {
   /// The same step for the bound parameters first .. last - 1 only (each parameter's step is
   /// independent of the others', so ranges may be stepped in any order or concurrently).
   void step(std::size_t first, std::size_t last);
+  /// step() in parts that may run at once, one per thread: begin_step(), then step_part(p,
+  /// parts) for every p in 0 .. parts - 1. The bound parameters' elements, taken in order, are
+  /// cut into `parts` nearly equal shares along the chunks step() works in, so that the floats
+  /// are those of step(). `added[s][i]`, when given, is one more gradient of parameter i (a
+  /// layer's gradient slot s + 1), added into its stored gradient chunk by chunk, in slot
+  /// order, just before the chunk's step: a layer's add_gradient_slots() and step() in one
+  /// pass, while the chunk is in the cache.
+  void begin_step();
+  void step_part(int part, int parts, const std::vector<std::vector<Matrix*>>& added = {});
 
   double learning_rate() const { return learning_rate_; }
   void set_learning_rate(double lr) { learning_rate_ = lr; }
@@ -48,6 +57,13 @@ class Adam {
     Matrix m, v;
     std::int64_t step = 0;
   };
+  // The factors of parameter i's step at its current step count.
+  struct Factors {
+    float beta1, beta2, step_size, inv_sqrt_bc2, eps;
+  };
+  Factors factors(std::size_t i) const;
+  // Parameter i's elements at .. at + n - 1, its step count already advanced.
+  void step_chunk(std::size_t i, Eigen::Index at, Eigen::Index n, const Factors& f);
   double learning_rate_ = 3e-4, beta1_ = 0.9, beta2_ = 0.999, eps_ = 1e-8;
   std::vector<ParamView> params_;
   std::vector<State> state_;

@@ -6,11 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace fragaria::rl::agents {
 namespace {
@@ -433,6 +436,94 @@ TEST(Agent, TqcFlopCountMatchesTheIssueFigure) {
   // critics' weight gradients in the actor step, 1.97). See docs/performance.md.
   EXPECT_GT(gflop, 1.75);
   EXPECT_LT(gflop, 1.76);
+}
+
+// The actor's gradient slot 1, as gradient_slot lists it, is what add_gradient_slots adds: an
+// optimiser step in two parts with it added gives the parameters of add-then-step, bit for
+// bit (with GFWN, whose slots hold five gradients each, and without).
+TEST(GaussianActor, GradientSlotListsWhatAddGradientSlotsAdds) {
+  for (bool gfwn_on : {false, true}) {
+    OffPolicyParams common;
+    common.hidden_units = 32;
+    common.hidden_layers = 3;
+    GfwnParams gfwn;
+    gfwn.enabled = gfwn_on;
+    std::mt19937_64 rng(4);
+    GaussianActor actor(5, 3, common, gfwn, rng);
+    actor.set_gradient_slots(2);
+    std::mt19937 noise(9);
+    std::normal_distribution<float> normal;
+    auto random = [&](int rows, int cols) {
+      return Matrix(Matrix::NullaryExpr(rows, cols, [&] { return normal(noise); }));
+    };
+    const Matrix obs = random(40, 5), grad_mean = random(40, 3), grad_log_std = random(40, 3);
+    actor.forward(obs);
+    actor.prepare_backward();
+    actor.backward_rows(grad_mean, grad_log_std, {0, 17}, 0);
+    actor.backward_rows(grad_mean, grad_log_std, {17, 40}, 1);
+    GaussianActor reference = actor;
+    std::vector<ParamView> params = actor.params(), reference_params = reference.params();
+    const std::vector<std::vector<Matrix*>> added{actor.gradient_slot(1)};
+    ASSERT_EQ(added[0].size(), params.size());
+    nn::Adam adam(1e-2), reference_adam(1e-2);
+    adam.bind(params);
+    reference_adam.bind(reference_params);
+    reference.add_gradient_slots();
+    reference_adam.step();
+    adam.begin_step();
+    adam.step_part(1, 2, added);
+    adam.step_part(0, 2, added);
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      EXPECT_EQ(*params[i].grad, *reference_params[i].grad) << params[i].name;
+      EXPECT_EQ(*params[i].value, *reference_params[i].value) << params[i].name;
+    }
+  }
+}
+
+// pick() and gather() in parts, in any order, give sample()'s batch and leave the generator
+// where sample() leaves it.
+TEST(ReplayBuffer, PickAndGatherInPartsIsSample) {
+  ReplayBuffer a(50, 2, 1, 8), b(50, 2, 1, 8);
+  for (int i = 0; i < 30; ++i) {
+    const float o[2] = {static_cast<float>(i), -1.0f * i}, act = 0.5f * i, n[2] = {1.0f + i, 2.0f};
+    a.add(o, {&act, 1}, 0.25f * i, n, i % 7 == 0);
+    b.add(o, {&act, 1}, 0.25f * i, n, i % 7 == 0);
+  }
+  Batch expected, got;
+  a.sample(20, expected);
+  std::vector<std::size_t> picked;
+  b.pick(20, picked, got);
+  b.gather(picked, 13, 20, got);
+  b.gather(picked, 0, 13, got);
+  EXPECT_EQ(got.obs, expected.obs);
+  EXPECT_EQ(got.actions, expected.actions);
+  EXPECT_EQ(got.next_obs, expected.next_obs);
+  EXPECT_EQ(got.rewards, expected.rewards);
+  EXPECT_EQ(got.terminated, expected.terminated);
+  a.sample(5, expected);
+  b.sample(5, got);
+  EXPECT_EQ(got.obs, expected.obs);
+}
+
+// The noise in two steps is fill_standard_normal's, for an odd count (the last pair's sine
+// unused) and an even one, and the generator ends in the same state.
+TEST(StandardNormal, DrawsThenValuesAreTheFill) {
+  for (int cols : {3, 4}) {
+    std::mt19937_64 one(21), two(21);
+    Matrix expected(7, cols), got(7, cols);
+    fill_standard_normal(expected, one);
+    std::vector<std::uint64_t> draws;
+    draw_standard_normal(got.size(), two, draws);
+    EXPECT_EQ(draws.size(), static_cast<std::size_t>(got.size() + 1) / 2 * 2);
+    standard_normal_from(draws.data(), got);
+    EXPECT_EQ(got, expected);
+    EXPECT_EQ(one(), two());
+    // Standard normal values: mean about 0, spread about 1, over many.
+    Matrix many(1000, 1);
+    fill_standard_normal(many, one);
+    EXPECT_NEAR(many.mean(), 0.0, 0.1);
+    EXPECT_NEAR(std::sqrt(many.array().square().mean()), 1.0, 0.1);
+  }
 }
 
 TEST(ReplayBuffer, RingSampleSaveLoad) {

@@ -122,7 +122,8 @@ TEST(SquashedGaussian, GradientCheck) {
     squashed_gaussian_forward(mean, raw, eps, a, lp);
     return (a.array() * ra.array()).sum() + (lp.array() * rl.array()).sum();
   };
-  squashed_gaussian_backward(mean, raw, eps, ra, rl, gm, gl);
+  loss();  // a from the forward
+  squashed_gaussian_backward(raw, eps, a, ra, rl, gm, gl);
   EXPECT_EQ(gl(0, 0), 0.0);
   EXPECT_EQ(gl(1, 1), 0.0);
   expect_gradient(mean, loss, gm, "d mean", 1e-6, 1e-5);

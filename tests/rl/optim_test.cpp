@@ -6,7 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <sstream>
+#include <string>
+#include <vector>
 #include <stdexcept>
 
 namespace fragaria::rl::nn {
@@ -44,6 +47,58 @@ TEST(Adam, RebindKeepsStateOfKnownParameters) {
   EXPECT_EQ(adam.step_count(0), 1);
   EXPECT_EQ(adam.step_count(1), 0);
   EXPECT_NEAR(adam.exp_avg(0)(0, 0), 0.1f, 1e-7f);
+}
+
+// One gradient slot: step_part over 1, 2 and 3 parts, in any order, against add-then-step()
+// on one thread, bit for bit, over three steps. Parameters of 2,500, 1,030 and 7 elements
+// (chunks of 1,024, part boundaries inside a parameter), then of 2,048, 1,000 and 24 (in
+// three parts, the shares end where a chunk starts, inside a parameter and between two).
+TEST(Adam, StepInPartsIsTheStepOfTheSums) {
+  std::mt19937 rng(11);
+  std::normal_distribution<float> normal;
+  const int shapes[2][3][2] = {{{50, 50}, {1030, 1}, {1, 7}}, {{64, 32}, {1000, 1}, {1, 24}}};
+  for (int case_ = 0; case_ < 2; ++case_)
+  for (int parts = 1; parts <= 3; ++parts) {
+    const auto& sizes = shapes[case_];
+    std::vector<Matrix> p(3), g(3), slot(3), p_ref(3), g_ref(3);
+    for (int i = 0; i < 3; ++i) {
+      p[i] = Matrix::NullaryExpr(sizes[i][0], sizes[i][1], [&] { return normal(rng); });
+      p_ref[i] = p[i];
+    }
+    Adam adam(1e-2), reference(1e-2);
+    std::vector<ParamView> views, reference_views;
+    std::vector<std::vector<Matrix*>> added(1);
+    for (int i = 0; i < 3; ++i) {
+      views.push_back({"p" + std::to_string(i), &p[i], &g[i]});
+      reference_views.push_back({"p" + std::to_string(i), &p_ref[i], &g_ref[i]});
+      added[0].push_back(&slot[i]);
+    }
+    adam.bind(views);
+    reference.bind(reference_views);
+    for (int step = 0; step < 3; ++step) {
+      for (int i = 0; i < 3; ++i) {
+        g[i] = Matrix::NullaryExpr(sizes[i][0], sizes[i][1], [&] { return normal(rng); });
+        slot[i] = Matrix::NullaryExpr(sizes[i][0], sizes[i][1], [&] { return normal(rng); });
+        g_ref[i] = g[i] + slot[i];
+      }
+      reference.step();
+      adam.begin_step();
+      for (int part = parts - 1; part >= 0; --part) adam.step_part(part, parts, added);
+      for (int i = 0; i < 3; ++i) {
+        ASSERT_EQ(g[i], g_ref[i]) << parts << " parts, parameter " << i;
+        ASSERT_EQ(p[i], p_ref[i]) << parts << " parts, parameter " << i;
+        ASSERT_EQ(adam.exp_avg(i), reference.exp_avg(i));
+        ASSERT_EQ(adam.step_count(i), step + 1);
+      }
+    }
+  }
+}
+
+TEST(Adam, StepInPartsChecksTheAddedGradients) {
+  Matrix p(1, 1), g(1, 1), s(1, 1);
+  Adam adam(1e-3);
+  adam.bind({{"p", &p, &g}});
+  EXPECT_THROW(adam.step_part(0, 1, {{&s, &s}}), std::invalid_argument);
 }
 
 TEST(Polyak, AveragesTowardSource) {
