@@ -6,8 +6,11 @@
 // process (with and without a busy process beside it), the products that bound an update,
 // and one GFWN layer. Results: docs/performance.md, "Learners".
 #include "rl/agents/agent.h"
+#include "rl/agents/networks.h"
 #include "rl/nn/gemm.h"
 #include "rl/nn/layers.h"
+#include "rl/nn/optim.h"
+#include "rl/nn/workers.h"
 
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
@@ -359,6 +362,52 @@ void BM_GfwnLayer(benchmark::State& state) {
   }
 }
 
+// The actor's optimiser step as an update ends (the paper's drfw-tqc actor, 204,591
+// parameters, two gradient slots from a backward pass in two halves of the batch): 0, slot 1
+// added into slot 0 (add_gradient_slots) then Adam's step, on one thread; 1, the step in two
+// parts of the parameters (Adam::step_part, each adding slot 1 chunk by chunk), one after the
+// other on one thread; 2, the same two parts on two threads (a team of two, as the agent
+// runs it). Between steps, 8 MB are written, as the critics' work does between one update's
+// step and the next's, so that the step reads its moments from beyond the core's caches.
+// us_per_step times the step alone.
+void BM_ActorStep(benchmark::State& state) {
+  const int how = static_cast<int>(state.range(0));
+  OffPolicyParams common;
+  GfwnParams gfwn;
+  gfwn.enabled = true;
+  std::mt19937_64 rng(7);
+  GaussianActor actor(10, 7, common, gfwn, rng);
+  actor.set_gradient_slots(2);
+  const Eigen::MatrixXf obs = Eigen::MatrixXf::Random(256, 10);
+  const Eigen::MatrixXf grad = Eigen::MatrixXf::Random(256, 7) * 1e-3f;
+  actor.forward(obs);
+  actor.prepare_backward();
+  actor.backward_rows(grad, grad, {0, 128}, 0);
+  actor.backward_rows(grad, grad, {128, 256}, 1);
+  std::vector<ParamView> params = actor.params();
+  const std::vector<std::vector<Eigen::MatrixXf*>> added{actor.gradient_slot(1)};
+  fragaria::rl::nn::Adam adam(1e-4);
+  adam.bind(params);
+  fragaria::rl::nn::Workers workers(how == 2 ? 2 : 1);
+  std::vector<float> other(2 << 20);
+  double seconds = 0;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < other.size(); i += 16) other[i] += 1.0f;
+    benchmark::ClobberMemory();
+    const auto t0 = Clock::now();
+    if (how == 0) {
+      actor.add_gradient_slots();
+      adam.step();
+    } else {
+      adam.begin_step();
+      workers.run(2, [&](int part) { adam.step_part(part, 2, added); });
+    }
+    seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+  benchmark::DoNotOptimize(other.data());
+  state.counters["us_per_step"] = 1e6 * seconds / static_cast<double>(state.iterations());
+}
+
 }  // namespace
 
 #define FRAGARIA_VARIANTS(BM, ...)                                                      \
@@ -382,6 +431,7 @@ BENCHMARK(BM_FmaPeak)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_FmaTwoCoresAtOnce)->Unit(benchmark::kMicrosecond)->UseRealTime();
 // 0: Eigen x W^T; 1: y = x W^T + b, ReLU; 2: dx = dy W, mask; 3: dW = dy^T x; 4: dy^T, db.
 BENCHMARK(BM_Gemm)->DenseRange(0, 4)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_ActorStep)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_GfwnLayerAsInAnUpdate)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_GfwnLayer)
     ->ArgsProduct({{4}, {0, 1, 2, 3}})
