@@ -27,10 +27,6 @@ void ensure_shape(M& m, Eigen::Index rows, Eigen::Index cols) {
   if (m.rows() != rows || m.cols() != cols) m.resize(rows, cols);
 }
 
-}  // namespace
-
-namespace {
-
 // Box-Muller: values i and i + 1 (if below n) of data from two 64-bit draws.
 inline void box_muller(std::uint64_t draw_1, std::uint64_t draw_2, float* data, Eigen::Index i,
                        Eigen::Index n) {
@@ -63,7 +59,8 @@ void draw_standard_normal(Eigen::Index n, std::mt19937_64& rng, std::vector<std:
 
 void standard_normal_from(const std::uint64_t* draws, Matrix& m) {
   const Eigen::Index n = m.size();
-  for (Eigen::Index i = 0; i < n; i += 2, draws += 2) box_muller(draws[0], draws[1], m.data(), i, n);
+  for (Eigen::Index i = 0; i < n; i += 2, draws += 2)
+    box_muller(draws[0], draws[1], m.data(), i, n);
 }
 
 ActionBox::ActionBox(const Eigen::VectorXf& low_, const Eigen::VectorXf& high_)
@@ -191,10 +188,12 @@ void SoftAgentBase::sample(const ReplayBuffer& buffer, nn::Workers& workers) {
     const Rows rows = nn::split_rows(batch, part, 2);
     buffer.gather(picked_, rows.begin, rows.end, batch_);
     box_.normalise(batch_.actions, actions_, rows);
-    stacked_obs_.middleRows(rows.begin, rows.size()) = batch_.next_obs.middleRows(rows.begin, rows.size());
-    stacked_obs_.middleRows(batch + rows.begin, rows.size()) = batch_.obs.middleRows(rows.begin, rows.size());
+    const Eigen::Index n = rows.size();
+    stacked_obs_.middleRows(rows.begin, n) = batch_.next_obs.middleRows(rows.begin, n);
+    stacked_obs_.middleRows(batch + rows.begin, n) = batch_.obs.middleRows(rows.begin, n);
     Matrix& eps = eps_[static_cast<std::size_t>(part)];
-    standard_normal_from(noise_draws_.data() + static_cast<std::size_t>(part) * draws_per_noise, eps);
+    standard_normal_from(noise_draws_.data() + static_cast<std::size_t>(part) * draws_per_noise,
+                         eps);
     stacked_eps_.middleRows(part * batch, batch) = eps;
   });
 }
