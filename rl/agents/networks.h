@@ -90,6 +90,8 @@ class GaussianActor {
   void prepare_backward();
   void backward_rows(const Matrix& grad_mean, const Matrix& grad_log_std, Rows rows, int slot);
   void set_gradient_slots(int slots);
+  /// Slots 1, 2, ... added into the parameters' gradients on one thread (the agents add them
+  /// inside their optimiser's step instead, from gradient_slot's lists: the same floats).
   void add_gradient_slots();
   std::vector<ParamView> params();
   /// Slot `slot`'s (>= 1) gradients, in params()'s order: what add_gradient_slots adds.

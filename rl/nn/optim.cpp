@@ -60,11 +60,17 @@ void Adam::begin_step() {
 }
 
 void Adam::step_part(int part, int parts, const std::vector<std::vector<Matrix*>>& added) {
-  for (const auto& slot : added)
+  for (const auto& slot : added) {
     if (slot.size() != params_.size())
       throw std::invalid_argument("Adam::step_part: " + std::to_string(slot.size()) +
                                   " added gradients for " + std::to_string(params_.size()) +
                                   " parameters");
+    for (std::size_t i = 0; i < slot.size(); ++i)
+      if (slot[i] != nullptr && (slot[i]->rows() != params_[i].grad->rows() ||
+                                 slot[i]->cols() != params_[i].grad->cols()))
+        throw std::invalid_argument("Adam::step_part: the added gradient of '" + params_[i].name +
+                                    "' has another shape than the parameter's");
+  }
   Eigen::Index total = 0;
   for (const ParamView& p : params_) total += p.grad->size();
   // Chunk by chunk in order; a chunk is this part's when its first element's place in the

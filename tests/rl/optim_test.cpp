@@ -99,6 +99,8 @@ TEST(Adam, StepInPartsChecksTheAddedGradients) {
   Adam adam(1e-3);
   adam.bind({{"p", &p, &g}});
   EXPECT_THROW(adam.step_part(0, 1, {{&s, &s}}), std::invalid_argument);
+  Matrix wrong(2, 1);
+  EXPECT_THROW(adam.step_part(0, 1, {{&wrong}}), std::invalid_argument);
 }
 
 TEST(Polyak, AveragesTowardSource) {
