@@ -23,6 +23,8 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -48,10 +50,16 @@ ReplayBuffer random_buffer() {
   return buffer;
 }
 
-std::unique_ptr<Agent> paper_agent(const std::string& variant, int threads) {
+// With adaptive = false (the benchmarks of a fixed team), a 2-thread agent runs every update
+// on both threads; with true, it runs each on one or two as TeamChoice measures faster, as
+// `fragaria train` does.
+std::unique_ptr<Agent> paper_agent(const std::string& variant, int threads,
+                                   bool adaptive = false) {
   set_num_threads(threads);
-  return make_agent(variant, 10, 7, Eigen::VectorXf::Constant(7, -0.5f),
-                    Eigen::VectorXf::Constant(7, 0.5f), config_for_variant(variant), 1);
+  auto agent = make_agent(variant, 10, 7, Eigen::VectorXf::Constant(7, -0.5f),
+                          Eigen::VectorXf::Constant(7, 0.5f), config_for_variant(variant), 1);
+  agent->set_adaptive_threads(adaptive);
+  return agent;
 }
 
 // Sixteen independent chains of 16-lane fused multiply-adds, in registers: the core's peak
@@ -130,6 +138,24 @@ void BM_Update(benchmark::State& state, std::string variant) {
                 std::chrono::duration<double>(Clock::now() - t0).count());
 }
 
+// One update of a, then one of b, per benchmark iteration, from step + 1 on: the seconds
+// each took in all.
+std::pair<double, double> alternate(benchmark::State& state, Agent& a, Agent& b,
+                                    const ReplayBuffer& buffer, std::int64_t step) {
+  double a_seconds = 0, b_seconds = 0;
+  for (auto _ : state) {
+    ++step;
+    const auto t0 = Clock::now();
+    benchmark::DoNotOptimize(a.update(buffer, step));
+    const auto t1 = Clock::now();
+    benchmark::DoNotOptimize(b.update(buffer, step));
+    const auto t2 = Clock::now();
+    a_seconds += std::chrono::duration<double>(t1 - t0).count();
+    b_seconds += std::chrono::duration<double>(t2 - t1).count();
+  }
+  return {a_seconds, b_seconds};
+}
+
 // The extra cost of a variant over plain TQC, measured by alternating one update of each in
 // the same process, so that both see the same clock speed and the same neighbours: a ratio
 // that two separate runs, minutes apart on a shared machine, cannot give to within a few
@@ -142,17 +168,7 @@ void BM_ExtraOverTqc(benchmark::State& state, std::string variant) {
   std::int64_t step = 1000;
   base->update(buffer, step);
   other->update(buffer, step);
-  double base_seconds = 0, other_seconds = 0;
-  for (auto _ : state) {
-    ++step;
-    const auto t0 = Clock::now();
-    benchmark::DoNotOptimize(base->update(buffer, step));
-    const auto t1 = Clock::now();
-    benchmark::DoNotOptimize(other->update(buffer, step));
-    const auto t2 = Clock::now();
-    base_seconds += std::chrono::duration<double>(t1 - t0).count();
-    other_seconds += std::chrono::duration<double>(t2 - t1).count();
-  }
+  const auto [base_seconds, other_seconds] = alternate(state, *base, *other, buffer, step);
   const double n = static_cast<double>(state.iterations());
   state.counters["tqc_ms"] = 1e3 * base_seconds / n;
   state.counters["variant_ms"] = 1e3 * other_seconds / n;
@@ -196,21 +212,36 @@ void BM_TwoThreadsOverOne(benchmark::State& state, std::string variant) {
   two->update(buffer, step);
   std::unique_ptr<BusyNeighbour> neighbour;
   if (state.range(0) == 1) neighbour = std::make_unique<BusyNeighbour>();
-  double one_seconds = 0, two_seconds = 0;
-  for (auto _ : state) {
-    ++step;
-    const auto t0 = Clock::now();
-    benchmark::DoNotOptimize(one->update(buffer, step));
-    const auto t1 = Clock::now();
-    benchmark::DoNotOptimize(two->update(buffer, step));
-    const auto t2 = Clock::now();
-    one_seconds += std::chrono::duration<double>(t1 - t0).count();
-    two_seconds += std::chrono::duration<double>(t2 - t1).count();
-  }
+  const auto [one_seconds, two_seconds] = alternate(state, *one, *two, buffer, step);
   const double n = static_cast<double>(state.iterations());
   state.counters["one_thread_per_s"] = n / one_seconds;
   state.counters["two_threads_per_s"] = n / two_seconds;
   state.counters["two_over_one"] = one_seconds / two_seconds;
+}
+
+// The learner as `fragaria train` runs it on two threads (helpers used or not as they measure
+// faster, rl/nn/team_choice.h) against one thread, alternating one update of each, beside
+// range(0) busy processes (0, 1 or 2). 512 updates of each before the clock starts, so that
+// the choice has settled. adaptive_over_one = (updates/s adaptive) / (updates/s on 1 thread);
+// solo_share: the timed updates the adaptive agent ran on one thread.
+void BM_AdaptiveOverOne(benchmark::State& state, std::string variant) {
+  auto one = paper_agent(variant, 1);
+  auto adaptive = paper_agent(variant, 2, true);
+  const ReplayBuffer buffer = random_buffer();
+  std::vector<std::unique_ptr<BusyNeighbour>> neighbours;
+  for (int i = 0; i < state.range(0); ++i) neighbours.push_back(std::make_unique<BusyNeighbour>());
+  std::int64_t step = 1000;
+  for (int i = 0; i < 512; ++i, ++step) {
+    one->update(buffer, step);
+    adaptive->update(buffer, step);
+  }
+  const std::int64_t solo_before = adaptive->solo_updates();
+  const auto [one_seconds, adaptive_seconds] = alternate(state, *one, *adaptive, buffer, step);
+  const double n = static_cast<double>(state.iterations());
+  state.counters["one_thread_per_s"] = n / one_seconds;
+  state.counters["adaptive_per_s"] = n / adaptive_seconds;
+  state.counters["adaptive_over_one"] = one_seconds / adaptive_seconds;
+  state.counters["solo_share"] = static_cast<double>(adaptive->solo_updates() - solo_before) / n;
 }
 
 // The machine's own ceiling for two threads: one agent's update alone against two agents'
@@ -423,6 +454,11 @@ FRAGARIA_VARIANTS(BM_ExtraOverTqc, ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecon
 // range(0): 0 on its own, 1 beside a busy process.
 FRAGARIA_VARIANTS(BM_TwoThreadsOverOne,
                   ->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime());
+// range(0): the busy processes beside it.
+BENCHMARK_CAPTURE(BM_AdaptiveOverOne, drfw_tqc, std::string("drfw-tqc"))
+    ->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_AdaptiveOverOne, sac, std::string("sac"))
+    ->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_TwoCoresAtOnce, tqc, std::string("tqc"))
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_TwoCoresAtOnce, drfw_tqc, std::string("drfw-tqc"))

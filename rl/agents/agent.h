@@ -104,6 +104,12 @@ class Agent {
   /// helpers, rl/nn/workers.h; DDPG's update has one). Results do not depend on it.
   /// Throws std::invalid_argument for threads < 1.
   virtual void set_threads(int threads) = 0;
+  /// With threads > 1: whether an update may run on the calling thread alone when that
+  /// measures faster, as beside other busy processes (rl/nn/team_choice.h). On by default;
+  /// off, every update uses the whole team. The same results either way.
+  virtual void set_adaptive_threads(bool /*on*/) {}
+  /// The updates so far that a team of threads > 1 ran on one thread.
+  virtual std::int64_t solo_updates() const { return 0; }
   /// Entropy coefficient now (0 for DDPG).
   virtual double alpha() const = 0;
 

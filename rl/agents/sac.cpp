@@ -31,7 +31,7 @@ SacAgent::SacAgent(std::string variant, int obs_dim, int act_dim, const ActionBo
 
 UpdateStats SacAgent::update(const ReplayBuffer& buffer, std::int64_t) {
   UpdateStats stats;
-  nn::Workers& workers = team_for(workers_, threads_);
+  nn::Workers& workers = begin_update();
   const int n_critics = critics_.size();
   const Eigen::Index rows = batch_rows();
   const float inv_batch = 1.0f / static_cast<float>(rows);

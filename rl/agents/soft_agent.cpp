@@ -163,6 +163,7 @@ void SoftAgentBase::set_threads(int threads) {
   if (threads == threads_) return;
   threads_ = threads;
   workers_.reset();  // the next update makes a team of the new size
+  team_choice_ = nn::TeamChoice(threads > 1);
 }
 
 nn::Workers& team_for(std::unique_ptr<nn::Workers>& workers, int threads) {
@@ -279,7 +280,19 @@ void SoftAgentBase::actor_step(nn::Workers& workers, float alpha) {
   policy_stale_ = true;
 }
 
+nn::Workers& SoftAgentBase::begin_update() {
+  nn::Workers& workers = team_for(workers_, threads_);
+  const bool team = !adaptive_threads_ || team_choice_.team();
+  workers.set_helpers_active(team);
+  if (!team && workers.threads() > 1) ++solo_updates_;
+  update_start_ = std::chrono::steady_clock::now();
+  return workers;
+}
+
 void SoftAgentBase::finish_update(UpdateStats& stats) {
+  if (adaptive_threads_ && workers_ && workers_->threads() > 1)
+    team_choice_.record(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - update_start_).count());
   ++updates_;
   stats.finite = std::isfinite(stats.critic_loss) && std::isfinite(stats.actor_loss) &&
                  std::isfinite(stats.alpha_loss) && std::isfinite(stats.dl2_term) &&

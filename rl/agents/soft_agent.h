@@ -17,8 +17,10 @@
 #include "rl/agents/agent.h"
 #include "rl/agents/networks.h"
 #include "rl/nn/optim.h"
+#include "rl/nn/team_choice.h"
 #include "rl/nn/workers.h"
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <random>
@@ -113,7 +115,13 @@ class SoftAgentBase : public Agent {
   /// apply_live's check of the algorithm's own settings that cannot change (logic_error).
   virtual void require_same_algorithm(const AgentConfig& next) const = 0;
 
+  void set_adaptive_threads(bool on) override { adaptive_threads_ = on; }
+  std::int64_t solo_updates() const override { return solo_updates_; }
+
   // The shared steps of an update, in the order the updates take them.
+  /// The team for this update (made at the first), its helpers taking part or not as
+  /// team_choice_ has it; starts the update's clock. finish_update records the time.
+  nn::Workers& begin_update();
   /// The minibatch (s, a, r, done, s'), its actions normalised, [s'; s] stacked and the
   /// policy's noise for both (eps for s' drawn first).
   void sample(const ReplayBuffer& buffer, nn::Workers& workers);
@@ -149,6 +157,10 @@ class SoftAgentBase : public Agent {
   std::mt19937_64 init_rng_, explore_rng_, update_rng_;
   int threads_;  // num_threads() when the agent was made
   std::unique_ptr<nn::Workers> workers_;
+  bool adaptive_threads_ = true;
+  nn::TeamChoice team_choice_;
+  std::chrono::steady_clock::time_point update_start_;
+  std::int64_t solo_updates_ = 0;  // updates of a team run by the calling thread alone
 
   GaussianActor actor_, policy_;  // policy_: a copy for one-observation acting
   std::vector<ParamView> actor_params_, policy_params_;

@@ -49,7 +49,7 @@ TqcAgent::TqcAgent(std::string variant, int obs_dim, int act_dim, const ActionBo
 
 UpdateStats TqcAgent::update(const ReplayBuffer& buffer, std::int64_t env_step) {
   UpdateStats stats;
-  nn::Workers& workers = team_for(workers_, threads_);
+  nn::Workers& workers = begin_update();
   const int n_critics = critics_.size(), quantiles = config_.tqc.n_quantiles;
   const Eigen::Index rows = batch_rows();
   const float inv_batch = 1.0f / static_cast<float>(rows);

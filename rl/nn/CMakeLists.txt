@@ -1,11 +1,11 @@
-target_sources(fragaria_rl PRIVATE gemm.cpp layers.cpp optim.cpp serialize.cpp workers.cpp)
+target_sources(fragaria_rl PRIVATE gemm.cpp layers.cpp optim.cpp serialize.cpp team_choice.cpp workers.cpp)
 
 # The update's threads are rl/nn/workers.h's (std::thread); Eigen runs single-threaded.
 find_package(Threads REQUIRED)
 target_link_libraries(fragaria_rl PUBLIC Threads::Threads)
 # GCC 12 reports false maybe-uninitialized warnings inside its own AVX-512 intrinsics when
 # Eigen's packet code is inlined (not in our code).
-set_property(SOURCE gemm.cpp layers.cpp optim.cpp serialize.cpp workers.cpp TARGET_DIRECTORY fragaria_rl APPEND PROPERTY COMPILE_OPTIONS
+set_property(SOURCE gemm.cpp layers.cpp optim.cpp serialize.cpp team_choice.cpp workers.cpp TARGET_DIRECTORY fragaria_rl APPEND PROPERTY COMPILE_OPTIONS
              -Wno-maybe-uninitialized)
 # GCC 12's _mm512_max_ps passes _mm512_undefined_ps() as its unused source operand, which
 # -Wuninitialized reports.

@@ -59,7 +59,7 @@ Workers::~Workers() {
 
 void Workers::run_erased(int count, void* task, Call call) {
   if (count <= 0) return;
-  if (helpers_.empty()) {
+  if (!helpers_active()) {
     for (int i = 0; i < count; ++i) call(task, i);
     return;
   }

@@ -28,6 +28,11 @@ class Workers {
   Workers& operator=(const Workers&) = delete;
 
   int threads() const { return static_cast<int>(helpers_.size()) + 1; }
+  /// false: the coming phases run on the calling thread alone and the helpers stay asleep;
+  /// true (the default): the helpers take part. The same results either way. Not while a
+  /// phase runs.
+  void set_helpers_active(bool active) { helpers_active_ = active; }
+  bool helpers_active() const { return helpers_active_ && !helpers_.empty(); }
 
   template <class Task>
   void run(int count, Task&& task) {
@@ -43,6 +48,7 @@ class Workers {
   void helper_loop();
 
   std::vector<std::thread> helpers_;
+  bool helpers_active_ = true;
   // The phase: its task and count (written before `ticket_` is published), the tickets
   // (phase number in the high 32 bits, tasks not yet claimed in the low 32) and the count of
   // finished tasks. `wake_` is what sleeping helpers wait on.

@@ -2,6 +2,7 @@
 #include "rl/agents/agent.h"
 
 #include "rl/agents/soft_agent.h"
+#include "rl/nn/team_choice.h"
 #include "tests/rl/control_tasks.h"
 
 #include <gtest/gtest.h>
@@ -136,6 +137,32 @@ TEST(Agent, ResultsDoNotDependOnTheThreadCount) {
     set_num_threads(1);
     EXPECT_EQ(logs[0], logs[1]) << variant;
     EXPECT_TRUE(states[0] == states[1]) << variant;
+  }
+}
+
+TEST(Agent, UpdatesThatSwitchBetweenTeamAndOneThreadGiveTheSameResults) {
+  // A 2-thread agent chooses per update whether its helper takes part (rl/nn/team_choice.h):
+  // over 100 updates at least one probe window (updates 65 to 80) runs in the other mode, so
+  // the run mixes both. The same bits as an agent on one thread, and as a fixed team.
+  for (const std::string variant : {"drfw-tqc", "sac"}) {
+    AgentConfig c = small(variant);
+    c.common.batch_size = 64;
+    std::string logs[3], states[3];
+    for (int how = 0; how < 3; ++how) {  // one thread, adaptive team, fixed team
+      set_num_threads(how == 0 ? 1 : 2);
+      ReplayBuffer buffer = filled_buffer(300, 31);
+      auto agent = make(variant, c, 32);
+      agent->set_adaptive_threads(how != 2);
+      logs[how] = run(*agent, buffer, 100, 1000);
+      states[how] = bytes(*agent);
+      if (how == 1) EXPECT_GE(agent->solo_updates(), nn::TeamChoice::kWindow) << variant;
+      if (how != 1) EXPECT_EQ(agent->solo_updates(), 0) << variant;
+    }
+    set_num_threads(1);
+    EXPECT_EQ(logs[0], logs[1]) << variant;
+    EXPECT_EQ(logs[0], logs[2]) << variant;
+    EXPECT_TRUE(states[0] == states[1]) << variant;
+    EXPECT_TRUE(states[0] == states[2]) << variant;
   }
 }
 
