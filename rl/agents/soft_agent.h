@@ -11,7 +11,9 @@
 // one task per critic for its loss, backward pass, optimiser step, target average and its
 // pass on the policy's actions; the actor's squashing and backward pass in two parts of the
 // batch, and its optimiser step in two parts of its parameters. The parts are the same
-// whatever the thread count, so the results are too.
+// whatever the thread count, so the results are too, and each update may run with the helper
+// or without it: TeamChoice (rl/nn/team_choice.h) picks whichever the updates' own times
+// measure faster (one thread beside busy processes that slow the team down).
 #pragma once
 
 #include "rl/agents/agent.h"

@@ -67,8 +67,9 @@ struct TrainParams {
              "for `train --fork DIR --at N` (0: only the latest; each costs a checkpoint's size)");
     v.field("threads", s.threads).range(0, 64).live().label("threads")
         .doc("learner threads (0: automatic, the processors the run may use, at most 2; more than "
-             "the cores is slower); live: from the next update, e.g. 1 when a fork or another "
-             "job shares the cores");
+             "the cores is slower; with 2 or more, an update runs on one while that measures "
+             "faster); live: from the next update, e.g. 1 when a fork or another job shares the "
+             "cores");
     v.field("log_contacts", s.log_contacts).label("log contacts")
         .doc("write contacts.csv (the confusion matrix's data)");
     v.field("count_resets", s.count_resets).label("count resets")
