@@ -290,7 +290,8 @@ nn::Workers& SoftAgentBase::begin_update() {
 }
 
 void SoftAgentBase::finish_update(UpdateStats& stats) {
-  if (adaptive_threads_ && workers_ && workers_->threads() > 1)
+  // The first update also sizes the workspaces: its time says nothing of the team's.
+  if (adaptive_threads_ && updates_ > 0 && workers_ && workers_->threads() > 1)
     team_choice_.record(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - update_start_).count());
   ++updates_;
