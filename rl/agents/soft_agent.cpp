@@ -166,11 +166,6 @@ void SoftAgentBase::set_threads(int threads) {
   team_choice_ = nn::TeamChoice(threads > 1);
 }
 
-nn::Workers& team_for(std::unique_ptr<nn::Workers>& workers, int threads) {
-  if (!workers) workers = std::make_unique<nn::Workers>(threads);
-  return *workers;
-}
-
 void SoftAgentBase::sample(const ReplayBuffer& buffer, nn::Workers& workers) {
   const int batch = config_.common.batch_size;
   // The draws, in order: the batch's rows (the buffer's generator), then the noise of a'
@@ -281,7 +276,8 @@ void SoftAgentBase::actor_step(nn::Workers& workers, float alpha) {
 }
 
 nn::Workers& SoftAgentBase::begin_update() {
-  nn::Workers& workers = team_for(workers_, threads_);
+  if (!workers_) workers_ = std::make_unique<nn::Workers>(threads_);
+  nn::Workers& workers = *workers_;
   const bool team = !adaptive_threads_ || team_choice_.team();
   workers.set_helpers_active(team);
   if (!team && workers.threads() > 1) ++solo_updates_;

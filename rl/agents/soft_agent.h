@@ -76,10 +76,6 @@ inline bool gfwn_fits(const GfwnParams& gfwn, int hidden_units) {
          (hidden_units / gfwn.groups) % gfwn.effective_norm_groups() == 0;
 }
 
-/// The threads' team of an agent, made at its first update with the thread count the agent
-/// was built with.
-nn::Workers& team_for(std::unique_ptr<nn::Workers>& workers, int threads);
-
 class SoftAgentBase : public Agent {
  public:
   SoftAgentBase(std::string variant, int obs_dim, int act_dim, const ActionBox& box,
@@ -121,8 +117,8 @@ class SoftAgentBase : public Agent {
   std::int64_t solo_updates() const override { return solo_updates_; }
 
   // The shared steps of an update, in the order the updates take them.
-  /// The team for this update (made at the first), its helpers taking part or not as
-  /// team_choice_ has it; starts the update's clock. finish_update records the time.
+  /// The team for this update (made at the first, of threads_), its helpers taking part or
+  /// not as team_choice_ has it; starts the update's clock. finish_update records the time.
   nn::Workers& begin_update();
   /// The minibatch (s, a, r, done, s'), its actions normalised, [s'; s] stacked and the
   /// policy's noise for both (eps for s' drawn first).
